@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.22)
+# C is needed: PCL's config pulls VTK, whose VTK::mpi target needs MPI::MPI_C (Debian 12).
+project(texgrid VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TEXGRID_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TEXGRID_BUILD_BENCH "Build the benchmarks" ON)
+option(TEXGRID_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+set(TEXGRID_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder of real sensor data recorded by others; tests that need it skip when it is absent")
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake"
+     "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB")
+include(TexgridWarnings)
+
+# --- dependencies (all Debian 12 packages, installed by scripts/install_deps.sh) ---
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# PCL first: VTK's FindTBB (pulled in by PCL) breaks if TBB's targets already exist.
+find_package(MPI REQUIRED COMPONENTS C)
+find_package(PCL 1.12 REQUIRED COMPONENTS common io filters registration kdtree search features)
+find_package(TBB REQUIRED)
+find_package(OpenVDB REQUIRED)
+find_package(octomap REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs photo)
+find_package(assimp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
+
+if(TEXGRID_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Dependencies point one way: cli -> pipeline/localize/sim -> render -> formats.
+add_subdirectory(formats)
+add_subdirectory(render)
+add_subdirectory(pipeline)
+add_subdirectory(localize)
+add_subdirectory(sim)
+add_subdirectory(cli)
+
+if(TEXGRID_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TEXGRID_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,58 @@
+// texgrid convert IN OUT [--voxel M] [--crop xmin,ymin,zmin,xmax,ymax,zmax]: any reader to any writer.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
+#include "cli/command.hpp"
+#include "cli/progress.hpp"
+#include "formats/cloud_io.hpp"
+#include "formats/cloud_ops.hpp"
+
+namespace texgrid::cli {
+
+Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
+  auto* sub = app.add_subcommand("convert", "Convert a point cloud between formats, optionally cropped and downsampled");
+  struct Options {
+    std::string in, out;
+    double voxel_m = 0.0;
+    std::vector<double> crop;
+  };
+  auto opts = std::make_shared<Options>();
+  sub->add_option("IN", opts->in, "Input cloud (.ply .pcd .xyz .txt .pts .csv)")->required();
+  sub->add_option("OUT", opts->out, "Output cloud (.ply .pcd .xyz), format by extension")->required();
+  sub->add_option("--voxel", opts->voxel_m, "Voxel downsampling edge [m], mean color per voxel")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--crop", opts->crop, "Keep points in the box xmin,ymin,zmin,xmax,ymax,zmax [m]")
+      ->delimiter(',')
+      ->expected(6);
+  return {sub, [opts, &global] {
+            std::error_code ec;
+            if (std::filesystem::exists(opts->out, ec) && std::filesystem::equivalent(opts->in, opts->out, ec))
+              return report(BadInput(fmt::format("{}: output would overwrite the input; choose another OUT", opts->out)));
+            formats::CloudRead read = [&] {
+              ProgressBar bar("reading " + opts->in, global.quiet);
+              auto r = formats::read_cloud(opts->in, [&](double f) { bar.update(f); });
+              return r ? std::move(r).value() : formats::CloudRead{};
+            }();
+            // read again only to get the error: cheap, since it fails at the same place
+            if (read.info.format.empty()) return report(formats::read_cloud(opts->in).error());
+            formats::ColorCloud cloud = std::move(read.cloud);
+            const std::size_t n_in = cloud.size();
+            if (!opts->crop.empty()) {
+              const auto& c = opts->crop;
+              if (c[0] > c[3] || c[1] > c[4] || c[2] > c[5])
+                return report({ErrorCode::kUsage, "--crop: min must not exceed max (xmin,ymin,zmin,xmax,ymax,zmax)"});
+              cloud = formats::crop(cloud, Eigen::Vector3f(c[0], c[1], c[2]), Eigen::Vector3f(c[3], c[4], c[5]));
+            }
+            if (opts->voxel_m > 0.0) cloud = formats::voxel_downsample(cloud, opts->voxel_m);
+            ProgressBar bar("writing " + opts->out, global.quiet);
+            if (auto st = formats::write_cloud(opts->out, cloud, [&](double f) { bar.update(f); }); !st)
+              return report(st);
+            bar.finish();
+            spdlog::info("{} -> {}: {} points in, {} out", opts->in, opts->out, n_in, cloud.size());
+            return 0;
+          }};
+}
+
+}  // namespace texgrid::cli

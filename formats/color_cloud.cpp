@@ -1,0 +1,37 @@
+#include "formats/color_cloud.hpp"
+
+namespace texgrid::formats {
+
+void ColorCloud::reserve(std::size_t n) {
+  points.reserve(n);
+  if (has_colors()) colors.reserve(n);
+  if (has_normals()) normals.reserve(n);
+  if (has_intensity()) intensity.reserve(n);
+}
+
+void ColorCloud::clear() {
+  points.clear();
+  colors.clear();
+  normals.clear();
+  intensity.clear();
+}
+
+Bounds3 compute_bounds(const ColorCloud& cloud) {
+  Bounds3 b;
+  if (cloud.empty()) return b;
+  b.min = b.max = cloud.points.front();
+  for (const auto& p : cloud.points) {
+    b.min = b.min.cwiseMin(p);
+    b.max = b.max.cwiseMax(p);
+  }
+  b.empty = false;
+  return b;
+}
+
+Eigen::Vector3f compute_centroid(const ColorCloud& cloud) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& p : cloud.points) sum += p.cast<double>();
+  return cloud.empty() ? Eigen::Vector3f::Zero() : Eigen::Vector3f((sum / double(cloud.size())).cast<float>());
+}
+
+}  // namespace texgrid::formats

@@ -1,0 +1,6 @@
+# texgrid pipeline stages; each stage folder is its own library (texgrid::<stage>).
+foreach(stage grid register floor mesh runner)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
+    add_subdirectory(${stage})
+  endif()
+endforeach()

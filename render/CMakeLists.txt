@@ -1,0 +1,2 @@
+# texgrid::render — see design.md for what this module holds and may use.
+# (sources are added as the module's issue lands)
