@@ -43,6 +43,18 @@ if(TEXGRID_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# three.js for the report's 3D view: installed from the npm registry by scripts/install_deps.sh and
+# vendored into the build, never fetched at run time.
+set(TEXGRID_VENDOR_DIR "${CMAKE_BINARY_DIR}/vendor/three")
+set(_three "${CMAKE_CURRENT_SOURCE_DIR}/third_party/npm/node_modules/three")
+if(EXISTS "${_three}/build/three.min.js")
+  configure_file("${_three}/build/three.min.js" "${TEXGRID_VENDOR_DIR}/three.min.js" COPYONLY)
+  configure_file("${_three}/examples/js/loaders/GLTFLoader.js" "${TEXGRID_VENDOR_DIR}/GLTFLoader.js" COPYONLY)
+  configure_file("${_three}/examples/js/controls/OrbitControls.js" "${TEXGRID_VENDOR_DIR}/OrbitControls.js" COPYONLY)
+else()
+  message(WARNING "three.js not found in third_party/npm (run scripts/install_deps.sh): report.html will have no 3D view")
+endif()
+
 # Dependencies point one way: cli -> pipeline/localize/sim -> render -> formats.
 add_subdirectory(formats)
 add_subdirectory(render)

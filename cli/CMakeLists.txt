@@ -3,8 +3,18 @@ add_executable(texgrid
   main.cpp
   progress.cpp
   convert_command.cpp
+  demo_command.cpp
+  floorline_command.cpp
   info_command.cpp
+  pipeline_table.cpp
+  run_command.cpp
+  simulate_command.cpp
+  subprocess.cpp
 )
-target_compile_definitions(texgrid PRIVATE TEXGRID_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(texgrid PRIVATE TEXGRID_VERSION="${PROJECT_VERSION}"
+  TEXGRID_SAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/sample_data" TEXGRID_VENDOR_DIR="${TEXGRID_VENDOR_DIR}")
 target_link_libraries(texgrid PRIVATE texgrid::formats CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json)
 texgrid_warnings(texgrid)
+target_link_libraries(texgrid PRIVATE texgrid::runner)
+target_link_libraries(texgrid PRIVATE texgrid::floorline opencv_imgcodecs)
+target_link_libraries(texgrid PRIVATE texgrid::sim)

@@ -26,6 +26,10 @@ inline int report(const Status& status) { return status.ok() ? 0 : report(status
 
 // One adder per subcommand (alphabetical). Each lives in cli/<name>_command.cpp.
 Command add_convert_command(CLI::App& app, const GlobalOptions& global);
+Command add_demo_command(CLI::App& app, const GlobalOptions& global);
+Command add_floorline_command(CLI::App& app, const GlobalOptions& global);
 Command add_info_command(CLI::App& app, const GlobalOptions& global);
+Command add_run_command(CLI::App& app, const GlobalOptions& global);
+Command add_simulate_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace texgrid::cli

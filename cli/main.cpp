@@ -28,7 +28,11 @@ int run_main(int argc, char** argv) {
 
   const std::vector<Command> commands = {
       add_convert_command(app, global),
+      add_demo_command(app, global),
+      add_floorline_command(app, global),
       add_info_command(app, global),
+      add_run_command(app, global),
+      add_simulate_command(app, global),
   };
 
   try {

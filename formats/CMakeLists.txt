@@ -2,6 +2,31 @@
 add_library(texgrid_formats
   atomic_file.cpp
   color_cloud.cpp
+  rgbd_frames.cpp  # RGB-D frame folders (register)
+  targets.cpp      # targets.yaml (register)
+  # poses, scan sets, maps and robot logs (poses)
+  trajectory.cpp
+  scan_set.cpp
+  camera_config.cpp
+  pgm.cpp
+  grid2d.cpp
+  carmen.cpp
+  robot_log.cpp
+  # point clouds: shared decoding, then one reader/writer pair per format
+  input_file.cpp
+  text_scanner.cpp
+  point_decoder.cpp
+  lzf.cpp
+  ply_header.cpp
+  ply_reader.cpp
+  ply_writer.cpp
+  record_writer.cpp
+  pcd_header.cpp
+  pcd_reader.cpp
+  pcd_writer.cpp
+  xyz.cpp
+  cloud_io.cpp
+  cloud_ops.cpp
 )
 add_library(texgrid::formats ALIAS texgrid_formats)
 target_include_directories(texgrid_formats PUBLIC ${PROJECT_SOURCE_DIR})

@@ -50,6 +50,14 @@ struct RobotLog {
 Result<RobotLog> read_robot_log(const std::filesystem::path& dir_or_log_file);
 /// CARMEN text (ODOM + ROBOTLASER1 lines, time-ordered) from a stream; `source` names it in errors.
 Result<RobotLog> read_carmen(std::istream& in, const std::string& source);
+/// A CARMEN log file, plain or gzipped (zlib, streamed line by line); errors name file and line.
+/// FLASER geometry and max range as documented in formats/carmen.cpp (CARMEN's readlog.c rules).
+Result<RobotLog> read_carmen_file(const std::filesystem::path& path);
+/// ROBOTLASER1 + ODOM lines, merged in time order (ties: odometry first).
+void write_carmen(std::ostream& out, const RobotLog& log);
+/// Odometry pose at t: linear in x, y and yaw (shorter arc) between the readings around t, clamped
+/// to the first/last reading outside their span. Needs time-sorted odometry; {} when empty.
+Pose2 interpolate_odometry(const std::vector<OdometryReading>& odometry, double t);
 /// Writes dir/log.clf, dir/images.csv, dir/camera.yaml, dir/groundtruth.tum (the ones present).
 Status write_robot_log(const std::filesystem::path& dir, const RobotLog& log);
 

@@ -1,2 +1,14 @@
-# texgrid::render — see design.md for what this module holds and may use.
-# (sources are added as the module's issue lands)
+# texgrid::render: Embree scenes built from triangle meshes; camera and laser ray casting; shading.
+add_library(texgrid_render
+  camera.cpp
+  material.cpp
+  shading.cpp
+  triangle_mesh.cpp
+  triangle_scene.cpp
+)
+add_library(texgrid::render ALIAS texgrid_render)
+target_include_directories(texgrid_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(texgrid_render
+  PUBLIC texgrid::formats Eigen3::Eigen opencv_core
+  PRIVATE embree TBB::tbb fmt::fmt)
+texgrid_warnings(texgrid_render)

@@ -24,12 +24,22 @@ for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 
+export DEBIAN_FRONTEND=noninteractive
 if [ ${#missing[@]} -eq 0 ]; then
-  echo "install_deps: all ${#PACKAGES[@]} packages already installed" >&2
-  exit 0
+  echo "install_deps: all ${#PACKAGES[@]} Debian packages already installed" >&2
+else
+  echo "install_deps: installing ${missing[*]}" >&2
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install_deps: installing ${missing[*]}" >&2
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# Front-end packages vendored into the build (three.js for the report's 3D view), from the npm
+# registry with the lock file; the build copies them, nothing is fetched at run time.
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+if [ ! -f "$root/third_party/npm/node_modules/three/build/three.min.js" ]; then
+  if ! command -v npm >/dev/null 2>&1; then
+    echo "install_deps: installing npm" >&2
+    $SUDO apt-get install -y -qq --no-install-recommends npm
+  fi
+  (cd "$root/third_party/npm" && npm ci --no-audit --no-fund --loglevel=error)
+fi

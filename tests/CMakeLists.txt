@@ -20,6 +20,7 @@ endfunction()
 
 # One file per area, so that parallel work on areas never edits the same list.
 include(formats.cmake OPTIONAL)
+include(poses.cmake OPTIONAL)
 include(cli.cmake OPTIONAL)
 include(render.cmake OPTIONAL)
 include(sim.cmake OPTIONAL)

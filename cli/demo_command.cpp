@@ -1,0 +1,78 @@
+// texgrid demo [-o DIR]: the README's main job. Simulates the lab and the hallway, runs the whole
+// pipeline on both (both grid backends, laser / camera / floorline localization), writes report.html.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <iostream>
+
+#include "cli/command.hpp"
+#include "cli/pipeline_table.hpp"
+#include "cli/subprocess.hpp"
+#include "pipeline/runner/pipeline_spec.hpp"
+#include "pipeline/runner/report.hpp"
+#include "pipeline/runner/stage_executor.hpp"
+
+namespace texgrid::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path sample_data_dir(const std::string& option) {
+  if (!option.empty()) return option;
+  if (const char* env = std::getenv("TEXGRID_SAMPLE_DATA")) return env;
+  return TEXGRID_SAMPLE_DATA_DIR;
+}
+
+}  // namespace
+
+Command add_demo_command(CLI::App& app, const GlobalOptions& global) {
+  auto* sub = app.add_subcommand("demo", "Simulate the lab and hallway, run the whole pipeline, write report.html");
+  struct Options {
+    std::string out = "texgrid_demo";
+    std::string sample_data;
+    std::vector<std::string> pipelines = {"lab", "hallway"};
+    bool force = false;
+  };
+  auto opts = std::make_shared<Options>();
+  sub->add_option("-o,--output", opts->out, "Output folder (one work folder per pipeline + report.html)");
+  sub->add_option("--pipelines", opts->pipelines, "Sample pipelines to run (sample_data/pipelines/NAME.yaml)")
+      ->delimiter(',');
+  sub->add_option("--sample-data", opts->sample_data, "The sample_data folder (default: the source tree's)");
+  sub->add_flag("--force", opts->force, "Re-run every stage even when unchanged");
+  return {sub, [opts, &global] {
+            const fs::path samples = sample_data_dir(opts->sample_data);
+            const fs::path out = fs::absolute(opts->out);
+            std::vector<pipeline::PipelineRun> runs;
+            for (const auto& name : opts->pipelines) {
+              const fs::path file = samples / "pipelines" / (name + ".yaml");
+              auto spec = pipeline::read_pipeline_spec(file);
+              if (!spec) return report(spec.error());
+              const fs::path workdir = out / name;
+              const auto stages = pipeline::plan_pipeline(*spec, workdir);
+              std::size_t done = 0;
+              auto runner = [&](const std::vector<std::string>& args, const fs::path& stdout_file) {
+                std::vector<std::string> a = args;
+                if (global.quiet) a.push_back("--quiet");
+                return run_self(a, stdout_file);
+              };
+              auto on_done = [&](const pipeline::StageOutcome& o) {
+                if (!global.quiet)
+                  std::cerr << fmt::format("[{} {}/{}] {} {} ({:.1f} s)\n", name, ++done, stages.size(), o.name,
+                                           o.skipped ? "skipped (unchanged)" : "done", o.seconds);
+              };
+              auto outcomes = pipeline::run_stages(stages, workdir, {opts->force, "", TEXGRID_VERSION}, runner, on_done);
+              if (!outcomes) return report(outcomes.error());
+              std::cout << pipeline_table(spec->name, *outcomes);
+              runs.push_back({spec->name, workdir, std::move(*outcomes)});
+            }
+            const auto assets = pipeline::load_report_assets(TEXGRID_VENDOR_DIR);
+            if (assets.three_js.empty()) spdlog::warn("three.js not vendored into this build: the report has no 3D view");
+            const fs::path report_path = out / "report.html";
+            if (auto st = pipeline::write_report(report_path, runs, assets); !st) return report(st);
+            std::cout << fmt::format("report: {}\n", report_path.string());
+            return 0;
+          }};
+}
+
+}  // namespace texgrid::cli

@@ -1,0 +1,79 @@
+// texgrid ingest rgbd DIR -o SCANS.yaml [--depth-scale S] [--min-depth M] [--max-depth M] [--stride N]
+//   [--voxel M]: a folder of color + 16-bit depth frames -> one colored PLY per frame + scans.yaml.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
+#include "cli/command.hpp"
+#include "cli/progress.hpp"
+#include "formats/cloud_io.hpp"
+#include "formats/cloud_ops.hpp"
+#include "formats/rgbd_frames.hpp"
+#include "formats/scan_set.hpp"
+#include "pipeline/register/rgbd_ingest.hpp"
+
+namespace texgrid::cli {
+namespace {
+namespace fs = std::filesystem;
+
+struct IngestOptions {
+  std::string dir, out;
+  pipeline::RgbdIngestConfig config;
+  int stride = 1;
+  double voxel_m = 0.0;
+};
+
+int run_ingest_rgbd(const IngestOptions& o, const GlobalOptions& global) {
+  auto folder = formats::list_rgbd_folder(o.dir, o.stride);
+  if (!folder) return report(folder.error());
+  const fs::path out_dir = fs::absolute(o.out).parent_path();
+  const fs::path scan_dir = out_dir / "scans";
+  std::error_code ec;
+  fs::create_directories(scan_dir, ec);
+  if (ec) return report(BadInput(fmt::format("{}: cannot create: {}", scan_dir.string(), ec.message())));
+  formats::ScanSet set;
+  set.base_dir = out_dir;
+  std::size_t unknown_poses = 0;
+  ProgressBar bar(fmt::format("ingesting {} frames", folder->frames.size()), global.quiet);
+  for (std::size_t k = 0; k < folder->frames.size(); ++k) {
+    auto frame = formats::read_rgbd_frame(folder->frames[k]);
+    if (!frame) return report(frame.error());
+    auto scan = pipeline::rgbd_to_cloud(*frame, folder->intrinsics, o.config);
+    if (!scan) return report(scan.error());
+    formats::ColorCloud cloud = o.voxel_m > 0.0 ? formats::voxel_downsample(scan->cloud, o.voxel_m) : scan->cloud;
+    const fs::path file = fs::path("scans") / (frame->name + ".ply");
+    if (auto st = formats::write_cloud(out_dir / file, cloud); !st) return report(st);
+    set.scans.push_back({frame->name, file, scan->T_world_camera});
+    unknown_poses += scan->pose_known ? 0 : 1;
+    spdlog::debug("{}: {} points ({} invalid depth, {} out of range)", frame->name, cloud.size(),
+                  scan->invalid_pixels, scan->out_of_range);
+    bar.update(static_cast<double>(k + 1) / static_cast<double>(folder->frames.size()));
+  }
+  bar.finish();
+  if (unknown_poses > 0)
+    spdlog::warn("{} of {} frames have no pose file: identity written (register them)", unknown_poses, set.scans.size());
+  if (auto st = formats::write_scan_set(o.out, set); !st) return report(st);
+  spdlog::info("wrote {} ({} scans in {})", o.out, set.scans.size(), scan_dir.string());
+  return 0;
+}
+
+}  // namespace
+
+Command add_ingest_command(CLI::App& app, const GlobalOptions& global) {
+  auto* sub = app.add_subcommand("ingest", "Turn sensor recordings into a scan set");
+  sub->require_subcommand(1);
+  auto* rgbd = sub->add_subcommand("rgbd", "Folder of color + 16-bit depth frames (SUN3D layout) -> scans.yaml");
+  auto o = std::make_shared<IngestOptions>();
+  rgbd->add_option("DIR", o->dir, "Folder with camera-intrinsics.txt and frame-N.{color,depth}.png [pose.txt]")->required();
+  rgbd->add_option("-o,--output", o->out, "scans.yaml to write (clouds go to scans/ beside it)")->required();
+  rgbd->add_option("--depth-scale", o->config.depth_scale, "Metres per depth unit (default 0.001: mm)")
+      ->check(CLI::PositiveNumber);
+  rgbd->add_option("--min-depth", o->config.min_depth_m, "Nearest depth kept [m] (default 0.1)")->check(CLI::NonNegativeNumber);
+  rgbd->add_option("--max-depth", o->config.max_depth_m, "Farthest depth kept [m] (default 8)")->check(CLI::PositiveNumber);
+  rgbd->add_option("--stride", o->stride, "Keep every N-th frame (default 1)")->check(CLI::PositiveNumber);
+  rgbd->add_option("--voxel", o->voxel_m, "Voxel downsampling of each cloud [m] (default: none)")->check(CLI::PositiveNumber);
+  return {sub, [o, &global] { return run_ingest_rgbd(*o, global); }};
+}
+
+}  // namespace texgrid::cli

@@ -1,0 +1,12 @@
+#pragma once
+// The closing table of a pipeline run: stage, time, key figures, artefacts.
+#include <string>
+#include <vector>
+
+#include "pipeline/runner/stage_executor.hpp"
+
+namespace texgrid::cli {
+
+std::string pipeline_table(const std::string& pipeline_name, const std::vector<pipeline::StageOutcome>& outcomes);
+
+}  // namespace texgrid::cli

@@ -1,0 +1,139 @@
+// texgrid register SCANS.yaml -o REGISTERED.yaml [--method gicp|ndt|icp] [--targets T.yaml]
+//   [--targets-only] [--allow-partial]: scans aligned into one frame, with a registration report.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
+#include "cli/command.hpp"
+#include "cli/progress.hpp"
+#include "formats/cloud_io.hpp"
+#include "formats/scan_set.hpp"
+#include "formats/targets.hpp"
+#include "pipeline/register/registration.hpp"
+#include "pipeline/register/target_align.hpp"
+
+namespace texgrid::cli {
+namespace {
+namespace fs = std::filesystem;
+
+struct RegisterOptions {
+  std::string scans, out, method = "gicp", targets;
+  bool targets_only = false, allow_partial = false;
+  double voxel_m = 0.05;
+};
+
+Result<std::vector<pipeline::ScanInput>> read_scans(const formats::ScanSet& set, bool quiet) {
+  std::vector<pipeline::ScanInput> inputs;
+  for (const auto& entry : set.scans) {
+    const fs::path file = set.resolve(entry);
+    ProgressBar bar("reading " + entry.id, quiet);
+    auto read = formats::read_cloud(file, [&](double f) { bar.update(f); });
+    bar.finish();
+    if (!read) return read.error();
+    if (read->info.dropped_nonfinite > 0)
+      spdlog::warn("scan {}: {} non-finite points dropped", entry.id, read->info.dropped_nonfinite);
+    inputs.push_back({entry.id, std::move(read->cloud), entry.T_world_scanner});
+  }
+  return inputs;
+}
+
+/// Initial poses from targets. With --targets-only, scans without three shared targets fail, or
+/// are dropped from `set` and `inputs` with --allow-partial.
+Status apply_targets(const RegisterOptions& o, formats::ScanSet& set, std::vector<pipeline::ScanInput>& inputs) {
+  auto targets_file = formats::read_targets(o.targets);
+  if (!targets_file) return targets_file.error();
+  std::vector<pipeline::ScanTargets> targets;
+  std::vector<formats::Pose3> initial;
+  for (const auto& in : inputs) {
+    const auto it = targets_file->scans.find(in.id);
+    targets.push_back(it == targets_file->scans.end() ? pipeline::ScanTargets{} : it->second);
+    initial.push_back(in.T_world_scanner);
+  }
+  const auto aligned = pipeline::align_by_targets(targets, initial);
+  for (std::size_t k = inputs.size(); k-- > 0;) {
+    if (aligned.aligned[k]) {
+      inputs[k].T_world_scanner = aligned.T_world_scanner[k];
+      if (k > 0)
+        spdlog::info("scan {}: aligned on {} targets, rmse {:.4f} m", inputs[k].id, aligned.shared_targets[k],
+                     aligned.rmse_m[k]);
+      continue;
+    }
+    const auto why = fmt::format("scan {}: shares fewer than 3 well-spread targets with the aligned scans", inputs[k].id);
+    if (!o.targets_only) {
+      spdlog::info("{}; ICP starts from its initial pose", why);
+      continue;
+    }
+    if (!o.allow_partial) return StageFailed(why + " (--targets-only)");
+    spdlog::warn("{}; left out (--allow-partial)", why);
+    inputs.erase(inputs.begin() + static_cast<std::ptrdiff_t>(k));
+    set.scans.erase(set.scans.begin() + static_cast<std::ptrdiff_t>(k));
+  }
+  return {};
+}
+
+formats::ScanSet registered_set(const formats::ScanSet& in, const pipeline::RegistrationReport& report,
+                                const fs::path& out_path, bool targets_only) {
+  formats::ScanSet out;
+  out.frame = in.frame;
+  const fs::path out_dir = fs::absolute(out_path).parent_path();
+  for (std::size_t k = 0; k < in.scans.size(); ++k) {
+    if (!report.scans[k].registered) continue;
+    formats::ScanEntry e = in.scans[k];
+    e.file = fs::proximate(fs::absolute(in.resolve(in.scans[k])), out_dir);
+    e.T_world_scanner = report.scans[k].T_world_scanner;
+    out.scans.push_back(e);
+  }
+  out.registration = pipeline::to_registration_block(report);
+  if (targets_only) out.registration->method = "targets";
+  return out;
+}
+
+int run_register(const RegisterOptions& o, const GlobalOptions& global) {
+  std::error_code ec;
+  if (fs::exists(o.out, ec) && fs::equivalent(o.scans, o.out, ec))
+    return report(BadInput(fmt::format("{}: -o would overwrite the input scan set; choose another file", o.out)));
+  const auto method = pipeline::parse_registration_method(o.method);
+  if (!method) return report({ErrorCode::kUsage, fmt::format("--method: '{}' is not gicp, ndt or icp", o.method)});
+  auto set = formats::read_scan_set(o.scans);
+  if (!set) return report(set.error());
+  auto inputs = read_scans(*set, global.quiet);
+  if (!inputs) return report(inputs.error());
+  if (!o.targets.empty())
+    if (auto st = apply_targets(o, *set, *inputs); !st) return report(st);
+  pipeline::RegistrationConfig config;
+  config.pair.method = *method;
+  config.preprocess.voxel_m = o.voxel_m;
+  config.map_voxel_m = o.voxel_m;
+  config.allow_partial = o.allow_partial;
+  config.refine = !o.targets_only;
+  ProgressBar bar(fmt::format("registering {} scans ({})", inputs->size(), o.method), global.quiet);
+  auto result = pipeline::register_scans(*inputs, config, [&](double f) { bar.update(f); });
+  bar.finish();
+  if (!result) return report(result.error());
+  for (const auto& s : result->scans) {
+    if (!s.registered) spdlog::warn("scan {} left out: {}", s.id, s.failure);
+    else spdlog::info("scan {}: fitness {:.3f}, rmse {:.4f} m", s.id, s.final_fitness, s.final_rmse_m);
+  }
+  if (auto st = formats::write_scan_set(o.out, registered_set(*set, *result, o.out, o.targets_only)); !st)
+    return report(st);
+  spdlog::info("wrote {}", o.out);
+  return 0;
+}
+
+}  // namespace
+
+Command add_register_command(CLI::App& app, const GlobalOptions& global) {
+  auto* sub = app.add_subcommand("register", "Align scans into one frame (GICP/NDT/ICP, pose graph, targets)");
+  auto o = std::make_shared<RegisterOptions>();
+  sub->add_option("SCANS", o->scans, "Input scans.yaml with initial poses")->required();
+  sub->add_option("-o,--output", o->out, "Registered scans.yaml to write")->required();
+  sub->add_option("--method", o->method, "Pairwise method: gicp (default), ndt or icp");
+  sub->add_option("--targets", o->targets, "targets.yaml: named target centres per scan (scanner frame)");
+  sub->add_flag("--targets-only", o->targets_only, "Poses from the targets alone, no ICP refinement")->needs("--targets");
+  sub->add_flag("--allow-partial", o->allow_partial, "Leave failed scans out instead of failing");
+  sub->add_option("--voxel", o->voxel_m, "Finest voxel edge [m] (default 0.05)")->check(CLI::PositiveNumber);
+  return {sub, [o, &global] { return run_register(*o, global); }};
+}
+
+}  // namespace texgrid::cli

@@ -1,0 +1,53 @@
+// texgrid simulate WORLD.yaml -o DIR [--seed N] [--preset small|full]: synthetic scans, a robot run
+// and a world mesh with ground truth (sim/).
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <numeric>
+
+#include "cli/command.hpp"
+#include "cli/progress.hpp"
+#include "sim/simulate.hpp"
+#include "sim/world_yaml.hpp"
+
+namespace texgrid::cli {
+
+Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
+  auto* sub = app.add_subcommand("simulate", "Colored terrestrial scans, a robot run (laser, camera, odometry) "
+                                             "and a mesh of a world described in YAML, with ground truth");
+  struct Options {
+    std::string world;
+    std::string out;
+    std::uint64_t seed = 1;
+    std::string preset = "small";
+  };
+  auto opts = std::make_shared<Options>();
+  sub->add_option("WORLD", opts->world, "World file (sample_data/worlds/*.yaml)")->required();
+  sub->add_option("-o,--output", opts->out, "Output folder")->required();
+  sub->add_option("--seed", opts->seed, "Random seed: same seed, same files")->capture_default_str();
+  sub->add_option("--preset", opts->preset, "small (seconds, for tests) or full (paper scale)")
+      ->check(CLI::IsMember({"small", "full"}))
+      ->capture_default_str();
+  return {sub, [opts, &global] {
+            const auto start = std::chrono::steady_clock::now();
+            auto world = sim::load_world(opts->world);
+            if (!world) return report(world.error());
+            auto config = sim::preset_config(opts->preset);
+            if (!config) return report(config.error());
+            config->seed = opts->seed;
+            ProgressBar bar("simulating " + world->name, global.quiet);
+            auto summary = sim::simulate_world(*world, *config, opts->out, [&](double f) { bar.update(f); });
+            bar.finish();
+            if (!summary) return report(summary.error());
+            const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const std::size_t points =
+                std::accumulate(summary->scan_points.begin(), summary->scan_points.end(), std::size_t{0});
+            spdlog::info("{}: {} scans ({} points), {} robot frames over {:.1f} m, in {:.1f} s -> {}", world->name,
+                         summary->scan_points.size(), points, summary->robot_frames, summary->robot_distance_m, secs,
+                         opts->out);
+            return 0;
+          }};
+}
+
+}  // namespace texgrid::cli

@@ -1,0 +1,69 @@
+// write_ply: float x y z [nx ny nz] [uchar red green blue] [float intensity], binary or ascii.
+#include <fmt/format.h>
+
+#include "formats/atomic_file.hpp"
+#include "formats/ply.hpp"
+#include "formats/ply_header.hpp"
+#include "formats/record_writer.hpp"
+
+namespace texgrid::formats {
+namespace {
+
+std::string ply_header_text(const ColorCloud& cloud, PlyEncoding encoding) {
+  std::string h = fmt::format("ply\nformat {} 1.0\ncomment written by texgrid\nelement vertex {}\n",
+                              ply_encoding_name(encoding), cloud.size());
+  h += "property float x\nproperty float y\nproperty float z\n";
+  if (cloud.has_normals()) h += "property float nx\nproperty float ny\nproperty float nz\n";
+  if (cloud.has_colors()) h += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  if (cloud.has_intensity()) h += "property float intensity\n";
+  return h + "end_header\n";
+}
+
+Status write_binary_body(std::ostream& out, const ColorCloud& c, bool swap, const ProgressFn& progress) {
+  const std::size_t rec = 12 + (c.has_normals() ? 12 : 0) + (c.has_colors() ? 3 : 0) + (c.has_intensity() ? 4 : 0);
+  return write_records(
+      out, c.size(), rec,
+      [&](std::size_t i, unsigned char* d) {
+        for (int k = 0; k < 3; ++k) d = put_scalar(d, c.points[i][k], swap);
+        if (c.has_normals())
+          for (int k = 0; k < 3; ++k) d = put_scalar(d, c.normals[i][k], swap);
+        if (c.has_colors()) {
+          *d++ = c.colors[i].r;
+          *d++ = c.colors[i].g;
+          *d++ = c.colors[i].b;
+        }
+        if (c.has_intensity()) put_scalar(d, c.intensity[i], swap);
+      },
+      progress);
+}
+
+Status write_ascii_body(std::ostream& out, const ColorCloud& c, const ProgressFn& progress) {
+  return write_text_lines(
+      out, c.size(),
+      [&](std::size_t i, std::string& s) {
+        append_floats(s, c.points[i]);
+        if (c.has_normals()) append_floats(s, c.normals[i]);
+        if (c.has_colors())
+          for (std::uint8_t ch : {c.colors[i].r, c.colors[i].g, c.colors[i].b}) append_uint(s, ch);
+        if (c.has_intensity()) append_float(s, c.intensity[i]);
+      },
+      progress);
+}
+
+}  // namespace
+
+Status write_ply(std::ostream& out, const ColorCloud& cloud, const PlyWriteOptions& options, const ProgressFn& progress) {
+  if (!cloud.valid()) return BadInput("write_ply: cloud attributes do not match its point count");
+  const std::string header = ply_header_text(cloud, options.encoding);
+  if (!out.write(header.data(), static_cast<std::streamsize>(header.size())))
+    return BadInput("write_ply: write failed (disk full or stream error)");
+  if (options.encoding == PlyEncoding::kAscii) return write_ascii_body(out, cloud, progress);
+  return write_binary_body(out, cloud, needs_swap(options.encoding == PlyEncoding::kBinaryBigEndian), progress);
+}
+
+Status write_ply(const std::filesystem::path& path, const ColorCloud& cloud, const PlyWriteOptions& options,
+                 const ProgressFn& progress) {
+  return write_file_atomic(path, [&](std::ostream& out) { return write_ply(out, cloud, options, progress); });
+}
+
+}  // namespace texgrid::formats

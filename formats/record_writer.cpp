@@ -1,0 +1,67 @@
+#include "formats/record_writer.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <vector>
+
+namespace texgrid::formats {
+namespace {
+constexpr std::size_t kBlock = 1 << 16;
+
+Status stream_failed() { return BadInput("write failed (disk full or stream error)"); }
+
+void separate(std::string& s) {
+  if (!s.empty() && s.back() != '\n') s.push_back(' ');
+}
+}  // namespace
+
+Status write_records(std::ostream& out, std::size_t n, std::size_t record_bytes,
+                     const std::function<void(std::size_t, unsigned char*)>& fill, const ProgressFn& progress) {
+  std::vector<unsigned char> block(std::min(n, kBlock) * record_bytes);
+  for (std::size_t done = 0; done < n;) {
+    const std::size_t m = std::min(n - done, kBlock);
+    for (std::size_t i = 0; i < m; ++i) fill(done + i, block.data() + i * record_bytes);
+    if (!out.write(reinterpret_cast<const char*>(block.data()), static_cast<std::streamsize>(m * record_bytes)))
+      return stream_failed();
+    done += m;
+    if (progress) progress(double(done) / double(n));
+  }
+  return {};
+}
+
+Status write_text_lines(std::ostream& out, std::size_t n, const std::function<void(std::size_t, std::string&)>& append,
+                        const ProgressFn& progress) {
+  std::string text;
+  for (std::size_t done = 0; done < n;) {
+    const std::size_t m = std::min(n - done, kBlock);
+    text.clear();
+    for (std::size_t i = 0; i < m; ++i) {
+      append(done + i, text);
+      text.push_back('\n');
+    }
+    if (!out.write(text.data(), static_cast<std::streamsize>(text.size()))) return stream_failed();
+    done += m;
+    if (progress) progress(double(done) / double(n));
+  }
+  return {};
+}
+
+void append_float(std::string& s, float v) {
+  separate(s);
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  s.append(buf, r.ptr);
+}
+
+void append_floats(std::string& s, const Eigen::Vector3f& v) {
+  for (int k = 0; k < 3; ++k) append_float(s, v[k]);
+}
+
+void append_uint(std::string& s, unsigned long long v) {
+  separate(s);
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  s.append(buf, r.ptr);
+}
+
+}  // namespace texgrid::formats

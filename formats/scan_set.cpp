@@ -1,0 +1,192 @@
+// scans.yaml (design.md): frame, scans (id, file, pose {translation, rotation [qw qx qy qz]}),
+// and the optional `registration:` block a registration run adds.
+#include "formats/scan_set.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+
+#include "formats/atomic_file.hpp"
+#include "formats/yaml_fields.hpp"
+
+namespace texgrid::formats {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr double kQuaternionTolerance = 1e-3;
+
+/// Shortest text that reads back to the same double (yaml-cpp's own prints 17 digits: 0.10000000000000001).
+std::string num(double v) { return fmt::format("{}", v); }
+
+Result<Pose3> read_pose(const YAML::Node& scan, const std::string& where) {
+  const YAML::Node pose = scan["pose"];
+  if (!pose.IsDefined() || !pose.IsMap())
+    return BadInput(fmt::format("{} ({}): missing field 'pose' ({{translation: [x, y, z], rotation: [qw, qx, qy, qz]}})",
+                                where, yaml::line_of(scan)));
+  double t[3], q[4];
+  if (auto st = yaml::read_numbers(pose, "translation", t, where + " pose"); !st) return st.error();
+  if (auto st = yaml::read_numbers(pose, "rotation", q, where + " pose"); !st) return st.error();
+  const Eigen::Quaterniond quat(q[0], q[1], q[2], q[3]);
+  if (std::abs(quat.norm() - 1.0) > kQuaternionTolerance)
+    return BadInput(fmt::format("{} ({}): pose rotation [qw, qx, qy, qz] has norm {:.6g}, expected 1 (within {})", where,
+                                yaml::line_of(pose["rotation"]), quat.norm(), kQuaternionTolerance));
+  Pose3 T = Pose3::Identity();
+  T.linear() = quat.normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
+  return T;
+}
+
+Result<ScanEntry> read_scan(const YAML::Node& node, std::size_t index, const ScanSet& set, const std::string& file) {
+  std::string where = fmt::format("{}: scans[{}]", file, index);
+  if (!node.IsMap()) return BadInput(fmt::format("{} ({}): expected a mapping with id, file, pose", where, yaml::line_of(node)));
+  ScanEntry entry;
+  if (auto st = yaml::read_field(node, "id", entry.id, where); !st) return st.error();
+  if (entry.id.empty()) return BadInput(fmt::format("{} ({}): empty id", where, yaml::line_of(node)));
+  where = fmt::format("{}: scan '{}'", file, entry.id);
+  std::string scan_file;
+  if (auto st = yaml::read_field(node, "file", scan_file, where); !st) return st.error();
+  entry.file = scan_file;
+  std::error_code ec;
+  if (!fs::is_regular_file(set.resolve(entry), ec))
+    return BadInput(fmt::format("{} ({}): scan file '{}' not found (looked for {})", where, yaml::line_of(node["file"]),
+                                scan_file, set.resolve(entry).string()));
+  auto pose = read_pose(node, where);
+  if (!pose) return pose.error();
+  entry.T_world_scanner = *pose;
+  return entry;
+}
+
+Status read_fit(const YAML::Node& node, const std::string& where, double& fitness, double& rmse_m, int& iterations,
+                bool& converged) {
+  Status st = yaml::read_field(node, "fitness", fitness, where);
+  if (st) st = yaml::read_field(node, "rmse_m", rmse_m, where);
+  if (st) st = yaml::read_field(node, "iterations", iterations, where);
+  if (st) st = yaml::read_field(node, "converged", converged, where);
+  return st;
+}
+
+Result<RegistrationBlock> read_registration(const YAML::Node& node, const std::set<std::string>& ids, const std::string& file) {
+  const std::string where = file + ": registration";
+  RegistrationBlock block;
+  if (!node.IsMap()) return BadInput(fmt::format("{} ({}): expected a mapping", where, yaml::line_of(node)));
+  if (auto st = yaml::read_field(node, "method", block.method, where); !st) return st.error();
+  auto known = [&](const std::string& id, const std::string& at, const YAML::Node& n) -> Status {
+    if (ids.count(id)) return {};
+    return BadInput(fmt::format("{} ({}): scan id '{}' is not in scans", at, yaml::line_of(n), id));
+  };
+  for (std::size_t i = 0; node["scans"] && i < node["scans"].size(); ++i) {
+    const YAML::Node n = node["scans"][i];
+    ScanRegistration r;
+    const std::string at = fmt::format("{}.scans[{}]", where, i);
+    if (auto st = yaml::read_field(n, "id", r.id, at); !st) return st.error();
+    if (auto st = known(r.id, at, n); !st) return st.error();
+    if (auto st = read_fit(n, at + " '" + r.id + "'", r.fitness, r.rmse_m, r.iterations, r.converged); !st) return st.error();
+    block.scans.push_back(r);
+  }
+  for (std::size_t i = 0; node["pairs"] && i < node["pairs"].size(); ++i) {
+    const YAML::Node n = node["pairs"][i];
+    PairRegistration p;
+    const std::string at = fmt::format("{}.pairs[{}]", where, i);
+    Status st = yaml::read_field(n, "source", p.source, at);
+    if (st) st = yaml::read_field(n, "target", p.target, at);
+    if (st) st = known(p.source, at, n);
+    if (st) st = known(p.target, at, n);
+    if (st) st = read_fit(n, at, p.fitness, p.rmse_m, p.iterations, p.converged);
+    if (st) st = yaml::read_field(n, "overlap", p.overlap, at, /*optional=*/true);
+    if (!st) return st.error();
+    block.pairs.push_back(p);
+  }
+  return block;
+}
+
+void emit_pose(YAML::Emitter& out, const Pose3& T) {
+  const Eigen::Quaterniond q(T.linear());
+  const Eigen::Vector3d t = T.translation();
+  out << YAML::Key << "pose" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "translation" << YAML::Value << YAML::Flow << YAML::BeginSeq << num(t.x()) << num(t.y()) << num(t.z()) << YAML::EndSeq;
+  out << YAML::Key << "rotation" << YAML::Value << YAML::Flow << YAML::BeginSeq << num(q.w()) << num(q.x()) << num(q.y()) << num(q.z())
+      << YAML::EndSeq;
+  out << YAML::EndMap;
+}
+
+void emit_fit(YAML::Emitter& out, double fitness, double rmse_m, int iterations, bool converged) {
+  out << YAML::Key << "fitness" << YAML::Value << num(fitness) << YAML::Key << "rmse_m" << YAML::Value << num(rmse_m);
+  out << YAML::Key << "iterations" << YAML::Value << iterations << YAML::Key << "converged" << YAML::Value << converged;
+}
+
+void emit_registration(YAML::Emitter& out, const RegistrationBlock& block) {
+  out << YAML::Key << "registration" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "method" << YAML::Value << block.method;
+  out << YAML::Key << "scans" << YAML::Value << YAML::BeginSeq;
+  for (const auto& s : block.scans) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "id" << YAML::Value << s.id;
+    emit_fit(out, s.fitness, s.rmse_m, s.iterations, s.converged);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::Key << "pairs" << YAML::Value << YAML::BeginSeq;
+  for (const auto& p : block.pairs) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "source" << YAML::Value << p.source;
+    out << YAML::Key << "target" << YAML::Value << p.target;
+    emit_fit(out, p.fitness, p.rmse_m, p.iterations, p.converged);
+    out << YAML::Key << "overlap" << YAML::Value << num(p.overlap) << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+}
+
+}  // namespace
+
+Result<ScanSet> read_scan_set(const fs::path& path) {
+  auto root = yaml::load_file(path);
+  if (!root) return root.error();
+  const std::string file = path.string();
+  if (!root->IsMap()) return BadInput(fmt::format("{}: expected a mapping with 'frame' and 'scans'", file));
+  ScanSet set;
+  set.base_dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  if (auto st = yaml::read_field(*root, "frame", set.frame, file, /*optional=*/true); !st) return st.error();
+  const YAML::Node scans = (*root)["scans"];
+  if (!scans.IsDefined() || !scans.IsSequence())
+    return BadInput(fmt::format("{}: missing field 'scans' (a list of {{id, file, pose}})", file));
+  if (scans.size() == 0) return BadInput(fmt::format("{}: 'scans' is empty", file));
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    auto entry = read_scan(scans[i], i, set, file);
+    if (!entry) return entry.error();
+    if (!ids.insert(entry->id).second)
+      return BadInput(fmt::format("{}: scans[{}] ({}): duplicate scan id '{}'", file, i, yaml::line_of(scans[i]), entry->id));
+    set.scans.push_back(std::move(entry).value());
+  }
+  if (const YAML::Node reg = (*root)["registration"]; reg.IsDefined() && !reg.IsNull()) {
+    auto block = read_registration(reg, ids, file);
+    if (!block) return block.error();
+    set.registration = std::move(block).value();
+  }
+  return set;
+}
+
+Status write_scan_set(const fs::path& path, const ScanSet& scans) {
+  std::set<std::string> ids;
+  for (const auto& s : scans.scans) {
+    if (s.id.empty()) return BadInput(fmt::format("{}: cannot write a scan with an empty id", path.string()));
+    if (!ids.insert(s.id).second) return BadInput(fmt::format("{}: cannot write duplicate scan id '{}'", path.string(), s.id));
+  }
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "frame" << YAML::Value << scans.frame;
+  out << YAML::Key << "scans" << YAML::Value << YAML::BeginSeq;
+  for (const auto& s : scans.scans) {
+    out << YAML::BeginMap << YAML::Key << "id" << YAML::Value << s.id;
+    out << YAML::Key << "file" << YAML::Value << s.file.generic_string();
+    emit_pose(out, s.T_world_scanner);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  if (scans.registration) emit_registration(out, *scans.registration);
+  out << YAML::EndMap;
+  if (!out.good()) return BadInput(fmt::format("{}: YAML emitter error: {}", path.string(), out.GetLastError()));
+  return write_file_atomic(path, [&](std::ostream& os) {
+    os << out.c_str() << "\n";
+    return Status{};
+  });
+}
+
+}  // namespace texgrid::formats

@@ -1,0 +1,69 @@
+#pragma once
+// A localization run over a robot log: the particle filter fed with each scan's odometry and
+// observation, with AMCL-style update gating, and the trajectories the run reports.
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "formats/grid2d.hpp"
+#include "formats/robot_log.hpp"
+#include "formats/trajectory.hpp"
+#include "localize/core/particle_filter.hpp"
+
+namespace texgrid::localize {
+
+using ProgressFn = std::function<void(double)>;
+
+struct LocalizerConfig {
+  ParticleFilterConfig filter;
+  std::size_t particles = 2000;            ///< initial particle count (KLD adapts it within [min, max])
+  bool global = false;                     ///< kidnapped robot: start uniform over the free space
+  formats::Pose2 initial_sigma{0.2, 0.2, 0.1};  ///< [m, m, rad] tracking: spread of the initial set
+  double update_min_translation = 0.2;     ///< [m] filter updates after this travel (ROS amcl update_min_d)
+  double update_min_rotation = 0.5;        ///< [rad] ... or this turn (ROS amcl update_min_a)
+  double converged_radius = 0.5;           ///< [m] converged: converged_weight of the weight within this
+  double converged_weight = 0.95;
+  std::size_t snapshot_count = 4;          ///< particle clouds kept for plots (evenly spaced steps)
+  std::size_t max_scans = 0;               ///< use only the first N scans; 0: all
+};
+
+/// One filter update (one step of the reported trajectories).
+struct StepRecord {
+  double t = 0.0;                ///< [s]
+  formats::Pose2 odometry;       ///< the log's odometry at t (dead reckoning)
+  formats::Pose2 mean;           ///< weighted mean of the particles after the update
+  UpdateStats stats;
+  double update_ms = 0.0;        ///< wall time of the update
+  double weight_near_mean = 0.0; ///< fraction of the weight within converged_radius of the mean
+  std::optional<double> weight_near_truth;  ///< ... of the ground truth, when the log has it
+};
+
+struct ParticleSnapshot {
+  std::size_t step = 0;
+  std::vector<formats::Pose2> poses;
+  std::vector<double> weights;
+};
+
+struct LocalizationResult {
+  std::vector<StepRecord> steps;         ///< step 0 is the initial set (no update)
+  formats::Trajectory best;              ///< ancestry of the highest-weight particle at the end
+  formats::Trajectory mean;              ///< weighted mean per step
+  formats::Trajectory dead_reckoning;    ///< odometry, moved into the map frame at the start pose
+  std::optional<std::size_t> convergence_step;  ///< first step converged (vs truth if known, else mean)
+  bool stays_converged = false;          ///< converged at every step from convergence_step on
+  std::vector<ParticleSnapshot> snapshots;
+  std::size_t scans_used = 0, scans_skipped = 0;  ///< scans gated out or without a usable reading
+};
+
+/// Nearest pose of a time-sorted trajectory within max_dt of t.
+std::optional<formats::Pose2> pose_at(const formats::Trajectory& trajectory, double t, double max_dt);
+
+/// Runs the filter over log.scans (odometry = scan.robot_pose). `initial` is the start pose in
+/// the map frame for tracking (ignored with config.global). Throws std::invalid_argument on a
+/// log without scans (callers check).
+LocalizationResult run_localization(const formats::RobotLog& log, const formats::Grid2D& map,
+                                    const MotionModel& motion, const SensorModel& sensor,
+                                    const LocalizerConfig& config, const formats::Pose2& initial,
+                                    std::uint64_t seed, const ProgressFn& progress = {});
+
+}  // namespace texgrid::localize

@@ -1,0 +1,102 @@
+#pragma once
+// Monte Carlo localization, the loop of section V of the textured-occupancy-grid paper: move each
+// particle by a motion-model sample, weight it by the sensor model, resample. Weights are kept in
+// log space; resampling is low-variance with KLD-adaptive particle counts (Fox 2003) and
+// augmented-MCL recovery (random particles when short-term likelihood drops below long-term).
+// Every particle's lineage is kept, so the run can report the ancestry of the best particle.
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include "localize/core/free_space.hpp"
+#include "localize/core/kld.hpp"
+#include "localize/core/motion_model.hpp"
+#include "localize/core/sensor_model.hpp"
+
+namespace texgrid::localize {
+
+/// Augmented MCL (Thrun, Burgard, Fox, table 8.3). On by default: a filter that converged to the
+/// wrong place recovers instead of staying lost.
+struct RecoveryConfig {
+  bool enabled = true;
+  double alpha_slow = 0.001;  ///< rate of the long-term average likelihood
+  double alpha_fast = 0.1;    ///< rate of the short-term average likelihood
+};
+
+struct ParticleFilterConfig {
+  KldConfig kld;
+  RecoveryConfig recovery;
+  double resample_neff_fraction = 1.0;  ///< resample when N_eff < fraction * N (1: every update, as section V)
+  bool keep_lineage = true;             ///< store every step's poses and parents (for best_lineage)
+  int threads = 0;                      ///< weighting threads; 0: all (TBB default)
+};
+
+/// What one update did (results are data).
+struct UpdateStats {
+  std::size_t particles_weighted = 0;  ///< N at the weighting
+  std::size_t particles_after = 0;     ///< N after resampling
+  double n_eff = 0.0;                  ///< effective sample size 1 / sum(w^2) at the weighting
+  bool resampled = false;
+  std::size_t injected = 0;            ///< random particles added by recovery
+  double inject_probability = 0.0;
+};
+
+class ParticleFilter {
+ public:
+  /// `free_space` (optional) is where global initialization and recovery draw random poses.
+  ParticleFilter(ParticleFilterConfig config, const FreeSpace* free_space, std::uint64_t seed);
+
+  /// Tracking: n particles ~ N(mean, diag(sigma^2)) per axis.
+  void init_gaussian(const formats::Pose2& mean, const formats::Pose2& sigma, std::size_t n);
+  /// Global localization: n particles uniform over the reachable free space (needs free_space).
+  void init_uniform(std::size_t n);
+
+  /// One iteration of section V for the odometry increment `delta` and the observation z.
+  UpdateStats update(const formats::Pose2& delta, const MotionModel& motion, const SensorModel& sensor,
+                     const Observation& z);
+
+  const std::vector<formats::Pose2>& poses() const { return poses_; }
+  /// Normalized weights (sum 1).
+  std::vector<double> weights() const;
+  formats::Pose2 mean() const;
+  /// Fraction of the weight within `radius` of `center` (convergence measure).
+  double weight_within(const formats::Pose2& center, double radius) const;
+  /// Steps recorded: the initial set is step 0, each update adds one.
+  std::size_t steps() const { return step_count_; }
+  /// The pose, at every step (keep_lineage), of the ancestors of the currently highest-weight particle. Steps
+  /// before an ancestor was injected by recovery (it has no parent) are std::nullopt.
+  std::vector<std::optional<formats::Pose2>> best_lineage() const;
+
+ private:
+  static constexpr std::uint32_t kNoParent = 0xFFFFFFFFu;
+  struct Step {
+    std::vector<formats::Pose2> poses;
+    std::vector<std::uint32_t> parents;  ///< index into the previous step, or kNoParent
+    std::vector<double> log_w;           ///< normalized log weights at the weighting
+  };
+  struct ResampleResult {
+    std::size_t injected = 0;
+    double inject_probability = 0.0;
+  };
+  void weigh(const SensorModel& sensor, const Observation& z, std::vector<double>& log_lik) const;
+  void update_recovery(const std::vector<double>& log_lik, double terms);
+  ResampleResult resample();
+  void record_step();
+  void reset(std::vector<formats::Pose2> poses);
+
+  ParticleFilterConfig config_;
+  const FreeSpace* free_space_;
+  std::mt19937_64 rng_;
+  std::vector<formats::Pose2> poses_;
+  std::vector<double> log_w_;             ///< normalized: logsumexp == 0
+  std::vector<std::uint32_t> parents_;    ///< of poses_, into the last recorded step
+  std::vector<Step> history_;             ///< all steps, or only the last without keep_lineage
+  std::size_t step_count_ = 0;
+  std::optional<double> log_w_slow_, log_w_fast_;  ///< per-term average likelihoods, log
+};
+
+/// log(sum(exp(v))), stable; -inf for an empty or all -inf v.
+double log_sum_exp(const std::vector<double>& v);
+
+}  // namespace texgrid::localize

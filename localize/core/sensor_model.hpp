@@ -1,0 +1,34 @@
+#pragma once
+// Sensor models p(y_t | x_t, M): the log-likelihood of one observation for a batch of poses.
+// Laser models live here; camera and floorline models (localize/camera, localize/floorline)
+// implement the same interface.
+#include <span>
+
+#include "formats/pose.hpp"
+#include "formats/robot_log.hpp"
+
+namespace texgrid::localize {
+
+/// What the robot sensed at one time step; a model uses the parts it needs.
+struct Observation {
+  double t = 0.0;                                ///< [s]
+  const formats::LaserScan* laser = nullptr;     ///< scan at t, if any
+  const formats::CameraFrame* camera = nullptr;  ///< image at t, if any
+  const formats::RobotLog* log = nullptr;        ///< the run (camera.yaml, log directory), if any
+};
+
+class SensorModel {
+ public:
+  virtual ~SensorModel() = default;
+  /// out[i] = log p(z | poses[i]) up to a constant shared by all poses (out.size() == poses.size()).
+  /// Called concurrently from several threads on disjoint chunks: must not mutate shared state.
+  virtual void log_likelihood(const Observation& z, std::span<const formats::Pose2> poses,
+                              std::span<double> out) const = 0;
+  /// Whether z holds what this model needs (a laser model skips steps without a scan).
+  virtual bool accepts(const Observation& z) const = 0;
+  /// Number of independent terms in z (beams, pixels); the augmented-MCL averages are taken per
+  /// term so that they do not swing with the observation size.
+  virtual double terms(const Observation& /*z*/) const { return 1.0; }
+};
+
+}  // namespace texgrid::localize

@@ -1,0 +1,162 @@
+#include "pipeline/grid/octomap/octomap_grid.hpp"
+
+#include <octomap/ColorOcTree.h>
+#include <octomap/OcTree.h>
+
+#include "formats/atomic_file.hpp"
+#include "pipeline/grid/octomap/textured_octree.hpp"
+#include "pipeline/grid/scan_update.hpp"
+
+namespace texgrid::pipeline {
+namespace {
+
+constexpr int kOffset = 32768;  // OctoMap's tree_max_val at depth 16: texgrid key 0 = OctoMap key 32768
+constexpr unsigned kDepth = 16;
+
+octomap::OcTreeKey okey(const VoxelKey& k) {
+  return {static_cast<octomap::key_type>(k.x + kOffset), static_cast<octomap::key_type>(k.y + kOffset),
+          static_cast<octomap::key_type>(k.z + kOffset)};
+}
+VoxelKey vkey(const octomap::OcTreeKey& k) { return {k[0] - kOffset, k[1] - kOffset, k[2] - kOffset}; }
+
+void configure(octomap::AbstractOccupancyOcTree& tree, const GridConfig& config) {
+  tree.setProbHit(config.prob_hit);
+  tree.setProbMiss(config.prob_miss);
+  tree.setClampingThresMin(config.clamp_min);
+  tree.setClampingThresMax(config.clamp_max);
+  tree.setOccupancyThres(config.occupied_threshold);
+}
+
+/// Stock OctoMap trees that copy a TexturedOcTree node for node (they reach the protected root).
+template <class Tree>
+class Export : public Tree {
+ public:
+  using Node = typename Tree::NodeType;
+  explicit Export(const TexturedOcTree& source, const GridConfig& config) : Tree(source.getResolution()) {
+    configure(*this, config);
+    if (source.getRoot() == nullptr) return;
+    this->root = new Node();
+    this->tree_size = 1;
+    copy(source, source.getRoot(), this->root);
+  }
+
+ private:
+  void copy(const TexturedOcTree& source, const TexturedOcTreeNode* from, Node* to) {
+    to->setLogOdds(from->getLogOdds());
+    if constexpr (std::is_same_v<Node, octomap::ColorOcTreeNode>) {
+      const VoxelTexture& t = from->texture();
+      if (t.color_count > 0) {
+        const auto mean = [&](int c) { return static_cast<std::uint8_t>((t.color_sum[c] + t.color_count / 2) / t.color_count); };
+        to->setColor(mean(0), mean(1), mean(2));
+      }
+    }
+    for (unsigned i = 0; i < 8; ++i) {
+      if (source.nodeChildExists(from, i)) copy(source, source.getNodeChild(from, i), this->createNodeChild(to, i));
+    }
+  }
+};
+
+class OctomapGrid final : public TexturedGrid {
+ public:
+  explicit OctomapGrid(const GridConfig& config) : TexturedGrid(config), tree_(config.resolution) {
+    configure(tree_, config);
+  }
+
+  FrozenGrid freeze() const override { return freeze_tree(tree_, config_); }
+
+  static FrozenGrid freeze_tree(const TexturedOcTree& tree, const GridConfig& config) {
+    const OccupancyModel model(config);
+    std::vector<OccupiedVoxel> occupied;
+    std::vector<FreeVoxel> free;
+    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+      const float value = it->getLogOdds();
+      const VoxelKey k = vkey(it.getKey());
+      if (it.getDepth() == kDepth) {
+        if (model.is_occupied(value)) {
+          occupied.push_back({k, value, it->texture()});
+        } else {
+          free.push_back({k, value});
+        }
+        continue;
+      }
+      // A pruned node (untextured, see isNodeCollapsible) stands for size^3 equal voxels; its key
+      // is its centre key.
+      const int size = 1 << (kDepth - it.getDepth()), half = size / 2;
+      for (int dx = -half; dx < half; ++dx) {
+        for (int dy = -half; dy < half; ++dy) {
+          for (int dz = -half; dz < half; ++dz) {
+            const VoxelKey v{k.x + dx, k.y + dy, k.z + dz};
+            if (model.is_occupied(value)) {
+              occupied.push_back({v, value, it->texture()});
+            } else {
+              free.push_back({v, value});
+            }
+          }
+        }
+      }
+    }
+    return FrozenGrid(config.resolution, std::move(occupied), std::move(free));
+  }
+
+  Status save(const std::filesystem::path& mapdir) const override {
+    const auto failed = [](const std::filesystem::path& p) { return BadInput(p.string() + ": cannot write octree"); };
+    const auto textured = mapdir / kOctomapTexturedFile;
+    Status s = formats::write_path_atomic(textured, [&](const std::filesystem::path& temp) -> Status {
+      return tree_.write(temp.string()) ? Status() : failed(textured);
+    });
+    if (!s.ok()) return s;
+    const auto color = mapdir / kOctomapColorFile;
+    s = formats::write_path_atomic(color, [&](const std::filesystem::path& temp) -> Status {
+      Export<octomap::ColorOcTree> tree(tree_, config_);
+      tree.updateInnerOccupancy();  // inner colors = average of children, as octovis expects
+      return tree.write(temp.string()) ? Status() : failed(color);
+    });
+    if (!s.ok()) return s;
+    const auto binary = mapdir / kOctomapBinaryFile;
+    return formats::write_path_atomic(binary, [&](const std::filesystem::path& temp) -> Status {
+      Export<octomap::OcTree> tree(tree_, config_);
+      return tree.writeBinary(temp.string()) ? Status() : failed(binary);
+    });
+  }
+
+  std::vector<std::string> file_names() const override {
+    return {kOctomapTexturedFile, kOctomapColorFile, kOctomapBinaryFile};
+  }
+  std::size_t memory_bytes() const override { return tree_.memoryUsage(); }
+  Backend backend() const override { return Backend::kOctomap; }
+
+ protected:
+  void apply(const ScanUpdate& update) override {
+    // Lazy updates (no inner-node bookkeeping per voxel); inner nodes and pruning once per scan.
+    for (const VoxelKey& k : update.misses) tree_.updateNode(okey(k), model_.miss, true);
+    for (const HitVoxel& h : update.hits) {
+      TexturedOcTreeNode* node = tree_.updateNode(okey(h.key), model_.hit, true);
+      node->texture().add(h.texture);  // a hit voxel is a full-depth leaf (never pruned)
+    }
+    tree_.updateInnerOccupancy();
+    tree_.prune();
+  }
+
+ private:
+  TexturedOcTree tree_;
+};
+
+}  // namespace
+
+std::unique_ptr<TexturedGrid> make_octomap_grid(const GridConfig& config) {
+  return std::make_unique<OctomapGrid>(config);
+}
+
+Result<FrozenGrid> load_octomap_file(const std::filesystem::path& file, const GridConfig& config) {
+  const std::string path = file.string();
+  if (!std::filesystem::exists(file)) return BadInput(path + ": no such file");
+  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(path));
+  if (!tree) return BadInput(path + ": not a readable OctoMap .ot file");
+  const auto* textured = dynamic_cast<const TexturedOcTree*>(tree.get());
+  if (textured == nullptr) return BadInput(path + ": octree type '" + tree->getTreeType() + "', expected TexturedOcTree");
+  GridConfig loaded = config;
+  loaded.resolution = textured->getResolution();
+  return OctomapGrid::freeze_tree(*textured, loaded);
+}
+
+}  // namespace texgrid::pipeline

@@ -1,0 +1,64 @@
+#include "pipeline/grid/textured_grid.hpp"
+
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "pipeline/grid/octomap/octomap_grid.hpp"
+#include "pipeline/grid/openvdb/openvdb_grid.hpp"
+#include "pipeline/grid/scan_update.hpp"
+
+namespace texgrid::pipeline {
+
+std::string to_string(Backend backend) { return backend == Backend::kOpenVdb ? "openvdb" : "octomap"; }
+
+Result<Backend> parse_backend(const std::string& name) {
+  if (name == "openvdb") return Backend::kOpenVdb;
+  if (name == "octomap") return Backend::kOctomap;
+  return BadInput("unknown grid backend '" + name + "' (expected openvdb or octomap)");
+}
+
+// Same expression as octomap::logodds(), so both backends and OctoMap's own tools agree bit for bit.
+float log_odds(double probability) { return static_cast<float>(std::log(probability / (1.0 - probability))); }
+
+OccupancyModel::OccupancyModel(const GridConfig& config)
+    : hit(log_odds(config.prob_hit)),
+      miss(log_odds(config.prob_miss)),
+      clamp_min(log_odds(config.clamp_min)),
+      clamp_max(log_odds(config.clamp_max)),
+      occupied(log_odds(config.occupied_threshold)) {}
+
+float OccupancyModel::updated(float value, bool is_hit) const {
+  value += is_hit ? hit : miss;  // OctoMap: add, then clamp
+  if (value < clamp_min) return clamp_min;
+  if (value > clamp_max) return clamp_max;
+  return value;
+}
+
+TexturedGrid::TexturedGrid(const GridConfig& config) : config_(config), model_(config) {}
+
+InsertStats TexturedGrid::insert_scan(const formats::ColorCloud& cloud_in_sensor_frame,
+                                      const formats::Pose3& T_world_sensor) {
+  const auto start = std::chrono::steady_clock::now();
+  tbb::task_arena arena(config_.threads > 0 ? config_.threads : tbb::task_arena::automatic);
+  ScanUpdate update;
+  arena.execute([&] {
+    update = compute_scan_update(cloud_in_sensor_frame, T_world_sensor, config_);
+    apply(update);
+  });
+  update.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return update.stats;
+}
+
+std::unique_ptr<TexturedGrid> make_textured_grid(Backend backend, const GridConfig& config) {
+  if (backend == Backend::kOpenVdb) return make_openvdb_grid(config);
+  return make_octomap_grid(config);
+}
+
+Result<FrozenGrid> load_grid_file(Backend backend, const std::filesystem::path& file, const GridConfig& config) {
+  if (backend == Backend::kOpenVdb) return load_openvdb_file(file, config);
+  return load_octomap_file(file, config);
+}
+
+}  // namespace texgrid::pipeline

@@ -1,0 +1,43 @@
+#pragma once
+// Key -> voxel lookup shared by the meshers (internal to pipeline/mesh).
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <unordered_map>
+
+#include "pipeline/mesh/colored_mesh.hpp"
+
+namespace texgrid::pipeline::mesh_detail {
+
+struct KeyHash {
+  std::size_t operator()(const Eigen::Vector3i& k) const {
+    // Large odd multipliers (Teschner et al. 2003, spatial hashing).
+    const auto x = static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.x())) * 73856093ULL;
+    const auto y = static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.y())) * 19349663ULL;
+    const auto z = static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.z())) * 83492791ULL;
+    return static_cast<std::size_t>(x ^ y ^ z);
+  }
+};
+
+/// Index of each voxel of a VoxelSet by key. The set must outlive the index.
+class VoxelIndex {
+ public:
+  explicit VoxelIndex(const VoxelSet& set) : set_(set) {
+    map_.reserve(set.voxels.size() * 2);
+    for (std::size_t i = 0; i < set.voxels.size(); ++i) map_.emplace(set.voxels[i].key, i);
+  }
+  bool occupied(const Eigen::Vector3i& key) const { return map_.count(key) != 0; }
+  std::optional<std::size_t> find(const Eigen::Vector3i& key) const {
+    const auto it = map_.find(key);
+    if (it == map_.end()) return std::nullopt;
+    return it->second;
+  }
+  const VoxelSet& set() const { return set_; }
+
+ private:
+  const VoxelSet& set_;
+  std::unordered_map<Eigen::Vector3i, std::size_t, KeyHash> map_;
+};
+
+}  // namespace texgrid::pipeline::mesh_detail

@@ -1,0 +1,24 @@
+# texgrid::register: scans aligned into one frame (pairwise GICP/NDT/ICP, pose graph, targets),
+# and RGB-D frames turned into colored scans. PCL is included only by the pcl_*.cpp files.
+add_library(texgrid_register
+  cloud_metrics.cpp
+  multi_scan.cpp
+  pair_align.cpp
+  pcl_align.cpp
+  pcl_preprocess.cpp
+  pose_graph.cpp
+  preprocess.cpp
+  rgbd_ingest.cpp
+  target_align.cpp
+)
+add_library(texgrid::register ALIAS texgrid_register)
+target_include_directories(texgrid_register PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(texgrid_register SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(texgrid_register PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(texgrid_register
+  PUBLIC texgrid::formats Eigen3::Eigen
+  PRIVATE ${PCL_LIBRARIES} TBB::tbb spdlog::spdlog fmt::fmt)
+texgrid_warnings(texgrid_register)
+# PCL's inlined Eigen code trips GCC 12's flow warnings; they are not ours.
+set_source_files_properties(pcl_align.cpp pcl_preprocess.cpp PROPERTIES
+  COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-array-bounds;-Wno-stringop-overflow")

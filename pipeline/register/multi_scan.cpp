@@ -1,0 +1,209 @@
+// register_scans: preprocess, order by overlap, align to the growing map, close loops with a pose graph.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+#include "formats/cloud_ops.hpp"
+#include "pipeline/register/cloud_metrics.hpp"
+#include "pipeline/register/pose_graph.hpp"
+#include "pipeline/register/registration.hpp"
+
+namespace texgrid::pipeline {
+namespace {
+
+using formats::ColorCloud;
+using formats::Pose3;
+
+constexpr double kOverlapVoxelM = 0.2;  ///< [m] clouds are thinned to this for overlap estimates
+
+struct Stage {
+  const std::vector<ScanInput>& inputs;
+  const RegistrationConfig& config;
+  std::vector<ColorCloud> clouds;  ///< preprocessed, scanner frame
+  std::vector<ColorCloud> coarse;  ///< thinned for overlap estimates, scanner frame
+  RegistrationReport report;
+};
+
+/// Merged world-frame cloud of the registered scans in `members`, voxel-thinned.
+ColorCloud merged_map(const Stage& s, const std::vector<std::size_t>& members, std::size_t skip = SIZE_MAX) {
+  ColorCloud map;
+  for (const auto k : members) {
+    if (k == skip) continue;
+    const ColorCloud w = formats::transformed(s.clouds[k], s.report.scans[k].T_world_scanner);
+    map.points.insert(map.points.end(), w.points.begin(), w.points.end());
+  }
+  return formats::voxel_downsample(map, s.config.map_voxel_m);
+}
+
+/// Symmetric overlap of i and j at the current poses: the larger of the two directed fractions.
+double pair_overlap(const Stage& s, std::size_t i, std::size_t j) {
+  const Pose3 T_i_j = s.report.scans[i].T_world_scanner.inverse() * s.report.scans[j].T_world_scanner;
+  const double r = s.config.overlap_radius_m;
+  return std::max(estimate_overlap(s.coarse[i], s.coarse[j], T_i_j, r),
+                  estimate_overlap(s.coarse[j], s.coarse[i], T_i_j.inverse(), r));
+}
+
+Status fail_scan(Stage& s, std::size_t k, const std::string& why) {
+  auto& out = s.report.scans[k];
+  out.registered = false;
+  out.failure = why;
+  if (!s.config.allow_partial) return StageFailed(fmt::format("scan {}: {}", out.id, why));
+  spdlog::warn("scan {}: {}; left out (--allow-partial)", out.id, why);
+  return {};
+}
+
+/// Steps 2-3: maximum spanning tree on overlap (Prim), each new scan aligned to the growing map.
+Status grow_map(Stage& s, const std::vector<Pose3>& initial, const formats::ProgressFn& progress) {
+  const std::size_t n = s.inputs.size();
+  std::vector<std::vector<double>> overlap(n, std::vector<double>(n, 0.0));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      if (s.report.scans[i].failure.empty() && s.report.scans[j].failure.empty())
+        overlap[i][j] = overlap[j][i] = pair_overlap(s, i, j);
+  std::vector<bool> done(n, false);
+  for (std::size_t k = 0; k < n; ++k) done[k] = !s.report.scans[k].failure.empty();
+  std::vector<std::size_t>& order = s.report.order;
+  const auto anchor = std::find(done.begin(), done.end(), false) - done.begin();
+  if (static_cast<std::size_t>(anchor) == n) return StageFailed("no usable scan to register");
+  order.push_back(anchor);
+  done[anchor] = true;
+  s.report.scans[anchor].registered = true;
+  s.report.scans[anchor].to_map.converged = true;
+  while (true) {
+    double best = -1.0;
+    std::size_t parent = 0, next = n;
+    for (const auto t : order)
+      for (std::size_t c = 0; c < n; ++c)
+        if (!done[c] && overlap[t][c] > best) best = overlap[t][c], parent = t, next = c;
+    if (next == n) break;
+    done[next] = true;
+    if (best < s.config.min_overlap) {
+      const auto why = fmt::format("no overlap with the registered scans at the initial pose (best {:.3f} < {:.3f})",
+                                   best, s.config.min_overlap);
+      if (auto st = fail_scan(s, next, why); !st) return st;
+      continue;
+    }
+    // The parent's correction carries over to its child: relative initial poses are what we trust.
+    const Pose3 guess = s.report.scans[parent].T_world_scanner * initial[parent].inverse() * initial[next];
+    auto& out = s.report.scans[next];
+    out.to_map = align_pair(merged_map(s, order), s.clouds[next], guess, s.config.pair);
+    spdlog::info("scan {} -> map ({} scans): fitness {:.3f}, rmse {:.4f} m, {} iterations{}", out.id, order.size(),
+                 out.to_map.fitness, out.to_map.rmse_m, out.to_map.iterations,
+                 out.to_map.ok() ? "" : ", FAILED: " + out.to_map.failure);
+    if (!out.to_map.ok()) {
+      if (auto st = fail_scan(s, next, "alignment to the map failed: " + out.to_map.failure); !st) return st;
+      continue;
+    }
+    out.T_world_scanner = out.to_map.T_target_source;
+    out.registered = true;
+    order.push_back(next);
+    if (progress) progress(0.2 + 0.5 * static_cast<double>(order.size()) / static_cast<double>(n));
+  }
+  return {};
+}
+
+/// Step 4: every overlapping registered pair aligned again, then one pose graph over all of them.
+void refine_globally(Stage& s) {
+  std::vector<std::size_t> reg = s.report.order;
+  std::sort(reg.begin(), reg.end());
+  std::vector<std::pair<std::size_t, std::size_t>> candidates;
+  for (std::size_t a = 0; a < reg.size(); ++a)
+    for (std::size_t b = a + 1; b < reg.size(); ++b)
+      if (pair_overlap(s, reg[a], reg[b]) >= s.config.min_overlap) candidates.emplace_back(reg[a], reg[b]);
+  PairConfig fine = s.config.pair;
+  if (fine.levels_m.size() > 1) fine.levels_m.erase(fine.levels_m.begin());  // poses are close now
+  std::vector<PairOutcome> pairs(candidates.size());
+  tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
+    const auto [i, j] = candidates[k];
+    const Pose3 guess = s.report.scans[i].T_world_scanner.inverse() * s.report.scans[j].T_world_scanner;
+    pairs[k] = {j, i, align_pair(s.clouds[i], s.clouds[j], guess, fine), false};
+  });
+  std::vector<PoseGraphEdge> edges;
+  for (auto& p : pairs) {
+    if (!p.result.ok()) continue;
+    p.used_in_graph = true;
+    edges.push_back({p.target, p.source, p.result.T_target_source, p.result.information});
+  }
+  s.report.pairs = std::move(pairs);
+  if (edges.empty() || !s.config.global_refinement) return;
+  std::vector<Pose3> poses;
+  std::vector<bool> fixed;
+  for (std::size_t k = 0; k < s.inputs.size(); ++k) {
+    poses.push_back(s.report.scans[k].T_world_scanner);
+    fixed.push_back(!s.report.scans[k].registered || k == s.report.order.front());
+  }
+  const auto graph = optimize_pose_graph(poses, edges, fixed, s.config.graph_iterations);
+  spdlog::info("pose graph: {} edges, cost {:.4g} -> {:.4g} in {} iterations", edges.size(), graph.initial_cost,
+               graph.final_cost, graph.iterations);
+  for (std::size_t k = 0; k < poses.size(); ++k) s.report.scans[k].T_world_scanner = graph.poses[k];
+}
+
+/// Step 5: each registered scan against all the others at the final poses.
+void final_figures(Stage& s) {
+  const double inlier_m = s.config.pair.inlier_factor * s.config.map_voxel_m;
+  for (const auto k : s.report.order) {
+    auto& out = s.report.scans[k];
+    const ColorCloud others = merged_map(s, s.report.order, k);
+    if (others.empty()) continue;
+    const detail::NeighborGrid grid(others.points, inlier_m);
+    const auto m = detail::measure_pair(grid, s.clouds[k], out.T_world_scanner, inlier_m, inlier_m);
+    out.final_fitness = m.fitness;
+    out.final_rmse_m = m.rmse_m;
+  }
+}
+
+}  // namespace
+
+Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, const RegistrationConfig& config,
+                                          const formats::ProgressFn& progress) {
+  if (scans.empty()) return StageFailed("no scans to register");
+  Stage s{scans, config, std::vector<ColorCloud>(scans.size()), std::vector<ColorCloud>(scans.size()), {}};
+  s.report.method = config.pair.method;
+  std::vector<Result<ColorCloud>> pre(scans.size(), Result<ColorCloud>(ColorCloud{}));
+  tbb::parallel_for(std::size_t{0}, scans.size(),
+                    [&](std::size_t k) { pre[k] = preprocess_scan(scans[k].cloud, config.preprocess, scans[k].id); });
+  std::vector<Pose3> initial;
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    s.report.scans.push_back({scans[k].id, scans[k].T_world_scanner, false, {}, {}, 0.0, 0.0});
+    initial.push_back(scans[k].T_world_scanner);
+    if (!pre[k]) {
+      if (auto st = fail_scan(s, k, pre[k].error().message); !st) return st.error();
+      continue;
+    }
+    s.clouds[k] = std::move(pre[k]).value();
+    s.coarse[k] = formats::voxel_downsample(s.clouds[k], kOverlapVoxelM);
+  }
+  if (progress) progress(0.2);
+  if (config.refine) {
+    if (auto st = grow_map(s, initial, progress); !st) return st.error();
+  } else {
+    for (std::size_t k = 0; k < scans.size(); ++k)
+      if (s.report.scans[k].failure.empty()) s.report.scans[k].registered = true, s.report.order.push_back(k);
+    if (s.report.order.empty()) return StageFailed("no usable scan to register");
+  }
+  if (progress) progress(0.7);
+  if (config.refine) refine_globally(s);
+  final_figures(s);
+  if (progress) progress(1.0);
+  return s.report;
+}
+
+formats::RegistrationBlock to_registration_block(const RegistrationReport& report) {
+  formats::RegistrationBlock block;
+  block.method = std::string(registration_method_name(report.method));
+  for (const auto& scan : report.scans) {
+    if (!scan.registered) continue;
+    block.scans.push_back({scan.id, scan.final_fitness, scan.final_rmse_m, scan.to_map.iterations,
+                           scan.to_map.converged});
+  }
+  for (const auto& p : report.pairs) {
+    const auto& r = p.result;
+    block.pairs.push_back({report.scans[p.source].id, report.scans[p.target].id, r.fitness, r.rmse_m, r.overlap,
+                           r.iterations, r.converged && r.ok()});
+  }
+  return block;
+}
+
+}  // namespace texgrid::pipeline

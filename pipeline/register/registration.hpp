@@ -1,0 +1,130 @@
+#pragma once
+// Registration: colored scans aligned into one frame (issue 4).
+//
+// Pipeline per run (register_scans):
+//   1. preprocess every scan: drop non-finite points, voxel downsample (mean color), statistical
+//      outlier removal, normals;
+//   2. estimate the overlap of every pair at the initial poses and order the scans by a maximum
+//      spanning tree on it;
+//   3. align each scan to the growing map, coarse to fine (GICP | NDT | point-to-plane ICP);
+//   4. align every overlapping pair again and solve a pose graph over all pairs (Gauss-Newton on
+//      SE(3)), so that a loop of stations closes.
+// Frames: T_world_scanner maps scanner coordinates to world; a pair result T_target_source maps
+// source coordinates into the target's frame. Units: metres, radians.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "formats/cloud_io.hpp"
+#include "formats/color_cloud.hpp"
+#include "formats/pose.hpp"
+#include "formats/scan_set.hpp"
+#include "formats/status.hpp"
+
+namespace texgrid::pipeline {
+
+enum class RegistrationMethod { kGicp, kNdt, kIcp };
+
+/// "gicp" | "ndt" | "icp"; nullopt for anything else.
+std::optional<RegistrationMethod> parse_registration_method(std::string_view name);
+std::string_view registration_method_name(RegistrationMethod method);
+
+struct PreprocessConfig {
+  double voxel_m = 0.05;         ///< [m] voxel edge of the finest level
+  int outlier_neighbors = 16;    ///< neighbours for statistical outlier removal; 0 = off
+  double outlier_stddev = 3.0;   ///< points farther than mean + k·stddev of the neighbour distance are dropped
+  int normal_neighbors = 16;     ///< neighbours for the normal (PCA) estimate; 0 = no normals
+  std::size_t min_points = 50;   ///< fewer finite points than this after preprocessing is an error
+};
+
+struct PairConfig {
+  RegistrationMethod method = RegistrationMethod::kGicp;
+  std::vector<double> levels_m = {0.4, 0.1, 0.05};  ///< [m] voxel edge per level, coarse to fine
+  double correspondence_factor = 3.0;  ///< max correspondence distance = factor × level voxel
+  int max_iterations = 40;             ///< per level
+  double inlier_factor = 2.0;          ///< fitness / RMSE inlier distance = factor × finest voxel
+  double min_fitness = 0.3;            ///< below this fraction of inliers the pair failed
+  double max_correction_m = 2.0;       ///< [m] a larger change from the initial guess = diverged
+  double max_correction_rad = 0.7;     ///< [rad] idem for rotation
+};
+
+/// What one pairwise alignment did (small_gicp style: results are data).
+struct RegistrationResult {
+  formats::Pose3 T_target_source = formats::Pose3::Identity();
+  bool converged = false;
+  int iterations = 0;     ///< summed over levels
+  double fitness = 0.0;   ///< fraction of source points with a target point within the inlier distance
+  double rmse_m = 0.0;    ///< [m] RMSE of those inliers
+  double overlap = 0.0;   ///< fraction of source points near the target at the final pose (2 × inlier distance)
+  std::size_t inliers = 0;
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  ///< of T_target_source [rho, phi]
+  std::string failure;    ///< empty on success; otherwise why the pair failed ("diverged", "fitness 0.12 < 0.3")
+  bool ok() const { return failure.empty(); }
+};
+
+struct RegistrationConfig {
+  PreprocessConfig preprocess;
+  PairConfig pair;
+  double overlap_radius_m = 0.5;     ///< [m] radius of the overlap estimate at the initial poses
+  double min_overlap = 0.05;         ///< pairs overlapping less are not aligned (fraction of the smaller scan)
+  double map_voxel_m = 0.05;         ///< [m] voxel edge of the growing map
+  bool global_refinement = true;     ///< pose graph over all overlapping pairs after the tree
+  int graph_iterations = 20;         ///< Gauss-Newton iterations of the pose graph
+  bool allow_partial = false;        ///< a failed scan is left out instead of failing the run
+  bool refine = true;                ///< false: keep the initial poses (e.g. from targets), only report
+};
+
+struct ScanInput {
+  std::string id;
+  formats::ColorCloud cloud;                ///< scanner frame
+  formats::Pose3 T_world_scanner = formats::Pose3::Identity();  ///< initial guess
+};
+
+struct ScanOutcome {
+  std::string id;
+  formats::Pose3 T_world_scanner = formats::Pose3::Identity();
+  bool registered = false;   ///< false: left out (allow_partial), see `failure`
+  std::string failure;
+  RegistrationResult to_map;  ///< the alignment to the growing map (anchor: identity, converged)
+  double final_fitness = 0.0; ///< against all other registered scans at the final poses
+  double final_rmse_m = 0.0;
+};
+
+struct PairOutcome {
+  std::size_t source = 0, target = 0;  ///< indices into the scans
+  RegistrationResult result;
+  bool used_in_graph = false;
+};
+
+struct RegistrationReport {
+  RegistrationMethod method = RegistrationMethod::kGicp;
+  std::vector<ScanOutcome> scans;  ///< same order as the input
+  std::vector<PairOutcome> pairs;
+  std::vector<std::size_t> order;  ///< the order scans were added to the map (first = anchor)
+};
+
+/// Drops non-finite points, voxel downsamples (mean color), removes statistical outliers and
+/// estimates normals. Errors (kStageFailed) name `id`: empty scan, too few finite points.
+Result<formats::ColorCloud> preprocess_scan(const formats::ColorCloud& cloud, const PreprocessConfig& config,
+                                            std::string_view id);
+
+/// Aligns `source` onto `target` (both preprocessed, each in its own frame) from the initial guess,
+/// coarse to fine. Never throws on bad geometry: a failure is reported in `result.failure`.
+RegistrationResult align_pair(const formats::ColorCloud& target, const formats::ColorCloud& source,
+                              const formats::Pose3& T_target_source_guess, const PairConfig& config);
+
+/// Fraction of `source` points (moved by T_target_source) with a `target` point within radius_m.
+double estimate_overlap(const formats::ColorCloud& target, const formats::ColorCloud& source,
+                        const formats::Pose3& T_target_source, double radius_m);
+
+/// The whole stage. The first scan is the anchor (its pose is kept). Errors (kStageFailed) name the
+/// scan that failed, unless config.allow_partial (then the scan is marked not registered).
+Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, const RegistrationConfig& config,
+                                          const formats::ProgressFn& progress = {});
+
+/// The `registration:` block of a registered scans.yaml, registered scans only.
+formats::RegistrationBlock to_registration_block(const RegistrationReport& report);
+
+}  // namespace texgrid::pipeline

@@ -1,0 +1,161 @@
+#include "pipeline/runner/pipeline_spec.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+
+namespace texgrid::pipeline {
+namespace fs = std::filesystem;
+
+namespace {
+
+Error field_error(const fs::path& file, const YAML::Node& node, const std::string& what) {
+  const auto mark = node.Mark();
+  return BadInput(fmt::format("{}: line {}: {}", file.string(), mark.line + 1, what));
+}
+
+template <class T>
+Result<T> get(const fs::path& file, const YAML::Node& parent, const std::string& key, T fallback) {
+  const YAML::Node node = parent[key];
+  if (!node) return fallback;
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    return field_error(file, node, fmt::format("field '{}' has the wrong type", key));
+  }
+}
+
+fs::path resolve(const fs::path& file, const std::string& p) {
+  const fs::path path(p);
+  return path.is_absolute() ? path : fs::weakly_canonical(file.parent_path() / path);
+}
+
+Status read_localize(const fs::path& file, const YAML::Node& list, PipelineSpec& spec) {
+  if (!list.IsSequence()) return field_error(file, list, "'localize' must be a list of runs");
+  std::set<std::string> names;
+  for (const auto& item : list) {
+    LocalizeSpec run;
+    auto sensor = get<std::string>(file, item, "sensor", run.sensor);
+    auto particles = get<int>(file, item, "particles", run.particles);
+    auto global = get<bool>(file, item, "global", run.global);
+    auto seed = get<std::uint64_t>(file, item, "seed", run.seed);
+    auto args = get<std::vector<std::string>>(file, item, "args", {});
+    for (const Status& st : {sensor.status(), particles.status(), global.status(), seed.status(), args.status()})
+      if (!st) return st;
+    run.sensor = *sensor;
+    run.particles = *particles;
+    run.global = *global;
+    run.seed = *seed;
+    run.args = *args;
+    if (run.sensor != "laser" && run.sensor != "camera" && run.sensor != "floorline")
+      return field_error(file, item, fmt::format("unknown sensor '{}' (laser, camera, floorline)", run.sensor));
+    if (run.particles < 1) return field_error(file, item, "'particles' must be at least 1");
+    auto name = get<std::string>(file, item, "name", run.sensor + (run.global ? "-global" : ""));
+    if (!name) return name.status();
+    run.name = *name;
+    if (!names.insert(run.name).second)
+      return field_error(file, item, fmt::format("two localize runs named '{}': give one a 'name'", run.name));
+    spec.localize.push_back(std::move(run));
+  }
+  return {};
+}
+
+Status read_stages(const fs::path& file, const YAML::Node& root, PipelineSpec& spec) {
+  if (const auto reg = root["register"]) {
+    if (reg.IsScalar()) {
+      auto on = get<bool>(file, root, "register", true);
+      if (!on) return on.status();
+      spec.register_scans = *on;
+    } else {
+      auto method = get<std::string>(file, reg, "method", spec.register_method);
+      auto args = get<std::vector<std::string>>(file, reg, "args", {});
+      if (!method) return method.status();
+      if (!args) return args.status();
+      spec.register_method = *method;
+      spec.register_args = *args;
+    }
+  }
+  if (const auto build = root["build"]) {
+    auto backends = get<std::vector<std::string>>(file, build, "backends", spec.backends);
+    auto res = get<double>(file, build, "resolution", spec.resolution_m);
+    if (!backends) return backends.status();
+    if (!res) return res.status();
+    spec.backends = *backends;
+    spec.resolution_m = *res;
+    if (build["max_range"]) {
+      auto r = get<double>(file, build, "max_range", 0.0);
+      if (!r) return r.status();
+      spec.max_range_m = *r;
+    }
+    for (const auto& b : spec.backends)
+      if (b != "openvdb" && b != "octomap") return field_error(file, build, fmt::format("unknown backend '{}'", b));
+    if (spec.backends.empty()) return field_error(file, build, "'backends' must name at least one backend");
+    if (spec.resolution_m <= 0.0) return field_error(file, build, "'resolution' must be positive");
+  }
+  if (const auto floor = root["floor"]) {
+    auto args = get<std::vector<std::string>>(file, floor, "args", {});
+    if (!args) return args.status();
+    spec.floor_args = *args;
+  }
+  if (const auto mesh = root["mesh"]) {
+    auto styles = get<std::vector<std::string>>(file, mesh, "styles", spec.mesh_styles);
+    auto format = get<std::string>(file, mesh, "format", spec.mesh_format);
+    if (!styles) return styles.status();
+    if (!format) return format.status();
+    spec.mesh_styles = *styles;
+    spec.mesh_format = *format;
+  }
+  if (const auto loc = root["localize"]) {
+    if (auto st = read_localize(file, loc, spec); !st) return st;
+  }
+  auto eval = get<bool>(file, root, "eval", spec.eval);
+  if (!eval) return eval.status();
+  spec.eval = *eval;
+  return {};
+}
+
+}  // namespace
+
+Result<PipelineSpec> read_pipeline_spec(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return BadInput(fmt::format("{}: no such pipeline file", path.string()));
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path.string());
+  } catch (const YAML::Exception& e) {
+    return BadInput(fmt::format("{}: line {}: {}", path.string(), e.mark.line + 1, e.msg));
+  }
+  if (!root.IsMap()) return BadInput(fmt::format("{}: a pipeline file must be a YAML map", path.string()));
+  PipelineSpec spec;
+  spec.source = fs::absolute(path);
+  auto name = get<std::string>(path, root, "name", path.stem().string());
+  if (!name) return name.error();
+  spec.name = *name;
+  if (const auto sim = root["simulate"]) {
+    auto world = get<std::string>(path, sim, "world", "");
+    auto preset = get<std::string>(path, sim, "preset", "small");
+    auto seed = get<std::uint64_t>(path, sim, "seed", 1);
+    for (const Status& st : {world.status(), preset.status(), seed.status()})
+      if (!st) return st.error();
+    if (world->empty()) return field_error(path, sim, "'simulate' needs a 'world' file");
+    spec.simulate = SimulateSpec{resolve(path, *world), *preset, *seed};
+  } else {
+    const auto inputs = root["inputs"];
+    if (!inputs) return BadInput(fmt::format("{}: needs a 'simulate' or an 'inputs' block", path.string()));
+    auto scans = get<std::string>(path, inputs, "scans", "");
+    auto robot = get<std::string>(path, inputs, "robot", "");
+    auto rgbd = get<std::string>(path, inputs, "rgbd", "");
+    for (const Status& st : {scans.status(), robot.status(), rgbd.status()})
+      if (!st) return st.error();
+    if (scans->empty() && rgbd->empty())
+      return field_error(path, inputs, "'inputs' needs 'scans' (a scans.yaml) or 'rgbd' (a frame folder)");
+    if (!scans->empty()) spec.scans = resolve(path, *scans);
+    if (!robot->empty()) spec.robot = resolve(path, *robot);
+    if (!rgbd->empty()) spec.rgbd = resolve(path, *rgbd);
+  }
+  if (auto st = read_stages(path, root, spec); !st) return st.error();
+  return spec;
+}
+
+}  // namespace texgrid::pipeline

@@ -1,0 +1,57 @@
+#pragma once
+// A pipeline file: the inputs (or a world to simulate them from) and the parameters of each stage,
+// ingest -> register -> build (one map per backend) -> floor -> mesh -> localize -> eval.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "formats/status.hpp"
+
+namespace texgrid::pipeline {
+
+struct SimulateSpec {
+  std::filesystem::path world;  ///< world YAML (absolute after reading)
+  std::string preset = "small";
+  std::uint64_t seed = 1;
+};
+
+struct LocalizeSpec {
+  std::string name;             ///< stage suffix; defaults to the sensor (+ "-global")
+  std::string sensor = "laser"; ///< laser | camera | floorline
+  int particles = 100;
+  bool global = false;          ///< kidnapped robot: start from a uniform belief
+  std::uint64_t seed = 1;
+  std::vector<std::string> args;  ///< extra `texgrid localize` arguments, passed through
+};
+
+struct PipelineSpec {
+  std::string name = "pipeline";
+  std::filesystem::path source;             ///< the pipeline file itself
+  std::optional<SimulateSpec> simulate;     ///< makes scans + robot log when present
+  std::filesystem::path scans;              ///< scans.yaml (when not simulated)
+  std::filesystem::path robot;              ///< robot log dir (optional when not simulated)
+  std::filesystem::path rgbd;               ///< RGB-D frame folder to ingest (optional)
+
+  bool register_scans = true;
+  std::string register_method = "gicp";
+  std::vector<std::string> register_args;
+
+  std::vector<std::string> backends = {"openvdb"};
+  double resolution_m = 0.05;
+  std::optional<double> max_range_m;
+
+  std::vector<std::string> floor_args;
+  std::vector<std::string> mesh_styles = {"blocks"};
+  std::string mesh_format = "glb";
+
+  std::vector<LocalizeSpec> localize;
+  bool eval = true;
+};
+
+/// Reads and validates a pipeline file; relative paths resolve against the file's folder.
+/// Errors name the file, the line and the field.
+Result<PipelineSpec> read_pipeline_spec(const std::filesystem::path& path);
+
+}  // namespace texgrid::pipeline

@@ -1,0 +1,21 @@
+# The lab of the textured-grid paper, simulated: an open room ~12 x 15 x 2.5 m with furniture.
+# `texgrid run sample_data/pipelines/lab.yaml -o work/lab`
+name: lab
+simulate:
+  world: ../worlds/lab.yaml   # paths are relative to this file
+  preset: small               # small: seconds; full: paper scale
+  seed: 1
+register:
+  method: gicp
+build:
+  backends: [openvdb, octomap]
+  resolution: 0.05
+floor: {}
+mesh:
+  styles: [blocks, smooth]
+  format: glb
+localize:
+  - {sensor: laser, particles: 100, seed: 1}
+  - {sensor: camera, particles: 100, seed: 1}
+  - {sensor: floorline, particles: 100, seed: 1}
+eval: true

@@ -1,0 +1,5 @@
+# Floor-boundary pseudo-laser (issue 9): image steps, back-projection, CLI.
+texgrid_test(floor_projection_test floor_projection_test.cpp LIBS texgrid::floorline)
+texgrid_test(floorline_test floorline_test.cpp LIBS texgrid::floorline opencv_imgcodecs)
+texgrid_test(floorline_cli_test floorline_cli_test.cpp LIBS texgrid::formats opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
+add_dependencies(floorline_cli_test texgrid)

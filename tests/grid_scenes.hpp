@@ -1,0 +1,73 @@
+#pragma once
+// Synthetic scans for the grid tests and benchmark: an analytic box room scanned by a panoramic
+// scanner (points where rays from the station meet the walls, with range noise along the ray).
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+
+#include "formats/color_cloud.hpp"
+#include "formats/pose.hpp"
+
+namespace texgrid::testing {
+
+/// Interior of an axis-aligned room; walls, floor and ceiling are its faces.
+struct BoxRoom {
+  Eigen::Vector3d min{-3.025, -2.525, 0.025};
+  Eigen::Vector3d max{3.025, 2.525, 2.525};
+
+  /// Distance from `origin` along unit `dir` to the first face, and the face's axis.
+  double hit_distance(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, int& axis) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (dir[a] == 0.0) continue;
+      const double t = ((dir[a] > 0.0 ? max[a] : min[a]) - origin[a]) / dir[a];
+      if (t > 0.0 && t < best) {
+        best = t;
+        axis = a;
+      }
+    }
+    return best;
+  }
+  /// Wall colors: a 0.5 m checker of two tones per face axis, so colors vary across voxels.
+  static formats::Rgb color_at(const Eigen::Vector3d& p, int axis) {
+    const int checker = (static_cast<int>(std::floor(p.x() * 2)) + static_cast<int>(std::floor(p.y() * 2)) +
+                         static_cast<int>(std::floor(p.z() * 2))) & 1;
+    const std::uint8_t hi = checker ? 220 : 90;
+    if (axis == 0) return {hi, 40, 40};
+    if (axis == 1) return {40, hi, 40};
+    return {40, 40, hi};
+  }
+};
+
+/// A panoramic scan of `room` from `station` in the sensor frame (T_world_sensor = translation
+/// only): `n` directions on a Fibonacci sphere, range noise N(0, noise_m) along each ray.
+inline formats::ColorCloud scan_room(const BoxRoom& room, const Eigen::Vector3d& station, std::size_t n,
+                                     double noise_m, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, noise_m);
+  formats::ColorCloud cloud;
+  cloud.reserve(n);
+  cloud.colors.reserve(n);
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (static_cast<double>(i) + 0.5) / static_cast<double>(n);
+    const double r = std::sqrt(1.0 - z * z), phi = golden * static_cast<double>(i);
+    const Eigen::Vector3d dir(r * std::cos(phi), r * std::sin(phi), z);
+    int axis = 0;
+    const double t = room.hit_distance(station, dir, axis);
+    const Eigen::Vector3d p = station + dir * (t + noise(rng));
+    cloud.points.push_back((p - station).cast<float>());
+    cloud.colors.push_back(BoxRoom::color_at(station + dir * t, axis));
+  }
+  return cloud;
+}
+
+inline formats::Pose3 at(const Eigen::Vector3d& station) {
+  formats::Pose3 T = formats::Pose3::Identity();
+  T.translation() = station;
+  return T;
+}
+
+}  // namespace texgrid::testing

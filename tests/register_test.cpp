@@ -1,0 +1,205 @@
+// Registration on synthetic rooms: known transforms recovered, loops closed, targets exact,
+// bad scans failing clearly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pipeline/register/pose_graph.hpp"
+#include "pipeline/register/registration.hpp"
+#include "pipeline/register/target_align.hpp"
+#include "tests/register_fixtures.hpp"
+
+namespace texgrid {
+namespace {
+
+using formats::Pose3;
+using pipeline::RegistrationMethod;
+using test::pose_error;
+using test::station;
+
+constexpr double kDeg = M_PI / 180.0;
+
+const formats::ColorCloud& room() {
+  static const formats::ColorCloud r = test::make_room(0.05F);
+  return r;
+}
+
+formats::ColorCloud preprocessed(const formats::ColorCloud& c) {
+  auto r = pipeline::preprocess_scan(c, {}, "test");
+  EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+  return r.ok() ? *r : formats::ColorCloud{};
+}
+
+/// Truth composed with an error of (dx, dy) metres and dyaw radians.
+Pose3 perturbed(const Pose3& truth, double dx, double dy, double dyaw) {
+  return truth * station(dx, dy, 0.0, dyaw);
+}
+
+class PairTest : public ::testing::TestWithParam<RegistrationMethod> {};
+
+TEST_P(PairTest, RecoversRotationAndTranslationFromHalfMetreTenDegreeError) {
+  const Pose3 A = station(3.0, 3.0, 1.2, 0.3), B = station(3.8, 3.4, 1.3, 0.65);
+  const auto a = preprocessed(test::view_from(room(), A, 8.0, 0.002, 1));
+  const auto b = preprocessed(test::view_from(room(), B, 8.0, 0.002, 2));
+  const Pose3 truth = A.inverse() * B;
+  pipeline::PairConfig config;
+  config.method = GetParam();
+  for (const double sign : {1.0, -1.0}) {
+    const auto r = pipeline::align_pair(a, b, perturbed(truth, 0.5 * sign, -0.3 * sign, 10.0 * kDeg * sign), config);
+    ASSERT_TRUE(r.ok()) << r.failure;
+    const auto e = pose_error(truth, r.T_target_source);
+    EXPECT_LT(e.translation_m, 0.02) << "sign " << sign;
+    EXPECT_LT(e.rotation_rad, 0.3 * kDeg) << "sign " << sign;
+    EXPECT_GT(r.fitness, 0.8);
+    EXPECT_GT(r.iterations, 0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, PairTest,
+                         ::testing::Values(RegistrationMethod::kGicp, RegistrationMethod::kNdt, RegistrationMethod::kIcp),
+                         [](const auto& info) { return std::string(pipeline::registration_method_name(info.param)); });
+
+TEST(Register, PartialOverlapPairIsRecovered) {
+  const Pose3 A = station(2.5, 3.5, 1.2, 0.0), B = station(6.5, 3.0, 1.2, -0.4);
+  const auto a = preprocessed(test::view_from(room(), A, 4.5, 0.002, 3));
+  const auto b = preprocessed(test::view_from(room(), B, 4.5, 0.002, 4));
+  const Pose3 truth = A.inverse() * B;
+  const double overlap = pipeline::estimate_overlap(a, b, truth, 0.1);
+  EXPECT_GT(overlap, 0.2);
+  EXPECT_LT(overlap, 0.8);
+  pipeline::PairConfig config;
+  config.min_fitness = 0.2;
+  const auto r = pipeline::align_pair(a, b, perturbed(truth, -0.4, 0.3, -8.0 * kDeg), config);
+  ASSERT_TRUE(r.ok()) << r.failure;
+  const auto e = pose_error(truth, r.T_target_source);
+  EXPECT_LT(e.translation_m, 0.02);
+  EXPECT_LT(e.rotation_rad, 0.3 * kDeg);
+  EXPECT_NEAR(r.overlap, overlap, 0.15);
+}
+
+TEST(PoseGraph, ExactEdgesRecoverALoopFromPerturbedPoses) {
+  std::vector<Pose3> truth = {station(0, 0, 0, 0), station(2, 0, 0.1, 0.5), station(2, 2, 0, 1.6),
+                              station(0, 2, -0.1, 2.8), station(-1, 1, 0, -2.0)};
+  std::vector<pipeline::PoseGraphEdge> edges;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const std::size_t j = (i + 1) % truth.size();  // a loop: the last edge closes it
+    edges.push_back({i, j, truth[i].inverse() * truth[j], Eigen::Matrix<double, 6, 6>::Identity()});
+  }
+  std::vector<Pose3> initial = truth;
+  for (std::size_t k = 1; k < initial.size(); ++k) initial[k] = perturbed(truth[k], 0.2 * k, -0.1, 0.05 * k);
+  const auto result = pipeline::optimize_pose_graph(initial, edges, {}, 30);
+  ASSERT_EQ(result.poses.size(), truth.size());
+  EXPECT_LT(result.final_cost, 1e-12);
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    EXPECT_LT(pose_error(truth[k], result.poses[k]).translation_m, 1e-6) << k;
+    EXPECT_LT(pose_error(truth[k], result.poses[k]).rotation_rad, 1e-6) << k;
+  }
+}
+
+/// Six stations around the pillars: each sees its neighbours, and the last sees the first.
+std::vector<Pose3> ring_of_stations() {
+  std::vector<Pose3> out;
+  for (int k = 0; k < 6; ++k) {
+    const double a = 2.0 * M_PI * k / 6.0;
+    out.push_back(station(5.0 + 3.0 * std::cos(a), 3.5 + 2.2 * std::sin(a), 1.2 + 0.05 * (k % 2), a + 0.3 * k));
+  }
+  return out;
+}
+
+TEST(Register, LoopOfStationsCloses) {
+  const auto truth = ring_of_stations();
+  std::vector<pipeline::ScanInput> scans;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> shift(-0.3, 0.3), turn(-6.0 * kDeg, 6.0 * kDeg);
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    const Pose3 initial = k == 0 ? truth[0] : perturbed(truth[k], shift(rng), shift(rng), turn(rng));
+    scans.push_back({"s" + std::to_string(k), test::view_from(room(), truth[k], 4.5, 0.002, 20 + k), initial});
+  }
+  pipeline::RegistrationConfig config;
+  config.pair.min_fitness = 0.2;
+  const auto report = pipeline::register_scans(scans, config);
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  ASSERT_EQ(report->scans.size(), truth.size());
+  std::size_t graph_edges = 0;
+  for (const auto& p : report->pairs) graph_edges += p.used_in_graph ? 1 : 0;
+  EXPECT_GE(graph_edges, truth.size());  // more edges than a tree: a loop
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    const auto& s = report->scans[k];
+    ASSERT_TRUE(s.registered) << s.id << ": " << s.failure;
+    const auto e = pose_error(truth[k], s.T_world_scanner);
+    EXPECT_LT(e.translation_m, 0.02) << s.id;
+    EXPECT_LT(e.rotation_rad, 0.3 * kDeg) << s.id;
+    EXPECT_GT(s.final_fitness, 0.5) << s.id;
+  }
+  const auto block = pipeline::to_registration_block(*report);
+  EXPECT_EQ(block.method, "gicp");
+  EXPECT_EQ(block.scans.size(), truth.size());
+  EXPECT_EQ(block.pairs.size(), report->pairs.size());
+}
+
+TEST(Register, ScanWithoutOverlapFailsNamingIt) {
+  const Pose3 A = station(3, 3, 1.2, 0), B = station(4, 3.5, 1.2, 0.2);
+  formats::ColorCloud far = test::view_from(room(), A, 6.0, 0.002, 5);
+  std::vector<pipeline::ScanInput> scans = {{"a", test::view_from(room(), A, 6.0, 0.002, 6), A},
+                                            {"b", test::view_from(room(), B, 6.0, 0.002, 7), B},
+                                            {"lost", far, station(60, 40, 1.2, 0)}};
+  auto report = pipeline::register_scans(scans, {});
+  ASSERT_FALSE(report.ok());
+  EXPECT_EQ(report.error().code, ErrorCode::kStageFailed);
+  EXPECT_NE(report.error().message.find("scan lost"), std::string::npos) << report.error().message;
+  EXPECT_NE(report.error().message.find("overlap"), std::string::npos) << report.error().message;
+
+  pipeline::RegistrationConfig partial;
+  partial.allow_partial = true;
+  report = pipeline::register_scans(scans, partial);
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  EXPECT_TRUE(report->scans[0].registered);
+  EXPECT_TRUE(report->scans[1].registered);
+  EXPECT_FALSE(report->scans[2].registered);
+  EXPECT_EQ(pipeline::to_registration_block(*report).scans.size(), 2U);
+}
+
+TEST(Register, NanLadenAndEmptyScansFailClearly) {
+  const Pose3 A = station(3, 3, 1.2, 0);
+  formats::ColorCloud nans = test::view_from(room(), A, 6.0, 0.002, 8);
+  for (std::size_t i = 0; i < nans.size(); ++i)
+    if (i % 500 != 0) nans.points[i].x() = std::numeric_limits<float>::quiet_NaN();
+  const auto pre = pipeline::preprocess_scan(nans, {}, "nan_scan");
+  ASSERT_FALSE(pre.ok());
+  EXPECT_NE(pre.error().message.find("nan_scan"), std::string::npos);
+  EXPECT_NE(pre.error().message.find("finite"), std::string::npos) << pre.error().message;
+
+  std::vector<pipeline::ScanInput> scans = {{"a", test::view_from(room(), A, 6.0, 0.002, 9), A},
+                                            {"empty", {}, A}};
+  const auto report = pipeline::register_scans(scans, {});
+  ASSERT_FALSE(report.ok());
+  EXPECT_NE(report.error().message.find("scan empty: empty scan"), std::string::npos) << report.error().message;
+  EXPECT_FALSE(pipeline::register_scans({}, {}).ok());
+}
+
+TEST(Targets, NoiseFreeTargetsAlignExactly) {
+  const std::vector<Pose3> truth = {station(1, 1, 1.2, 0.1), station(4, 2, 1.1, 1.3), station(7, 5, 1.3, -2.2)};
+  const std::vector<Eigen::Vector3d> world = {{0, 0, 1}, {10, 0, 2}, {10, 7, 1.5}, {0, 7, 2.5}, {5, 3.5, 0.2}};
+  const std::vector<std::vector<int>> seen = {{0, 1, 3, 4}, {0, 1, 2, 4}, {1, 2, 3}};  // scan 2 shares 3 with the rest
+  std::vector<pipeline::ScanTargets> targets(truth.size());
+  for (std::size_t k = 0; k < truth.size(); ++k)
+    for (const int t : seen[k]) targets[k]["T" + std::to_string(t)] = truth[k].inverse() * world[t];
+  std::vector<Pose3> initial = {truth[0], station(0, 0, 0, 0), station(3, 3, 0, 0)};
+  const auto aligned = pipeline::align_by_targets(targets, initial);
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    ASSERT_TRUE(aligned.aligned[k]) << k;
+    EXPECT_LT(pose_error(truth[k], aligned.T_world_scanner[k]).translation_m, 1e-9) << k;
+    EXPECT_LT(pose_error(truth[k], aligned.T_world_scanner[k]).rotation_rad, 1e-9) << k;
+    EXPECT_LT(aligned.rmse_m[k], 1e-9);
+  }
+  EXPECT_EQ(aligned.shared_targets[2], 3);
+
+  // Two shared targets are not enough: the scan keeps its initial pose and is reported unaligned.
+  targets[2].erase("T3");
+  const auto short_of_targets = pipeline::align_by_targets(targets, initial);
+  EXPECT_FALSE(short_of_targets.aligned[2]);
+  EXPECT_LT(pose_error(initial[2], short_of_targets.T_world_scanner[2]).translation_m, 1e-12);
+}
+
+}  // namespace
+}  // namespace texgrid

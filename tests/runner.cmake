@@ -1,0 +1,1 @@
+texgrid_test(runner_test runner_test.cpp LIBS texgrid::runner)

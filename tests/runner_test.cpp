@@ -1,0 +1,168 @@
+// The staged runner with a fake command runner: skip when unchanged, re-run on change, --force,
+// --from, failed stages leave nothing behind, and pipeline-file errors name the place.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "pipeline/runner/content_hash.hpp"
+#include "pipeline/runner/pipeline_spec.hpp"
+#include "pipeline/runner/stage_executor.hpp"
+
+namespace fs = std::filesystem;
+using namespace texgrid;
+using namespace texgrid::pipeline;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("texgrid_runner_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// Fake `texgrid`: ["copy", IN, OUT] copies a file, ["fail"] exits 3. Counts calls.
+struct FakeTexgrid {
+  int calls = 0;
+  int operator()(const std::vector<std::string>& args, const fs::path&) {
+    ++calls;
+    if (args.at(0) == "fail") return 3;
+    fs::copy_file(args.at(1), args.at(2), fs::copy_options::overwrite_existing);
+    return 0;
+  }
+};
+
+std::vector<StagePlan> two_stages(const fs::path& input, const fs::path& work) {
+  return {{"first", "test", {{{"copy", input.string(), "{OUT}/a.txt"}, ""}}, {input}, {}},
+          {"second", "test", {{{"copy", (work / "first" / "a.txt").string(), "{OUT}/b.txt"}, ""}}, {work / "first"}, {}}};
+}
+
+}  // namespace
+
+TEST(Runner, RunsThenSkipsUnchangedStages) {
+  const auto dir = temp_dir("skip");
+  write(dir / "in.txt", "hello");
+  FakeTexgrid fake;
+  auto runner = [&](const auto& a, const auto& o) { return fake(a, o); };
+  const auto plan = two_stages(dir / "in.txt", dir / "work");
+  auto first = run_stages(plan, dir / "work", {}, runner);
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  EXPECT_EQ(fake.calls, 2);
+  EXPECT_EQ(read(dir / "work" / "second" / "b.txt"), "hello");
+  EXPECT_TRUE(fs::exists(dir / "work" / "first" / kStageRecord));
+
+  auto again = run_stages(plan, dir / "work", {}, runner);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(fake.calls, 2) << "unchanged stages must be skipped";
+  EXPECT_TRUE((*again)[0].skipped && (*again)[1].skipped);
+}
+
+TEST(Runner, ChangedInputReRunsDownstream) {
+  const auto dir = temp_dir("change");
+  write(dir / "in.txt", "v1");
+  FakeTexgrid fake;
+  auto runner = [&](const auto& a, const auto& o) { return fake(a, o); };
+  const auto plan = two_stages(dir / "in.txt", dir / "work");
+  ASSERT_TRUE(run_stages(plan, dir / "work", {}, runner).ok());
+  write(dir / "in.txt", "v2");
+  auto again = run_stages(plan, dir / "work", {}, runner);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(fake.calls, 4);
+  EXPECT_EQ(read(dir / "work" / "second" / "b.txt"), "v2");
+}
+
+TEST(Runner, ForceAndFromReRunOnPurpose) {
+  const auto dir = temp_dir("force");
+  write(dir / "in.txt", "x");
+  FakeTexgrid fake;
+  auto runner = [&](const auto& a, const auto& o) { return fake(a, o); };
+  const auto plan = two_stages(dir / "in.txt", dir / "work");
+  ASSERT_TRUE(run_stages(plan, dir / "work", {}, runner).ok());
+  ASSERT_TRUE(run_stages(plan, dir / "work", {false, "second", ""}, runner).ok());
+  EXPECT_EQ(fake.calls, 3);
+  ASSERT_TRUE(run_stages(plan, dir / "work", {true, "", ""}, runner).ok());
+  EXPECT_EQ(fake.calls, 5);
+  auto bad = run_stages(plan, dir / "work", {false, "nope", ""}, runner);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(fake.calls, 5) << "an unknown --from stage must be refused before anything runs";
+}
+
+TEST(Runner, FailedStageLeavesOldResultAndNoPartial) {
+  const auto dir = temp_dir("fail");
+  write(dir / "in.txt", "ok");
+  FakeTexgrid fake;
+  auto runner = [&](const auto& a, const auto& o) { return fake(a, o); };
+  auto plan = two_stages(dir / "in.txt", dir / "work");
+  ASSERT_TRUE(run_stages(plan, dir / "work", {}, runner).ok());
+  plan[1].commands.push_back({{"fail"}, ""});
+  auto failed = run_stages(plan, dir / "work", {}, runner);
+  ASSERT_FALSE(failed.ok());
+  EXPECT_EQ(failed.error().code, ErrorCode::kStageFailed);
+  EXPECT_NE(failed.error().message.find("second"), std::string::npos) << failed.error().message;
+  EXPECT_FALSE(fs::exists(dir / "work" / ".second.partial"));
+  EXPECT_EQ(read(dir / "work" / "second" / "b.txt"), "ok") << "the previous result must survive";
+}
+
+TEST(Runner, StalePartialFromKilledRunIsCleared) {
+  const auto dir = temp_dir("stale");
+  write(dir / "in.txt", "ok");
+  fs::create_directories(dir / "work" / ".first.partial");
+  write(dir / "work" / ".first.partial" / "junk", "half-written");
+  FakeTexgrid fake;
+  auto runner = [&](const auto& a, const auto& o) { return fake(a, o); };
+  ASSERT_TRUE(run_stages(two_stages(dir / "in.txt", dir / "work"), dir / "work", {}, runner).ok());
+  EXPECT_FALSE(fs::exists(dir / "work" / ".first.partial"));
+  EXPECT_FALSE(fs::exists(dir / "work" / "first" / "junk"));
+}
+
+TEST(ContentHash, FolderHashIgnoresRecordAndHiddenFiles) {
+  const auto dir = temp_dir("hash");
+  write(dir / "a", "1");
+  const auto h1 = hash_path(dir, {kStageRecord});
+  write(dir / kStageRecord, "{\"t\": 1}");
+  write(dir / ".tmp", "x");
+  ASSERT_TRUE(h1.ok());
+  EXPECT_EQ(*h1, *hash_path(dir, {kStageRecord}));
+  write(dir / "a", "2");
+  EXPECT_NE(*h1, *hash_path(dir, {kStageRecord}));
+  EXPECT_FALSE(hash_path(dir / "missing").ok());
+}
+
+TEST(PipelineSpec, SamplePipelinesParse) {
+  for (const char* name : {"lab", "hallway", "my_scans"}) {
+    auto spec = read_pipeline_spec(fs::path(TEXGRID_SAMPLE_DATA) / "pipelines" / (std::string(name) + ".yaml"));
+    ASSERT_TRUE(spec.ok()) << spec.error().message;
+  }
+  auto lab = read_pipeline_spec(fs::path(TEXGRID_SAMPLE_DATA) / "pipelines" / "lab.yaml");
+  ASSERT_TRUE(lab->simulate.has_value());
+  EXPECT_EQ(lab->backends.size(), 2u);
+  EXPECT_EQ(lab->localize.size(), 3u);
+  const auto stages = plan_pipeline(*lab, "/tmp/w");
+  ASSERT_FALSE(stages.empty());
+  EXPECT_EQ(stages.front().name, "simulate");
+  EXPECT_EQ(stages.back().name, "eval");
+}
+
+TEST(PipelineSpec, ErrorsNameFileLineAndField) {
+  const auto dir = temp_dir("spec");
+  write(dir / "p.yaml", "name: x\ninputs:\n  scans: s.yaml\nlocalize:\n  - {sensor: sonar}\n");
+  auto spec = read_pipeline_spec(dir / "p.yaml");
+  ASSERT_FALSE(spec.ok());
+  EXPECT_NE(spec.error().message.find("p.yaml: line 5"), std::string::npos) << spec.error().message;
+  EXPECT_NE(spec.error().message.find("sonar"), std::string::npos);
+  write(dir / "q.yaml", "name: [unclosed\n");
+  EXPECT_FALSE(read_pipeline_spec(dir / "q.yaml").ok());
+  write(dir / "r.yaml", "name: x\n");
+  auto r = read_pipeline_spec(dir / "r.yaml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("simulate"), std::string::npos);
+  EXPECT_FALSE(read_pipeline_spec(dir / "missing.yaml").ok());
+}
