@@ -2,11 +2,18 @@
 add_executable(texgrid
   main.cpp
   progress.cpp
+  build_command.cpp
   convert_command.cpp
   demo_command.cpp
+  eval_command.cpp
+  floor_command.cpp
   floorline_command.cpp
   info_command.cpp
+  ingest_command.cpp
+  localize_command.cpp
+  mesh_command.cpp
   pipeline_table.cpp
+  register_command.cpp
   run_command.cpp
   simulate_command.cpp
   subprocess.cpp
@@ -18,3 +25,7 @@ texgrid_warnings(texgrid)
 target_link_libraries(texgrid PRIVATE texgrid::runner)
 target_link_libraries(texgrid PRIVATE texgrid::floorline opencv_imgcodecs)
 target_link_libraries(texgrid PRIVATE texgrid::sim)
+target_link_libraries(texgrid PRIVATE texgrid::localize)
+target_link_libraries(texgrid PRIVATE texgrid::grid)
+target_link_libraries(texgrid PRIVATE texgrid::floor texgrid::mesh)
+target_link_libraries(texgrid PRIVATE texgrid::register)

@@ -25,10 +25,17 @@ int report(const Error& error);
 inline int report(const Status& status) { return status.ok() ? 0 : report(status.error()); }
 
 // One adder per subcommand (alphabetical). Each lives in cli/<name>_command.cpp.
+Command add_build_command(CLI::App& app, const GlobalOptions& global);
 Command add_convert_command(CLI::App& app, const GlobalOptions& global);
 Command add_demo_command(CLI::App& app, const GlobalOptions& global);
+Command add_eval_command(CLI::App& app, const GlobalOptions& global);
+Command add_floor_command(CLI::App& app, const GlobalOptions& global);
 Command add_floorline_command(CLI::App& app, const GlobalOptions& global);
 Command add_info_command(CLI::App& app, const GlobalOptions& global);
+Command add_ingest_command(CLI::App& app, const GlobalOptions& global);
+Command add_localize_command(CLI::App& app, const GlobalOptions& global);
+Command add_mesh_command(CLI::App& app, const GlobalOptions& global);
+Command add_register_command(CLI::App& app, const GlobalOptions& global);
 Command add_run_command(CLI::App& app, const GlobalOptions& global);
 Command add_simulate_command(CLI::App& app, const GlobalOptions& global);
 

@@ -27,10 +27,17 @@ int run_main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(TEXGRID_VERSION));
 
   const std::vector<Command> commands = {
+      add_build_command(app, global),
       add_convert_command(app, global),
       add_demo_command(app, global),
+      add_eval_command(app, global),
+      add_floor_command(app, global),
       add_floorline_command(app, global),
       add_info_command(app, global),
+      add_ingest_command(app, global),
+      add_localize_command(app, global),
+      add_mesh_command(app, global),
+      add_register_command(app, global),
       add_run_command(app, global),
       add_simulate_command(app, global),
   };

@@ -50,9 +50,10 @@ Status write_file_atomic(const fs::path& path, const std::function<Status(std::o
     if (!out) return BadInput(fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
     Status st = writer(out);
     out.flush();
-    if (st && !out) st = BadInput(fmt::format("{}: write failed (disk full?)", path.string()));
+    // A failed stream is the real cause whatever the writer said: name the file and the errno.
+    if (!out) st = BadInput(fmt::format("{}: write failed: {}", path.string(), std::strerror(errno)));
     out.close();
-    if (st && out.fail()) st = BadInput(fmt::format("{}: write failed on close (disk full?)", path.string()));
+    if (st && out.fail()) st = BadInput(fmt::format("{}: write failed on close: {}", path.string(), std::strerror(errno)));
     if (!st) {
       fs::remove(temp, ec);
       return st;

@@ -16,8 +16,11 @@
 #include <fmt/format.h>
 #include <zlib.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <memory>
+#include <optional>
 
 #include "formats/robot_log.hpp"
 #include "formats/text_tokens.hpp"

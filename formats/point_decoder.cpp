@@ -18,7 +18,7 @@ std::string lower(std::string_view s) {
 std::uint8_t channel_to_u8(double v, ScalarType type) {
   if (is_floating(type)) v *= 255.0;  // float colors are 0..1
   if (!(v > 0.0)) return 0;           // also NaN
-  return static_cast<std::uint8_t>(std::lround(std::min(v, 255.0)));
+  return static_cast<std::uint8_t>(std::min(v, 255.0) + 0.5);
 }
 
 Rgb unpack_rgb(std::uint32_t packed) {

@@ -35,7 +35,7 @@ struct LaserScan {
 struct CameraFrame {
   double t = 0.0;                  ///< [s]
   std::filesystem::path file;      ///< absolute, or relative to the log directory
-  Pose2 robot_pose;                ///< odometry at t (interpolated when written by texgrid)
+  Pose2 robot_pose;                ///< odometry at t (read_robot_log interpolates it from the log's odometry)
 };
 
 struct RobotLog {
@@ -58,7 +58,8 @@ void write_carmen(std::ostream& out, const RobotLog& log);
 /// Odometry pose at t: linear in x, y and yaw (shorter arc) between the readings around t, clamped
 /// to the first/last reading outside their span. Needs time-sorted odometry; {} when empty.
 Pose2 interpolate_odometry(const std::vector<OdometryReading>& odometry, double t);
-/// Writes dir/log.clf, dir/images.csv, dir/camera.yaml, dir/groundtruth.tum (the ones present).
+/// Writes dir/log.clf, dir/images.csv, dir/camera.yaml, dir/groundtruth.tum (the ones present), each
+/// atomically; creates dir. The image files themselves (dir/images/*.png) are the caller's to write.
 Status write_robot_log(const std::filesystem::path& dir, const RobotLog& log);
 
 }  // namespace texgrid::formats

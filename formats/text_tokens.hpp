@@ -47,7 +47,9 @@ inline bool parse_int(std::string_view token, long long& out) {
 /// A token shortened for an error message.
 inline std::string quote(std::string_view token) {
   constexpr std::size_t kMax = 32;
-  return "'" + std::string(token.substr(0, kMax)) + (token.size() > kMax ? "...'" : "'");
+  std::string out(1, '\'');
+  out.append(token.substr(0, kMax));
+  return out.append(token.size() > kMax ? "...'" : "'");
 }
 
 }  // namespace texgrid::formats::text

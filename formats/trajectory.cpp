@@ -40,7 +40,7 @@ Status parse_numbers(const std::vector<std::string_view>& tokens, const char* co
                      double* values) {
   if (tokens.size() != n) {
     std::string expected;
-    for (std::size_t i = 0; i < n; ++i) expected += (i ? " " : "") + std::string(names[i]);
+    for (std::size_t i = 0; i < n; ++i) expected.append(i ? " " : "").append(names[i]);
     return BadInput(fmt::format("expected {} numbers ({}), found {} tokens", n, expected, tokens.size()));
   }
   for (std::size_t i = 0; i < n; ++i) {

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package texgrid needs to build, test and benchmark.
-# Idempotent; run as root (or with sudo) on a fresh machine.
+# Installs every Debian 12 package texgrid needs to build and test (add --bench for the benchmarks'
+# peers), and three.js from the npm registry. Idempotent; run as root (or with sudo) on a fresh machine.
 set -euo pipefail
 
 PACKAGES=(
@@ -12,9 +12,15 @@ PACKAGES=(
   libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev libyaml-cpp-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # real clients used by the tests to read what texgrid writes
-  octomap-tools assimp-utils
+  # real clients used by the tests to read what texgrid writes; the report test's browser
+  octomap-tools assimp-utils chromium
+  # fuzzing (libFuzzer) and sanitizer builds
+  clang libclang-rt-14-dev
 )
+# Peers the benchmarks compare against: `install_deps.sh --bench`.
+if [ "${1:-}" = "--bench" ]; then
+  PACKAGES+=(python3-open3d)
+fi
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -37,8 +43,7 @@ fi
 # registry with the lock file; the build copies them, nothing is fetched at run time.
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 if [ ! -f "$root/third_party/npm/node_modules/three/build/three.min.js" ]; then
-  if ! command -v npm >/dev/null 2>&1; then
-    echo "install_deps: installing npm" >&2
+  if ! command -v npm >/dev/null 2>&1; then  # machines that ship Node.js have npm already
     $SUDO apt-get install -y -qq --no-install-recommends npm
   fi
   (cd "$root/third_party/npm" && npm ci --no-audit --no-fund --loglevel=error)

@@ -3,3 +3,4 @@ texgrid_test(floor_projection_test floor_projection_test.cpp LIBS texgrid::floor
 texgrid_test(floorline_test floorline_test.cpp LIBS texgrid::floorline opencv_imgcodecs)
 texgrid_test(floorline_cli_test floorline_cli_test.cpp LIBS texgrid::formats opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
 add_dependencies(floorline_cli_test texgrid)
+texgrid_test(floorline_sensor_model_test floorline_sensor_model_test.cpp LIBS texgrid::floorline)

@@ -121,6 +121,18 @@ TEST(Grid2D, NegateAsciiPgmAndSubfolderImage) {
   EXPECT_EQ(g->at(1, 0), Cell::kOccupied);  // white, negated -> black
 }
 
+TEST(Grid2D, SixteenBitPgmIsRescaled) {
+  testing::TempDir dir;
+  std::string pgm = "P5\n2 1\n65535\n";
+  pgm += std::string("\x00\x00\xff\xff", 4);  // big-endian samples 0 and 65535
+  testing::write_text(dir / "m.pgm", pgm);
+  testing::write_text(dir / "m.yaml", map_yaml("m.pgm"));
+  auto g = read_map_server(dir / "m.yaml");
+  ASSERT_TRUE(g) << g.error().message;
+  EXPECT_EQ(g->at(0, 0), Cell::kOccupied);
+  EXPECT_EQ(g->at(1, 0), Cell::kFree);
+}
+
 TEST(Grid2D, PngWithAlphaThroughOpenCvInScaleMode) {
   testing::TempDir dir;
   cv::Mat m(1, 3, CV_8UC4);

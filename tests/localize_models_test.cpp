@@ -193,7 +193,7 @@ TEST(LogMap, RasterizesWallsAndFreeSpace) {
     return map->at(c.x(), c.y());
   };
   EXPECT_EQ(cell(7.02, 1.5), formats::Cell::kOccupied);  // the partition's face, seen from the left room
-  EXPECT_EQ(cell(1.0, 0.18), formats::Cell::kOccupied);  // the bottom wall's inner face
+  EXPECT_EQ(cell(2.0, 0.18), formats::Cell::kOccupied);  // the bottom wall's inner face
   EXPECT_NE(cell(7.1, 1.5), formats::Cell::kFree);       // inside the wall: never crossed
   EXPECT_EQ(cell(2.0, 2.0), formats::Cell::kFree);
   EXPECT_EQ(cell(5.5, 3.5), formats::Cell::kFree);

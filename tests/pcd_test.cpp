@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <random>
 #include <sstream>
 
 #include "formats/lzf.hpp"
@@ -175,6 +176,23 @@ TEST(PcdBadInput, TrillionPointsAndMissingFile) {
   auto r = read_pcd(std::filesystem::path("/nonexistent/a.pcd"));
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().message, "/nonexistent/a.pcd: no such file");
+}
+
+TEST(PcdBadInput, TruncationsAndCorruptionsNeverCrash) {
+  const std::string full = to_pcd(small_cloud(true, true, true), PcdEncoding::kBinary);
+  for (std::size_t n = 0; n < full.size(); ++n) EXPECT_FALSE(from_string(full.substr(0, n)).ok()) << n << " bytes";
+  std::string soa;
+  for (int i = 0; i < 64; ++i) soa += bytes_of(float(i % 5));
+  const std::string comp = header("x y z rgb", "4 4 4 4", "F F F U", "1 1 1 1", 16, 1, "binary_compressed");
+  const std::string file = comp + compressed_block(soa);
+  ASSERT_TRUE(from_string(file).ok());
+  std::mt19937_64 rng(3);
+  for (int trial = 0; trial < 3000; ++trial) {  // flipped bytes in the sizes or the LZF stream
+    std::string bad = file;
+    const std::size_t at = comp.size() + rng() % (bad.size() - comp.size());
+    bad[at] = static_cast<char>(rng());
+    (void)from_string(bad);  // an error or a cloud, never a crash
+  }
 }
 
 }  // namespace

@@ -193,5 +193,11 @@ TEST(PlyBadInput, MissingCoordinatesAndEndHeader) {
   expect_error_mentions(error_of("ply\nformat ascii 1.0\nelement vertex -1\n"), {"line 3", "'-1'"});
 }
 
+TEST(PlyBadInput, EveryTruncationOfABinaryFileIsAnError) {
+  const std::string full = to_ply(small_cloud(true, true, true), PlyEncoding::kBinaryLittleEndian);
+  for (std::size_t n = 0; n < full.size(); ++n) EXPECT_FALSE(from_string(full.substr(0, n)).ok()) << n << " bytes";
+  EXPECT_TRUE(from_string(full).ok());
+}
+
 }  // namespace
 }  // namespace texgrid::formats

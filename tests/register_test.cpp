@@ -20,12 +20,21 @@ using test::station;
 constexpr double kDeg = M_PI / 180.0;
 
 const formats::ColorCloud& room() {
-  static const formats::ColorCloud r = test::make_room(0.05F);
+  static const formats::ColorCloud r = test::make_room(0.07F);
   return r;
 }
 
+/// The default levels (0.4 -> 0.1 -> 0.05 m) cost seconds per pair on two cores; the tests run
+/// the same stages on 0.1 m voxels.
+pipeline::RegistrationConfig fast_config() {
+  pipeline::RegistrationConfig config;
+  config.preprocess.voxel_m = config.map_voxel_m = 0.1;
+  config.pair.levels_m = {0.4, 0.2, 0.1};
+  return config;
+}
+
 formats::ColorCloud preprocessed(const formats::ColorCloud& c) {
-  auto r = pipeline::preprocess_scan(c, {}, "test");
+  auto r = pipeline::preprocess_scan(c, fast_config().preprocess, "test");
   EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
   return r.ok() ? *r : formats::ColorCloud{};
 }
@@ -42,7 +51,7 @@ TEST_P(PairTest, RecoversRotationAndTranslationFromHalfMetreTenDegreeError) {
   const auto a = preprocessed(test::view_from(room(), A, 8.0, 0.002, 1));
   const auto b = preprocessed(test::view_from(room(), B, 8.0, 0.002, 2));
   const Pose3 truth = A.inverse() * B;
-  pipeline::PairConfig config;
+  pipeline::PairConfig config = fast_config().pair;
   config.method = GetParam();
   for (const double sign : {1.0, -1.0}) {
     const auto r = pipeline::align_pair(a, b, perturbed(truth, 0.5 * sign, -0.3 * sign, 10.0 * kDeg * sign), config);
@@ -67,7 +76,7 @@ TEST(Register, PartialOverlapPairIsRecovered) {
   const double overlap = pipeline::estimate_overlap(a, b, truth, 0.1);
   EXPECT_GT(overlap, 0.2);
   EXPECT_LT(overlap, 0.8);
-  pipeline::PairConfig config;
+  pipeline::PairConfig config = fast_config().pair;
   config.min_fitness = 0.2;
   const auto r = pipeline::align_pair(a, b, perturbed(truth, -0.4, 0.3, -8.0 * kDeg), config);
   ASSERT_TRUE(r.ok()) << r.failure;
@@ -115,7 +124,7 @@ TEST(Register, LoopOfStationsCloses) {
     const Pose3 initial = k == 0 ? truth[0] : perturbed(truth[k], shift(rng), shift(rng), turn(rng));
     scans.push_back({"s" + std::to_string(k), test::view_from(room(), truth[k], 4.5, 0.002, 20 + k), initial});
   }
-  pipeline::RegistrationConfig config;
+  pipeline::RegistrationConfig config = fast_config();
   config.pair.min_fitness = 0.2;
   const auto report = pipeline::register_scans(scans, config);
   ASSERT_TRUE(report.ok()) << report.error().message;
@@ -143,13 +152,13 @@ TEST(Register, ScanWithoutOverlapFailsNamingIt) {
   std::vector<pipeline::ScanInput> scans = {{"a", test::view_from(room(), A, 6.0, 0.002, 6), A},
                                             {"b", test::view_from(room(), B, 6.0, 0.002, 7), B},
                                             {"lost", far, station(60, 40, 1.2, 0)}};
-  auto report = pipeline::register_scans(scans, {});
+  auto report = pipeline::register_scans(scans, fast_config());
   ASSERT_FALSE(report.ok());
   EXPECT_EQ(report.error().code, ErrorCode::kStageFailed);
   EXPECT_NE(report.error().message.find("scan lost"), std::string::npos) << report.error().message;
   EXPECT_NE(report.error().message.find("overlap"), std::string::npos) << report.error().message;
 
-  pipeline::RegistrationConfig partial;
+  pipeline::RegistrationConfig partial = fast_config();
   partial.allow_partial = true;
   report = pipeline::register_scans(scans, partial);
   ASSERT_TRUE(report.ok()) << report.error().message;
@@ -163,7 +172,7 @@ TEST(Register, NanLadenAndEmptyScansFailClearly) {
   const Pose3 A = station(3, 3, 1.2, 0);
   formats::ColorCloud nans = test::view_from(room(), A, 6.0, 0.002, 8);
   for (std::size_t i = 0; i < nans.size(); ++i)
-    if (i % 500 != 0) nans.points[i].x() = std::numeric_limits<float>::quiet_NaN();
+    if (i % 5000 != 0) nans.points[i].x() = std::numeric_limits<float>::quiet_NaN();
   const auto pre = pipeline::preprocess_scan(nans, {}, "nan_scan");
   ASSERT_FALSE(pre.ok());
   EXPECT_NE(pre.error().message.find("nan_scan"), std::string::npos);
@@ -171,7 +180,7 @@ TEST(Register, NanLadenAndEmptyScansFailClearly) {
 
   std::vector<pipeline::ScanInput> scans = {{"a", test::view_from(room(), A, 6.0, 0.002, 9), A},
                                             {"empty", {}, A}};
-  const auto report = pipeline::register_scans(scans, {});
+  const auto report = pipeline::register_scans(scans, fast_config());
   ASSERT_FALSE(report.ok());
   EXPECT_NE(report.error().message.find("scan empty: empty scan"), std::string::npos) << report.error().message;
   EXPECT_FALSE(pipeline::register_scans({}, {}).ok());

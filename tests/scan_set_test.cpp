@@ -88,6 +88,7 @@ TEST_F(ScanSetTest, WriteLeavesNoTempFilesAndRefusesDuplicates) {
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir_.path())) files += e.is_regular_file();
   EXPECT_EQ(files, 2);  // scans.yaml + out.yaml, no temp file left
+  EXPECT_FALSE(write_scan_set(dir_ / "no_such_folder/out.yaml", *set));
   set->scans[1].id = "scan_00";
   auto st = write_scan_set(dir_ / "dup.yaml", *set);
   ASSERT_FALSE(st);

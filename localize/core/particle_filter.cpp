@@ -86,19 +86,23 @@ UpdateStats ParticleFilter::update(const formats::Pose2& delta, const MotionMode
   return stats;
 }
 
-void ParticleFilter::weigh(const SensorModel& sensor, const Observation& z, std::vector<double>& log_lik) const {
+void weigh_particles(const SensorModel& sensor, const Observation& z, std::span<const formats::Pose2> poses,
+                     std::span<double> out, int threads) {
   const auto body = [&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, poses_.size(), 128), [&](const auto& r) {
-      sensor.log_likelihood(z, std::span(poses_).subspan(r.begin(), r.size()),
-                            std::span(log_lik).subspan(r.begin(), r.size()));
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, poses.size(), 128), [&](const auto& r) {
+      sensor.log_likelihood(z, poses.subspan(r.begin(), r.size()), out.subspan(r.begin(), r.size()));
     });
   };
-  if (config_.threads > 0) {
-    tbb::task_arena arena(config_.threads);
+  if (threads > 0) {
+    tbb::task_arena arena(threads);
     arena.execute(body);
   } else {
     body();
   }
+}
+
+void ParticleFilter::weigh(const SensorModel& sensor, const Observation& z, std::vector<double>& log_lik) const {
+  weigh_particles(sensor, z, poses_, log_lik, config_.threads);
 }
 
 void ParticleFilter::update_recovery(const std::vector<double>& log_lik, double terms) {
@@ -155,7 +159,6 @@ ParticleFilter::ResampleResult ParticleFilter::resample() {
   poses_ = std::move(poses);
   parents_ = std::move(parents);
   log_w_.assign(poses_.size(), -std::log(double(poses_.size())));
-  if (result.injected > 0) log_w_slow_.reset(), log_w_fast_.reset();  // as ROS amcl: restart the averages
   return result;
 }
 

@@ -96,6 +96,11 @@ class ParticleFilter {
   std::optional<double> log_w_slow_, log_w_fast_;  ///< per-term average likelihoods, log
 };
 
+/// The weighting step on its own: out[i] = sensor log-likelihood of poses[i], in parallel chunks
+/// (TBB; `threads` 0 = all). Deterministic: each pose's value does not depend on the split.
+void weigh_particles(const SensorModel& sensor, const Observation& z, std::span<const formats::Pose2> poses,
+                     std::span<double> out, int threads = 0);
+
 /// log(sum(exp(v))), stable; -inf for an empty or all -inf v.
 double log_sum_exp(const std::vector<double>& v);
 

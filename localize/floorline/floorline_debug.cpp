@@ -46,6 +46,8 @@ cv::Mat draw_scan_top_down(const std::vector<FloorlineReading>& scan, const std:
                            const TopDownStyle& style) {
   cv::Mat out(style.size_px, style.size_px, CV_8UC3, cv::Scalar(255, 255, 255));
   draw_grid(out, style);
+  cv::putText(out, "+ floorline (1-sigma range bar)   . laser   grid 1 m", {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
   for (const auto& p : laser_xy) cv::circle(out, to_plot(p, style), 2, cv::Scalar(0, 0, 0), cv::FILLED);
   for (const auto& r : scan) {
     const Eigen::Vector2d dir(std::cos(r.bearing_rad), std::sin(r.bearing_rad));

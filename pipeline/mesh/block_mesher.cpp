@@ -14,13 +14,13 @@ namespace {
 
 /// One exposed voxel face in the frame of its direction: slice `layer` along the axis, (u, v) in
 /// the slice, color packed as 0xRRGGBB + 1 so that 0 means "no face".
-struct Face {
+struct ExposedFace {
   int layer, u, v;
   std::uint32_t color;
 };
 
 /// A merged rectangle of faces: [u, u + w) x [v, v + h) in slice `layer`.
-struct Rect {
+struct FaceRect {
   int layer, u, v, w, h;
   std::uint32_t color;
 };
@@ -35,7 +35,7 @@ formats::Rgb unpack(std::uint32_t packed) {
 }
 
 /// Exposed faces of all voxels in direction sign * e_axis, sorted by (layer, v, u).
-std::vector<Face> exposed_faces(const mesh_detail::VoxelIndex& index, int axis, int sign) {
+std::vector<ExposedFace> exposed_faces(const mesh_detail::VoxelIndex& index, int axis, int sign) {
   const auto& voxels = index.set().voxels;
   std::vector<std::uint8_t> exposed(voxels.size(), 0);
   tbb::parallel_for(std::size_t{0}, voxels.size(), [&](std::size_t i) {
@@ -44,13 +44,13 @@ std::vector<Face> exposed_faces(const mesh_detail::VoxelIndex& index, int axis, 
     exposed[i] = index.occupied(neighbour) ? 0 : 1;
   });
   const int u_axis = (axis + 1) % 3, v_axis = (axis + 2) % 3;
-  std::vector<Face> faces;
+  std::vector<ExposedFace> faces;
   for (std::size_t i = 0; i < voxels.size(); ++i) {
     if (!exposed[i]) continue;
     const auto& k = voxels[i].key;
     faces.push_back({k[axis], k[u_axis], k[v_axis], pack(voxels[i].color)});
   }
-  std::sort(faces.begin(), faces.end(), [](const Face& a, const Face& b) {
+  std::sort(faces.begin(), faces.end(), [](const ExposedFace& a, const ExposedFace& b) {
     return std::tie(a.layer, a.v, a.u) < std::tie(b.layer, b.v, b.u);
   });
   return faces;
@@ -58,21 +58,21 @@ std::vector<Face> exposed_faces(const mesh_detail::VoxelIndex& index, int axis, 
 
 /// Greedy meshing of one slice's faces (all with the same layer): grow each rectangle along u,
 /// then along v while the whole row matches. Without `greedy`, one rectangle per face.
-std::vector<Rect> merge_slice(const Face* begin, const Face* end, bool greedy) {
-  std::vector<Rect> rects;
+std::vector<FaceRect> merge_slice(const ExposedFace* begin, const ExposedFace* end, bool greedy) {
+  std::vector<FaceRect> rects;
   if (!greedy) {
-    for (const Face* f = begin; f != end; ++f) rects.push_back({f->layer, f->u, f->v, 1, 1, f->color});
+    for (const ExposedFace* f = begin; f != end; ++f) rects.push_back({f->layer, f->u, f->v, 1, 1, f->color});
     return rects;
   }
   int u_min = begin->u, u_max = begin->u, v_min = begin->v, v_max = begin->v;
-  for (const Face* f = begin; f != end; ++f) {
+  for (const ExposedFace* f = begin; f != end; ++f) {
     u_min = std::min(u_min, f->u), u_max = std::max(u_max, f->u);
     v_min = std::min(v_min, f->v), v_max = std::max(v_max, f->v);
   }
   const int width = u_max - u_min + 1, height = v_max - v_min + 1;
   std::vector<std::uint32_t> mask(static_cast<std::size_t>(width) * height, 0);
   auto cell = [&](int u, int v) -> std::uint32_t& { return mask[static_cast<std::size_t>(v) * width + u]; };
-  for (const Face* f = begin; f != end; ++f) cell(f->u - u_min, f->v - v_min) = f->color;
+  for (const ExposedFace* f = begin; f != end; ++f) cell(f->u - u_min, f->v - v_min) = f->color;
   for (int v = 0; v < height; ++v) {
     for (int u = 0; u < width; ++u) {
       const std::uint32_t color = cell(u, v);
@@ -93,7 +93,7 @@ std::vector<Rect> merge_slice(const Face* begin, const Face* end, bool greedy) {
 }
 
 /// All merged rectangles of one direction, slices processed in parallel, kept in slice order.
-std::vector<Rect> merge_direction(const std::vector<Face>& faces, bool greedy) {
+std::vector<FaceRect> merge_direction(const std::vector<ExposedFace>& faces, bool greedy) {
   std::vector<std::pair<std::size_t, std::size_t>> slices;  // [first, last) per layer
   for (std::size_t i = 0; i < faces.size();) {
     std::size_t j = i;
@@ -101,17 +101,17 @@ std::vector<Rect> merge_direction(const std::vector<Face>& faces, bool greedy) {
     slices.emplace_back(i, j);
     i = j;
   }
-  std::vector<std::vector<Rect>> per_slice(slices.size());
+  std::vector<std::vector<FaceRect>> per_slice(slices.size());
   tbb::parallel_for(std::size_t{0}, slices.size(), [&](std::size_t s) {
     per_slice[s] = merge_slice(faces.data() + slices[s].first, faces.data() + slices[s].second, greedy);
   });
-  std::vector<Rect> rects;
+  std::vector<FaceRect> rects;
   for (auto& slice : per_slice) rects.insert(rects.end(), slice.begin(), slice.end());
   return rects;
 }
 
 /// Appends a rectangle as a quad facing sign * e_axis (counter-clockwise seen from that side).
-void add_rect(const VoxelSet& set, int axis, int sign, const Rect& r, ColoredMesh& mesh) {
+void add_rect(const VoxelSet& set, int axis, int sign, const FaceRect& r, ColoredMesh& mesh) {
   const int u_axis = (axis + 1) % 3, v_axis = (axis + 2) % 3;
   const double plane = r.layer + (sign > 0 ? 1 : 0);
   std::array<std::array<int, 2>, 4> uv = {{{r.u, r.v}, {r.u + r.w, r.v}, {r.u + r.w, r.v + r.h}, {r.u, r.v + r.h}}};
@@ -136,9 +136,9 @@ MeshResult mesh_blocks(const VoxelSet& voxels, const BlockMeshConfig& config) {
   const mesh_detail::VoxelIndex index(voxels);
   for (int axis = 0; axis < 3; ++axis) {
     for (const int sign : {-1, 1}) {
-      const std::vector<Face> faces = exposed_faces(index, axis, sign);
+      const std::vector<ExposedFace> faces = exposed_faces(index, axis, sign);
       result.stats.exposed_faces += faces.size();
-      for (const Rect& r : merge_direction(faces, config.greedy)) add_rect(voxels, axis, sign, r, result.mesh);
+      for (const FaceRect& r : merge_direction(faces, config.greedy)) add_rect(voxels, axis, sign, r, result.mesh);
     }
   }
   result.stats.triangles = result.mesh.num_triangles();

@@ -1,5 +1,7 @@
 #include "pipeline/mesh/colored_mesh.hpp"
 
+#include <Eigen/Geometry>
+
 namespace texgrid::pipeline {
 
 bool ColoredMesh::valid() const {

@@ -37,8 +37,8 @@ class BufferStream : public Assimp::IOStream {
   }
   aiReturn Seek(size_t offset, aiOrigin origin) override {
     const size_t base = origin == aiOrigin_SET ? 0 : (origin == aiOrigin_CUR ? position_ : buffer_.size());
-    if (base + offset > buffer_.size()) return aiReturn_FAILURE;
-    position_ = base + offset;
+    position_ = base + offset;  // past the end: zero-filled, as a file (the GLB writer skips its header first)
+    if (position_ > buffer_.size()) buffer_.resize(position_);
     return aiReturn_SUCCESS;
   }
   size_t Tell() const override { return position_; }

@@ -108,7 +108,7 @@ class OctomapGrid final : public TexturedGrid {
     const auto color = mapdir / kOctomapColorFile;
     s = formats::write_path_atomic(color, [&](const std::filesystem::path& temp) -> Status {
       Export<octomap::ColorOcTree> tree(tree_, config_);
-      tree.updateInnerOccupancy();  // inner colors = average of children, as octovis expects
+      if (tree.getRoot() != nullptr) tree.updateInnerOccupancy();  // inner colors for octovis; crashes when empty
       return tree.write(temp.string()) ? Status() : failed(color);
     });
     if (!s.ok()) return s;

@@ -1,0 +1,2 @@
+# Localization: time per sensor update, each laser model, 1,000 / 10,000 particles x 60 beams.
+texgrid_bench(sensor_update_bench sensor_update_bench.cpp LIBS texgrid::localize TBB::tbb)

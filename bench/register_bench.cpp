@@ -1,0 +1,162 @@
+// texgrid registration vs Open3D point-to-plane ICP (bench/open3d_icp.py, Debian's python3-open3d)
+// on the same clouds from the same initial poses, in one run: time and error per scan, and ratios.
+// Cases: PCL's two real room scans (from the tutorial's guess and from a worse one; no ground truth,
+// so the reference is texgrid's result from the tutorial guess and fitness is shown for both tools)
+// and a synthetic ring of six stations with known poses.
+// texgrid's time includes its preprocessing (voxels, outliers, normals); Open3D gets texgrid's
+// preprocessed clouds and only its ICP is timed.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "formats/cloud_io.hpp"
+#include "pipeline/register/registration.hpp"
+#include "tests/register_fixtures.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+using namespace texgrid;
+using formats::Pose3;
+
+struct Case {
+  std::string name;
+  std::vector<pipeline::ScanInput> scans;
+  std::vector<Pose3> reference;  ///< ground truth, or empty (then texgrid's result from `reference_case`)
+  double voxel_m = 0.05;
+  std::vector<double> levels_m;
+};
+
+struct Run {
+  std::vector<Pose3> poses;
+  double seconds = 0.0;
+};
+
+pipeline::RegistrationConfig config_for(const Case& c) {
+  pipeline::RegistrationConfig config;
+  config.preprocess.voxel_m = config.map_voxel_m = c.voxel_m;
+  config.pair.levels_m = c.levels_m;
+  config.pair.min_fitness = 0.2;
+  return config;
+}
+
+Run run_texgrid(const Case& c) {
+  const auto start = std::chrono::steady_clock::now();
+  auto report = pipeline::register_scans(c.scans, config_for(c));
+  Run run;
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!report) throw std::runtime_error(c.name + ": " + report.error().message);
+  for (const auto& s : report->scans) run.poses.push_back(s.T_world_scanner);
+  return run;
+}
+
+nlohmann::json matrix(const Pose3& T) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({T(r, 0), T(r, 1), T(r, 2), T(r, 3)});
+  return rows;
+}
+
+/// Writes texgrid's preprocessed clouds and the job file, runs Open3D, reads its poses.
+std::map<std::string, Run> run_open3d(const std::vector<Case>& cases, const fs::path& dir) {
+  nlohmann::json spec = {{"factor", 3.0}};
+  spec["jobs"] = nlohmann::json::array();
+  for (const auto& c : cases) {
+    nlohmann::json job = {{"name", c.name}, {"scans", nlohmann::json::array()}};
+    for (const auto& s : c.scans) {
+      auto pre = pipeline::preprocess_scan(s.cloud, config_for(c).preprocess, s.id);
+      const fs::path file = dir / (c.name + "_" + s.id + ".ply");
+      if (!pre || !formats::write_cloud(file, *pre).ok()) throw std::runtime_error("cannot write " + file.string());
+      job["scans"].push_back({{"file", file.string()}, {"init", matrix(s.T_world_scanner)}});
+    }
+    job["levels"] = c.levels_m;
+    job["map_voxel"] = c.voxel_m;
+    spec["jobs"].push_back(job);
+  }
+  std::ofstream(dir / "job.json") << spec.dump();
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}/open3d_icp.py' '{}' '{}'", TEXGRID_BENCH_DIR,
+                                      (dir / "job.json").string(), (dir / "result.json").string());
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("open3d_icp.py failed: " + cmd);
+  const auto result = nlohmann::json::parse(std::ifstream(dir / "result.json"));
+  std::map<std::string, Run> out;
+  for (const auto& c : cases) {
+    Run run;
+    run.seconds = result[c.name]["seconds"];
+    for (const auto& m : result[c.name]["poses"]) {
+      Eigen::Matrix4d M;
+      for (int r = 0; r < 4; ++r)
+        for (int k = 0; k < 4; ++k) M(r, k) = m[r][k];
+      run.poses.emplace_back(M);
+    }
+    out[c.name] = run;
+  }
+  return out;
+}
+
+Case ring_case() {
+  const auto room = test::make_room(0.04F);
+  Case c{"synthetic_ring6", {}, {}, 0.05, {0.4, 0.1, 0.05}};
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> shift(-0.3, 0.3), turn(-0.1, 0.1);
+  for (int k = 0; k < 6; ++k) {
+    const double a = 2.0 * M_PI * k / 6.0;
+    const Pose3 truth = test::station(5.0 + 3.0 * std::cos(a), 3.5 + 2.2 * std::sin(a), 1.2, a + 0.3 * k);
+    const Pose3 init = k == 0 ? truth : truth * test::station(shift(rng), shift(rng), 0.0, turn(rng));
+    c.scans.push_back({fmt::format("s{}", k), test::view_from(room, truth, 4.5, 0.003, 40 + k), init});
+    c.reference.push_back(truth);
+  }
+  return c;
+}
+
+std::vector<Case> room_cases() {
+  const fs::path dir = fs::path(TEXGRID_SHARED_DATA) / "real" / "pcl_room_scans";
+  if (!fs::exists(dir)) return {};
+  auto a = formats::read_cloud(dir / "room_scan1.pcd");
+  auto b = formats::read_cloud(dir / "room_scan2.pcd");
+  if (!a || !b) return {};
+  const Pose3 tutorial = test::station(1.79387, 0.720047, 0.0, 0.6931);
+  const Pose3 worse = tutorial * test::station(0.45, -0.4, 0.0, -10.0 * M_PI / 180.0);
+  Case t{"room_tutorial_guess", {{"scan1", a->cloud, Pose3::Identity()}, {"scan2", b->cloud, tutorial}}, {}, 0.1,
+         {0.4, 0.2, 0.1}};
+  Case w = t;
+  w.name = "room_worse_guess";
+  w.scans[1].T_world_scanner = worse;
+  return {t, w};
+}
+
+}  // namespace
+
+int main() {
+  const fs::path dir = fs::temp_directory_path() / fmt::format("texgrid_register_bench_{}", ::getpid());
+  fs::create_directories(dir);
+  std::vector<Case> cases = room_cases();
+  cases.push_back(ring_case());
+  std::map<std::string, Run> ours;
+  for (const auto& c : cases) ours[c.name] = run_texgrid(c);
+  for (auto& c : cases)
+    if (c.reference.empty()) c.reference = ours["room_tutorial_guess"].poses;  // no ground truth for real scans
+  std::map<std::string, Run> theirs = run_open3d(cases, dir);
+  fmt::print("{:<22} {:<6} {:>13} {:>13} {:>9} {:>9}\n", "case", "scan", "texgrid cm/deg", "open3d cm/deg",
+             "fit tg", "fit o3d");
+  for (const auto& c : cases) {
+    const auto& base = c.scans.front().cloud;
+    for (std::size_t k = 1; k < c.scans.size(); ++k) {
+      const auto e1 = test::pose_error(c.reference[k], ours[c.name].poses[k]);
+      const auto e2 = test::pose_error(c.reference[k], theirs[c.name].poses[k]);
+      const auto fit = [&](const Pose3& T) {
+        return c.scans.size() == 2 ? pipeline::estimate_overlap(base, c.scans[1].cloud, T, 2.0 * c.voxel_m) : NAN;
+      };
+      fmt::print("{:<22} {:<6} {:>6.2f}/{:<6.3f} {:>6.2f}/{:<6.3f} {:>9.3f} {:>9.3f}\n", c.name, c.scans[k].id,
+                 100 * e1.translation_m, e1.rotation_rad * 180 / M_PI, 100 * e2.translation_m,
+                 e2.rotation_rad * 180 / M_PI, fit(ours[c.name].poses[k]), fit(theirs[c.name].poses[k]));
+    }
+  }
+  fmt::print("\n{:<22} {:>11} {:>11} {:>22}\n", "case", "texgrid s", "open3d s", "open3d/texgrid time");
+  for (const auto& c : cases)
+    fmt::print("{:<22} {:>11.3f} {:>11.3f} {:>22.2f}\n", c.name, ours[c.name].seconds, theirs[c.name].seconds,
+               theirs[c.name].seconds / ours[c.name].seconds);
+  fs::remove_all(dir);
+  return 0;
+}

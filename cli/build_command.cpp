@@ -1,0 +1,98 @@
+// texgrid build SCANS.yaml -o MAPDIR [--backend openvdb|octomap] [--resolution M] [--max-range M]:
+// integrates every scan into a textured occupancy grid and writes MAPDIR (design.md).
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "cli/command.hpp"
+#include "cli/progress.hpp"
+#include "formats/cloud_io.hpp"
+#include "formats/scan_set.hpp"
+#include "pipeline/grid/map_dir.hpp"
+#include "pipeline/grid/textured_grid.hpp"
+
+namespace texgrid::cli {
+namespace {
+
+struct BuildOptions {
+  std::string scans, mapdir, backend = "openvdb";
+  pipeline::GridConfig grid;
+};
+
+/// Peak resident memory of this process [MiB] (VmHWM), 0 when /proc is not there.
+double peak_memory_mib() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      double kib = 0.0;
+      status >> kib;
+      return kib / 1024.0;
+    }
+    status.ignore(1 << 12, '\n');
+  }
+  return 0.0;
+}
+
+int run_build(const BuildOptions& opts, const GlobalOptions& global) {
+  const auto start = std::chrono::steady_clock::now();
+  auto backend = pipeline::parse_backend(opts.backend);
+  if (!backend) return report(Error{ErrorCode::kUsage, backend.error().message});
+  auto scans = formats::read_scan_set(opts.scans);
+  if (!scans) return report(scans.error());
+  if (scans->scans.empty()) return report(BadInput(opts.scans + ": no scans"));
+  std::vector<pipeline::MapInput> inputs;
+  auto hash = pipeline::fnv1a64_file(opts.scans);
+  if (!hash) return report(hash.error());
+  inputs.push_back({opts.scans, *hash});
+
+  auto grid = pipeline::make_textured_grid(*backend, opts.grid);
+  std::size_t total_points = 0, total_rays = 0;
+  for (std::size_t i = 0; i < scans->scans.size(); ++i) {
+    const formats::ScanEntry& entry = scans->scans[i];
+    const auto path = scans->resolve(entry);
+    ProgressBar bar(fmt::format("scan {}/{} {}", i + 1, scans->scans.size(), entry.id), global.quiet);
+    auto read = formats::read_cloud(path, [&](double f) { bar.update(0.5 * f); });
+    if (!read) return report(read.error());
+    auto file_hash = pipeline::fnv1a64_file(path);
+    if (!file_hash) return report(file_hash.error());
+    inputs.push_back({path, *file_hash});
+    const pipeline::InsertStats stats = grid->insert_scan(read->cloud, entry.T_world_scanner);
+    bar.finish();
+    total_points += stats.points;
+    total_rays += stats.rays;
+    spdlog::info("scan {} ({}): {} points, {} rays, {} hit / {} missed voxels, {} beyond max range, {:.2f} s",
+                 entry.id, path.string(), stats.points, stats.rays, stats.voxels_hit, stats.voxels_missed,
+                 stats.beyond_max_range, stats.seconds);
+  }
+  const pipeline::FrozenGrid frozen = grid->freeze();
+  if (Status s = pipeline::write_map(opts.mapdir, *grid, frozen, inputs); !s.ok()) return report(s);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  spdlog::info("map {} ({}, {} m): {} occupied ({} colored), {} free voxels from {} points / {} rays; "
+               "grid {:.1f} MiB, peak {:.1f} MiB, {:.1f} s",
+               opts.mapdir, opts.backend, opts.grid.resolution, frozen.occupied().size(), frozen.colored_count(),
+               frozen.free().size(), total_points, total_rays, grid->memory_bytes() / 1048576.0, peak_memory_mib(),
+               seconds);
+  return 0;
+}
+
+}  // namespace
+
+Command add_build_command(CLI::App& app, const GlobalOptions& global) {
+  auto* sub = app.add_subcommand("build", "Integrate registered colored scans into a textured occupancy grid (MAPDIR)");
+  auto opts = std::make_shared<BuildOptions>();
+  sub->add_option("SCANS", opts->scans, "scans.yaml (scan files and scanner -> world poses)")->required();
+  sub->add_option("-o,--output", opts->mapdir, "Map folder to write (map.yaml, grid files, voxels.ply)")->required();
+  sub->add_option("--backend", opts->backend, "Grid backend")->check(CLI::IsMember({"openvdb", "octomap"}));
+  sub->add_option("--resolution", opts->grid.resolution, "Voxel edge [m]")->check(CLI::PositiveNumber);
+  sub->add_option("--max-range", opts->grid.max_range, "Rays longer than this clear space only [m]; 0 = no limit")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--threads", opts->grid.threads, "Worker threads, 0 = all cores")->check(CLI::NonNegativeNumber);
+  return {sub, [opts, &global] { return run_build(*opts, global); }};
+}
+
+}  // namespace texgrid::cli

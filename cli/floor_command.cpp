@@ -1,0 +1,119 @@
+// texgrid floor: 2D floor maps (ROS map_server floor.yaml + floor.pgm, and floor_color.png).
+//   texgrid floor --from-log LOG [--resolution M] -o MAPDIR   rasterize a laser log with known poses
+//   texgrid floor MAPDIR [...]                               from a 3D map (added by the floor stage)
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "cli/command.hpp"
+#include "formats/grid2d.hpp"
+#include "formats/robot_log.hpp"
+#include "localize/core/log_map.hpp"
+#include "localize/core/plots.hpp"
+#include "pipeline/floor/floor_io.hpp"
+#include "pipeline/floor/floor_map.hpp"
+#include "pipeline/grid/map_dir.hpp"
+
+namespace texgrid::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct FloorOptions {
+  std::string map_dir;   ///< positional: a 3D map folder (3D mode)
+  std::string from_log;  ///< --from-log: a laser log with known poses (2D mode)
+  std::string out_dir;
+  localize::LogMapConfig log_map;
+  // 3D mode (MAPDIR)
+  pipeline::FloorConfig floor;
+  std::string floor_z = "auto";
+  bool resolution_given = false;
+  std::optional<double> slice_z;
+};
+
+Status write_floor(const fs::path& dir, const formats::Grid2D& grid) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return BadInput(fmt::format("{}: cannot create the map folder: {}", dir.string(), ec.message()));
+  if (auto st = formats::write_map_server(dir / "floor.yaml", dir / "floor.pgm", grid); !st) return st;
+  return localize::write_png(dir / "floor_color.png", localize::render_map(grid));
+}
+
+int run_from_log(const FloorOptions& o) {
+  if (o.out_dir.empty()) return report(Error{ErrorCode::kUsage, "floor --from-log: -o MAPDIR is required"});
+  if (!(o.log_map.resolution > 0.0)) return report(Error{ErrorCode::kUsage, "floor: --resolution must be > 0"});
+  auto log = formats::read_robot_log(o.from_log);
+  if (!log) return report(log.error());
+  auto grid = localize::map_from_log(*log, o.log_map);
+  if (!grid) return report(grid.error());
+  if (auto st = write_floor(o.out_dir, *grid); !st) return report(st);
+  std::size_t occupied = 0, free = 0;
+  for (const auto c : grid->cells) occupied += c == formats::Cell::kOccupied, free += c == formats::Cell::kFree;
+  spdlog::info("floor: {} x {} cells at {} m from {} scans: {} occupied, {} free -> {}", grid->width, grid->height,
+               grid->resolution, log->scans.size(), occupied, free, (fs::path(o.out_dir) / "floor.yaml").string());
+  return 0;
+}
+
+Result<std::optional<double>> parse_floor_z(const std::string& text) {
+  if (text == "auto") return std::optional<double>{};
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size())
+    return Error{ErrorCode::kUsage, fmt::format("floor: --floor-z expects 'auto' or metres, got '{}'", text)};
+  return std::optional<double>{value};
+}
+
+/// 3D mode: MAPDIR -> floor.yaml/.pgm, floor_prob, slice, floor_color.png, floor_height into MAPDIR.
+int run_from_map(const FloorOptions& o) {
+  auto floor_z = parse_floor_z(o.floor_z);
+  if (!floor_z) return report(floor_z.error());
+  pipeline::FloorConfig config = o.floor;
+  config.floor_z = *floor_z;
+  if (o.resolution_given) config.resolution = o.log_map.resolution;
+  config.slice_z = o.slice_z;
+  auto grid = pipeline::load_map(o.map_dir);
+  if (!grid) return report(grid.error());
+  auto maps = pipeline::make_floor_maps(*grid, config);
+  if (!maps) return report(maps.error());
+  if (maps->plane) {
+    spdlog::info("floor: z = {:.3f} m (RANSAC: {} of {} voxels, tilt {:.2f} deg)", maps->floor_z, maps->plane->inliers,
+                 maps->plane->candidates, maps->plane->tilt_deg);
+  }
+  auto written = pipeline::write_floor_maps(o.map_dir, *maps);
+  if (!written) return report(written.error());
+  const auto& g = maps->occupancy;
+  spdlog::info("floor: {} x {} cells at {} m, band z {:.3f}..{:.3f} m: {} occupied, {} free, {} unknown -> {} in {}",
+               g.width, g.height, g.resolution, maps->band_min_z, maps->band_max_z, maps->stats.occupied_cells,
+               maps->stats.free_cells, maps->stats.unknown_cells, fmt::join(*written, " "), o.map_dir);
+  return 0;
+}
+
+}  // namespace
+
+Command add_floor_command(CLI::App& app, const GlobalOptions& /*global*/) {
+  auto* sub = app.add_subcommand("floor", "2D floor map (map_server floor.yaml + floor.pgm, floor_color.png)");
+  auto opts = std::make_shared<FloorOptions>();
+  sub->add_option("MAPDIR", opts->map_dir, "3D map folder (map.yaml) to cut the floor map from");
+  sub->add_option("--from-log", opts->from_log, "Laser log with known poses (log dir, .clf, .log, .gz)");
+  sub->add_option("-o,--output", opts->out_dir, "Output map folder (with --from-log)");
+  auto* resolution = sub->add_option("--resolution", opts->log_map.resolution,
+                                     "Cell size [m] (MAPDIR: default the grid's)")->capture_default_str();
+  sub->add_option("--z-min", opts->floor.z_min, "MAPDIR: bottom of the obstacle band above the floor [m]")->capture_default_str();
+  sub->add_option("--z-max", opts->floor.z_max, "MAPDIR: top of the band above the floor (robot height) [m]")->capture_default_str();
+  sub->add_option("--floor-z", opts->floor_z, "MAPDIR: floor height [m, world z] or 'auto' (RANSAC)")->capture_default_str();
+  sub->add_option("--slice-z", opts->slice_z, "MAPDIR: also write slice.yaml/.pgm, the horizontal slice this high above the floor [m]");
+  sub->add_option("--max-range", opts->log_map.max_range, "Readings at or beyond are no return [m]; 0: the log's");
+  sub->add_option("--max-scans", opts->log_map.max_scans, "Use only the first N scans; 0: all");
+  return {sub, [opts, resolution] {
+            if (!opts->from_log.empty()) return run_from_log(*opts);
+            if (opts->map_dir.empty()) return report(Error{ErrorCode::kUsage, "floor: give MAPDIR or --from-log LOG"});
+            opts->resolution_given = resolution->count() > 0;
+            return run_from_map(*opts);
+          }};
+}
+
+}  // namespace texgrid::cli

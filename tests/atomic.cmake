@@ -1,0 +1,1 @@
+texgrid_test(atomic_file_test atomic_file_test.cpp LIBS texgrid::formats)

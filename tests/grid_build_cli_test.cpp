@@ -1,0 +1,82 @@
+// `texgrid build` end to end on scans made in the test: MAPDIR contents, both backends loading
+// to the same map, exit codes for bad input (issue 5).
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "formats/cloud_io.hpp"
+#include "formats/scan_set.hpp"
+#include "pipeline/grid/map_dir.hpp"
+#include "tests/grid_scenes.hpp"
+
+namespace texgrid::pipeline {
+namespace {
+
+class BuildCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("texgrid_build_cli_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_ / "scans");
+    formats::ScanSet set;
+    set.base_dir = dir_;
+    const Eigen::Vector3d stations[] = {{-1.0, 0.5, 1.2}, {1.2, -0.4, 1.4}};
+    for (int i = 0; i < 2; ++i) {
+      const std::string id = "scan_0" + std::to_string(i);
+      const auto cloud = testing::scan_room(testing::BoxRoom{}, stations[i], 15000, 0.006, 40 + i);
+      ASSERT_TRUE(formats::write_cloud(dir_ / "scans" / (id + ".ply"), cloud).ok());
+      set.scans.push_back({id, "scans/" + id + ".ply", testing::at(stations[i])});
+    }
+    ASSERT_TRUE(formats::write_scan_set(dir_ / "scans.yaml", set).ok());
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  int build(const std::string& args) const {
+    const std::string cmd = std::string(TEXGRID_BINARY) + " -q build " + args + " > " + (dir_ / "log.txt").string() + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(BuildCommand, BothBackendsWriteMapsThatLoadToTheSameGrid) {
+  const auto scans = (dir_ / "scans.yaml").string();
+  ASSERT_EQ(build(scans + " -o " + (dir_ / "map_vdb").string()), 0);
+  ASSERT_EQ(build(scans + " -o " + (dir_ / "map_oct").string() + " --backend octomap --max-range 20"), 0);
+  for (const char* f : {"map.yaml", "grid.vdb", "voxels.ply"}) EXPECT_TRUE(std::filesystem::exists(dir_ / "map_vdb" / f)) << f;
+  for (const char* f : {"map.yaml", "grid_textured.ot", "grid.ot", "grid.bt", "voxels.ply"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir_ / "map_oct" / f)) << f;
+  }
+  const YAML::Node yaml = YAML::LoadFile((dir_ / "map_vdb" / "map.yaml").string());
+  EXPECT_EQ(yaml["backend"].as<std::string>(), "openvdb");
+  EXPECT_DOUBLE_EQ(yaml["resolution"].as<double>(), 0.05);
+  EXPECT_DOUBLE_EQ(yaml["occupancy"]["prob_hit"].as<double>(), 0.7);
+  ASSERT_EQ(yaml["inputs"].size(), 3u);  // scans.yaml + 2 scans
+  EXPECT_EQ(yaml["inputs"][0]["fnv1a64"].as<std::string>(), *fnv1a64_file(dir_ / "scans.yaml"));
+
+  auto vdb = load_map(dir_ / "map_vdb");
+  auto oct = load_map(dir_ / "map_oct");
+  ASSERT_TRUE(vdb.ok()) << vdb.error().message;
+  ASSERT_TRUE(oct.ok()) << oct.error().message;
+  EXPECT_GT(vdb->occupied().size(), 10000u);
+  EXPECT_TRUE(*vdb == *oct);  // rays are < 20 m here, so --max-range 20 changes nothing
+  EXPECT_EQ(yaml["voxels"]["occupied"].as<std::size_t>(), vdb->occupied().size());
+  auto ply = formats::read_cloud(dir_ / "map_vdb" / "voxels.ply");
+  ASSERT_TRUE(ply.ok()) << ply.error().message;
+  EXPECT_EQ(ply->cloud.size(), vdb->occupied().size());
+}
+
+TEST_F(BuildCommand, BadInputsGiveTheDesignExitCodes) {
+  EXPECT_EQ(build((dir_ / "missing.yaml").string() + " -o " + (dir_ / "m").string()), 2);
+  EXPECT_EQ(build((dir_ / "scans.yaml").string() + " -o " + (dir_ / "m").string() + " --backend leveldb"), 1);
+  EXPECT_EQ(build((dir_ / "scans.yaml").string() + " -o " + (dir_ / "m").string() + " --resolution -1"), 1);
+  std::filesystem::remove(dir_ / "scans" / "scan_01.ply");
+  EXPECT_EQ(build((dir_ / "scans.yaml").string() + " -o " + (dir_ / "m").string()), 2);
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "m" / "map.yaml"));
+}
+
+}  // namespace
+}  // namespace texgrid::pipeline
