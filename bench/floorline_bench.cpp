@@ -2,6 +2,8 @@
 // step alone beside the whole, on a synthetic floor/wall image with sensor noise.
 #include <benchmark/benchmark.h>
 
+#include <opencv2/core/utility.hpp>
+
 #include "localize/floorline/floorline.hpp"
 #include "tests/floorline_test_images.hpp"
 
@@ -17,7 +19,9 @@ cv::Mat bench_image(int width, int height, texgrid::formats::CameraConfig& cam) 
   return image;
 }
 
+// Args: width, height, OpenCV threads (0: sequential; -1: OpenCV's default pool).
 void BM_FloorlineSteps1to5(benchmark::State& state) {
+  cv::setNumThreads(static_cast<int>(state.range(2)));
   texgrid::formats::CameraConfig cam;
   const cv::Mat image = bench_image(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), cam);
   std::size_t readings = 0;
@@ -28,11 +32,17 @@ void BM_FloorlineSteps1to5(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());  // items/s = images per second
   state.counters["readings"] = static_cast<double>(readings);
+  state.SetLabel(state.range(2) == 0 ? "sequential" : "OpenCV threads");
+  cv::setNumThreads(-1);
 }
-BENCHMARK(BM_FloorlineSteps1to5)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FloorlineSteps1to5)
+    ->ArgsProduct({{320}, {240}, {0, -1}})
+    ->ArgsProduct({{640}, {480}, {0, -1}})
+    ->Unit(benchmark::kMillisecond);
 
-// One step at a time (inputs precomputed), to see where the time goes.
+// One step at a time (inputs precomputed, sequential), to see where the time goes.
 void BM_FloorlineStep(benchmark::State& state) {
+  cv::setNumThreads(0);
   texgrid::formats::CameraConfig cam;
   const cv::Mat image = bench_image(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), cam);
   const FloorlineConfig config;
@@ -61,6 +71,7 @@ void BM_FloorlineStep(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
   state.SetLabel("step " + std::to_string(step));
+  cv::setNumThreads(-1);
 }
 BENCHMARK(BM_FloorlineStep)
     ->ArgsProduct({{320}, {240}, {1, 2, 3, 4, 5}})

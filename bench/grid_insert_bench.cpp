@@ -47,8 +47,10 @@ double proc_status_mib(const char* field) {
   return 0.0;
 }
 
-/// Runs `body` (returns occupied voxel count) in a child process; its time and memory growth.
-Measured in_child(const std::function<double()>& body) {
+/// Runs `body` in a child process. The body calls `done()` once the scans are in: time and peak
+/// memory growth are taken there; what follows (counting occupied voxels) is not measured.
+using Done = std::function<void()>;
+Measured in_child(const std::function<double(const Done& done)>& body) {
   int fds[2];
   if (pipe(fds) != 0) std::abort();
   const pid_t pid = fork();
@@ -57,11 +59,11 @@ Measured in_child(const std::function<double()>& body) {
     std::ofstream("/proc/self/clear_refs") << "5";  // reset VmHWM to the current RSS
     const double rss_before = proc_status_mib("VmRSS:");
     const auto start = std::chrono::steady_clock::now();
-    const double voxels = body();
     Measured m;
-    m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    m.peak_mib = proc_status_mib("VmHWM:") - rss_before;
-    m.voxels = voxels;
+    m.voxels = body([&] {
+      m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      m.peak_mib = proc_status_mib("VmHWM:") - rss_before;
+    });
     if (write(fds[1], &m, sizeof(m)) != sizeof(m)) _exit(1);
     _exit(0);
   }
@@ -73,7 +75,7 @@ Measured in_child(const std::function<double()>& body) {
   return m;
 }
 
-double plain_octomap(const std::vector<Scan>& scans, double resolution, double max_range) {
+double plain_octomap(const std::vector<Scan>& scans, double resolution, double max_range, const Done& done) {
   octomap::ColorOcTree tree(resolution);
   for (const Scan& scan : scans) {
     octomap::Pointcloud pc;
@@ -93,6 +95,7 @@ double plain_octomap(const std::vector<Scan>& scans, double resolution, double m
     }
   }
   tree.updateInnerOccupancy();
+  done();
   double occupied = 0;
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (tree.isNodeOccupied(*it)) occupied += std::pow(8.0, tree.getTreeDepth() - it.getDepth());
@@ -101,12 +104,13 @@ double plain_octomap(const std::vector<Scan>& scans, double resolution, double m
 }
 
 double texgrid_backend(texgrid::pipeline::Backend backend, const std::vector<Scan>& scans, double resolution,
-                       double max_range) {
+                       double max_range, const Done& done) {
   texgrid::pipeline::GridConfig config;
   config.resolution = resolution;
   config.max_range = max_range;
   auto grid = texgrid::pipeline::make_textured_grid(backend, config);
   for (const Scan& scan : scans) (void)grid->insert_scan(scan.cloud, scan.T_world_sensor);
+  done();
   return static_cast<double>(grid->freeze().occupied().size());
 }
 
@@ -129,9 +133,13 @@ int main(int argc, char** argv) {
   }
   std::printf("grid insertion: %d scan(s) x %zu points, %.2f m voxels, %.1f m max range, %ld cores\n", scan_count,
               points, resolution, max_range, sysconf(_SC_NPROCESSORS_ONLN));
-  const Measured plain = in_child([&] { return plain_octomap(scans, resolution, max_range); });
-  const Measured oct = in_child([&] { return texgrid_backend(texgrid::pipeline::Backend::kOctomap, scans, resolution, max_range); });
-  const Measured vdb = in_child([&] { return texgrid_backend(texgrid::pipeline::Backend::kOpenVdb, scans, resolution, max_range); });
+  const Measured plain = in_child([&](const Done& done) { return plain_octomap(scans, resolution, max_range, done); });
+  const Measured oct = in_child([&](const Done& done) {
+    return texgrid_backend(texgrid::pipeline::Backend::kOctomap, scans, resolution, max_range, done);
+  });
+  const Measured vdb = in_child([&](const Done& done) {
+    return texgrid_backend(texgrid::pipeline::Backend::kOpenVdb, scans, resolution, max_range, done);
+  });
   std::printf("%-44s %10s %12s %10s %12s %8s\n", "contender", "seconds", "points/s", "peak MiB", "occupied", "speedup");
   const auto row = [&](const char* name, const Measured& m) {
     std::printf("%-44s %10.3f %12.0f %10.1f %12.0f %7.1fx\n", name, m.seconds, total / m.seconds, m.peak_mib, m.voxels,

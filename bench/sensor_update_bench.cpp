@@ -1,5 +1,6 @@
 // Time per sensor update (the weighting of every particle) for each laser model, 1,000 and 10,000
-// particles x 60 beams, on 2 threads. Goal (issue 7): likelihood field, 10,000 x 60, < 5 ms.
+// particles x 60 beams, on 1 and 2 threads. Goal (issue 7): likelihood field, 10,000 x 60, < 5 ms
+// on 2 cores. On a loaded machine read the 1-thread CPU time: the work, which 2 idle cores halve.
 // The peer figure is ROS amcl's default load (5,000 particles x 30 beams at most), printed as the
 // ratio of our 10,000 x 60 work to it; the map is the tests' synthetic building, or a real CARMEN
 // building when ../shared/data is present.
@@ -70,7 +71,7 @@ void BM_SensorUpdate(benchmark::State& state) {
   std::vector<double> out(n);
   const Observation z{0.0, &s.scan, nullptr, nullptr};
   for (auto _ : state) {
-    weigh_particles(model, z, poses, out, 2);
+    weigh_particles(model, z, poses, out, int(state.range(2)));
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["beams"] = double(std::min<std::size_t>(60, s.scan.ranges.size()));
@@ -79,9 +80,9 @@ void BM_SensorUpdate(benchmark::State& state) {
   state.counters["x_amcl_default_load"] = double(n) * 60.0 / (5000.0 * 30.0);
 }
 
-BENCHMARK_TEMPLATE(BM_SensorUpdate, LikelihoodFieldModel)->ArgsProduct({{1000, 10000}, {0, 1}})->Unit(benchmark::kMillisecond)->ArgNames({"n", "real"});
-BENCHMARK_TEMPLATE(BM_SensorUpdate, BeamModel)->ArgsProduct({{1000, 10000}, {0, 1}})->Unit(benchmark::kMillisecond)->ArgNames({"n", "real"});
-BENCHMARK_TEMPLATE(BM_SensorUpdate, PropagationModel)->ArgsProduct({{1000, 10000}, {0, 1}})->Unit(benchmark::kMillisecond)->ArgNames({"n", "real"});
+BENCHMARK_TEMPLATE(BM_SensorUpdate, LikelihoodFieldModel)->ArgsProduct({{1000, 10000}, {0, 1}, {1, 2}})->Unit(benchmark::kMillisecond)->ArgNames({"n", "real", "threads"});
+BENCHMARK_TEMPLATE(BM_SensorUpdate, BeamModel)->ArgsProduct({{1000, 10000}, {0, 1}, {1, 2}})->Unit(benchmark::kMillisecond)->ArgNames({"n", "real", "threads"});
+BENCHMARK_TEMPLATE(BM_SensorUpdate, PropagationModel)->ArgsProduct({{1000, 10000}, {0, 1}, {1, 2}})->Unit(benchmark::kMillisecond)->ArgNames({"n", "real", "threads"});
 
 }  // namespace
 }  // namespace texgrid::localize

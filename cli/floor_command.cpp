@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -54,7 +55,7 @@ int run_from_log(const FloorOptions& o) {
   std::size_t occupied = 0, free = 0;
   for (const auto c : grid->cells) occupied += c == formats::Cell::kOccupied, free += c == formats::Cell::kFree;
   spdlog::info("floor: {} x {} cells at {} m from {} scans: {} occupied, {} free -> {}", grid->width, grid->height,
-               grid->resolution, log->scans.size(), occupied, free, (fs::path(o.out_dir) / "floor.yaml").string());
+               grid->resolution, o.log_map.max_scans > 0 ? std::min(o.log_map.max_scans, log->scans.size()) : log->scans.size(), occupied, free, (fs::path(o.out_dir) / "floor.yaml").string());
   return 0;
 }
 

@@ -21,6 +21,7 @@
 #include "localize/core/localization_run.hpp"
 #include "localize/core/odometry_noise.hpp"
 #include "localize/core/plots.hpp"
+#include "localize/floorline/floorline_sensor_model.hpp"
 
 namespace texgrid::cli {
 namespace {
@@ -60,6 +61,7 @@ Result<formats::Grid2D> read_map(const fs::path& map) {
 }
 
 Result<std::unique_ptr<localize::SensorModel>> make_sensor(const LocalizeOptions& o, const formats::Grid2D& map) {
+  if (o.sensor == "floorline") return std::unique_ptr<localize::SensorModel>(new localize::FloorlineSensorModel(map));
   if (o.sensor != "laser") {
     return Error{ErrorCode::kUsage, fmt::format("localize: --sensor {} is not available in this build (laser is)", o.sensor)};
   }
@@ -163,6 +165,10 @@ int run_localize(LocalizeOptions o, const GlobalOptions& global) {
   auto log = formats::read_robot_log(o.log);
   if (!log) return report(log.error());
   if (log->scans.empty()) return report(BadInput(fmt::format("{}: the log has no laser scans", o.log)));
+  if (o.config.max_scans > 0 && log->scans.size() > o.config.max_scans) log->scans.resize(o.config.max_scans);
+  if (log->groundtruth.empty() && localize::ensure_increasing_timestamps(*log)) {
+    spdlog::warn("{}: scan timestamps repeat; restamped at 10 Hz to associate poses by time", o.log);
+  }
   auto sensor = make_sensor(o, *map);
   if (!sensor) return report(sensor.error());
   const bool degraded = prepare_log(*log, o, *noise);

@@ -48,6 +48,16 @@ Result<long long> header_number(std::istream& in, const std::string& source, con
   return v;
 }
 
+/// Bytes left in a seekable stream, or -1 when unknown.
+long long remaining_bytes(std::istream& in) {
+  const auto here = in.tellg();
+  if (here < 0) return -1;
+  in.seekg(0, std::ios::end);
+  const auto end = in.tellg();
+  in.seekg(here);
+  return end < 0 ? -1 : static_cast<long long>(end - here);
+}
+
 Status read_p5_body(std::istream& in, const std::string& source, long long maxval, std::vector<std::uint8_t>& pixels) {
   const std::size_t n = pixels.size();
   const std::size_t bytes_per = maxval > 255 ? 2 : 1;
@@ -95,7 +105,14 @@ Result<GrayImage> read_pgm(std::istream& in, const std::string& source) {
   if (*width < 1 || *height < 1 || *width * *height > kMaxPixels)
     return BadInput(fmt::format("{}: PGM size {} x {} is empty or too large", source, *width, *height));
   if (*maxval < 1 || *maxval > 65535) return BadInput(fmt::format("{}: PGM maxval {} not in 1..65535", source, *maxval));
-  // exactly one whitespace byte separates the header from a P5 body; next_header_token consumed it
+  // exactly one whitespace byte separates the header from a P5 body; next_header_token consumed it.
+  // Check the body can hold the announced pixels before allocating for them.
+  const long long n = *width * *height;
+  const long long needed = magic == "P5" ? n * (*maxval > 255 ? 2 : 1) : 2 * n - 1;
+  const long long left = remaining_bytes(in);
+  if (left >= 0 && left < needed)
+    return BadInput(fmt::format("{}: truncated PGM: {} x {} needs at least {} bytes of pixels from byte {}, the file has {}",
+                                source, *width, *height, needed, static_cast<long long>(in.tellg()), left));
   GrayImage image;
   image.width = static_cast<int>(*width);
   image.height = static_cast<int>(*height);

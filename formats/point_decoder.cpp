@@ -153,7 +153,7 @@ std::optional<std::uint64_t> bytes_left(std::istream& in) {
 
 std::size_t reserve_count(std::uint64_t declared, std::optional<std::uint64_t> body_bytes,
                           std::size_t min_bytes_per_point) {
-  constexpr std::uint64_t kUnknownSizeCap = 1u << 20;
+  constexpr std::uint64_t kUnknownSizeCap = 1u << 16;  // vectors grow geometrically past it
   const std::uint64_t fits = body_bytes ? *body_bytes / std::max<std::size_t>(min_bytes_per_point, 1) : kUnknownSizeCap;
   return static_cast<std::size_t>(std::min(declared, fits));
 }

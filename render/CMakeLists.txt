@@ -5,6 +5,8 @@ add_library(texgrid_render
   shading.cpp
   triangle_mesh.cpp
   triangle_scene.cpp
+  voxel_scene.cpp
+  voxel_render.cpp
 )
 add_library(texgrid::render ALIAS texgrid_render)
 target_include_directories(texgrid_render PUBLIC ${PROJECT_SOURCE_DIR})

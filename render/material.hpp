@@ -30,6 +30,8 @@ struct Material {
   float emission = 0.0f;     ///< self-lit fraction added to the shaded color (bright windows)
   bool no_return = false;    ///< lasers get no return from this surface (glass, absorbent)
   bool transparent = false;  ///< rays pass through it (glass): cameras and lasers see what is behind
+  bool stops_laser = false;  ///< with `transparent`: laser casts stop here (and get no return) while
+                             ///< cameras see through, e.g. glass doors onto a room no scan mapped
 };
 
 /// The texture's color at (u, v) [m]; deterministic, no state.

@@ -17,16 +17,22 @@ constexpr std::size_t kBlock = 256;  // rays per Embree stream call
 struct CastContext {
   RTCIntersectContext rtc;  // must stay the first member
   bool pass_transparent = true;
+  bool laser = false;
 };
+
+// Per-triangle see-through flags.
+constexpr std::uint8_t kOpaque = 0, kSeeThrough = 1, kSeeThroughStopsLaser = 2;
 
 /// Rejects hits on transparent triangles so that traversal continues behind them.
 void transparent_filter(const RTCFilterFunctionNArguments* args) {
   const auto* context = reinterpret_cast<const CastContext*>(args->context);
   if (!context->pass_transparent) return;
-  const auto* transparent = static_cast<const std::uint8_t*>(args->geometryUserPtr);
+  const auto* flags = static_cast<const std::uint8_t*>(args->geometryUserPtr);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
-    if (transparent[RTCHitN_primID(args->hit, args->N, i)] != 0) args->valid[i] = 0;
+    const std::uint8_t f = flags[RTCHitN_primID(args->hit, args->N, i)];
+    const bool passes = f == kSeeThrough || (f == kSeeThroughStopsLaser && !context->laser);
+    if (passes) args->valid[i] = 0;
   }
 }
 
@@ -62,7 +68,8 @@ Status TriangleScene::Impl::commit() {
   transparent.resize(mesh.triangles.size());
   bool any_transparent = false;
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-    transparent[i] = materials[mesh.material_ids[i]].transparent ? 1 : 0;
+    const Material& m = materials[mesh.material_ids[i]];
+    transparent[i] = !m.transparent ? kOpaque : (m.stops_laser ? kSeeThroughStopsLaser : kSeeThrough);
     any_transparent = any_transparent || transparent[i];
   }
   if (any_transparent) {
@@ -147,6 +154,7 @@ void TriangleScene::cast(std::span<const Ray> rays, std::span<Hit> hits, const C
     rtcInitIntersectContext(&context.rtc);
     context.rtc.flags = options.coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
     context.pass_transparent = options.pass_transparent;
+    context.laser = options.laser;
     rtcIntersect1M(impl.scene, &context.rtc, buffer.data(), static_cast<unsigned>(n), sizeof(RTCRayHit));
     for (std::size_t i = 0; i < n; ++i) impl.fill_hit(buffer[i], hits[begin + i]);
   });

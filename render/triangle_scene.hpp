@@ -38,6 +38,7 @@ struct Hit {
 struct CastOptions {
   bool pass_transparent = true;  ///< rays go through `transparent` materials (glass)
   bool coherent = false;         ///< hint: neighbouring rays are similar (camera images)
+  bool laser = false;            ///< a laser cast: transparent materials with `stops_laser` stop it
 };
 
 /// Move-only owner of an Embree device and scene. Thread-safe for concurrent `cast` calls.

@@ -29,6 +29,28 @@ void add_noise(cv::Mat& image, double sigma, std::uint64_t seed, std::uint64_t s
   });
 }
 
+/// One laser scan and one camera image at the true pose, logged with the odometry pose.
+void capture_frame(const render::TriangleScene& scene, const render::Lighting& lighting, const RobotConfig& config,
+                   std::uint64_t seed, double t, const Pose2& truth, const Pose2& odometry, RobotRun& run) {
+  const std::size_t frame = run.log.scans.size();
+  const double fov = config.laser.fov_deg * M_PI / 180.0;
+  formats::LaserScan scan;
+  scan.t = t;
+  scan.start_angle = -0.5 * fov;
+  scan.angular_resolution = fov / std::max(1, config.laser.beams - 1);
+  scan.max_range = config.laser.max_range_m;
+  scan.ranges = simulate_laser(scene, truth, config.laser, seed, kLaserStream + frame);
+  scan.robot_pose = odometry;
+  scan.laser_pose = formats::compose(odometry, {config.laser.x_m, 0.0, 0.0});
+  run.log.scans.push_back(std::move(scan));
+  const formats::Pose3 T_world_camera = formats::to_pose3(truth) * config.camera.T_base_camera();
+  cv::Mat image = render::render_image(scene, lighting, config.camera, T_world_camera);
+  add_noise(image, config.image_noise_sigma, seed, kImageStream + frame);
+  run.images.push_back(image);
+  run.log.images.push_back({t, fmt::format("images/frame_{:04d}.png", frame), odometry});
+  run.log.groundtruth.push_back({t, formats::to_pose3(truth)});
+}
+
 }  // namespace
 
 std::vector<Pose2> waypoint_path(const std::vector<Eigen::Vector2d>& waypoints, const RobotConfig& config) {
@@ -71,7 +93,7 @@ std::vector<float> simulate_laser(const render::TriangleScene& scene, const Pose
                Eigen::Vector3f(static_cast<float>(std::cos(bearing)), static_cast<float>(std::sin(bearing)), 0.0f),
                0.0f, static_cast<float>(laser.max_range_m)};
   }
-  const std::vector<render::Hit> hits = scene.cast(rays);
+  const std::vector<render::Hit> hits = scene.cast(rays, {.pass_transparent = true, .coherent = false, .laser = true});
   std::vector<float> ranges(hits.size(), static_cast<float>(laser.max_range_m));
   for (std::size_t i = 0; i < hits.size(); ++i) {
     if (!hits[i].valid() || scene.material(hits[i]).no_return) continue;
@@ -91,7 +113,6 @@ RobotRun simulate_robot(const render::TriangleScene& scene, const render::Lighti
   const std::vector<Pose2> truth = waypoint_path(waypoints, config);
   const std::vector<Pose2> odometry = simulate_odometry(truth, config.motion, rng);
   run.log.camera = config.camera;
-  const double fov = config.laser.fov_deg * M_PI / 180.0;
   double t = 0.0, since_distance = 0.0, since_turn = 0.0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
     if (i > 0) {
@@ -110,22 +131,7 @@ RobotRun simulate_robot(const render::TriangleScene& scene, const render::Lighti
                            since_turn >= config.frame_turn_deg * M_PI / 180.0 - 1e-9;
     if (!frame_due) continue;
     since_distance = since_turn = 0.0;
-    const std::size_t frame = run.log.scans.size();
-    formats::LaserScan scan;
-    scan.t = t;
-    scan.start_angle = -0.5 * fov;
-    scan.angular_resolution = fov / std::max(1, config.laser.beams - 1);
-    scan.max_range = config.laser.max_range_m;
-    scan.ranges = simulate_laser(scene, truth[i], config.laser, seed, kLaserStream + frame);
-    scan.robot_pose = odometry[i];
-    scan.laser_pose = formats::compose(odometry[i], {config.laser.x_m, 0.0, 0.0});
-    run.log.scans.push_back(std::move(scan));
-    const formats::Pose3 T_world_camera = formats::to_pose3(truth[i]) * config.camera.T_base_camera();
-    cv::Mat image = render::render_image(scene, lighting, config.camera, T_world_camera);
-    add_noise(image, config.image_noise_sigma, seed, kImageStream + frame);
-    run.images.push_back(image);
-    run.log.images.push_back({t, fmt::format("images/frame_{:04d}.png", frame), odometry[i]});
-    run.log.groundtruth.push_back({t, formats::to_pose3(truth[i])});
+    capture_frame(scene, lighting, config, seed, t, truth[i], odometry[i], run);
     if (progress) progress(double(i + 1) / truth.size());
     if (config.max_frames > 0 && static_cast<int>(run.log.scans.size()) >= config.max_frames) break;
   }

@@ -56,7 +56,7 @@ formats::ColorCloud simulate_scan(const render::TriangleScene& scene, const rend
     }
     // 2. Cast (glass is passed through, so a pane itself never returns).
     hits.resize(rays.size());
-    scene.cast(rays, hits);
+    scene.cast(rays, hits, {.pass_transparent = true, .coherent = false, .laser = true});
     // 3. Keep returns, add range noise drawn per ray index, shade.
     const std::uint64_t first = static_cast<std::uint64_t>(c0) * grid.rows;
     for (std::size_t i = 0; i < hits.size(); ++i) {

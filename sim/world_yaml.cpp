@@ -126,6 +126,9 @@ render::Material Parser::material(const std::string& name, const YAML::Node& n) 
   m.emission = static_cast<float>(number_or(n, "emission", field, 0.0));
   m.no_return = flag(n, "no_return", field);
   m.transparent = flag(n, "transparent", field);
+  m.stops_laser = flag(n, "stops_laser", field);
+  if (m.stops_laser && !(m.transparent && m.no_return))
+    fail(n, field + ".stops_laser", "needs transparent: true and no_return: true");
   return m;
 }
 

@@ -3,3 +3,9 @@ texgrid_test(floor_map_test floor_map_test.cpp
   LIBS texgrid::floor texgrid::grid texgrid::formats yaml-cpp opencv_core opencv_imgcodecs)
 texgrid_test(voxel_mesh_test voxel_mesh_test.cpp
   LIBS texgrid::mesh texgrid::grid texgrid::formats assimp::assimp)
+texgrid_test(floor_mesh_cli_test floor_mesh_cli_test.cpp
+  LIBS texgrid::grid texgrid::formats assimp::assimp)
+add_dependencies(floor_mesh_cli_test texgrid)
+texgrid_test(floor_mesh_lab_test floor_mesh_lab_test.cpp
+  LIBS texgrid::formats assimp::assimp Eigen3::Eigen)
+add_dependencies(floor_mesh_lab_test texgrid)

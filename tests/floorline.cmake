@@ -4,3 +4,4 @@ texgrid_test(floorline_test floorline_test.cpp LIBS texgrid::floorline opencv_im
 texgrid_test(floorline_cli_test floorline_cli_test.cpp LIBS texgrid::formats opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
 add_dependencies(floorline_cli_test texgrid)
 texgrid_test(floorline_sensor_model_test floorline_sensor_model_test.cpp LIBS texgrid::floorline)
+texgrid_test(floorline_sim_test floorline_sim_test.cpp LIBS texgrid::floorline texgrid::sim)

@@ -31,6 +31,12 @@ formats::CameraConfig camera() {
   return cam;
 }
 
+FloorlineModelConfig model_config() {
+  FloorlineModelConfig config;
+  config.camera = camera();
+  return config;
+}
+
 TEST(FloorlineSensorModel, TruePoseScoresBest) {
   const auto grid = room();
   int calls = 0;
@@ -38,7 +44,7 @@ TEST(FloorlineSensorModel, TruePoseScoresBest) {
     ++calls;
     return test::render_wall_image(camera(), kWallAhead);
   };
-  const FloorlineSensorModel model(grid, camera(), {}, fake_images);
+  const FloorlineSensorModel model(grid, model_config(), fake_images);
   formats::CameraFrame frame;
   frame.t = 1.0;
   const Observation z{1.0, nullptr, &frame, nullptr};
@@ -53,9 +59,30 @@ TEST(FloorlineSensorModel, TruePoseScoresBest) {
   EXPECT_GT(model.terms(z), 20.0);
 }
 
+TEST(FloorlineSensorModel, FindsTheLogImageNearestTheScan) {
+  const auto grid = room();
+  std::vector<double> asked;
+  auto fake_images = [&](const formats::CameraFrame& frame, const formats::RobotLog*) {
+    asked.push_back(frame.t);
+    return test::render_wall_image(camera(), kWallAhead);
+  };
+  formats::RobotLog log;
+  log.camera = camera();  // the model's config names none: the log's is used
+  log.images = {{1.0, "a.png", {}}, {2.0, "b.png", {}}, {3.0, "c.png", {}}};
+  const FloorlineSensorModel model(grid, {}, fake_images);
+  EXPECT_EQ(model.frame_for(Observation{2.1, nullptr, nullptr, &log}), &log.images[1]);
+  EXPECT_EQ(model.frame_for(Observation{2.5, nullptr, nullptr, &log}), nullptr);  // 0.5 s from any frame
+  EXPECT_FALSE(model.accepts(Observation{2.5, nullptr, nullptr, &log}));
+  const std::vector<formats::Pose2> poses = {kTruth, {7.5, 3.0, 0.0}};
+  std::vector<double> out(2);
+  model.log_likelihood(Observation{2.9, nullptr, nullptr, &log}, poses, out);
+  EXPECT_EQ(asked, std::vector<double>{3.0});
+  EXPECT_GT(out[0], out[1] + 1.0);
+}
+
 TEST(FloorlineSensorModel, FarReadingsGetWiderSigma) {
   const auto grid = room();
-  const FloorlineSensorModel model(grid, camera());
+  const FloorlineSensorModel model(grid, model_config());
   FloorlineReading near, far;
   near.range_m = 1.0;
   near.sigma_range_m = 0.01;
@@ -77,7 +104,7 @@ TEST(FloorlineSensorModel, FarReadingsGetWiderSigma) {
 TEST(FloorlineSensorModel, UnreadableOrBoundaryFreeImagesScoreFlat) {
   const auto grid = room();
   auto no_image = [](const formats::CameraFrame&, const formats::RobotLog*) { return cv::Mat(); };
-  const FloorlineSensorModel model(grid, camera(), {}, no_image);
+  const FloorlineSensorModel model(grid, model_config(), no_image);
   formats::CameraFrame frame;
   const Observation z{0.0, nullptr, &frame, nullptr};
   const std::vector<formats::Pose2> poses = {kTruth, {2.0, 2.0, 1.0}};
@@ -90,10 +117,10 @@ TEST(FloorlineSensorModel, UnreadableOrBoundaryFreeImagesScoreFlat) {
 
 TEST(FloorlineSensorModel, SelectSubsamplesAndDropsVagueBeams) {
   const auto grid = room();
-  FloorlineModelConfig config;
+  FloorlineModelConfig config = model_config();
   config.beams = 10;
   config.sigma_max_m = 0.5;
-  const FloorlineSensorModel model(grid, camera(), config);
+  const FloorlineSensorModel model(grid, config);
   std::vector<FloorlineReading> scan(40);
   for (std::size_t i = 0; i < scan.size(); ++i) {
     scan[i].range_m = 1.0;

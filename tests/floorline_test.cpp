@@ -57,6 +57,19 @@ TEST(FloorlineSteps, CannyFindsTheStepRow) {
   EXPECT_EQ(count(detect_edges(img, strict)), 0);
 }
 
+TEST(FloorlineSteps, SmoothingBeforeCannySuppressesPixelNoise) {
+  cv::Mat img(60, 80, CV_8U);
+  cv::RNG rng(1);
+  rng.fill(img, cv::RNG::NORMAL, 50, 6);  // a textured floor in the subtracted image
+  img.rowRange(0, 20).setTo(0);
+  FloorlineConfig raw;
+  raw.canny_blur_sigma_px = 0.0;
+  const FloorlineConfig smoothed;  // default: sigma 1.4
+  EXPECT_GT(count(detect_edges(img, raw).rowRange(25, 60)), 50);
+  EXPECT_LT(count(detect_edges(img, smoothed).rowRange(25, 60)), 5);
+  EXPECT_GE(count(detect_edges(img, smoothed).rowRange(18, 22)), 75);  // the boundary survives
+}
+
 TEST(FloorlineSteps, SmallGroupsAreRemoved) {
   cv::Mat img(30, 30, CV_8U, cv::Scalar(0));
   img(cv::Rect(2, 2, 3, 3)).setTo(255);    // 9 px: removed

@@ -28,14 +28,11 @@ Grid2D sample_grid() {
   return g;
 }
 
-const char* kMapYaml = "image: {}\nresolution: 0.1\norigin: [-2.0, 3.0, 0.0]\nnegate: {}\noccupied_thresh: 0.65\nfree_thresh: 0.196\n{}";
-
+/// A map_server YAML naming `image`, resolution 0.1, origin (-2, 3), default thresholds, plus `extra` lines.
 std::string map_yaml(const std::string& image, int negate = 0, const std::string& extra = "") {
-  std::string s = kMapYaml;
-  s.replace(s.find("{}"), 2, image);
-  s.replace(s.find("{}"), 2, std::to_string(negate));
-  s.replace(s.find("{}"), 2, extra);
-  return s;
+  std::string s = "image: ";
+  s.append(image).append("\nresolution: 0.1\norigin: [-2.0, 3.0, 0.0]\nnegate: ").append(std::to_string(negate));
+  return s.append("\noccupied_thresh: 0.65\nfree_thresh: 0.196\n").append(extra);
 }
 
 TEST(Grid2D, RoundTripTrinary) {
@@ -203,7 +200,9 @@ const std::string kPgm = std::string("P5\n2 1\n255\n") + '\xfe' + '\x00';
 INSTANTIATE_TEST_SUITE_P(
     Inputs, Grid2DBad,
     ::testing::Values(BadCase{map_yaml("m.pgm"), "", "m.pgm: cannot open"},
-                      BadCase{map_yaml("m.pgm"), "P5\n2 2\n255\n\x01\x02", "truncated PGM: expected 4 bytes"},
+                      BadCase{map_yaml("m.pgm"), "P5\n2 2\n255\n\x01\x02", "truncated PGM: 2 x 2 needs at least 4 bytes"},
+                      BadCase{map_yaml("m.pgm"), "P5\n30000 30000\n65535\n\x01\x02", "needs at least 1800000000 bytes"},
+                      BadCase{map_yaml("m.pgm"), "P2\n3 1\n255\n1    2", "truncated PGM: expected 3 samples, found 2"},
                       BadCase{map_yaml("m.pgm"), "P6\n2 1\n255\n", "not a PGM (magic 'P6'"},
                       BadCase{map_yaml("m.pgm"), "P5\n1000000 1000000\n255\n", "too large"},
                       BadCase{map_yaml("m.pgm"), "P5\n2 x\n255\n", "byte 5: PGM height 'x'"},

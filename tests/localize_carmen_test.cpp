@@ -31,6 +31,7 @@ TEST_P(CarmenBuilding, TracksWithDegradedOdometry) {
   auto log = std::move(read.value());
   log.scans.resize(std::min(log.scans.size(), GetParam().scans));
   ASSERT_GT(log.scans.size(), 50u);
+  ensure_increasing_timestamps(log);  // CSAIL's repeat
   // The corrected poses are the reference; the map is built from them.
   formats::Trajectory reference;
   for (const auto& s : log.scans) reference.push_back({s.t, formats::to_pose3(s.robot_pose)});

@@ -193,6 +193,26 @@ TEST(PlyBadInput, MissingCoordinatesAndEndHeader) {
   expect_error_mentions(error_of("ply\nformat ascii 1.0\nelement vertex -1\n"), {"line 3", "'-1'"});
 }
 
+/// A stream that cannot seek (a pipe): the reader cannot know the body size up front.
+class PipeBuf : public std::stringbuf {
+ public:
+  explicit PipeBuf(const std::string& s) : std::stringbuf(s) {}
+
+ protected:
+  pos_type seekoff(off_type, std::ios_base::seekdir, std::ios_base::openmode) override { return pos_type(-1); }
+  pos_type seekpos(pos_type, std::ios_base::openmode) override { return pos_type(-1); }
+};
+
+TEST(PlyBadInput, TrillionPointsFromAPipeReadUntilTheBodyEnds) {
+  PipeBuf buf("ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\n"
+              "property float y\nproperty float z\nend_header\n" + bytes_of(1.f) + bytes_of(2.f) + bytes_of(3.f) +
+              bytes_of(4.f));
+  std::istream in(&buf);
+  auto r = read_ply(in, "pipe");
+  ASSERT_FALSE(r.ok());
+  expect_error_mentions(r.error().message, {"pipe", "truncated body", "record 1 of 1000000000000", "'y'"});
+}
+
 TEST(PlyBadInput, EveryTruncationOfABinaryFileIsAnError) {
   const std::string full = to_ply(small_cloud(true, true, true), PlyEncoding::kBinaryLittleEndian);
   for (std::size_t n = 0; n < full.size(); ++n) EXPECT_FALSE(from_string(full.substr(0, n)).ok()) << n << " bytes";

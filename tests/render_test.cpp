@@ -79,6 +79,18 @@ TEST(TriangleScene, GlassIsSeeThroughUnlessAsked) {
   EXPECT_EQ(stopped.material, 1u);
 }
 
+TEST(TriangleScene, GlassThatStopsLasersIsStillSeeThroughForCameras) {
+  Room room(true);
+  room.materials[1].stops_laser = true;
+  auto scene = TriangleScene::build(room.mesh, room.materials);
+  ASSERT_TRUE(scene.ok());
+  const std::vector<Ray> rays = {{Vector3f(0, 0, 1.5f), Vector3f::UnitX()}};
+  EXPECT_NEAR(scene->cast(rays, {.coherent = true})[0].distance, 3.0f, 1e-4f) << "camera";
+  const Hit laser = scene->cast(rays, {.laser = true})[0];
+  EXPECT_NEAR(laser.distance, 0.99f, 1e-4f);
+  EXPECT_EQ(laser.material, 1u);
+}
+
 TEST(TriangleScene, MissesAndTFarLimit) {
   Room room(false);
   auto scene = TriangleScene::build(room.mesh, room.materials);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "render/camera.hpp"
 #include "sim/obstacles.hpp"
 #include "sim/robot_sim.hpp"
 #include "sim/scanner_sim.hpp"
@@ -141,6 +142,30 @@ TEST(ScannerSim, SameSeedSameCloudOtherSeedOtherNoise) {
   EXPECT_EQ(a.points, b.points);
   ASSERT_EQ(a.size(), c.size());
   EXPECT_NE(a.points, c.points);
+}
+
+TEST(ScannerSim, HallwayClassroomStaysUnmappedButCamerasSeeIntoIt) {
+  auto world = load_world(std::filesystem::path(TEXGRID_SAMPLE_DATA) / "worlds" / "hallway.yaml");
+  ASSERT_TRUE(world.ok()) << world.error().message;
+  const auto scene = scene_of(*world);
+  auto inside = [](const Eigen::Vector3f& p) { return p.x() > 2.9f && p.x() < 14.6f && p.y() > 2.9f && p.y() < 19.6f; };
+  ScannerConfig config;
+  config.angular_step_deg = 1.0;
+  std::size_t points = 0;
+  for (int s : {8, 9}) {  // the stations in front of the two glass doors
+    formats::Pose3 T = formats::Pose3::Identity();
+    T.translation() = Eigen::Vector3d(world->stations[s].position.x(), world->stations[s].position.y(), 1.5);
+    const auto cloud = simulate_scan(scene, world->lighting, T, config, 1, s);
+    points += cloud.size();
+    for (const auto& p : cloud.points) ASSERT_FALSE(inside(p + T.translation().cast<float>())) << p.transpose();
+  }
+  EXPECT_GT(points, 20000u);
+  // The camera in front of the southern glass door, facing it, sees the classroom.
+  formats::CameraConfig cam;
+  const auto rays = render::camera_rays(cam, formats::to_pose3({1.4, 7.9, 0.0}) * cam.T_base_camera());
+  std::size_t seen_inside = 0;
+  for (const auto& h : scene.cast(rays, {.coherent = true})) seen_inside += h.valid() && inside(h.position);
+  EXPECT_GT(seen_inside, rays.size() / 4);
 }
 
 TEST(RobotSim, LabLoopNeverComesCloserThanTheRobotRadiusToAnObstacle) {

@@ -23,6 +23,10 @@ BeamSet select_beams(const formats::LaserScan& scan, const LaserModelConfig& con
     beams.cos_b.push_back(std::cos(b));
     beams.sin_b.push_back(std::sin(b));
     beams.no_return.push_back(!(r > 0.0) || !std::isfinite(r) || r >= beams.max_range);
+    if (!beams.no_return.back()) {
+      beams.end_x.push_back(beams.origin_x + r * beams.cos_b.back());
+      beams.end_y.push_back(beams.origin_y + r * beams.sin_b.back());
+    }
   }
   return beams;
 }

@@ -33,6 +33,7 @@ struct BeamSet {
   std::vector<double> range;              ///< [m]
   std::vector<double> cos_b, sin_b;       ///< beam direction in the robot frame
   std::vector<bool> no_return;            ///< reading >= max range, or invalid
+  std::vector<double> end_x, end_y;       ///< end points of the returning beams, robot frame [m]
   double max_range = 0.0;                 ///< [m] in effect
   std::size_t size() const { return range.size(); }
 };

@@ -35,20 +35,18 @@ double LikelihoodFieldModel::score(const BeamSet& beams, const formats::Pose2& p
   const auto& g = *grid_;
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   const double inv_res = 1.0 / g.resolution;
-  const double log_no_return = std::log(config_.z_max);  // same for every pose: kept for the averages
-  double sum = 0.0;
-  for (std::size_t k = 0; k < beams.size(); ++k) {
-    if (beams.no_return[k]) {
-      sum += log_no_return;
-      continue;
-    }
-    // End point: robot frame, then world frame.
-    const double ex = beams.origin_x + beams.range[k] * beams.cos_b[k];
-    const double ey = beams.origin_y + beams.range[k] * beams.sin_b[k];
-    const double wx = pose.x + c * ex - s * ey, wy = pose.y + s * ex + c * ey;
-    const int ix = int(std::floor((wx - g.origin.x()) * inv_res));
-    const int iy = int(std::floor((wy - g.origin.y()) * inv_res));
-    sum += g.in_bounds(ix, iy) ? log_p_[std::size_t(iy) * g.width + ix] : log_p_outside_;
+  // End points in cell units relative to the map origin: robot frame -> world -> grid.
+  const double ox = (pose.x - g.origin.x()) * inv_res, oy = (pose.y - g.origin.y()) * inv_res;
+  const double cr = c * inv_res, sr = s * inv_res;
+  const std::size_t hits = beams.end_x.size();
+  // No-return beams score the same for every pose; kept so the recovery averages see every beam.
+  double sum = double(beams.size() - hits) * std::log(config_.z_max);
+  for (std::size_t k = 0; k < hits; ++k) {
+    const double gx = ox + cr * beams.end_x[k] - sr * beams.end_y[k];
+    const double gy = oy + sr * beams.end_x[k] + cr * beams.end_y[k];
+    // Truncation equals floor for gx, gy >= 0; the negative side is out of the map anyway.
+    const bool inside = gx >= 0.0 && gy >= 0.0 && gx < double(g.width) && gy < double(g.height);
+    sum += inside ? log_p_[std::size_t(int(gy)) * std::size_t(g.width) + std::size_t(int(gx))] : log_p_outside_;
   }
   return sum;
 }

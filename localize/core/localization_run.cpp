@@ -19,6 +19,15 @@ std::optional<formats::Pose2> pose_at(const formats::Trajectory& trajectory, dou
   return formats::to_pose2(best->pose);
 }
 
+bool ensure_increasing_timestamps(formats::RobotLog& log, double dt) {
+  bool increasing = true;
+  for (std::size_t i = 1; i < log.scans.size() && increasing; ++i) increasing = log.scans[i].t > log.scans[i - 1].t;
+  if (increasing) return false;
+  const double t0 = log.scans.empty() ? 0.0 : log.scans.front().t;
+  for (std::size_t i = 0; i < log.scans.size(); ++i) log.scans[i].t = t0 + dt * double(i);
+  return true;
+}
+
 namespace {
 
 formats::StampedPose stamped(double t, const formats::Pose2& p) { return {t, formats::to_pose3(p)}; }

@@ -58,6 +58,11 @@ struct LocalizationResult {
 /// Nearest pose of a time-sorted trajectory within max_dt of t.
 std::optional<formats::Pose2> pose_at(const formats::Trajectory& trajectory, double t, double max_dt);
 
+/// Logs whose scan timestamps do not increase (CSAIL's corrected log prints them with 6 significant
+/// digits, so hundreds of scans share one) cannot be associated by time: restamps the scans
+/// t0 + i * dt. Returns whether it did.
+bool ensure_increasing_timestamps(formats::RobotLog& log, double dt = 0.1);
+
 /// Runs the filter over log.scans (odometry = scan.robot_pose). `initial` is the start pose in
 /// the map frame for tracking (ignored with config.global). Throws std::invalid_argument on a
 /// log without scans (callers check).

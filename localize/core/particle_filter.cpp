@@ -60,8 +60,10 @@ UpdateStats ParticleFilter::update(const formats::Pose2& delta, const MotionMode
   for (auto& p : poses_) p = motion.sample(p, delta, rng_);
   // 1b) Weight by P(y_t | p_x, M), in log space, in parallel.
   std::vector<double> log_lik(poses_.size());
-  weigh(sensor, z, log_lik);
-  update_recovery(log_lik, sensor.terms(z));
+  const auto batch = sensor.weigh_all(z, poses_, log_lik);
+  if (!batch) weigh(sensor, z, log_lik);
+  const bool delayed = batch && batch->skip_resampling;
+  if (!delayed) update_recovery(log_lik, sensor.terms(z));
   for (std::size_t i = 0; i < poses_.size(); ++i) log_w_[i] += log_lik[i];
   const double total = log_sum_exp(log_w_);
   if (!std::isfinite(total)) {
@@ -74,9 +76,11 @@ UpdateStats ParticleFilter::update(const formats::Pose2& delta, const MotionMode
   double sum_sq = 0.0;
   for (double w : log_w_) sum_sq += std::exp(2.0 * w);
   stats.n_eff = 1.0 / sum_sq;
+  stats.resampling_delayed = delayed;
+  stats.zero_weight = batch ? batch->zero_weight : 0;
   record_step();
   // 2) Resample n new particles (low variance, KLD-adaptive n, recovery injection).
-  if (stats.n_eff < config_.resample_neff_fraction * double(poses_.size())) {
+  if (!delayed && stats.n_eff < config_.resample_neff_fraction * double(poses_.size())) {
     const auto r = resample();
     stats.resampled = true;
     stats.injected = r.injected;
@@ -89,7 +93,7 @@ UpdateStats ParticleFilter::update(const formats::Pose2& delta, const MotionMode
 void weigh_particles(const SensorModel& sensor, const Observation& z, std::span<const formats::Pose2> poses,
                      std::span<double> out, int threads) {
   const auto body = [&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, poses.size(), 128), [&](const auto& r) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, poses.size(), 256), [&](const auto& r) {
       sensor.log_likelihood(z, poses.subspan(r.begin(), r.size()), out.subspan(r.begin(), r.size()));
     });
   };
@@ -134,7 +138,7 @@ ParticleFilter::ResampleResult ParticleFilter::resample() {
   const std::size_t count = kld.enabled ? std::max(kld.max_particles, std::size_t(1)) : poses_.size();
   // Low-variance draws of the largest allowed set, taken in random order until the KLD bound
   // is met: any prefix is itself a fair sample.
-  auto draws = low_variance_resample(weights(), count, rng_);
+  auto draws = low_variance_resample(weights(), count, rng_);  // poses_ == the recorded set here
   std::shuffle(draws.begin(), draws.end(), rng_);
   KldHistogram histogram(kld);
   std::vector<formats::Pose2> poses;
@@ -174,8 +178,9 @@ void ParticleFilter::record_step() {
 }
 
 std::vector<double> ParticleFilter::weights() const {
-  std::vector<double> w(log_w_.size());
-  for (std::size_t i = 0; i < w.size(); ++i) w[i] = std::exp(log_w_[i]);
+  const auto& log_w = history_.back().log_w;
+  std::vector<double> w(log_w.size());
+  for (std::size_t i = 0; i < w.size(); ++i) w[i] = std::exp(log_w[i]);
   const double s = std::accumulate(w.begin(), w.end(), 0.0);
   for (auto& x : w) x /= s;
   return w;
@@ -183,6 +188,7 @@ std::vector<double> ParticleFilter::weights() const {
 
 formats::Pose2 ParticleFilter::mean() const {
   const auto w = weights();
+  const auto& poses_ = poses();
   double x = 0.0, y = 0.0, c = 0.0, s = 0.0;
   for (std::size_t i = 0; i < w.size(); ++i) {
     x += w[i] * poses_[i].x, y += w[i] * poses_[i].y;
@@ -193,6 +199,7 @@ formats::Pose2 ParticleFilter::mean() const {
 
 double ParticleFilter::weight_within(const formats::Pose2& center, double radius) const {
   const auto w = weights();
+  const auto& poses_ = poses();
   double inside = 0.0;
   for (std::size_t i = 0; i < w.size(); ++i) {
     if (std::hypot(poses_[i].x - center.x, poses_[i].y - center.y) <= radius) inside += w[i];

@@ -40,6 +40,8 @@ struct UpdateStats {
   bool resampled = false;
   std::size_t injected = 0;            ///< random particles added by recovery
   double inject_probability = 0.0;
+  bool resampling_delayed = false;     ///< the sensor model asked to skip resampling (BatchWeighing)
+  std::size_t zero_weight = 0;         ///< particles the sensor model gave probability zero
 };
 
 class ParticleFilter {
@@ -56,8 +58,9 @@ class ParticleFilter {
   UpdateStats update(const formats::Pose2& delta, const MotionModel& motion, const SensorModel& sensor,
                      const Observation& z);
 
-  const std::vector<formats::Pose2>& poses() const { return poses_; }
-  /// Normalized weights (sum 1).
+  // The set as weighted at the last step, before its resampling (what the estimate is made of).
+  const std::vector<formats::Pose2>& poses() const { return history_.back().poses; }
+  /// Normalized weights (sum 1) of poses().
   std::vector<double> weights() const;
   formats::Pose2 mean() const;
   /// Fraction of the weight within `radius` of `center` (convergence measure).

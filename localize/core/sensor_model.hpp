@@ -2,6 +2,8 @@
 // Sensor models p(y_t | x_t, M): the log-likelihood of one observation for a batch of poses.
 // Laser models live here; camera and floorline models (localize/camera, localize/floorline)
 // implement the same interface.
+#include <cstddef>
+#include <optional>
 #include <span>
 
 #include "formats/pose.hpp"
@@ -17,6 +19,12 @@ struct Observation {
   const formats::RobotLog* log = nullptr;        ///< the run (camera.yaml, log directory), if any
 };
 
+/// What a model that weighs the whole particle set at once decided (SensorModel::weigh_all).
+struct BatchWeighing {
+  bool skip_resampling = false;  ///< delayed resampling: equal weights, no resampling this step
+  std::size_t zero_weight = 0;   ///< particles given probability zero
+};
+
 class SensorModel {
  public:
   virtual ~SensorModel() = default;
@@ -29,6 +37,13 @@ class SensorModel {
   /// Number of independent terms in z (beams, pixels); the augmented-MCL averages are taken per
   /// term so that they do not swing with the observation size.
   virtual double terms(const Observation& /*z*/) const { return 1.0; }
+  /// Weighs all particles at once (out as in log_likelihood). Models whose decision depends on the
+  /// whole set (the camera model's delayed resampling) override this; the default returns nullopt
+  /// and the filter calls log_likelihood in parallel chunks instead.
+  virtual std::optional<BatchWeighing> weigh_all(const Observation& /*z*/, std::span<const formats::Pose2> /*poses*/,
+                                                 std::span<double> /*out*/) const {
+    return std::nullopt;
+  }
 };
 
 }  // namespace texgrid::localize

@@ -21,8 +21,12 @@ void split_hsv(const cv::Mat& bgr, bool full_range_hue, FloorlineImages& out) {
 }
 
 cv::Mat detect_edges(const cv::Mat& subtracted, const FloorlineConfig& config) {
-  cv::Mat edges;
-  cv::Canny(subtracted, edges, config.canny_low, config.canny_high, config.canny_aperture, /*L2gradient=*/true);
+  cv::Mat smoothed = subtracted, edges;
+  if (config.canny_blur_sigma_px > 0.0) {
+    cv::GaussianBlur(subtracted, smoothed, cv::Size(0, 0), config.canny_blur_sigma_px, config.canny_blur_sigma_px,
+                     cv::BORDER_REPLICATE);
+  }
+  cv::Canny(smoothed, edges, config.canny_low, config.canny_high, config.canny_aperture, /*L2gradient=*/true);
   return edges;
 }
 

@@ -14,6 +14,8 @@ namespace texgrid::localize {
 
 struct FloorlineConfig {
   bool full_range_hue = true;     ///< hue scaled to 0..255 like saturation (else OpenCV's 0..179)
+  double canny_blur_sigma_px = 1.4; ///< Gaussian smoothing before Canny (Canny's own first step, as
+                                    ///< MATLAB's edge(); OpenCV's Canny has none); 0: none [px]
   double canny_low = 20.0;        ///< Canny hysteresis low threshold [gradient units]
   double canny_high = 60.0;       ///< Canny hysteresis high threshold [gradient units]
   int canny_aperture = 3;         ///< Sobel aperture of Canny (3, 5 or 7)
@@ -66,7 +68,7 @@ struct FloorlineResult {
 // --- the steps, in order ---
 /// Step 1: BGR (OpenCV's imread order) 8-bit -> H, S, V and H - S (saturating).
 void split_hsv(const cv::Mat& bgr, bool full_range_hue, FloorlineImages& out);
-/// Step 2: Canny edges on the subtracted image.
+/// Step 2: Canny edges on the subtracted image (after Gaussian smoothing, when configured).
 cv::Mat detect_edges(const cv::Mat& subtracted, const FloorlineConfig& config);
 /// Step 3a: removes 8-connected groups of nonzero pixels with fewer than `min_size` pixels.
 cv::Mat remove_small_components(const cv::Mat& binary, int min_size);

@@ -104,6 +104,7 @@ LaserAgreement compare_with_laser(const std::vector<FloorlineReading>& scan,
   a.compared = static_cast<int>(abs_err.size());
   a.median_abs_error_m = median(abs_err);
   a.median_abs_relative_error = median(rel_err);
+  a.relative_errors = std::move(rel_err);
   return a;
 }
 

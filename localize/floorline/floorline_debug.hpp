@@ -31,6 +31,7 @@ struct LaserAgreement {
   int compared = 0;                     ///< readings with a laser return at the same bearing
   double median_abs_error_m = 0.0;
   double median_abs_relative_error = 0.0;  ///< |r_floorline - r_laser| / r_laser
+  std::vector<double> relative_errors;     ///< every pair's |r_floorline - r_laser| / r_laser
 };
 
 /// Pairs each floorline reading within `max_range_m` with the laser point nearest in bearing (seen

@@ -18,25 +18,40 @@ ImageSource image_file_source() {
   };
 }
 
-FloorlineSensorModel::FloorlineSensorModel(const formats::Grid2D& grid, formats::CameraConfig camera,
-                                           FloorlineModelConfig config, ImageSource images)
-    : grid_(&grid), camera_(camera), config_(config), images_(std::move(images)),
-      distance_(distance_to_occupied(grid, config.max_distance_m)) {}
+FloorlineSensorModel::FloorlineSensorModel(const formats::Grid2D& grid, FloorlineModelConfig config,
+                                           ImageSource images)
+    : grid_(&grid), config_(std::move(config)), images_(std::move(images)),
+      distance_(distance_to_occupied(grid, config_.max_distance_m)) {}
 
-bool FloorlineSensorModel::accepts(const Observation& z) const { return z.camera != nullptr; }
+const formats::CameraFrame* FloorlineSensorModel::frame_for(const Observation& z) const {
+  if (z.camera != nullptr) return z.camera;
+  if (z.log == nullptr) return nullptr;
+  const formats::CameraFrame* best = nullptr;
+  double best_dt = config_.max_image_dt_s;
+  for (const auto& frame : z.log->images) {
+    const double dt = std::abs(frame.t - z.t);
+    if (dt <= best_dt) best = &frame, best_dt = dt;
+  }
+  return best;
+}
+
+bool FloorlineSensorModel::accepts(const Observation& z) const { return frame_for(z) != nullptr; }
 
 double FloorlineSensorModel::terms(const Observation& z) const {
   return std::max<double>(1.0, static_cast<double>(select(scan_for(z)).size()));
 }
 
 std::vector<FloorlineReading> FloorlineSensorModel::scan_for(const Observation& z) const {
-  if (z.camera == nullptr) return {};
+  const formats::CameraFrame* frame = frame_for(z);
+  if (frame == nullptr) return {};
   std::lock_guard<std::mutex> lock(cache_mutex_);
-  if (cache_ && cache_->frame == z.camera && cache_->t == z.camera->t) return cache_->scan;
-  const cv::Mat image = images_(*z.camera, z.log);
+  if (cache_ && cache_->frame == frame && cache_->t == frame->t) return cache_->scan;
+  const cv::Mat image = images_(*frame, z.log);
+  const formats::CameraConfig camera =
+      config_.camera.value_or(z.log != nullptr && z.log->camera ? *z.log->camera : formats::CameraConfig{});
   std::vector<FloorlineReading> scan;
-  if (!image.empty() && image.type() == CV_8UC3) scan = extract_floorline(image, camera_, config_.extraction).scan;
-  cache_ = Cached{z.camera, z.camera->t, scan};
+  if (!image.empty() && image.type() == CV_8UC3) scan = extract_floorline(image, camera, config_.extraction).scan;
+  cache_ = Cached{frame, frame->t, scan};
   return scan;
 }
 

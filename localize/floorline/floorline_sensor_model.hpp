@@ -17,6 +17,8 @@ namespace texgrid::localize {
 
 struct FloorlineModelConfig {
   FloorlineConfig extraction;       ///< image -> scan
+  std::optional<formats::CameraConfig> camera;  ///< default: the log's camera.yaml, else built-in defaults
+  double max_image_dt_s = 0.25;     ///< [s] an observation without an image uses the log's nearest frame within this
   std::size_t beams = 60;           ///< readings used per image, evenly spread; 0: all
   double sigma_floor_m = 0.05;      ///< [m] added in quadrature to every beam's sigma (map cells)
   double sigma_max_m = 1.0;         ///< [m] beams whose sigma exceeds this are not used
@@ -34,14 +36,16 @@ ImageSource image_file_source();
 /// The model keeps a pointer to the grid: it must outlive the model.
 class FloorlineSensorModel final : public SensorModel {
  public:
-  FloorlineSensorModel(const formats::Grid2D& grid, formats::CameraConfig camera, FloorlineModelConfig config = {},
-                       ImageSource images = image_file_source());
+  explicit FloorlineSensorModel(const formats::Grid2D& grid, FloorlineModelConfig config = {},
+                                ImageSource images = image_file_source());
 
   void log_likelihood(const Observation& z, std::span<const formats::Pose2> poses,
                       std::span<double> out) const override;
   bool accepts(const Observation& z) const override;
   double terms(const Observation& z) const override;
 
+  /// The camera frame of z: z.camera, else the frame of z.log nearest to z.t within max_image_dt_s.
+  const formats::CameraFrame* frame_for(const Observation& z) const;
   /// The scan of one observation's image (extracted once per observation, cached: concurrent
   /// calls for the same frame share one extraction under a lock).
   std::vector<FloorlineReading> scan_for(const Observation& z) const;
@@ -55,7 +59,6 @@ class FloorlineSensorModel final : public SensorModel {
 
  private:
   const formats::Grid2D* grid_;
-  formats::CameraConfig camera_;
   FloorlineModelConfig config_;
   ImageSource images_;
   std::vector<float> distance_;  ///< per cell, to the nearest occupied cell [m]

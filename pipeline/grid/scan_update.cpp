@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cstdint>
 
 #include "pipeline/grid/ray_traversal.hpp"
@@ -99,24 +100,35 @@ class DenseVoxelSet {
     std::atomic_ref<std::uint64_t> word(words_[bit / 64]);
     if ((word.load(std::memory_order_relaxed) & mask) == 0) word.fetch_or(mask, std::memory_order_relaxed);
   }
-  /// All members, sorted by key (x-major, as VoxelKey's ordering).
-  std::vector<VoxelKey> sorted_keys() const {
-    std::vector<std::vector<VoxelKey>> slabs(static_cast<std::size_t>(nx_));
-    tbb::parallel_for(std::int64_t{0}, nx_, [&](std::int64_t x) {
-      for (std::int64_t y = 0; y < ny_; ++y) {
-        for (std::int64_t z = 0; z < nz_; ++z) {
-          const std::size_t bit = static_cast<std::size_t>((x * ny_ + y) * nz_ + z);
-          if ((words_[bit / 64] >> (bit % 64)) & 1u) {
-            slabs[static_cast<std::size_t>(x)].push_back(
-                {lo_.x + static_cast<std::int32_t>(x), lo_.y + static_cast<std::int32_t>(y),
-                 lo_.z + static_cast<std::int32_t>(z)});
-          }
+  /// Removes a key (not thread-safe); keys outside the box are ignored.
+  void erase(const VoxelKey& k) {
+    if (k.x < lo_.x || k.y < lo_.y || k.z < lo_.z || k.x - lo_.x >= nx_ || k.y - lo_.y >= ny_ || k.z - lo_.z >= nz_) return;
+    const std::size_t bit = index(k);
+    words_[bit / 64] &= ~(std::uint64_t{1} << (bit % 64));
+  }
+  /// All members, sorted by key (x-major, as VoxelKey's ordering): count per block of words,
+  /// then every block decodes its bits straight into its slice of one exactly sized vector.
+  void sorted_keys(std::vector<VoxelKey>& keys) const {
+    constexpr std::size_t kBlock = 4096;  // words per task
+    const std::size_t blocks = (words_.size() + kBlock - 1) / kBlock;
+    std::vector<std::size_t> offset(blocks + 1, 0);
+    tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
+      std::size_t n = 0;
+      for (std::size_t w = b * kBlock; w < std::min(words_.size(), (b + 1) * kBlock); ++w) n += std::popcount(words_[w]);
+      offset[b + 1] = n;
+    });
+    for (std::size_t b = 0; b < blocks; ++b) offset[b + 1] += offset[b];
+    keys.resize(offset[blocks]);
+    tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
+      std::size_t out = offset[b];
+      for (std::size_t w = b * kBlock; w < std::min(words_.size(), (b + 1) * kBlock); ++w) {
+        for (std::uint64_t bits = words_[w]; bits != 0; bits &= bits - 1) {
+          const auto i = static_cast<std::int64_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(bits)));
+          keys[out++] = {lo_.x + static_cast<std::int32_t>(i / (ny_ * nz_)),
+                         lo_.y + static_cast<std::int32_t>((i / nz_) % ny_), lo_.z + static_cast<std::int32_t>(i % nz_)};
         }
       }
     });
-    std::vector<VoxelKey> keys;
-    for (const auto& slab : slabs) keys.insert(keys.end(), slab.begin(), slab.end());
-    return keys;
   }
 
  private:
@@ -128,9 +140,45 @@ class DenseVoxelSet {
   std::vector<std::uint64_t> words_;
 };
 
+// Step 3a: the crossed voxels deduplicated in a bitmap over the rays' bounding box [lo, hi].
+void misses_dense(const std::vector<Eigen::Vector3d>& targets, const Eigen::Vector3d& origin,
+                  const std::vector<HitVoxel>& hits, const VoxelKey& lo, const VoxelKey& hi, double res,
+                  std::vector<VoxelKey>& misses) {
+  DenseVoxelSet set(lo, hi);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, targets.size(), 64), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      traverse_ray(origin, targets[i], res, [&](const VoxelKey& k) { set.insert(k); });
+    }
+  });
+  for (const HitVoxel& h : hits) set.erase(h.key);  // hits win over misses
+  set.sorted_keys(misses);
+}
+
+// Step 3b: the same set for boxes too large for a bitmap: thread-local lists, sort, unique.
+void misses_sorted(const std::vector<Eigen::Vector3d>& targets, const Eigen::Vector3d& origin,
+                   const std::vector<HitVoxel>& hits, double res, std::vector<VoxelKey>& misses) {
+  tbb::enumerable_thread_specific<std::vector<VoxelKey>> local;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, targets.size(), 64), [&](const auto& r) {
+    auto& out = local.local();
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      traverse_ray(origin, targets[i], res, [&](const VoxelKey& k) { out.push_back(k); });
+    }
+  });
+  std::vector<VoxelKey> crossed;
+  for (auto& part : local) crossed.insert(crossed.end(), part.begin(), part.end());
+  tbb::parallel_sort(crossed.begin(), crossed.end());
+  crossed.erase(std::unique(crossed.begin(), crossed.end()), crossed.end());
+  misses.clear();
+  auto h = hits.begin();
+  for (const VoxelKey& k : crossed) {  // set difference: hits win over misses
+    while (h != hits.end() && h->key < k) ++h;
+    if (h == hits.end() || h->key != k) misses.push_back(k);
+  }
+}
+
 // Step 3: trace one ray per distinct end voxel, collect the crossed voxels, drop the hits.
-std::vector<VoxelKey> trace_misses(const std::vector<Eigen::Vector3d>& targets, const Eigen::Vector3d& origin,
-                                   const std::vector<HitVoxel>& hits, const GridConfig& config) {
+void trace_misses(const std::vector<Eigen::Vector3d>& targets, const Eigen::Vector3d& origin,
+                  const std::vector<HitVoxel>& hits, const GridConfig& config, std::vector<VoxelKey>& misses) {
   const double res = config.resolution;
   VoxelKey lo = key_of(origin, res), hi = lo;
   for (const auto& t : targets) {
@@ -141,48 +189,25 @@ std::vector<VoxelKey> trace_misses(const std::vector<Eigen::Vector3d>& targets, 
     }
   }
   const double volume = double(hi.x - lo.x + 1) * double(hi.y - lo.y + 1) * double(hi.z - lo.z + 1);
-  std::vector<VoxelKey> crossed;
-  const tbb::blocked_range<std::size_t> rays(0, targets.size(), 64);
   if (volume <= static_cast<double>(config.dense_dedupe_max_voxels)) {
-    DenseVoxelSet set(lo, hi);
-    tbb::parallel_for(rays, [&](const auto& r) {
-      for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        traverse_ray(origin, targets[i], res, [&](const VoxelKey& k) { set.insert(k); });
-      }
-    });
-    crossed = set.sorted_keys();
+    misses_dense(targets, origin, hits, lo, hi, res, misses);
   } else {
-    tbb::enumerable_thread_specific<std::vector<VoxelKey>> local;
-    tbb::parallel_for(rays, [&](const auto& r) {
-      auto& out = local.local();
-      for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        traverse_ray(origin, targets[i], res, [&](const VoxelKey& k) { out.push_back(k); });
-      }
-    });
-    for (auto& part : local) crossed.insert(crossed.end(), part.begin(), part.end());
-    tbb::parallel_sort(crossed.begin(), crossed.end());
-    crossed.erase(std::unique(crossed.begin(), crossed.end()), crossed.end());
+    misses_sorted(targets, origin, hits, res, misses);
   }
-  std::vector<VoxelKey> misses;
-  misses.reserve(crossed.size());
-  auto h = hits.begin();
-  for (const VoxelKey& k : crossed) {  // set difference: hits win over misses
-    while (h != hits.end() && h->key < k) ++h;
-    if (h == hits.end() || h->key != k) misses.push_back(k);
-  }
-  return misses;
 }
 
 }  // namespace
 
-ScanUpdate compute_scan_update(const formats::ColorCloud& cloud, const formats::Pose3& T_world_sensor,
-                               const GridConfig& config) {
-  ScanUpdate update;
+void compute_scan_update(const formats::ColorCloud& cloud, const formats::Pose3& T_world_sensor,
+                         const GridConfig& config, ScanUpdate& update) {
+  update.hits.clear();
+  update.misses.clear();
+  update.stats = InsertStats{};
   update.stats.points = cloud.size();
   const Eigen::Vector3d origin = T_world_sensor.translation();
   if (!key_in_range(origin, config.resolution)) {
     update.stats.out_of_bounds = cloud.size();
-    return update;
+    return;
   }
   const Classified classified = classify_points(cloud, T_world_sensor, config, update.stats);
   update.hits = aggregate_hits(classified, cloud, origin, config);
@@ -194,11 +219,10 @@ ScanUpdate compute_scan_update(const formats::ColorCloud& cloud, const formats::
     if (i > 0 && classified.clears[i].key == classified.clears[i - 1].key) continue;
     targets.push_back(classified.world[classified.clears[i].index]);
   }
-  update.misses = trace_misses(targets, origin, update.hits, config);
+  trace_misses(targets, origin, update.hits, config, update.misses);
   update.stats.rays = targets.size();
   update.stats.voxels_hit = update.hits.size();
   update.stats.voxels_missed = update.misses.size();
-  return update;
 }
 
 }  // namespace texgrid::pipeline

@@ -25,8 +25,14 @@ class ScanUpdate {
 /// Steps of one scan (issue 5): each finite point is a hit at its voxel; each ray from the sensor
 /// origin to a hit voxel's centre (one ray per distinct end voxel) marks the voxels it crosses as
 /// misses; a point beyond max_range gives a clear-only ray cut at max_range. Parallel (TBB),
-/// deterministic.
-ScanUpdate compute_scan_update(const formats::ColorCloud& cloud_in_sensor_frame,
-                               const formats::Pose3& T_world_sensor, const GridConfig& config);
+/// deterministic. Fills `update` (its previous contents are dropped; vector capacity is reused).
+void compute_scan_update(const formats::ColorCloud& cloud_in_sensor_frame, const formats::Pose3& T_world_sensor,
+                         const GridConfig& config, ScanUpdate& update);
+inline ScanUpdate compute_scan_update(const formats::ColorCloud& cloud_in_sensor_frame,
+                                      const formats::Pose3& T_world_sensor, const GridConfig& config) {
+  ScanUpdate update;
+  compute_scan_update(cloud_in_sensor_frame, T_world_sensor, config, update);
+  return update;
+}
 
 }  // namespace texgrid::pipeline

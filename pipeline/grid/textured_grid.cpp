@@ -43,10 +43,12 @@ InsertStats TexturedGrid::insert_scan(const formats::ColorCloud& cloud_in_sensor
   const auto start = std::chrono::steady_clock::now();
   tbb::task_arena arena(config_.threads > 0 ? config_.threads : tbb::task_arena::automatic);
   ScanUpdate update;
+  update.misses = std::move(miss_buffer_);
   arena.execute([&] {
-    update = compute_scan_update(cloud_in_sensor_frame, T_world_sensor, config_);
+    compute_scan_update(cloud_in_sensor_frame, T_world_sensor, config_, update);
     apply(update);
   });
+  miss_buffer_ = std::move(update.misses);
   update.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return update.stats;
 }

@@ -86,6 +86,9 @@ class TexturedGrid {
   virtual void apply(const ScanUpdate& update) = 0;
   GridConfig config_;
   OccupancyModel model_;
+
+ private:
+  std::vector<VoxelKey> miss_buffer_;  ///< kept between scans: millions of keys, no fresh pages each scan
 };
 
 std::unique_ptr<TexturedGrid> make_textured_grid(Backend backend, const GridConfig& config);

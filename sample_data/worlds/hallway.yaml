@@ -1,6 +1,7 @@
 # The "hallway" of the textured-grid paper: a loop corridor of about 17.5 x 22.5 x 3 m around a
 # central classroom. Large uniform walls, windows, repeated doorways (visual aliasing) and two
-# glass doors onto the classroom, which no scanner station sees directly (unmapped room).
+# glass doors onto the classroom: cameras see through them, lasers get no return from them and
+# nothing behind them, so the classroom stays unmapped.
 # Units: metres, degrees, colors 0..255. Floor (grey-green) and walls (cream) differ in hue.
 name: hallway
 materials:
@@ -10,6 +11,8 @@ materials:
   ceiling:    {texture: checker, color: [238, 238, 234], color2: [220, 220, 216], scale: 0.6}
   door:       {texture: stripes, color: [128, 86, 50], color2: [116, 76, 44], scale: 0.06, angle: 90}
   glass:      {texture: solid, color: [190, 215, 225], transparent: true, no_return: true}
+  # the classroom's glass doors: cameras see through, the scanner got nothing through or behind them
+  glass_door: {texture: solid, color: [190, 215, 225], transparent: true, no_return: true, stops_laser: true}
   bench:      {texture: stripes, color: [90, 60, 40], color2: [70, 45, 30], scale: 0.08, angle: 90}
   bin:        {texture: solid, color: [40, 90, 160]}
   table_top:  {texture: solid, color: [242, 242, 240]}
@@ -66,8 +69,8 @@ walls:
     height: 3.0
     material: inner_wall
     openings:
-      - {offset: 4.5, width: 1.6, top: 2.2, panel: glass}
-      - {offset: 11.0, width: 1.6, top: 2.2, panel: glass}
+      - {offset: 4.5, width: 1.6, top: 2.2, panel: glass_door}
+      - {offset: 11.0, width: 1.6, top: 2.2, panel: glass_door}
 furniture:
   - {type: box, center: [8.75, 0.35], size: [1.6, 0.4, 0.45], material: bench}
   - {type: box, center: [17.2, 10.0], size: [0.35, 0.35, 0.7], material: bin}

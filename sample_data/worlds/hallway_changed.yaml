@@ -9,6 +9,8 @@ materials:
   ceiling:    {texture: checker, color: [238, 238, 234], color2: [220, 220, 216], scale: 0.6}
   door:       {texture: stripes, color: [128, 86, 50], color2: [116, 76, 44], scale: 0.06, angle: 90}
   glass:      {texture: solid, color: [190, 215, 225], transparent: true, no_return: true}
+  # the classroom's glass doors: cameras see through, the scanner got nothing through or behind them
+  glass_door: {texture: solid, color: [190, 215, 225], transparent: true, no_return: true, stops_laser: true}
   bright_window: {texture: solid, color: [245, 245, 235], emission: 1.5, no_return: true}
   bench:      {texture: stripes, color: [90, 60, 40], color2: [70, 45, 30], scale: 0.08, angle: 90}
   bin:        {texture: solid, color: [40, 90, 160]}
@@ -66,8 +68,8 @@ walls:
     height: 3.0
     material: inner_wall
     openings:
-      - {offset: 4.5, width: 1.6, top: 2.2, panel: glass}
-      - {offset: 11.0, width: 1.6, top: 2.2, panel: glass}
+      - {offset: 4.5, width: 1.6, top: 2.2, panel: glass_door}
+      - {offset: 11.0, width: 1.6, top: 2.2, panel: glass_door}
 furniture:
   - {type: box, center: [17.1, 5.5], size: [0.4, 1.6, 0.45], material: bench}
   - {type: box, center: [3.2, 22.1], size: [0.35, 0.35, 0.7], material: bin}

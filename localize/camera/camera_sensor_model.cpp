@@ -1,0 +1,146 @@
+#include "localize/camera/camera_sensor_model.hpp"
+
+#include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+
+namespace texgrid::localize {
+
+render::VoxelSceneInput scene_input(const pipeline::FrozenGrid& grid) {
+  render::VoxelSceneInput in;
+  in.resolution = grid.resolution();
+  in.occupied.reserve(grid.occupied().size());
+  for (const auto& v : grid.occupied()) {
+    render::SceneVoxel s;
+    s.key = {v.key.x, v.key.y, v.key.z};
+    if (const auto c = v.mean_color()) s.rgb = {c->r, c->g, c->b}, s.has_color = true;
+    s.face_mask = v.texture.face_mask;
+    in.occupied.push_back(s);
+  }
+  in.free.reserve(grid.free().size());
+  for (const auto& f : grid.free()) in.free.push_back({f.key.x, f.key.y, f.key.z});
+  return in;
+}
+
+CameraSensorModel::CameraSensorModel(render::VoxelScene scene, CameraModelConfig config)
+    : scene_(std::move(scene)), config_(std::move(config)) {}
+
+formats::CameraConfig CameraSensorModel::camera_for(const Observation& z) const {
+  if (config_.camera) return *config_.camera;
+  if (z.log != nullptr && z.log->camera) return *z.log->camera;
+  return {};
+}
+
+render::Pinhole CameraSensorModel::scoring_camera(const formats::CameraConfig& camera) const {
+  const render::Pinhole full = config_.intrinsics.value_or(render::Pinhole::from_camera(camera));
+  return full.scaled(config_.score.width, config_.score.height);
+}
+
+formats::Pose3 CameraSensorModel::camera_pose(const formats::Pose2& robot, const formats::CameraConfig& camera) const {
+  return formats::to_pose3(robot) * camera.T_base_camera();
+}
+
+const formats::CameraFrame* CameraSensorModel::frame_for(const Observation& z) const {
+  if (z.camera != nullptr) return z.camera;
+  if (z.log == nullptr) return nullptr;
+  const formats::CameraFrame* best = nullptr;
+  double best_dt = config_.max_image_dt_s;
+  for (const auto& frame : z.log->images) {
+    const double dt = std::abs(frame.t - z.t);
+    if (dt <= best_dt) best = &frame, best_dt = dt;
+  }
+  return best;
+}
+
+cv::Mat CameraSensorModel::camera_image(const Observation& z) const {
+  const auto* frame = frame_for(z);
+  if (frame == nullptr) return {};
+  const auto path = frame->file.is_absolute() || z.log == nullptr ? frame->file : z.log->dir / frame->file;
+  cv::Mat image = cv::imread(path.string(), cv::IMREAD_COLOR);
+  if (image.empty()) spdlog::warn("{}: cannot read the camera image; step skipped", path.string());
+  return image;
+}
+
+cv::Mat CameraSensorModel::scoring_image_for(const Observation& z) const {
+  std::lock_guard lock(cache_mutex_);
+  const auto* frame = frame_for(z);
+  if (frame == nullptr) return {};
+  if (frame != cached_frame_) {
+    const cv::Mat image = camera_image(z);
+    cached_image_ = image.empty() ? cv::Mat() : scoring_image(image, config_.score);
+    cached_frame_ = frame;
+  }
+  return cached_image_;
+}
+
+bool CameraSensorModel::accepts(const Observation& z) const { return !scoring_image_for(z).empty(); }
+
+double CameraSensorModel::terms(const Observation& /*z*/) const {
+  return double(config_.score.width) * double(config_.score.height) * 3.0;
+}
+
+render::VoxelView CameraSensorModel::render_view(const formats::Pose3& T_world_camera,
+                                                 const render::Pinhole& camera) const {
+  return render::render_voxels(scene_, camera, T_world_camera, config_.max_range_m);
+}
+
+CameraWeighing CameraSensorModel::weigh_camera_poses(const cv::Mat& camera_normalized, const render::Pinhole& camera,
+                                                     std::span<const formats::Pose3> T_world_camera,
+                                                     std::span<double> out) const {
+  const std::size_t n = T_world_camera.size();
+  CameraWeighing result;
+  result.scores.resize(n);
+  std::vector<render::VoxelView> views(n);
+  // 1) Render every particle's view and count its missing pixels.
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    views[i] = render_view(T_world_camera[i], camera);
+    result.scores[i] = classify(views[i], config_.score);
+  });
+  // 2) Missing texture: too many uninformative views delay resampling, all weights equal.
+  if (delays_resampling(result.scores, config_.score)) {
+    result.batch.skip_resampling = true;
+    std::fill(out.begin(), out.end(), 0.0);
+    return result;
+  }
+  // 3) Inpaint and score the rest; too much missing occupancy: probability zero.
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    score(result.scores[i], views[i], camera_normalized, config_.score);
+    out[i] = log_weight(result.scores[i], config_.score);
+  });
+  for (const auto& s : result.scores) result.batch.zero_weight += s.zero_weight ? 1 : 0;
+  return result;
+}
+
+std::optional<BatchWeighing> CameraSensorModel::weigh_all(const Observation& z, std::span<const formats::Pose2> poses,
+                                                          std::span<double> out) const {
+  const cv::Mat camera_normalized = scoring_image_for(z);
+  if (camera_normalized.empty()) {
+    std::fill(out.begin(), out.end(), 0.0);
+    return BatchWeighing{true, 0};
+  }
+  const auto camera = camera_for(z);
+  std::vector<formats::Pose3> T(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) T[i] = camera_pose(poses[i], camera);
+  return weigh_camera_poses(camera_normalized, scoring_camera(camera), T, out).batch;
+}
+
+void CameraSensorModel::log_likelihood(const Observation& z, std::span<const formats::Pose2> poses,
+                                       std::span<double> out) const {
+  const cv::Mat camera_normalized = scoring_image_for(z);
+  const auto camera = camera_for(z);
+  const render::Pinhole pinhole = scoring_camera(camera);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (camera_normalized.empty()) {
+      out[i] = 0.0;
+      continue;
+    }
+    const auto view = render_view(camera_pose(poses[i], camera), pinhole);
+    ParticleScore s = classify(view, config_.score);
+    score(s, view, camera_normalized, config_.score);
+    out[i] = log_weight(s, config_.score);
+  }
+}
+
+}  // namespace texgrid::localize

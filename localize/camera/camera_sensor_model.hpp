@@ -1,0 +1,77 @@
+#pragma once
+// The monocular camera sensor model of the seed paper (section V-B) over a textured voxel map:
+// each particle's view rendered with Embree at scoring resolution, compared with the downsampled
+// camera image (image_score.hpp), with delayed resampling when too many views miss texture.
+#include <mutex>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "formats/camera_config.hpp"
+#include "localize/camera/image_score.hpp"
+#include "localize/core/sensor_model.hpp"
+#include "pipeline/grid/frozen_grid.hpp"
+#include "render/voxel_render.hpp"
+#include "render/voxel_scene.hpp"
+
+namespace texgrid::localize {
+
+struct CameraModelConfig {
+  CameraScoreConfig score;
+  std::optional<formats::CameraConfig> camera;  ///< default: the log's camera.yaml, else built-in defaults
+  std::optional<render::Pinhole> intrinsics;    ///< full-size intrinsics; default: from the camera config
+  float max_range_m = 30.0f;                    ///< [m] rays end here (missing occupancy beyond)
+  double max_image_dt_s = 0.25;                 ///< [s] an observation uses the log's nearest frame within this
+};
+
+/// The FrozenGrid as render/'s plain scene input (keys, mean colors, observed faces, free keys).
+render::VoxelSceneInput scene_input(const pipeline::FrozenGrid& grid);
+
+/// Everything one weighing computed, for tests, plots and the benchmark.
+struct CameraWeighing {
+  std::vector<ParticleScore> scores;
+  BatchWeighing batch;
+};
+
+class CameraSensorModel final : public SensorModel {
+ public:
+  explicit CameraSensorModel(render::VoxelScene scene, CameraModelConfig config = {});
+
+  /// Per-pose scores without the set-wide decision (the filter uses weigh_all).
+  void log_likelihood(const Observation& z, std::span<const formats::Pose2> poses,
+                      std::span<double> out) const override;
+  bool accepts(const Observation& z) const override;
+  double terms(const Observation& z) const override;
+  std::optional<BatchWeighing> weigh_all(const Observation& z, std::span<const formats::Pose2> poses,
+                                         std::span<double> out) const override;
+
+  /// Weighs camera poses against a normalized scoring image (scoring_image): renders all in
+  /// parallel (TBB), decides delayed resampling, then inpaints and scores in parallel.
+  CameraWeighing weigh_camera_poses(const cv::Mat& camera_normalized, const render::Pinhole& scoring_camera,
+                                    std::span<const formats::Pose3> T_world_camera, std::span<double> out) const;
+  /// The scoring-size pinhole of a camera (config.intrinsics, else the camera config's).
+  render::Pinhole scoring_camera(const formats::CameraConfig& camera) const;
+  /// The render from one camera pose.
+  render::VoxelView render_view(const formats::Pose3& T_world_camera, const render::Pinhole& camera) const;
+  /// The camera pose of a robot pose for the camera of z (camera.yaml mounting).
+  formats::Pose3 camera_pose(const formats::Pose2& robot, const formats::CameraConfig& camera) const;
+  formats::CameraConfig camera_for(const Observation& z) const;
+  /// The camera frame of z: z.camera, else the log's frame nearest to z.t within max_image_dt_s.
+  const formats::CameraFrame* frame_for(const Observation& z) const;
+  /// The frame's image (BGR, full size) read from the log's folder; empty when unreadable.
+  cv::Mat camera_image(const Observation& z) const;
+  const render::VoxelScene& scene() const { return scene_; }
+  const CameraModelConfig& config() const { return config_; }
+
+ private:
+  /// The normalized scoring image of z's frame, cached for the last frame.
+  cv::Mat scoring_image_for(const Observation& z) const;
+
+  render::VoxelScene scene_;
+  CameraModelConfig config_;
+  mutable std::mutex cache_mutex_;
+  mutable const formats::CameraFrame* cached_frame_ = nullptr;
+  mutable cv::Mat cached_image_;
+};
+
+}  // namespace texgrid::localize

@@ -1,0 +1,80 @@
+#include "localize/camera/image_score.hpp"
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/photo.hpp>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace texgrid::localize {
+
+cv::Mat normalize_channels(const cv::Mat& bgr) {
+  if (bgr.empty() || bgr.type() != CV_8UC3) throw std::invalid_argument("normalize_channels: expected CV_8UC3");
+  cv::Mat f;
+  bgr.convertTo(f, CV_32FC3);
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(f, mean, stddev);
+  cv::Mat out(f.size(), CV_32FC3);
+  const float m[3] = {float(mean[0]), float(mean[1]), float(mean[2])};
+  float inv[3];
+  for (int c = 0; c < 3; ++c) inv[c] = stddev[c] > 1e-6 ? float(1.0 / stddev[c]) : 0.0f;
+  for (int r = 0; r < f.rows; ++r) {
+    const auto* src = f.ptr<cv::Vec3f>(r);
+    auto* dst = out.ptr<cv::Vec3f>(r);
+    for (int col = 0; col < f.cols; ++col)
+      for (int c = 0; c < 3; ++c) dst[col][c] = (src[col][c] - m[c]) * inv[c];
+  }
+  return out;
+}
+
+double squared_l2(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != CV_32FC3 || b.type() != CV_32FC3)
+    throw std::invalid_argument("squared_l2: expected two CV_32FC3 images of one size");
+  const double n = cv::norm(a, b, cv::NORM_L2);
+  return n * n;
+}
+
+cv::Mat scoring_image(const cv::Mat& camera_bgr, const CameraScoreConfig& config) {
+  if (camera_bgr.empty() || camera_bgr.type() != CV_8UC3) throw std::invalid_argument("scoring_image: expected CV_8UC3");
+  cv::Mat small;
+  cv::resize(camera_bgr, small, cv::Size(config.width, config.height), 0, 0, cv::INTER_AREA);
+  return normalize_channels(small);
+}
+
+cv::Mat inpainted(const render::VoxelView& view, const CameraScoreConfig& config) {
+  if (view.textured == view.pixels()) return view.color;
+  cv::Mat mask = view.classes != std::uint8_t(render::PixelClass::kTextured);
+  cv::Mat out;
+  cv::inpaint(view.color, mask, out, config.inpaint_radius_px, cv::INPAINT_NS);
+  return out;
+}
+
+ParticleScore classify(const render::VoxelView& view, const CameraScoreConfig& config) {
+  ParticleScore s;
+  const double n = double(std::max<std::size_t>(view.pixels(), 1));
+  s.missing_texture = double(view.missing_texture) / n;
+  s.missing_occupancy = double(view.missing_occupancy) / n;
+  s.zero_weight = s.missing_occupancy > config.max_missing_occupancy;
+  return s;
+}
+
+void score(ParticleScore& s, const render::VoxelView& view, const cv::Mat& camera_normalized,
+           const CameraScoreConfig& config) {
+  if (s.zero_weight) return;
+  s.l2_squared = squared_l2(normalize_channels(inpainted(view, config)), camera_normalized);
+  s.scored = true;
+}
+
+double log_weight(const ParticleScore& s, const CameraScoreConfig& config) {
+  if (s.zero_weight) return -std::numeric_limits<double>::infinity();
+  return -s.l2_squared / (2.0 * config.sigma2);
+}
+
+bool delays_resampling(std::span<const ParticleScore> scores, const CameraScoreConfig& config) {
+  std::size_t over = 0;
+  for (const auto& s : scores) over += s.missing_texture > config.missing_texture_t1 ? 1 : 0;
+  return double(over) > config.delayed_t2 * double(scores.size());
+}
+
+}  // namespace texgrid::localize

@@ -1,0 +1,55 @@
+#pragma once
+// The seed paper's monocular sensor model (section V-B) as pure functions on images: per-channel
+// normalization, the L2 distance of normalized images, inpainting of what the map cannot render,
+// and the missing-texture decision (delayed resampling) over a whole particle set.
+#include <cstddef>
+#include <opencv2/core.hpp>
+#include <span>
+
+#include "localize/core/sensor_model.hpp"
+#include "render/voxel_render.hpp"
+
+namespace texgrid::localize {
+
+/// The four parameters of section V-B plus the scoring image size.
+struct CameraScoreConfig {
+  int width = 64, height = 48;          ///< [px] scoring resolution (render and downsampled camera image)
+  /// sigma^2 of p ∝ exp(-l^2 / 2 sigma^2). The paper only says "empirically chosen"; l^2 sums
+  /// width·height·3 normalized values (0 for identical images, about 2 per value for unrelated ones).
+  double sigma2 = 1000.0;
+  double missing_texture_t1 = 0.025;    ///< t1: fraction of a render's pixels missing texture
+  double delayed_t2 = 0.5;              ///< t2: fraction of the particles over t1 that delays resampling
+  double max_missing_occupancy = 0.5;   ///< more than this fraction missing occupancy: probability zero
+  double inpaint_radius_px = 3.0;       ///< [px] OpenCV Navier–Stokes inpainting radius
+};
+
+/// One particle's render compared with the camera image.
+struct ParticleScore {
+  double missing_texture = 0.0;    ///< fraction of pixels
+  double missing_occupancy = 0.0;  ///< fraction of pixels
+  bool zero_weight = false;        ///< missing_occupancy > max_missing_occupancy
+  double l2_squared = 0.0;         ///< ||normalized render - normalized camera||^2 (not when zero_weight)
+  bool scored = false;
+};
+
+/// Each channel of a CV_8UC3 image to mean 0, std 1 (a constant channel becomes 0): CV_32FC3.
+cv::Mat normalize_channels(const cv::Mat& bgr);
+/// Sum over pixels and channels of (a - b)^2 of two CV_32FC3 images of one size.
+double squared_l2(const cv::Mat& a, const cv::Mat& b);
+/// The camera image at scoring size (cv::INTER_AREA), normalized.
+cv::Mat scoring_image(const cv::Mat& camera_bgr, const CameraScoreConfig& config);
+/// The render's color with every non-textured pixel filled by Navier–Stokes inpainting.
+cv::Mat inpainted(const render::VoxelView& view, const CameraScoreConfig& config);
+
+/// Pixel fractions of a render, before any inpainting or scoring.
+ParticleScore classify(const render::VoxelView& view, const CameraScoreConfig& config);
+/// Fills in l2_squared (inpaints, normalizes, compares) unless the particle has zero weight.
+void score(ParticleScore& s, const render::VoxelView& view, const cv::Mat& camera_normalized,
+           const CameraScoreConfig& config);
+/// log p = -l^2 / (2 sigma^2), -inf for zero weight.
+double log_weight(const ParticleScore& s, const CameraScoreConfig& config);
+
+/// Delayed resampling: true when more than t2·N particles miss texture on more than t1 of their pixels.
+bool delays_resampling(std::span<const ParticleScore> scores, const CameraScoreConfig& config);
+
+}  // namespace texgrid::localize

@@ -1,0 +1,190 @@
+#include "render/voxel_scene.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace texgrid::render {
+namespace {
+
+constexpr std::uint32_t kSurfaceMaterial = 0;
+constexpr std::uint32_t kBoundaryMaterial = 1;
+
+/// What a face between voxel v and its neighbour in one direction is: nothing, an occupied
+/// voxel's exposed face, or a free voxel's face towards unknown space.
+enum FaceLabel : std::uint8_t { kNone = 0, kSurface = 1, kBoundary = 2 };
+
+struct Box {
+  VoxelIndex3 origin{}, dims{};
+  std::size_t size() const { return std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]); }
+};
+
+/// Greedy merging of one slice's 2D label mask (dims nu x nv, u fastest) into rectangles.
+template <typename Emit>
+void merge_slice(std::vector<std::uint8_t>& mask, int nu, int nv, Emit&& emit) {
+  for (int v = 0; v < nv; ++v) {
+    for (int u = 0; u < nu;) {
+      const std::uint8_t label = mask[std::size_t(v) * nu + u];
+      if (label == kNone) {
+        ++u;
+        continue;
+      }
+      int w = 1;
+      while (u + w < nu && mask[std::size_t(v) * nu + u + w] == label) ++w;
+      int h = 1;
+      for (; v + h < nv; ++h) {
+        const auto* row = &mask[std::size_t(v + h) * nu + u];
+        if (!std::all_of(row, row + w, [&](std::uint8_t l) { return l == label; })) break;
+      }
+      for (int dv = 0; dv < h; ++dv) std::fill_n(&mask[std::size_t(v + dv) * nu + u], w, kNone);
+      emit(label, u, v, w, h);
+      u += w;
+    }
+  }
+}
+
+}  // namespace
+
+std::optional<std::size_t> VoxelScene::dense_index(const VoxelIndex3& key) const {
+  std::size_t index = 0, stride = 1;
+  for (int a = 0; a < 3; ++a) {
+    const std::int64_t k = std::int64_t(key[a]) - origin_[a];
+    if (k < 0 || k >= dims_[a]) return std::nullopt;
+    index += std::size_t(k) * stride;
+    stride *= std::size_t(dims_[a]);
+  }
+  return index;
+}
+
+VoxelState VoxelScene::state(const VoxelIndex3& key) const {
+  const auto i = dense_index(key);
+  return i ? VoxelState(states_[*i]) : VoxelState::kUnknown;
+}
+
+Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
+  if (!(input.resolution > 0.0)) return BadInput(fmt::format("voxel scene: resolution {} is not positive", input.resolution));
+  if (input.occupied.empty()) return BadInput("voxel scene: the grid has no occupied voxel");
+  // 1) Dense box over every known voxel, one voxel of margin (unknown) on each side.
+  VoxelIndex3 lo{std::numeric_limits<std::int32_t>::max(), std::numeric_limits<std::int32_t>::max(),
+                 std::numeric_limits<std::int32_t>::max()};
+  VoxelIndex3 hi{std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::min(),
+                 std::numeric_limits<std::int32_t>::min()};
+  const auto grow = [&](const VoxelIndex3& k) {
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], k[a]), hi[a] = std::max(hi[a], k[a]);
+  };
+  for (const auto& v : input.occupied) grow(v.key);
+  for (const auto& k : input.free) grow(k);
+  Box box;
+  double volume = 1.0;
+  for (int a = 0; a < 3; ++a) {
+    box.origin[a] = lo[a] - 1;
+    box.dims[a] = hi[a] - lo[a] + 3;
+    volume *= box.dims[a];
+  }
+  if (volume > double(std::numeric_limits<std::int32_t>::max()))
+    return BadInput(fmt::format("voxel scene: bounding box of {:.0f} voxels is too large", volume));
+  // Construction continues in a scene-less object; the Embree scene is attached at the end.
+  std::vector<std::uint8_t> states(box.size(), std::uint8_t(VoxelState::kUnknown));
+  std::vector<std::int32_t> occupied_index(box.size(), -1);
+  const auto at = [&](const VoxelIndex3& k) {
+    return (std::size_t(k[2] - box.origin[2]) * box.dims[1] + std::size_t(k[1] - box.origin[1])) * box.dims[0] +
+           std::size_t(k[0] - box.origin[0]);
+  };
+  for (const auto& k : input.free) states[at(k)] = std::uint8_t(VoxelState::kFree);
+  for (std::size_t i = 0; i < input.occupied.size(); ++i) {
+    const std::size_t j = at(input.occupied[i].key);
+    if (occupied_index[j] >= 0) {
+      const auto& k = input.occupied[i].key;
+      return BadInput(fmt::format("voxel scene: voxel ({}, {}, {}) appears twice", k[0], k[1], k[2]));
+    }
+    occupied_index[j] = std::int32_t(i);
+    states[j] = std::uint8_t(VoxelState::kOccupied);
+  }
+  // 2) Per axis and direction, per slice: label the faces, merge them, add the quads.
+  TriangleMesh mesh;
+  VoxelSceneStats stats;
+  const float res = float(input.resolution);
+  std::vector<std::uint8_t> mask;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
+    const int nu = box.dims[ua], nv = box.dims[va];
+    mask.resize(std::size_t(nu) * nv);
+    for (int dir : {+1, -1}) {
+      for (int s = 1; s + 1 < box.dims[axis]; ++s) {  // the margin voxels are unknown: no faces of their own
+        std::fill(mask.begin(), mask.end(), kNone);
+        bool any = false;
+        for (int v = 0; v < nv; ++v) {
+          for (int u = 0; u < nu; ++u) {
+            VoxelIndex3 k{};
+            k[axis] = box.origin[axis] + s, k[ua] = box.origin[ua] + u, k[va] = box.origin[va] + v;
+            VoxelIndex3 n = k;
+            n[axis] += dir;
+            const auto self = VoxelState(states[at(k)]), other = VoxelState(states[at(n)]);
+            std::uint8_t label = kNone;
+            if (self == VoxelState::kOccupied && other != VoxelState::kOccupied) label = kSurface;
+            if (self == VoxelState::kFree && other == VoxelState::kUnknown) label = kBoundary;
+            if (label == kSurface) ++stats.exposed_faces;
+            if (label == kBoundary) ++stats.boundary_faces;
+            mask[std::size_t(v) * nu + u] = label;
+            any = any || label != kNone;
+          }
+        }
+        if (!any) continue;
+        const float plane = float(box.origin[axis] + s + (dir > 0 ? 1 : 0)) * res;
+        merge_slice(mask, nu, nv, [&](std::uint8_t label, int u, int v, int w, int h) {
+          const float u0 = float(box.origin[ua] + u) * res, u1 = float(box.origin[ua] + u + w) * res;
+          const float v0 = float(box.origin[va] + v) * res, v1 = float(box.origin[va] + v + h) * res;
+          std::array<Eigen::Vector3f, 4> p;
+          const std::array<std::pair<float, float>, 4> corners{{{u0, v0}, {u1, v0}, {u1, v1}, {u0, v1}}};
+          for (int c = 0; c < 4; ++c) {
+            p[c][axis] = plane, p[c][ua] = corners[c].first, p[c][va] = corners[c].second;
+          }
+          if (dir < 0) std::swap(p[1], p[3]);  // counter-clockwise seen from outside
+          const Eigen::Vector2f z = Eigen::Vector2f::Zero();
+          mesh.add_quad(p, {z, z, z, z}, label == kSurface ? kSurfaceMaterial : kBoundaryMaterial);
+          ++stats.quads;
+        });
+      }
+    }
+  }
+  std::vector<Material> materials(2);
+  materials[kSurfaceMaterial].name = "voxel surface";
+  materials[kBoundaryMaterial].name = "free/unknown boundary";
+  auto triangles = TriangleScene::build(std::move(mesh), std::move(materials));
+  if (!triangles) return triangles.error();
+  VoxelScene scene(std::move(*triangles));
+  scene.resolution_ = input.resolution;
+  scene.origin_ = box.origin, scene.dims_ = box.dims;
+  scene.states_ = std::move(states);
+  scene.occupied_index_ = std::move(occupied_index);
+  scene.voxels_ = input.occupied;
+  scene.stats_ = stats;
+  return scene;
+}
+
+PixelSample VoxelScene::sample(const Hit& hit) const {
+  PixelSample out;
+  if (!hit.valid() || hit.material != kSurfaceMaterial) return out;
+  // The hit lies on a face plane; half a voxel against the normal (which faces the ray's origin)
+  // is inside the voxel that was hit, and the face seen is the one whose outward normal is n.
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (std::abs(hit.normal[a]) > std::abs(hit.normal[axis])) axis = a;
+  const bool positive = hit.normal[axis] > 0.0f;
+  Eigen::Vector3d p = hit.position.cast<double>();
+  p[axis] -= (positive ? 0.5 : -0.5) * resolution_;
+  const VoxelIndex3 key{std::int32_t(std::floor(p.x() / resolution_)), std::int32_t(std::floor(p.y() / resolution_)),
+                        std::int32_t(std::floor(p.z() / resolution_))};
+  out.cls = PixelClass::kMissingTexture;
+  const auto i = dense_index(key);
+  if (!i || occupied_index_[*i] < 0) return out;  // float round-off at a rectangle's edge
+  const SceneVoxel& voxel = voxels_[std::size_t(occupied_index_[*i])];
+  if (!voxel.has_color || (voxel.face_mask & face_bit(axis, positive)) == 0) return out;
+  out.cls = PixelClass::kTextured;
+  out.rgb = voxel.rgb;
+  return out;
+}
+
+}  // namespace texgrid::render

@@ -1,0 +1,91 @@
+#pragma once
+// An Embree scene built from a frozen textured voxel grid (the seed paper's "camera simulator",
+// section V-B): the exposed faces of the occupied voxels, coplanar neighbours merged into
+// rectangles (greedy meshing), plus the faces where known-free space meets unknown space.
+//
+// Unknown-space test (issue 8): instead of marching every camera ray through the voxels with a DDA
+// up to its hit, the scene also holds the free|unknown boundary faces as a second material. A ray
+// starting in known space that would pass through an unknown voxel before reaching an occupied face
+// must first cross such a boundary face, so "the first hit is a boundary face" is the same test as
+// the DDA, at the cost of one Embree intersection. Rays that hit nothing left the mapped region.
+//
+// render/ does not see pipeline/: the grid arrives as the plain VoxelSceneInput below.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "formats/status.hpp"
+#include "render/triangle_scene.hpp"
+
+namespace texgrid::render {
+
+using VoxelIndex3 = std::array<std::int32_t, 3>;  ///< voxel (x, y, z) spans [x, x + 1) * resolution
+
+/// Face bits, the same order as pipeline::Face: +x, -x, +y, -y, +z, -z.
+inline constexpr std::uint8_t face_bit(int axis, bool positive) {
+  return static_cast<std::uint8_t>(1u << (2 * axis + (positive ? 0 : 1)));
+}
+
+struct SceneVoxel {
+  VoxelIndex3 key{};
+  std::array<std::uint8_t, 3> rgb{};  ///< mean color, valid when has_color
+  bool has_color = false;
+  std::uint8_t face_mask = 0;         ///< faces seen while mapping (face_bit)
+};
+
+struct VoxelSceneInput {
+  double resolution = 0.05;               ///< [m] voxel edge
+  std::vector<SceneVoxel> occupied;       ///< keys unique
+  std::vector<VoxelIndex3> free;          ///< known-free voxels; everything else not occupied is unknown
+};
+
+enum class VoxelState : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
+
+/// What a camera ray sees (the paper's Fig. 7 classes).
+enum class PixelClass : std::uint8_t {
+  kTextured = 0,          ///< an observed face of a colored voxel
+  kMissingTexture = 1,    ///< an occupied voxel's face never observed (or a voxel without color)
+  kMissingOccupancy = 2,  ///< the ray left the map or entered unknown space first
+};
+
+struct PixelSample {
+  PixelClass cls = PixelClass::kMissingOccupancy;
+  std::array<std::uint8_t, 3> rgb{};  ///< valid when cls == kTextured
+};
+
+struct VoxelSceneStats {
+  std::size_t exposed_faces = 0;   ///< occupied-voxel faces not covered by another occupied voxel
+  std::size_t boundary_faces = 0;  ///< free|unknown faces
+  std::size_t quads = 0;           ///< after merging
+};
+
+class VoxelScene {
+ public:
+  /// Fails (kBadInput) on a non-positive resolution, no occupied voxel, a duplicate key or a
+  /// bounding box over 2^31 voxels.
+  static Result<VoxelScene> build(const VoxelSceneInput& input);
+
+  double resolution() const { return resolution_; }
+  const TriangleScene& triangles() const { return scene_; }
+  const VoxelSceneStats& stats() const { return stats_; }
+  VoxelState state(const VoxelIndex3& key) const;
+  /// The class and color of a hit of `scene_` (invalid hit: missing occupancy).
+  PixelSample sample(const Hit& hit) const;
+
+ private:
+  VoxelScene(TriangleScene scene) : scene_(std::move(scene)) {}
+  std::optional<std::size_t> dense_index(const VoxelIndex3& key) const;
+
+  TriangleScene scene_;
+  double resolution_ = 0.05;
+  VoxelIndex3 origin_{}, dims_{};           ///< dense state box (key of its first voxel, size)
+  std::vector<std::uint8_t> states_;        ///< VoxelState per box voxel, x fastest
+  std::vector<std::int32_t> occupied_index_;///< per box voxel: index into voxels_, -1 when none
+  std::vector<SceneVoxel> voxels_;
+  VoxelSceneStats stats_;
+};
+
+}  // namespace texgrid::render

@@ -1,0 +1,163 @@
+// The camera sensor model of section V-B on a synthetic textured room: normalization invariance,
+// the true pose scoring best, zero weight past 50% missing occupancy, delayed resampling through
+// the particle filter, images read from a robot log, bad inputs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+
+#include "localize/camera/camera_compare.hpp"
+#include "localize/camera/camera_sensor_model.hpp"
+#include "localize/core/motion_model.hpp"
+#include "localize/core/particle_filter.hpp"
+#include "tests/camera_room.hpp"
+
+namespace texgrid::localize {
+namespace {
+
+using test::look;
+
+render::VoxelScene room_scene() { return render::VoxelScene::build(test::camera_room()).value(); }
+
+cv::Mat random_image(int w, int h, std::uint64_t seed) {
+  cv::Mat m(h, w, CV_8UC3);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> value(40, 199);
+  for (auto it = m.begin<cv::Vec3b>(); it != m.end<cv::Vec3b>(); ++it)
+    *it = cv::Vec3b(std::uint8_t(value(rng)), std::uint8_t(value(rng)), std::uint8_t(value(rng)));
+  return m;
+}
+
+TEST(ImageScore, NormalizationIsInvariantToGainAndOffset) {
+  const cv::Mat a = random_image(64, 48, 1);
+  cv::Mat b;
+  a.convertTo(b, CV_8UC3, 1.25, -30.0);  // brighter contrast, darker: stays within [20, 220]
+  const double same = squared_l2(normalize_channels(a), normalize_channels(b));
+  const double other = squared_l2(normalize_channels(a), normalize_channels(random_image(64, 48, 2)));
+  EXPECT_LT(same, 1e-3 * other);
+  EXPECT_NEAR(other, 2.0 * 64 * 48 * 3, 0.1 * 64 * 48 * 3);  // unrelated: about 2 per value
+  const cv::Mat n = normalize_channels(a);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(n, mean, sd);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(mean[c], 0.0, 1e-4);
+    EXPECT_NEAR(sd[c], 1.0, 1e-4);
+  }
+  EXPECT_THROW(normalize_channels(cv::Mat(4, 4, CV_8UC1)), std::invalid_argument);
+  EXPECT_THROW(squared_l2(n, normalize_channels(random_image(32, 24, 3))), std::invalid_argument);
+}
+
+TEST(ImageScore, DelayedResamplingNeedsMoreThanT2ParticlesOverT1) {
+  CameraScoreConfig config;  // t1 2.5 %, t2 half
+  std::vector<ParticleScore> scores(10);
+  for (int i = 0; i < 5; ++i) scores[i].missing_texture = 0.03;
+  EXPECT_FALSE(delays_resampling(scores, config));  // exactly half: not more than t2
+  scores[5].missing_texture = 0.026;
+  EXPECT_TRUE(delays_resampling(scores, config));
+  scores[5].missing_texture = 0.025;  // at t1: not over it
+  EXPECT_FALSE(delays_resampling(scores, config));
+}
+
+TEST(CameraModel, TruePoseScoresBestAmongPerturbedPoses) {
+  CameraModelConfig config;
+  const CameraSensorModel model(room_scene(), config);
+  const render::Pinhole full{320, 240, 300.0, 300.0, 160.0, 120.0};
+  const auto truth = look({0.5, 0.6, 0.6}, {1, 0.3, -0.15}, {0.3, -1, 0});
+  // The "camera image": a sharper render of the map, with other gain and offset.
+  cv::Mat camera;
+  render::render_voxels(model.scene(), full, truth).color.convertTo(camera, CV_8UC3, 0.8, 25.0);
+  const cv::Mat z = scoring_image(camera, config.score);
+  std::vector<formats::Pose3> poses{truth};
+  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(-0.1, 0, 0), Eigen::Vector3d(0, 0.1, 0),
+                                  Eigen::Vector3d(0, -0.1, 0), Eigen::Vector3d(0, 0, 0.05)}) {
+    poses.push_back(truth);
+    poses.back().translation() += d;
+  }
+  for (const double yaw : {-0.08, 0.08}) {
+    poses.push_back(truth);
+    poses.back().linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * truth.linear();
+  }
+  std::vector<double> out(poses.size());
+  const auto w = model.weigh_camera_poses(z, full.scaled(64, 48),
+                                          poses, out);
+  EXPECT_FALSE(w.batch.skip_resampling);
+  EXPECT_EQ(w.batch.zero_weight, 0u);
+  for (std::size_t i = 1; i < poses.size(); ++i) EXPECT_LT(out[i], out[0]) << "perturbation " << i;
+  EXPECT_TRUE(std::isfinite(out[0]));
+}
+
+TEST(CameraModel, MoreThanHalfMissingOccupancyIsZeroWeight) {
+  const CameraSensorModel model(room_scene());
+  const render::Pinhole cam{64, 48, 60.0, 60.0, 32.0, 24.0};
+  const std::vector<formats::Pose3> poses{look({-1.0, 1.0, 0.5}, {-1, 0, 0}, {0, 1, 0}),  // outside, looking away
+                                          look({0.5, 1.0, 0.3}, {1, 0, 0}, {0, -1, 0})};  // the hole, < 50 %
+  std::vector<double> out(poses.size());
+  const auto w = model.weigh_camera_poses(normalize_channels(random_image(64, 48, 4)), cam, poses, out);
+  EXPECT_EQ(w.batch.zero_weight, 1u);
+  EXPECT_TRUE(w.scores[0].zero_weight);
+  EXPECT_EQ(out[0], -std::numeric_limits<double>::infinity());
+  EXPECT_GT(w.scores[1].missing_occupancy, 0.0);
+  EXPECT_LE(w.scores[1].missing_occupancy, 0.5);
+  EXPECT_TRUE(std::isfinite(out[1]));  // inpainted and scored
+}
+
+/// A robot log in a temporary folder with one camera frame (looking up under the table or not).
+struct CameraLog {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / "texgrid_camera_model_test";
+  formats::RobotLog log;
+  explicit CameraLog(double pitch_deg) {
+    std::filesystem::create_directories(dir);
+    cv::imwrite((dir / "frame.png").string(), random_image(320, 240, 5));
+    formats::CameraConfig camera;
+    camera.height_m = 0.2, camera.pitch_deg = pitch_deg;
+    log.camera = camera;
+    log.images.push_back({1.0, "frame.png", {}});
+    log.dir = dir;
+  }
+};
+
+TEST(CameraModel, DelayedResamplingReachesTheParticleFilter) {
+  const CameraSensorModel model(room_scene());
+  CameraLog under(-90.0);  // looking straight up at the never-observed underside of the table
+  const Observation z{1.0, nullptr, nullptr, &under.log};
+  ASSERT_TRUE(model.accepts(z));
+  ParticleFilterConfig config;
+  config.kld.enabled = false, config.recovery.enabled = false;
+  ParticleFilter filter(config, nullptr, 3);
+  filter.init_gaussian({1.0, 1.0, 0.0}, {0.05, 0.05, 0.1}, 40);
+  const auto before = filter.poses();
+  OdometryMotionModel motion;
+  const auto stats = filter.update({}, motion, model, z);
+  EXPECT_TRUE(stats.resampling_delayed);
+  EXPECT_FALSE(stats.resampled);
+  for (double w : filter.weights()) EXPECT_NEAR(w, 1.0 / 40.0, 1e-12);
+  // Looking level from the same place the views are textured: the filter weighs and resamples.
+  CameraLog level(0.0);
+  const CameraSensorModel model2(room_scene());
+  const auto stats2 = filter.update({}, motion, model2, Observation{1.0, nullptr, nullptr, &level.log});
+  EXPECT_FALSE(stats2.resampling_delayed);
+  EXPECT_TRUE(stats2.resampled);
+  std::filesystem::remove_all(under.dir);
+}
+
+TEST(CameraModel, ObservationsWithoutAReadableImageAreNotAccepted) {
+  const CameraSensorModel model(room_scene());
+  CameraLog log(0.0);
+  EXPECT_FALSE(model.accepts(Observation{5.0, nullptr, nullptr, &log.log}));  // no frame within 0.25 s
+  std::filesystem::remove(log.dir / "frame.png");
+  EXPECT_FALSE(model.accepts(Observation{1.0, nullptr, nullptr, &log.log}));
+  EXPECT_FALSE(model.accepts(Observation{1.0, nullptr, nullptr, nullptr}));
+  std::filesystem::remove_all(log.dir);
+}
+
+TEST(CameraCompare, TriptychHasThreePanels) {
+  const CameraSensorModel model(room_scene());
+  const auto view = model.render_view(look({1.0, 1.0, 0.8}, {0, 0, -1}, {1, 0, 0}), {64, 48, 60.0, 60.0, 32.0, 24.0});
+  const cv::Mat t = comparison_triptych(random_image(320, 240, 6), view, model.config().score, {160, 120});
+  EXPECT_EQ(t.cols, 480);
+  EXPECT_EQ(t.rows, 120);
+}
+
+}  // namespace
+}  // namespace texgrid::localize

@@ -1,0 +1,102 @@
+// Rendering a textured voxel grid: merged faces, pixel classes (textured table top, never-observed
+// underside, hole to unknown space, outside the map), general pinhole intrinsics, bad inputs.
+#include <gtest/gtest.h>
+
+#include "render/voxel_render.hpp"
+#include "tests/camera_room.hpp"
+
+namespace texgrid::render {
+namespace {
+
+using Eigen::Vector3d;
+using test::look;
+
+const VoxelScene& room() {
+  static const VoxelScene scene = VoxelScene::build(test::camera_room()).value();
+  return scene;
+}
+
+PixelClass centre(const VoxelView& v) { return PixelClass(v.classes.at<std::uint8_t>(v.classes.rows / 2, v.classes.cols / 2)); }
+
+TEST(VoxelScene, MergesCoplanarFaces) {
+  const auto& s = room().stats();
+  EXPECT_GT(s.exposed_faces, 6000u);
+  EXPECT_LT(s.quads, s.exposed_faces / 20);  // random colors do not stop merging: colors are looked up per hit
+  EXPECT_GT(s.boundary_faces, 0u);            // the hole
+  EXPECT_EQ(room().state({5, 5, 5}), VoxelState::kFree);
+  EXPECT_EQ(room().state({0, 5, 5}), VoxelState::kOccupied);
+  EXPECT_EQ(room().state({39, 20, 8}), VoxelState::kUnknown);
+  EXPECT_EQ(room().state({-5, 5, 5}), VoxelState::kUnknown);
+}
+
+TEST(VoxelRender, TableTopFromAboveIsTexturedWithTheVoxelColor) {
+  const Pinhole cam{64, 48, 60.0, 60.0, 32.0, 24.0};
+  const auto view = render_voxels(room(), cam, look({1.0, 1.0, 0.8}, {0, 0, -1}, {1, 0, 0}));
+  EXPECT_EQ(view.textured, view.pixels());
+  // The centre ray hits voxel (20, 20, 8)'s top face at (1.0, 1.0, 0.45) - exactly on a corner,
+  // so check a pixel just off it against the voxel it must see.
+  const auto in = test::camera_room();
+  const Pinhole one{1, 1, 60.0, 60.0, 0.5, 0.5};
+  const auto single = render_voxels(room(), one, look({1.01, 1.01, 0.8}, {0, 0, -1}, {1, 0, 0}));
+  ASSERT_EQ(single.textured, 1u);
+  for (const auto& v : in.occupied) {
+    if (v.key == VoxelIndex3{20, 20, 8}) {
+      EXPECT_EQ(single.color.at<cv::Vec3b>(0, 0), cv::Vec3b(v.rgb[2], v.rgb[1], v.rgb[0]));
+    }
+  }
+}
+
+TEST(VoxelRender, UndersideFromBelowIsMissingTexture) {
+  const Pinhole cam{64, 48, 200.0, 200.0, 32.0, 24.0};
+  const auto view = render_voxels(room(), cam, look({1.0, 1.0, 0.2}, {0, 0, 1}, {1, 0, 0}));
+  EXPECT_EQ(centre(view), PixelClass::kMissingTexture);
+  EXPECT_EQ(view.missing_texture, view.pixels());
+  const cv::Mat dbg = debug_image(view);
+  EXPECT_EQ(dbg.at<cv::Vec3b>(24, 32), cv::Vec3b(0, 255, 255));  // yellow
+}
+
+TEST(VoxelRender, HoleToUnknownSpaceIsMissingOccupancy) {
+  const Pinhole cam{64, 48, 60.0, 60.0, 32.0, 24.0};
+  const auto view = render_voxels(room(), cam, look({1.5, 1.0, 0.3}, {1, 0, 0}, {0, -1, 0}));
+  EXPECT_EQ(centre(view), PixelClass::kMissingOccupancy);
+  EXPECT_GT(view.missing_occupancy, 0u);
+  EXPECT_GT(view.textured, 0u);  // the wall around the hole
+  EXPECT_EQ(debug_image(view).at<cv::Vec3b>(24, 32), cv::Vec3b(0, 200, 0));  // green
+  // The same direction one voxel row lower sees the wall: textured.
+  const auto wall = render_voxels(room(), cam, look({1.5, 1.0, 0.1}, {1, 0, 0}, {0, -1, 0}));
+  EXPECT_EQ(centre(wall), PixelClass::kTextured);
+}
+
+TEST(VoxelRender, OutsideTheMapEverythingIsMissingOccupancy) {
+  const Pinhole cam{32, 24, 30.0, 30.0, 16.0, 12.0};
+  const auto view = render_voxels(room(), cam, look({-1.0, 1.0, 0.5}, {-1, 0, 0}, {0, 1, 0}));
+  EXPECT_EQ(view.missing_occupancy, view.pixels());
+}
+
+TEST(VoxelRender, PinholeScalingKeepsTheFieldOfView) {
+  const Pinhole sun3d{640, 480, 570.34, 570.34, 320.0, 240.0};
+  const Pinhole small = sun3d.scaled(64, 48);
+  EXPECT_NEAR(small.fx, 57.034, 1e-9);
+  EXPECT_NEAR(small.cx, 32.0, 1e-9);
+  formats::CameraConfig c;
+  c.width = 320, c.height = 240, c.hfov_deg = 48.0;
+  const Pinhole p = Pinhole::from_camera(c);
+  EXPECT_NEAR(2.0 * std::atan(0.5 * p.width / p.fx) * 180.0 / M_PI, 48.0, 1e-9);
+}
+
+TEST(VoxelScene, RejectsBadInput) {
+  VoxelSceneInput empty;
+  EXPECT_FALSE(VoxelScene::build(empty));
+  auto in = test::camera_room();
+  in.resolution = 0.0;
+  EXPECT_FALSE(VoxelScene::build(in));
+  in = test::camera_room();
+  in.occupied.push_back(in.occupied.front());
+  const auto dup = VoxelScene::build(in);
+  ASSERT_FALSE(dup);
+  EXPECT_NE(dup.error().message.find("twice"), std::string::npos);
+  EXPECT_THROW(render_voxels(room(), Pinhole{0, 0, 1, 1, 0, 0}, formats::Pose3::Identity()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace texgrid::render
