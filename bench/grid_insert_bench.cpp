@@ -3,6 +3,7 @@
 // OpenVDB backends, on the same synthetic lab scans (12 x 15 x 2.5 m box room, 200k points per scan,
 // 5 cm, 8 m max range). Each contender runs in its own forked child so peak memory (VmHWM) is its own.
 #include <octomap/ColorOcTree.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -28,10 +29,18 @@ struct Scan {
 };
 
 struct Measured {
-  double seconds = 0.0;
+  double seconds = 0.0;      ///< wall clock
+  double cpu_seconds = 0.0;  ///< user + system, all threads (robust when the machine is shared)
   double peak_mib = 0.0;    ///< VmHWM growth during the run
   double voxels = 0.0;      ///< occupied voxels at the end (sanity: all three should be close)
 };
+
+double cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
 
 double proc_status_mib(const char* field) {
   std::ifstream status("/proc/self/status");
@@ -59,9 +68,11 @@ Measured in_child(const std::function<double(const Done& done)>& body) {
     std::ofstream("/proc/self/clear_refs") << "5";  // reset VmHWM to the current RSS
     const double rss_before = proc_status_mib("VmRSS:");
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = cpu_seconds();
     Measured m;
     m.voxels = body([&] {
       m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      m.cpu_seconds = cpu_seconds() - cpu_start;
       m.peak_mib = proc_status_mib("VmHWM:") - rss_before;
     });
     if (write(fds[1], &m, sizeof(m)) != sizeof(m)) _exit(1);
@@ -140,10 +151,11 @@ int main(int argc, char** argv) {
   const Measured vdb = in_child([&](const Done& done) {
     return texgrid_backend(texgrid::pipeline::Backend::kOpenVdb, scans, resolution, max_range, done);
   });
-  std::printf("%-44s %10s %12s %10s %12s %8s\n", "contender", "seconds", "points/s", "peak MiB", "occupied", "speedup");
+  std::printf("%-44s %9s %12s %8s %9s %10s %8s %9s\n", "contender", "wall s", "points/s", "speedup", "cpu s",
+              "cpu ratio", "peak MiB", "occupied");
   const auto row = [&](const char* name, const Measured& m) {
-    std::printf("%-44s %10.3f %12.0f %10.1f %12.0f %7.1fx\n", name, m.seconds, total / m.seconds, m.peak_mib, m.voxels,
-                plain.seconds / m.seconds);
+    std::printf("%-44s %9.3f %12.0f %7.1fx %9.3f %9.1fx %8.1f %9.0f\n", name, m.seconds, total / m.seconds,
+                plain.seconds / m.seconds, m.cpu_seconds, plain.cpu_seconds / m.cpu_seconds, m.peak_mib, m.voxels);
   };
   row("octomap ColorOcTree insertPointCloud+avgColor", plain);
   row("texgrid octomap backend", oct);

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "formats/cloud_io.hpp"
 #include "pipeline/register/registration.hpp"

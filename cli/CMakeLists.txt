@@ -14,6 +14,7 @@ add_executable(texgrid
   mesh_command.cpp
   pipeline_table.cpp
   register_command.cpp
+  render_command.cpp
   run_command.cpp
   simulate_command.cpp
   subprocess.cpp
@@ -29,3 +30,4 @@ target_link_libraries(texgrid PRIVATE texgrid::localize)
 target_link_libraries(texgrid PRIVATE texgrid::grid)
 target_link_libraries(texgrid PRIVATE texgrid::floor texgrid::mesh)
 target_link_libraries(texgrid PRIVATE texgrid::register)
+target_link_libraries(texgrid PRIVATE texgrid::camera_model)

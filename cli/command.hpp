@@ -36,6 +36,7 @@ Command add_ingest_command(CLI::App& app, const GlobalOptions& global);
 Command add_localize_command(CLI::App& app, const GlobalOptions& global);
 Command add_mesh_command(CLI::App& app, const GlobalOptions& global);
 Command add_register_command(CLI::App& app, const GlobalOptions& global);
+Command add_render_command(CLI::App& app, const GlobalOptions& global);
 Command add_run_command(CLI::App& app, const GlobalOptions& global);
 Command add_simulate_command(CLI::App& app, const GlobalOptions& global);
 

@@ -21,6 +21,8 @@
 #include "localize/core/localization_run.hpp"
 #include "localize/core/odometry_noise.hpp"
 #include "localize/core/plots.hpp"
+#include "localize/camera/camera_compare.hpp"
+#include "localize/camera/camera_sensor_model.hpp"
 #include "localize/floorline/floorline_sensor_model.hpp"
 
 namespace texgrid::cli {
@@ -36,6 +38,7 @@ struct LocalizeOptions {
   bool no_kld = false, no_recovery = false;
   localize::LocalizerConfig config;
   localize::LaserModelConfig laser;
+  localize::CameraModelConfig camera;
 };
 
 Result<localize::OdometryNoiseConfig> parse_noise(const std::string& text) {
@@ -62,6 +65,11 @@ Result<formats::Grid2D> read_map(const fs::path& map) {
 
 Result<std::unique_ptr<localize::SensorModel>> make_sensor(const LocalizeOptions& o, const formats::Grid2D& map) {
   if (o.sensor == "floorline") return std::unique_ptr<localize::SensorModel>(new localize::FloorlineSensorModel(map));
+  if (o.sensor == "camera") {  // the 3D textured grid of MAPDIR, rendered (issue 8)
+    auto scene = localize::load_voxel_scene(o.map_dir);
+    if (!scene) return scene.error();
+    return std::unique_ptr<localize::SensorModel>(new localize::CameraSensorModel(std::move(scene).value(), o.camera));
+  }
   if (o.sensor != "laser") {
     return Error{ErrorCode::kUsage, fmt::format("localize: --sensor {} is not available in this build (laser is)", o.sensor)};
   }
@@ -97,11 +105,16 @@ nlohmann::json errors_json(const formats::Trajectory& est, const formats::Trajec
 nlohmann::json summary_json(const LocalizeOptions& o, const localize::LocalizationResult& r, const formats::RobotLog& log,
                             bool degraded) {
   nlohmann::json particles = nlohmann::json::array(), n_eff = nlohmann::json::array(), ms = nlohmann::json::array();
+  nlohmann::json delayed = nlohmann::json::array(), zero_weight = nlohmann::json::array();
+  std::size_t delayed_count = 0;
   double total_ms = 0.0;
   for (std::size_t i = 1; i < r.steps.size(); ++i) {
     particles.push_back(r.steps[i].stats.particles_weighted);
     n_eff.push_back(r.steps[i].stats.n_eff);
     ms.push_back(r.steps[i].update_ms);
+    delayed.push_back(r.steps[i].stats.resampling_delayed);
+    zero_weight.push_back(r.steps[i].stats.zero_weight);
+    delayed_count += r.steps[i].stats.resampling_delayed ? 1 : 0;
     total_ms += r.steps[i].update_ms;
   }
   const std::size_t updates = r.steps.size() - 1;
@@ -112,7 +125,8 @@ nlohmann::json summary_json(const LocalizeOptions& o, const localize::Localizati
                       {"particles", particles}, {"n_eff", n_eff}, {"update_ms", ms},
                       {"mean_update_ms", updates > 0 ? total_ms / double(updates) : 0.0},
                       {"convergence_step", r.convergence_step ? nlohmann::json(*r.convergence_step) : nlohmann::json(nullptr)},
-                      {"stays_converged", r.stays_converged}};
+                      {"stays_converged", r.stays_converged}, {"resampling_delayed", delayed},
+                      {"delayed_resamplings", delayed_count}, {"zero_weight_particles", zero_weight}};
   j["errors"] = {{"best", errors_json(r.best, log.groundtruth)}, {"mean", errors_json(r.mean, log.groundtruth)},
                  {"dead_reckoning", errors_json(r.dead_reckoning, log.groundtruth)}};
   return j;
@@ -182,6 +196,9 @@ int run_localize(LocalizeOptions o, const GlobalOptions& global) {
                                                  [&](double f) { bar.update(f); });
   bar.finish();
   if (auto st = write_outputs(o, *map, result, *log, degraded); !st) return report(st);
+  if (const auto* camera = dynamic_cast<const localize::CameraSensorModel*>(sensor->get())) {
+    if (auto st = localize::write_camera_comparisons(fs::path(o.out_dir) / "plots", *camera, *log, result); !st) return report(st);
+  }
   const auto e = localize::compare_trajectories(result.best, log->groundtruth);
   if (e) spdlog::info("localize: {} updates, best-lineage error mean {:.3f} m, max {:.3f} m", result.steps.size() - 1, e->mean_xy, e->max_xy);
   return 0;
@@ -211,6 +228,7 @@ Command add_localize_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--update-min-d", o->config.update_min_translation, "Update after this travel [m]")->capture_default_str();
   sub->add_option("--update-min-a", o->config.update_min_rotation, "... or this turn [rad]")->capture_default_str();
   sub->add_option("--max-scans", o->config.max_scans, "Use only the first N scans; 0: all");
+  sub->add_option("--sigma2", o->camera.score.sigma2, "Camera: sigma^2 of exp(-l^2 / 2 sigma^2)")->capture_default_str();
   sub->add_option("--threads", o->config.filter.threads, "Weighting threads; 0: all");
   return {sub, [o, sub, &global] {
             // --particles alone fixes the largest set too (KLD may still shrink it).

@@ -38,6 +38,7 @@ int run_main(int argc, char** argv) {
       add_localize_command(app, global),
       add_mesh_command(app, global),
       add_register_command(app, global),
+      add_render_command(app, global),
       add_run_command(app, global),
       add_simulate_command(app, global),
   };

@@ -105,6 +105,7 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
   config.pair.method = *method;
   config.preprocess.voxel_m = o.voxel_m;
   config.map_voxel_m = o.voxel_m;
+  config.pair.levels_m = {8.0 * o.voxel_m, 2.0 * o.voxel_m, o.voxel_m};  // 0.4 -> 0.1 -> 0.05 m by default
   config.allow_partial = o.allow_partial;
   config.refine = !o.targets_only;
   ProgressBar bar(fmt::format("registering {} scans ({})", inputs->size(), o.method), global.quiet);
@@ -115,6 +116,9 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
     if (!s.registered) spdlog::warn("scan {} left out: {}", s.id, s.failure);
     else spdlog::info("scan {}: fitness {:.3f}, rmse {:.4f} m", s.id, s.final_fitness, s.final_rmse_m);
   }
+  if (const fs::path parent = fs::absolute(o.out).parent_path(); !fs::exists(parent, ec))
+    if (fs::create_directories(parent, ec); ec)
+      return report(BadInput(fmt::format("{}: cannot create: {}", parent.string(), ec.message())));
   if (auto st = formats::write_scan_set(o.out, registered_set(*set, *result, o.out, o.targets_only)); !st)
     return report(st);
   spdlog::info("wrote {}", o.out);
@@ -132,7 +136,7 @@ Command add_register_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--targets", o->targets, "targets.yaml: named target centres per scan (scanner frame)");
   sub->add_flag("--targets-only", o->targets_only, "Poses from the targets alone, no ICP refinement")->needs("--targets");
   sub->add_flag("--allow-partial", o->allow_partial, "Leave failed scans out instead of failing");
-  sub->add_option("--voxel", o->voxel_m, "Finest voxel edge [m] (default 0.05)")->check(CLI::PositiveNumber);
+  sub->add_option("--voxel", o->voxel_m, "Finest voxel edge [m]; levels 8x, 2x, 1x (default 0.05)")->check(CLI::PositiveNumber);
   return {sub, [o, &global] { return run_register(*o, global); }};
 }
 

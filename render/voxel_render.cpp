@@ -4,6 +4,9 @@
 #include <vector>
 
 namespace texgrid::render {
+namespace {
+constexpr int kMaxReentries = 4;  ///< boundary faces a ray may cross into known space before it counts as missing
+}  // namespace
 
 Pinhole Pinhole::from_camera(const formats::CameraConfig& camera) {
   return {camera.width, camera.height, camera.fx(), camera.fy(), camera.cx(), camera.cy()};
@@ -33,6 +36,21 @@ VoxelView render_voxels(const VoxelScene& scene, const Pinhole& camera, const fo
   }
   std::vector<Hit> hits(n);
   scene.triangles().cast(rays, hits, CastOptions{false, true});
+  // Rays that entered known space from unknown space around the camera go on (voxel_scene.hpp).
+  for (int pass = 0; pass < kMaxReentries; ++pass) {
+    std::vector<std::size_t> again;
+    for (std::size_t i = 0; i < n; ++i)
+      if (scene.enters_known_space(hits[i], rays[i].direction)) again.push_back(i);
+    if (again.empty()) break;
+    std::vector<Ray> next(again.size());
+    for (std::size_t k = 0; k < again.size(); ++k) {
+      next[k] = rays[again[k]];
+      next[k].t_near = hits[again[k]].distance + 1e-4f;
+    }
+    std::vector<Hit> next_hits(next.size());
+    scene.triangles().cast(next, next_hits, CastOptions{false, true});
+    for (std::size_t k = 0; k < again.size(); ++k) rays[again[k]] = next[k], hits[again[k]] = next_hits[k];
+  }
   VoxelView view;
   view.color = cv::Mat::zeros(camera.height, camera.width, CV_8UC3);
   view.classes = cv::Mat(camera.height, camera.width, CV_8UC1);

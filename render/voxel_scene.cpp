@@ -45,6 +45,25 @@ void merge_slice(std::vector<std::uint8_t>& mask, int nu, int nv, Emit&& emit) {
   }
 }
 
+/// Unknown voxels next to free ones become free, `steps` times (see VoxelSceneInput).
+void dilate_free(std::vector<std::uint8_t>& states, const Box& box, int steps) {
+  const std::size_t sx = 1, sy = std::size_t(box.dims[0]), sz = sy * std::size_t(box.dims[1]);
+  const auto kFree = std::uint8_t(VoxelState::kFree), kUnknown = std::uint8_t(VoxelState::kUnknown);
+  for (int step = 0; step < steps; ++step) {
+    std::vector<std::uint8_t> next = states;
+    for (int z = 1; z + 1 < box.dims[2]; ++z)
+      for (int y = 1; y + 1 < box.dims[1]; ++y)
+        for (int x = 1; x + 1 < box.dims[0]; ++x) {
+          const std::size_t i = std::size_t(z) * sz + std::size_t(y) * sy + std::size_t(x);
+          if (states[i] != kUnknown) continue;
+          if (states[i - sx] == kFree || states[i + sx] == kFree || states[i - sy] == kFree || states[i + sy] == kFree ||
+              states[i - sz] == kFree || states[i + sz] == kFree)
+            next[i] = kFree;
+        }
+    states = std::move(next);
+  }
+}
+
 }  // namespace
 
 std::optional<std::size_t> VoxelScene::dense_index(const VoxelIndex3& key) const {
@@ -102,6 +121,7 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
     occupied_index[j] = std::int32_t(i);
     states[j] = std::uint8_t(VoxelState::kOccupied);
   }
+  dilate_free(states, box, input.free_dilation_voxels);
   // 2) Per axis and direction, per slice: label the faces, merge them, add the quads.
   TriangleMesh mesh;
   VoxelSceneStats stats;
@@ -162,6 +182,15 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
   scene.voxels_ = input.occupied;
   scene.stats_ = stats;
   return scene;
+}
+
+bool VoxelScene::enters_known_space(const Hit& hit, const Eigen::Vector3f& ray_direction) const {
+  if (!hit.valid() || hit.material != kBoundaryMaterial) return false;
+  const auto& mesh = scene_.mesh();
+  const Eigen::Vector3i& t = mesh.triangles[hit.triangle];
+  // Boundary quads are counter-clockwise seen from the unknown side: their normal points into it.
+  const Eigen::Vector3f n = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+  return n.dot(ray_direction) < 0.0f;
 }
 
 PixelSample VoxelScene::sample(const Hit& hit) const {

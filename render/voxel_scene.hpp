@@ -8,6 +8,10 @@
 // starting in known space that would pass through an unknown voxel before reaching an occupied face
 // must first cross such a boundary face, so "the first hit is a boundary face" is the same test as
 // the DDA, at the cost of one Embree intersection. Rays that hit nothing left the mapped region.
+// A camera that stands in unknown space itself (a map built from few views) would see nothing but
+// missing occupancy; so a ray that crosses a boundary face from the unknown side (entering known
+// space) is continued past it (render_voxels recasts it): only unknown space met after the ray
+// entered the mapped space counts, as a DDA that starts flagging at the first known voxel would.
 //
 // render/ does not see pipeline/: the grid arrives as the plain VoxelSceneInput below.
 #include <array>
@@ -40,6 +44,10 @@ struct VoxelSceneInput {
   double resolution = 0.05;               ///< [m] voxel edge
   std::vector<SceneVoxel> occupied;       ///< keys unique
   std::vector<VoxelIndex3> free;          ///< known-free voxels; everything else not occupied is unknown
+  /// Unknown voxels within this many steps (6-neighbourhood) of free space count as free for the
+  /// unknown-space test: scans mark free space along sparse rays, and the gaps between far rays
+  /// would otherwise turn most of a view into missing occupancy. 0: the grid as it is.
+  int free_dilation_voxels = 2;
 };
 
 enum class VoxelState : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
@@ -74,6 +82,8 @@ class VoxelScene {
   VoxelState state(const VoxelIndex3& key) const;
   /// The class and color of a hit of `scene_` (invalid hit: missing occupancy).
   PixelSample sample(const Hit& hit) const;
+  /// Whether the hit is a free|unknown face crossed from the unknown side (into known space).
+  bool enters_known_space(const Hit& hit, const Eigen::Vector3f& ray_direction) const;
 
  private:
   VoxelScene(TriangleScene scene) : scene_(std::move(scene)) {}

@@ -19,6 +19,7 @@ inline bool in_hole(int x, int y, int z) { return x == 39 && y >= 16 && y < 24 &
 inline render::VoxelSceneInput camera_room() {
   render::VoxelSceneInput in;
   in.resolution = kRoomRes;
+  in.free_dilation_voxels = 0;  // the room's free space has no gaps
   std::mt19937_64 rng(7);
   std::uniform_int_distribution<int> color(20, 235);
   for (int z = 0; z < 20; ++z) {

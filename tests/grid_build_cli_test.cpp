@@ -78,5 +78,42 @@ TEST_F(BuildCommand, BadInputsGiveTheDesignExitCodes) {
   EXPECT_FALSE(std::filesystem::exists(dir_ / "m" / "map.yaml"));
 }
 
+// End to end on the simulated lab (sim issue): both backends agree on >= 99% of the occupied
+// voxels and on their colors within 1/255 on average; the map spans the lab. At 10 cm to keep the
+// suite fast (the 5 cm agreement is checked on the synthetic room in grid_backends_test).
+TEST_F(BuildCommand, SimulatedLabBuildsTheSameMapWithBothBackends) {
+  const auto world = std::filesystem::path(TEXGRID_SAMPLE_DATA) / "worlds" / "lab.yaml";
+  if (!std::filesystem::exists(world)) GTEST_SKIP() << world << " missing";
+  const std::string sim = std::string(TEXGRID_BINARY) + " -q simulate " + world.string() + " -o " +
+                          (dir_ / "lab").string() + " --preset small --seed 3 > /dev/null 2>&1";
+  ASSERT_EQ(std::system(sim.c_str()), 0);
+  const auto scans = (dir_ / "lab" / "scans_groundtruth.yaml").string();
+  ASSERT_EQ(build(scans + " -o " + (dir_ / "lab_vdb").string() + " --resolution 0.1"), 0);
+  ASSERT_EQ(build(scans + " -o " + (dir_ / "lab_oct").string() + " --resolution 0.1 --backend octomap"), 0);
+  auto vdb = load_map(dir_ / "lab_vdb");
+  auto oct = load_map(dir_ / "lab_oct");
+  ASSERT_TRUE(vdb.ok() && oct.ok());
+  std::size_t agree = 0;
+  double color_error = 0.0;
+  for (const OccupiedVoxel& v : vdb->occupied()) {
+    const auto i = oct->find(v.key);
+    if (!i) continue;
+    ++agree;
+    const auto a = v.mean_color(), b = oct->occupied()[*i].mean_color();
+    ASSERT_EQ(a.has_value(), b.has_value());
+    if (a) color_error += std::abs(a->r - b->r) + std::abs(a->g - b->g) + std::abs(a->b - b->b);
+  }
+  ASSERT_GT(vdb->occupied().size(), 10000u);
+  EXPECT_DOUBLE_EQ(vdb->resolution(), 0.1);
+  EXPECT_GE(static_cast<double>(agree) / vdb->occupied().size(), 0.99);
+  EXPECT_LE(color_error / (3.0 * agree), 1.0);
+  EXPECT_GE(static_cast<double>(vdb->colored_count()) / vdb->occupied().size(), 0.99);
+  const Eigen::Vector3d size = vdb->bounds().max - vdb->bounds().min;
+  EXPECT_GT(size.x(), 5.0);
+  EXPECT_GT(size.y(), 5.0);
+  EXPECT_GT(size.z(), 2.0);
+  EXPECT_LT(size.z(), 4.0);
+}
+
 }  // namespace
 }  // namespace texgrid::pipeline

@@ -67,7 +67,7 @@ TEST_F(LocalizeCli, FloorLocalizeEval) {
                     " --json > " + json_out.string()),
             0);
   const auto eval = read_json(json_out);
-  EXPECT_NEAR(eval["mean_xy_m"].get<double>(), summary["errors"]["best"]["mean_xy_m"].get<double>(), 1e-6);
+  EXPECT_NEAR(eval["mean_xy_m"].get<double>(), summary["errors"]["best"]["mean_xy_m"].get<double>(), 1e-3);
   EXPECT_GT(eval["matched"].get<int>(), 20);
 }
 

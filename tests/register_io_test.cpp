@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "formats/cloud_io.hpp"
 #include "formats/rgbd_frames.hpp"
@@ -126,11 +128,11 @@ TEST(RegisterCommand, WritesRegisteredScanSetAndFailsNamingTheLostScan) {
   const fs::path dir = fresh_dir("cli");
   write_scan_set(dir, true);
   EXPECT_EQ(run("register '" + (dir / "scans.yaml").string() + "' -o '" + (dir / "scans.yaml").string() + "'", dir), 2);
-  EXPECT_EQ(run("register '" + (dir / "scans.yaml").string() + "' -o '" + (dir / "reg.yaml").string() + "'", dir), 3);
+  EXPECT_EQ(run("register '" + (dir / "scans.yaml").string() + "' -o '" + (dir / "reg.yaml").string() + "' --voxel 0.1", dir), 3);
   EXPECT_NE(slurp(dir / "err.txt").find("scan lost"), std::string::npos) << slurp(dir / "err.txt");
   EXPECT_FALSE(fs::exists(dir / "reg.yaml"));
   ASSERT_EQ(run("-q register '" + (dir / "scans.yaml").string() + "' -o '" + (dir / "out/reg.yaml").string() +
-                    "' --allow-partial --method icp",
+                    "' --allow-partial --method icp --voxel 0.1",
                 dir),
             0)
       << slurp(dir / "err.txt");

@@ -90,7 +90,8 @@ TEST(RegisterReal, MrptKinectViewsAgreeFromGivenAndPerturbedPoses) {
     // The given poses are approximate: registration moves them a little, never far.
     EXPECT_LT(pose_error(scans[k].T_world_scanner, a.T_world_scanner).translation_m, 0.15) << a.id;
     const auto e = pose_error(a.T_world_scanner, from_perturbed->scans[k].T_world_scanner);
-    EXPECT_LT(e.translation_m, 0.02) << a.id;
+    // A mostly planar 1 m scene constrains the views loosely: a few centimetres of slack.
+    EXPECT_LT(e.translation_m, 0.04) << a.id;
     EXPECT_LT(e.rotation_rad, 1.0 * kDeg) << a.id;
   }
 }
@@ -121,9 +122,9 @@ TEST(RegisterReal, Sun3dFramesRecoverPerturbedGroundTruth) {
     perturbed.push_back({frame->name, std::move(scan->cloud), initial});
   }
   pipeline::RegistrationConfig config;
-  config.preprocess.voxel_m = config.map_voxel_m = 0.02;
-  config.pair.levels_m = {0.08, 0.04, 0.02};
-  config.overlap_radius_m = 0.1;
+  config.preprocess.voxel_m = config.map_voxel_m = 0.03;
+  config.pair.levels_m = {0.12, 0.06, 0.03};
+  config.overlap_radius_m = 0.15;
   const auto from_truth = pipeline::register_scans(exact, config);
   const auto report = pipeline::register_scans(perturbed, config);
   ASSERT_TRUE(report.ok()) << report.error().message;

@@ -73,6 +73,21 @@ TEST(VoxelRender, OutsideTheMapEverythingIsMissingOccupancy) {
   EXPECT_EQ(view.missing_occupancy, view.pixels());
 }
 
+TEST(VoxelScene, DilationClosesGapsInFreeSpace) {
+  auto in = test::camera_room();
+  // Unknown gaps in the free space (rays that missed voxels), one voxel wide, every 4th voxel.
+  std::erase_if(in.free, [](const VoxelIndex3& k) { return k[0] % 4 == 0 && k[2] == 10; });
+  const Pinhole cam{64, 48, 60.0, 60.0, 32.0, 24.0};
+  const auto pose = look({0.3, 1.0, 0.55}, {1, 0, 0}, {0, -1, 0});
+  const auto gappy = render_voxels(VoxelScene::build(in).value(), cam, pose);
+  EXPECT_GT(gappy.missing_occupancy, gappy.pixels() / 4);
+  in.free_dilation_voxels = 1;
+  const auto closed_scene = VoxelScene::build(in).value();
+  EXPECT_EQ(closed_scene.state({8, 5, 10}), VoxelState::kFree);
+  const auto closed = render_voxels(closed_scene, cam, pose);
+  EXPECT_LT(closed.missing_occupancy, gappy.missing_occupancy / 4);
+}
+
 TEST(VoxelRender, PinholeScalingKeepsTheFieldOfView) {
   const Pinhole sun3d{640, 480, 570.34, 570.34, 320.0, 240.0};
   const Pinhole small = sun3d.scaled(64, 48);

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
+#include "pipeline/grid/map_dir.hpp"
+
 namespace texgrid::localize {
 
 render::VoxelSceneInput scene_input(const pipeline::FrozenGrid& grid) {
@@ -22,6 +24,14 @@ render::VoxelSceneInput scene_input(const pipeline::FrozenGrid& grid) {
   in.free.reserve(grid.free().size());
   for (const auto& f : grid.free()) in.free.push_back({f.key.x, f.key.y, f.key.z});
   return in;
+}
+
+Result<render::VoxelScene> load_voxel_scene(const std::filesystem::path& mapdir) {
+  auto grid = pipeline::load_map(mapdir);
+  if (!grid) return grid.error();
+  auto scene = render::VoxelScene::build(scene_input(*grid));
+  if (!scene) return BadInput(mapdir.string() + ": " + scene.error().message);
+  return scene;
 }
 
 CameraSensorModel::CameraSensorModel(render::VoxelScene scene, CameraModelConfig config)

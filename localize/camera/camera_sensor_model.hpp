@@ -2,6 +2,7 @@
 // The monocular camera sensor model of the seed paper (section V-B) over a textured voxel map:
 // each particle's view rendered with Embree at scoring resolution, compared with the downsampled
 // camera image (image_score.hpp), with delayed resampling when too many views miss texture.
+#include <filesystem>
 #include <mutex>
 #include <optional>
 #include <span>
@@ -26,6 +27,9 @@ struct CameraModelConfig {
 
 /// The FrozenGrid as render/'s plain scene input (keys, mean colors, observed faces, free keys).
 render::VoxelSceneInput scene_input(const pipeline::FrozenGrid& grid);
+
+/// The scene of a built map: load_map(mapdir), converted and meshed. Errors name the folder.
+Result<render::VoxelScene> load_voxel_scene(const std::filesystem::path& mapdir);
 
 /// Everything one weighing computed, for tests, plots and the benchmark.
 struct CameraWeighing {

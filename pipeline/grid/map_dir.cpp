@@ -91,6 +91,7 @@ Status write_map(const std::filesystem::path& mapdir, const TexturedGrid& grid, 
   if (Status s = grid.save(mapdir); !s.ok()) return s;
   if (Status s = formats::write_cloud(mapdir / kVoxelsPly, voxel_centres(frozen)); !s.ok()) return s;
   YAML::Emitter out;
+  out.SetDoublePrecision(15);  // 0.05, not 0.050000000000000003
   emit_map_yaml(out, grid, frozen, inputs);
   return formats::write_file_atomic(mapdir / kMapYaml, [&](std::ostream& os) -> Status {
     os << "# texgrid map (design.md): backend files + voxels.ply, built from the inputs below\n"

@@ -65,8 +65,8 @@ Status grow_map(Stage& s, const std::vector<Pose3>& initial, const formats::Prog
   std::vector<bool> done(n, false);
   for (std::size_t k = 0; k < n; ++k) done[k] = !s.report.scans[k].failure.empty();
   std::vector<std::size_t>& order = s.report.order;
-  const auto anchor = std::find(done.begin(), done.end(), false) - done.begin();
-  if (static_cast<std::size_t>(anchor) == n) return StageFailed("no usable scan to register");
+  const auto anchor = static_cast<std::size_t>(std::find(done.begin(), done.end(), false) - done.begin());
+  if (anchor == n) return StageFailed("no usable scan to register");
   order.push_back(anchor);
   done[anchor] = true;
   s.report.scans[anchor].registered = true;
@@ -180,7 +180,11 @@ Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, c
     if (auto st = grow_map(s, initial, progress); !st) return st.error();
   } else {
     for (std::size_t k = 0; k < scans.size(); ++k)
-      if (s.report.scans[k].failure.empty()) s.report.scans[k].registered = true, s.report.order.push_back(k);
+      if (s.report.scans[k].failure.empty()) {
+        s.report.scans[k].registered = true;
+        s.report.scans[k].to_map.converged = true;  // poses given (e.g. by targets), trusted as they are
+        s.report.order.push_back(k);
+      }
     if (s.report.order.empty()) return StageFailed("no usable scan to register");
   }
   if (progress) progress(0.7);

@@ -1,0 +1,85 @@
+// Issue 9's tracking target on a simulated lab run: 100 particles, the floorline sensor model on a
+// floor map drawn from the world's walls and furniture footprints, odometry degraded.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "localize/core/eval.hpp"
+#include "localize/core/localization_run.hpp"
+#include "localize/core/motion_model.hpp"
+#include "localize/core/odometry_noise.hpp"
+#include "localize/floorline/floorline_sensor_model.hpp"
+#include "sim/robot_sim.hpp"
+#include "sim/world_mesh.hpp"
+#include "sim/world_yaml.hpp"
+
+namespace texgrid::localize {
+namespace {
+
+// Marks every cell whose centre lies inside the rectangle (centre c, half sizes h, yaw).
+void fill_rect(formats::Grid2D& g, const Eigen::Vector2d& c, const Eigen::Vector2d& h, double yaw) {
+  const Eigen::Rotation2Dd R(yaw);
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const Eigen::Vector2d local = R.inverse() * (g.cell_center(x, y) - c);
+      if (std::abs(local.x()) <= h.x() && std::abs(local.y()) <= h.y()) g.at(x, y) = formats::Cell::kOccupied;
+    }
+  }
+}
+
+formats::Grid2D world_map(const sim::World& world) {
+  formats::Grid2D g;
+  g.resolution = 0.05;
+  g.origin = {-1.0, -1.0};
+  g.width = 280;
+  g.height = 340;  // 14 x 17 m around the 12 x 15 m lab
+  g.cells.assign(static_cast<std::size_t>(g.width * g.height), formats::Cell::kFree);
+  for (const auto& w : world.walls) {
+    const Eigen::Vector2d d = w.to - w.from;
+    fill_rect(g, 0.5 * (w.from + w.to), {0.5 * d.norm(), std::max(0.5 * w.thickness_m, 0.03)},
+              std::atan2(d.y(), d.x()));
+  }
+  for (const auto& f : world.furniture)
+    fill_rect(g, f.center, 0.5 * f.size.head<2>(), f.yaw_deg * M_PI / 180.0);
+  return g;
+}
+
+TEST(FloorlineLocalize, TracksTheLabWith100Particles) {
+  auto world = sim::load_world(std::string(TEXGRID_SAMPLE_DATA) + "/worlds/lab.yaml");
+  ASSERT_TRUE(world.ok()) << world.error().message;
+  auto scene = render::TriangleScene::build(sim::build_world_mesh(*world), world->materials);
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  sim::RobotConfig robot;
+  robot.max_frames = 30;
+  sim::RobotRun run = sim::simulate_robot(*scene, world->lighting, world->waypoints, robot, 11);
+  formats::RobotLog& log = run.log;
+  ASSERT_FALSE(log.groundtruth.empty());
+  degrade_scan_odometry(log, {}, 5);
+  const auto map = world_map(*world);
+  auto fake_images = [&](const formats::CameraFrame& frame, const formats::RobotLog*) {
+    for (std::size_t i = 0; i < log.images.size(); ++i)
+      if (log.images[i].t == frame.t) return run.images[i];
+    return cv::Mat();
+  };
+  const FloorlineSensorModel sensor(map, {}, fake_images);
+  LocalizerConfig config;
+  config.particles = 100;
+  config.filter.kld.min_particles = 100;
+  config.filter.kld.max_particles = 100;
+  const auto initial = pose_at(log.groundtruth, log.scans.front().t, 0.5);
+  ASSERT_TRUE(initial.has_value());
+  const auto result = run_localization(log, map, EliazarParrMotionModel{}, sensor, config, *initial, 3);
+  const auto best = compare_trajectories(result.best, log.groundtruth);
+  const auto dead = compare_trajectories(result.dead_reckoning, log.groundtruth);
+  ASSERT_TRUE(best.ok() && dead.ok());
+  std::cout << "floorline: mean " << best->mean_xy << " m, max " << best->max_xy << " m; dead reckoning: mean "
+            << dead->mean_xy << " m, max " << dead->max_xy << " m; updates " << result.scans_used << "\n";
+  EXPECT_GT(result.scans_used, 10u);
+  EXPECT_LE(best->mean_xy, 0.25);  // issue 9's targets
+  EXPECT_LE(best->max_xy, 0.6);
+  EXPECT_LT(best->mean_xy, 0.5 * dead->mean_xy);  // the camera, not the odometry, keeps it on track
+}
+
+}  // namespace
+}  // namespace texgrid::localize
