@@ -1,4 +1,4 @@
-// texgrid simulate WORLD.yaml -o DIR [--seed N] [--preset small|full]: synthetic scans, a robot run
+// texgrid simulate WORLD.yaml -o DIR [--seed N] [--preset small|demo|full]: synthetic scans, a robot run
 // and a world mesh with ground truth (sim/).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -26,8 +26,8 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("WORLD", opts->world, "World file (sample_data/worlds/*.yaml)")->required();
   sub->add_option("-o,--output", opts->out, "Output folder")->required();
   sub->add_option("--seed", opts->seed, "Random seed: same seed, same files")->capture_default_str();
-  sub->add_option("--preset", opts->preset, "small (seconds, for tests) or full (paper scale)")
-      ->check(CLI::IsMember({"small", "full"}))
+  sub->add_option("--preset", opts->preset, "small (seconds, for tests), demo (whole loop, coarse scans) or full (paper scale)")
+      ->check(CLI::IsMember({"small", "demo", "full"}))
       ->capture_default_str();
   return {sub, [opts, &global] {
             const auto start = std::chrono::steady_clock::now();

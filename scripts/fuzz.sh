@@ -11,7 +11,7 @@ build="${TEXGRID_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 targets=(ply pcd xyz tum kitti carmen scan_set camera_yaml map_yaml map_pgm world grid_vdb grid_ot)
 
 launcher=()
-command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache) && export CCACHE_BASEDIR="$root"
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja "${launcher[@]}" -DTEXGRID_FUZZ=ON \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo >"$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
 cmake --build "$build" -j "${TEXGRID_JOBS:-$(nproc)}" --target "${targets[@]/%/_fuzz}" || exit 1

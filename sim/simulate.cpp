@@ -102,10 +102,13 @@ Result<SimConfig> preset_config(const std::string& preset) {
     c.scanner.angular_step_deg = 0.6;
     c.max_stations = 3;
     c.robot.max_frames = 12;
+  } else if (preset == "demo") {
+    // The README's first run: every station at a coarse step and the whole robot loop, in minutes.
+    c.scanner.angular_step_deg = 0.3;
   } else if (preset == "full") {
     c.scanner.angular_step_deg = 0.06;
   } else {
-    return Error{ErrorCode::kUsage, fmt::format("--preset: expected small or full, got '{}'", preset)};
+    return Error{ErrorCode::kUsage, fmt::format("--preset: expected small, demo or full, got '{}'", preset)};
   }
   return c;
 }
