@@ -105,6 +105,12 @@ std::string summary_line(const std::string& kind, const nlohmann::json& s) {
   if (kind == "register" && s.contains("mean_rmse_m"))
     return fmt::format("{} scans, mean RMSE {:.4f} m, max {:.4f} m", s.value("scans", 0), num("mean_rmse_m"), num("max_rmse_m"));
   if (kind == "simulate" || kind == "ingest") return fmt::format("{} scans", s.value("scans", 0));
+  if (kind == "build" && s.contains("voxels.occupied"))
+    return fmt::format("{} at {} m: {:.0f} occupied, {:.0f} free voxels", s.value("backend", ""), num("resolution"),
+                       num("voxels.occupied"), num("voxels.free"));
+  if (kind == "floor" && s.contains("resolution")) return fmt::format("map_server {} map at {} m", s.value("mode", ""), num("resolution"));
+  if (kind == "localize" && s.contains("updates"))
+    return fmt::format("{} {} updates, {:.1f} ms per update", s.value("sensor", ""), s.value("updates", 0), num("mean_update_ms"));
   if (kind == "mesh") {
     std::string line;
     for (const auto& [k, v] : s.items()) line += fmt::format("{}{} ({:.1f} MB)", line.empty() ? "" : ", ", k, v.get<double>() / 1e6);

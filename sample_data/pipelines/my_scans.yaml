@@ -6,11 +6,13 @@
 #     scans/scan_00.ply ...
 #     robot/               # optional: log.clf, camera.yaml, images.csv, images/
 #
-# `texgrid run my_site/pipeline.yaml -o work/my_site` with this file copied to my_site/pipeline.yaml.
+# This file runs as it is on the example site shipped in sample_data/site_example/:
+#   texgrid run sample_data/pipelines/my_scans.yaml -o work/my_site
+# For your data, copy it beside your scans.yaml and change the paths below.
 name: my_site
 inputs:
-  scans: scans.yaml
-  robot: robot            # leave out when there is no robot log
+  scans: ../site_example/scans.yaml   # relative to this file
+  robot: ../site_example/robot        # a robot log folder (leave out when there is none)
 register:
   method: gicp            # gicp | ndt | icp; `register: false` keeps the poses as they are
 build:
@@ -22,6 +24,6 @@ floor:
 mesh:
   styles: [blocks, smooth]
   format: glb
-localize:
+localize:                             # needs a robot log
   - {sensor: laser, particles: 200}
 eval: true

@@ -1,0 +1,14 @@
+# Three colored scans of a corridor, with poses as a surveyor would jot them down (within ~0.3 m and
+# ~5 deg); `texgrid register` refines them. Made by `texgrid simulate hallway.yaml --seed 7`, thinned
+# to 4 cm with `texgrid convert --voxel 0.04`.
+frame: world
+scans:
+  - id: scan_00
+    file: scans/scan_00.ply
+    pose: {translation: [1.43, 1.30, 1.53], rotation: [0.9303, -0.0028, 0.0098, 0.3668]}
+  - id: scan_01
+    file: scans/scan_01.ply
+    pose: {translation: [8.71, 1.56, 1.54], rotation: [0.9999, -0.0070, -0.0078, 0.0011]}
+  - id: scan_02
+    file: scans/scan_02.ply
+    pose: {translation: [16.38, 1.53, 1.46], rotation: [0.3666, -0.0014, -0.0074, 0.9304]}
