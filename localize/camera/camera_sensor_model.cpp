@@ -53,15 +53,7 @@ formats::Pose3 CameraSensorModel::camera_pose(const formats::Pose2& robot, const
 }
 
 const formats::CameraFrame* CameraSensorModel::frame_for(const Observation& z) const {
-  if (z.camera != nullptr) return z.camera;
-  if (z.log == nullptr) return nullptr;
-  const formats::CameraFrame* best = nullptr;
-  double best_dt = config_.max_image_dt_s;
-  for (const auto& frame : z.log->images) {
-    const double dt = std::abs(frame.t - z.t);
-    if (dt <= best_dt) best = &frame, best_dt = dt;
-  }
-  return best;
+  return nearest_camera_frame(z, config_.max_image_dt_s);
 }
 
 cv::Mat CameraSensorModel::camera_image(const Observation& z) const {

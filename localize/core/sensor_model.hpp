@@ -2,6 +2,7 @@
 // Sensor models p(y_t | x_t, M): the log-likelihood of one observation for a batch of poses.
 // Laser models live here; camera and floorline models (localize/camera, localize/floorline)
 // implement the same interface.
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -18,6 +19,19 @@ struct Observation {
   const formats::CameraFrame* camera = nullptr;  ///< image at t, if any
   const formats::RobotLog* log = nullptr;        ///< the run (camera.yaml, log directory), if any
 };
+
+/// The observation's camera frame, else the log's image nearest to z.t within max_dt_s; nullptr if none.
+inline const formats::CameraFrame* nearest_camera_frame(const Observation& z, double max_dt_s) {
+  if (z.camera != nullptr) return z.camera;
+  if (z.log == nullptr) return nullptr;
+  const formats::CameraFrame* best = nullptr;
+  double best_dt = max_dt_s;
+  for (const auto& frame : z.log->images) {
+    const double dt = std::abs(frame.t - z.t);
+    if (dt <= best_dt) best = &frame, best_dt = dt;
+  }
+  return best;
+}
 
 /// What a model that weighs the whole particle set at once decided (SensorModel::weigh_all).
 struct BatchWeighing {

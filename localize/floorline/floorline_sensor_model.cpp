@@ -24,15 +24,7 @@ FloorlineSensorModel::FloorlineSensorModel(const formats::Grid2D& grid, Floorlin
       distance_(distance_to_occupied(grid, config_.max_distance_m)) {}
 
 const formats::CameraFrame* FloorlineSensorModel::frame_for(const Observation& z) const {
-  if (z.camera != nullptr) return z.camera;
-  if (z.log == nullptr) return nullptr;
-  const formats::CameraFrame* best = nullptr;
-  double best_dt = config_.max_image_dt_s;
-  for (const auto& frame : z.log->images) {
-    const double dt = std::abs(frame.t - z.t);
-    if (dt <= best_dt) best = &frame, best_dt = dt;
-  }
-  return best;
+  return nearest_camera_frame(z, config_.max_image_dt_s);
 }
 
 bool FloorlineSensorModel::accepts(const Observation& z) const { return frame_for(z) != nullptr; }
