@@ -5,6 +5,7 @@ add_executable(texgrid
   build_command.cpp
   convert_command.cpp
   demo_command.cpp
+  disagreement_command.cpp
   eval_command.cpp
   floor_command.cpp
   floorline_command.cpp
@@ -12,6 +13,7 @@ add_executable(texgrid
   ingest_command.cpp
   localize_command.cpp
   mesh_command.cpp
+  plot_command.cpp
   pipeline_table.cpp
   register_command.cpp
   render_command.cpp

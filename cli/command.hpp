@@ -28,6 +28,7 @@ inline int report(const Status& status) { return status.ok() ? 0 : report(status
 Command add_build_command(CLI::App& app, const GlobalOptions& global);
 Command add_convert_command(CLI::App& app, const GlobalOptions& global);
 Command add_demo_command(CLI::App& app, const GlobalOptions& global);
+Command add_disagreement_command(CLI::App& app, const GlobalOptions& global);
 Command add_eval_command(CLI::App& app, const GlobalOptions& global);
 Command add_floor_command(CLI::App& app, const GlobalOptions& global);
 Command add_floorline_command(CLI::App& app, const GlobalOptions& global);
@@ -35,6 +36,7 @@ Command add_info_command(CLI::App& app, const GlobalOptions& global);
 Command add_ingest_command(CLI::App& app, const GlobalOptions& global);
 Command add_localize_command(CLI::App& app, const GlobalOptions& global);
 Command add_mesh_command(CLI::App& app, const GlobalOptions& global);
+Command add_plot_command(CLI::App& app, const GlobalOptions& global);
 Command add_register_command(CLI::App& app, const GlobalOptions& global);
 Command add_render_command(CLI::App& app, const GlobalOptions& global);
 Command add_run_command(CLI::App& app, const GlobalOptions& global);

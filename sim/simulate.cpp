@@ -61,7 +61,10 @@ Status write_scans(const render::TriangleScene& scene, const World& world, const
     summary.scan_points.push_back(cloud.size());
     summary.files.push_back(out / file);
     truth.scans.push_back({id, file, T});
-    initial.scans.push_back({id, file, perturb(T, config, rng)});
+    // The first station is the survey's reference: it defines the map frame, as a surveyed
+    // station or the first scan of a real project does, so maps and ground truth share one frame.
+    const formats::Pose3 rough = perturb(T, config, rng);
+    initial.scans.push_back({id, file, i == 0 ? T : rough});
     if (progress) progress(double(i + 1) / std::max<std::size_t>(n, 1));
   }
   if (Status s = formats::write_scan_set(out / "scans.yaml", initial); !s.ok()) return s;

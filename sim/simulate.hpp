@@ -18,7 +18,8 @@ struct SimConfig {
   ScannerConfig scanner;
   RobotConfig robot;
   int max_stations = 0;               ///< scan only the first N stations (0 = all)
-  double pose_noise_xy_m = 0.3;       ///< initial scan poses: uniform +- this in x and y [m]
+  // Initial poses of every station but the first (the reference that defines the frame):
+  double pose_noise_xy_m = 0.3;       ///< uniform +- this in x and y [m]
   double pose_noise_z_m = 0.05;       ///< ... in z [m]
   double pose_noise_yaw_deg = 5.0;    ///< ... in yaw [deg]
   double pose_noise_tilt_deg = 1.0;   ///< ... in roll and pitch [deg]

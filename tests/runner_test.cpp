@@ -2,6 +2,7 @@
 // --from, failed stages leave nothing behind, and pipeline-file errors name the place.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "pipeline/runner/content_hash.hpp"
@@ -165,4 +166,43 @@ TEST(PipelineSpec, ErrorsNameFileLineAndField) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("simulate"), std::string::npos);
   EXPECT_FALSE(read_pipeline_spec(dir / "missing.yaml").ok());
+}
+
+TEST(PipelineSpec, SweepPlansEverySeedAndCountThenTheDisagreement) {
+  const auto dir = temp_dir("sweep");
+  write(dir / "p.yaml",
+        "name: x\ninputs: {scans: s.yaml, robot: robot}\nlocalize:\n  - {sensor: laser}\n  - {sensor: camera}\n"
+        "sweep: {sensors: [camera], reference: laser, particles: [12, 50], seeds: 3}\n");
+  auto spec = read_pipeline_spec(dir / "p.yaml");
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  ASSERT_TRUE(spec->sweep.has_value());
+  const auto stages = plan_pipeline(*spec, dir / "w");
+  const auto sweep = std::find_if(stages.begin(), stages.end(), [](const auto& s) { return s.kind == "sweep"; });
+  ASSERT_NE(sweep, stages.end());
+  // 2 sensors x 2 counts x 3 seeds localize runs, then one disagreement over all of them
+  ASSERT_EQ(sweep->commands.size(), 2u * 2u * 3u + 1u);
+  const auto& last = sweep->commands.back();
+  EXPECT_EQ(last.args.front(), "disagreement");
+  EXPECT_EQ(std::count_if(last.args.begin(), last.args.end(), [](const auto& a) { return a.find("_p") != std::string::npos; }), 12);
+  EXPECT_EQ(last.stdout_file, "disagreement.json");
+  // eval draws every sensor over the map and the camera's disagreement with the laser
+  const auto& eval = stages.back();
+  ASSERT_EQ(eval.name, "eval");
+  int plots = 0;
+  for (const auto& c : eval.commands) plots += c.args.front() == "plot";
+  EXPECT_EQ(plots, 1) << "no ground truth: only the camera-vs-laser disagreement plot";
+}
+
+TEST(PipelineSpec, BadSweepNamesTheLine) {
+  const auto dir = temp_dir("bad_sweep");
+  write(dir / "p.yaml", "name: x\ninputs: {scans: s.yaml}\nsweep:\n  sensors: [laser]\n  reference: laser\n");
+  auto spec = read_pipeline_spec(dir / "p.yaml");
+  ASSERT_FALSE(spec.ok());
+  EXPECT_NE(spec.error().message.find("p.yaml: line 4"), std::string::npos) << spec.error().message;
+  write(dir / "q.yaml", "name: x\ninputs: {scans: s.yaml}\nsweep: {particles: [0]}\n");
+  EXPECT_FALSE(read_pipeline_spec(dir / "q.yaml").ok());
+  write(dir / "r.yaml", "name: x\ninputs: {scans: s.yaml}\nsweep: {seeds: many}\n");
+  auto r = read_pipeline_spec(dir / "r.yaml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("seeds"), std::string::npos) << r.error().message;
 }

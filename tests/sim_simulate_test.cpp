@@ -48,24 +48,29 @@ SimConfig tiny_config(std::uint64_t seed) {
 }
 
 TEST(Simulate, WritesTheDesignArtefactsAndTheyReadBack) {
-  const World world = testing::box_room();
+  World world = testing::box_room();
+  world.stations.push_back({Eigen::Vector2d(3.5, 2.0), 1.5, -30.0});
   const fs::path dir = fresh_dir("artefacts");
-  auto summary = simulate_world(world, tiny_config(1), dir);
+  SimConfig config = tiny_config(1);
+  config.max_stations = 2;
+  auto summary = simulate_world(world, config, dir);
   ASSERT_TRUE(summary.ok()) << summary.error().message;
-  ASSERT_EQ(summary->scan_points.size(), 1u);
+  ASSERT_EQ(summary->scan_points.size(), 2u);
   auto truth = formats::read_scan_set(dir / "scans_groundtruth.yaml");
   auto initial = formats::read_scan_set(dir / "scans.yaml");
   ASSERT_TRUE(truth.ok()) << truth.error().message;
   ASSERT_TRUE(initial.ok()) << initial.error().message;
   const auto& T = truth->scans[0].T_world_scanner;
-  const auto& T0 = initial->scans[0].T_world_scanner;
   EXPECT_NEAR(T.translation().z(), 1.5, 1e-9);
   EXPECT_NEAR(formats::to_pose2(T).yaw, 20.0 * M_PI / 180.0, 1e-9);
-  const Eigen::Vector3d dt = T0.translation() - T.translation();
+  EXPECT_TRUE(initial->scans[0].T_world_scanner.isApprox(T, 1e-12)) << "the first station defines the frame";
+  const auto& T1 = truth->scans[1].T_world_scanner;
+  const auto& T1_rough = initial->scans[1].T_world_scanner;
+  const Eigen::Vector3d dt = T1_rough.translation() - T1.translation();
   EXPECT_LE(std::abs(dt.x()), 0.3);
   EXPECT_LE(std::abs(dt.y()), 0.3);
-  EXPECT_GT(dt.norm(), 1e-4) << "initial poses are perturbed";
-  const double angle = Eigen::AngleAxisd(T0.linear() * T.linear().transpose()).angle();
+  EXPECT_GT(dt.norm(), 1e-4) << "the other initial poses are perturbed";
+  const double angle = Eigen::AngleAxisd(T1_rough.linear() * T1.linear().transpose()).angle();
   EXPECT_LE(angle, (5.0 + 2.0) * M_PI / 180.0);
   auto cloud = formats::read_cloud(truth->resolve(truth->scans[0]));
   ASSERT_TRUE(cloud.ok()) << cloud.error().message;
@@ -97,7 +102,7 @@ TEST(Simulate, SameSeedGivesIdenticalFiles) {
   for (const auto& [name, bytes] : ta) EXPECT_TRUE(tb.at(name) == bytes) << name << " differs for the same seed";
   EXPECT_NE(ta.at("scans/scan_00.ply"), tc.at("scans/scan_00.ply"));
   EXPECT_NE(ta.at("robot/log.clf"), tc.at("robot/log.clf"));
-  EXPECT_NE(ta.at("scans.yaml"), tc.at("scans.yaml"));
+  EXPECT_EQ(ta.at("scans.yaml"), tc.at("scans.yaml")) << "one station: the reference pose is exact";
   for (const auto& d : {a, b, c}) fs::remove_all(d);
 }
 

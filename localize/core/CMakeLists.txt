@@ -14,7 +14,9 @@ add_library(texgrid_localize
   odometry_noise.cpp
   log_map.cpp
   eval.cpp
+  disagreement.cpp
   plots.cpp
+  charts.cpp
 )
 add_library(texgrid::localize ALIAS texgrid_localize)
 target_include_directories(texgrid_localize PUBLIC ${PROJECT_SOURCE_DIR})

@@ -31,6 +31,8 @@ fs::path resolve(const fs::path& file, const std::string& p) {
   return path.is_absolute() ? path : fs::weakly_canonical(file.parent_path() / path);
 }
 
+bool known_sensor(const std::string& s) { return s == "laser" || s == "camera" || s == "floorline"; }
+
 Status read_localize(const fs::path& file, const YAML::Node& list, PipelineSpec& spec) {
   if (!list.IsSequence()) return field_error(file, list, "'localize' must be a list of runs");
   std::set<std::string> names;
@@ -48,7 +50,7 @@ Status read_localize(const fs::path& file, const YAML::Node& list, PipelineSpec&
     run.global = *global;
     run.seed = *seed;
     run.args = *args;
-    if (run.sensor != "laser" && run.sensor != "camera" && run.sensor != "floorline")
+    if (!known_sensor(run.sensor))
       return field_error(file, item, fmt::format("unknown sensor '{}' (laser, camera, floorline)", run.sensor));
     if (run.particles < 1) return field_error(file, item, "'particles' must be at least 1");
     auto name = get<std::string>(file, item, "name", run.sensor + (run.global ? "-global" : ""));
@@ -58,6 +60,30 @@ Status read_localize(const fs::path& file, const YAML::Node& list, PipelineSpec&
       return field_error(file, item, fmt::format("two localize runs named '{}': give one a 'name'", run.name));
     spec.localize.push_back(std::move(run));
   }
+  return {};
+}
+
+Status read_sweep(const fs::path& file, const YAML::Node& node, PipelineSpec& spec) {
+  if (!node.IsMap()) return field_error(file, node, "'sweep' must be a map (sensors, reference, particles, seeds)");
+  SweepSpec sweep;
+  auto sensors = get<std::vector<std::string>>(file, node, "sensors", sweep.sensors);
+  auto reference = get<std::string>(file, node, "reference", sweep.reference);
+  auto particles = get<std::vector<int>>(file, node, "particles", sweep.particles);
+  auto seeds = get<int>(file, node, "seeds", sweep.seeds);
+  auto args = get<std::vector<std::string>>(file, node, "args", {});
+  for (const Status& st : {sensors.status(), reference.status(), particles.status(), seeds.status(), args.status()})
+    if (!st) return st;
+  sweep = {*sensors, *reference, *particles, *seeds, *args};
+  for (const auto& s : sweep.sensors)
+    if (!known_sensor(s) || s == sweep.reference)
+      return field_error(file, node, fmt::format("sweep: bad sensor '{}' (laser, camera, floorline; not the reference)", s));
+  if (!known_sensor(sweep.reference)) return field_error(file, node, fmt::format("sweep: unknown reference '{}'", sweep.reference));
+  if (sweep.sensors.empty()) return field_error(file, node, "sweep: 'sensors' must name at least one sensor");
+  if (sweep.particles.empty()) return field_error(file, node, "sweep: 'particles' must list at least one count");
+  for (const int n : sweep.particles)
+    if (n < 1) return field_error(file, node, "sweep: every particle count must be at least 1");
+  if (sweep.seeds < 1) return field_error(file, node, "sweep: 'seeds' must be at least 1");
+  spec.sweep = std::move(sweep);
   return {};
 }
 
@@ -108,6 +134,9 @@ Status read_stages(const fs::path& file, const YAML::Node& root, PipelineSpec& s
   }
   if (const auto loc = root["localize"]) {
     if (auto st = read_localize(file, loc, spec); !st) return st;
+  }
+  if (const auto sweep = root["sweep"]) {
+    if (auto st = read_sweep(file, sweep, spec); !st) return st;
   }
   auto eval = get<bool>(file, root, "eval", spec.eval);
   if (!eval) return eval.status();

@@ -26,6 +26,16 @@ struct LocalizeSpec {
   std::vector<std::string> args;  ///< extra `texgrid localize` arguments, passed through
 };
 
+/// The seed paper's Fig. 3: each sensor at several particle counts, each with seeds 1..N, against
+/// the reference sensor run the same way; every sensor run is compared with every reference run.
+struct SweepSpec {
+  std::vector<std::string> sensors = {"camera"};
+  std::string reference = "laser";
+  std::vector<int> particles = {12, 25, 50, 100};
+  int seeds = 6;
+  std::vector<std::string> args;  ///< extra `texgrid localize` arguments for every run
+};
+
 struct PipelineSpec {
   std::string name = "pipeline";
   std::filesystem::path source;             ///< the pipeline file itself
@@ -47,6 +57,7 @@ struct PipelineSpec {
   std::string mesh_format = "glb";
 
   std::vector<LocalizeSpec> localize;
+  std::optional<SweepSpec> sweep;
   bool eval = true;
 };
 

@@ -96,10 +96,25 @@ std::string registration_table(const fs::path& scans_yaml) {
   return html + "</table>\n";
 }
 
+/// The seed paper's Fig. 3: the chart and its numbers.
+std::string sweep_section(const StageOutcome& s) {
+  std::string html = "<h3>Sensor disagreement over particle counts (seed paper, Fig. 3)</h3>\n";
+  const fs::path chart = s.folder / "disagreement.png";
+  if (fs::exists(chart)) html += figure(chart, "X-Y disagreement with " + s.summary.value("reference", std::string("?")));
+  if (!s.summary.contains("sensors")) return html;
+  html += "<table><tr><th>sensor</th><th>particles</th><th>run pairs</th><th>mean [m]</th><th>sd [m]</th><th>max [m]</th></tr>\n";
+  for (const auto& [sensor, rows] : s.summary["sensors"].items())
+    for (const auto& r : rows)
+      html += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{:.3f}</td><td>{:.3f}</td><td>{:.3f}</td></tr>\n",
+                          escape(sensor), r.value("particles", 0), r.value("pairs", 0), r.value("mean_xy_m", 0.0),
+                          r.value("stddev_xy_m", 0.0), r.value("max_xy_m", 0.0));
+  return html + "</table>\n";
+}
+
 std::string run_section(const PipelineRun& run, std::string& glb_out) {
   std::string html = fmt::format("<section><h2>{}</h2>\n<h3>Stages</h3>\n{}", escape(run.name), stage_table(run));
   html += registration_table(run.workdir / "register" / "scans.yaml");
-  std::string maps, plots, triptychs;
+  std::string maps, plots, triptychs, sweep;
   for (const auto& s : run.stages) {
     if (s.kind == "floor")
       for (const auto& p : pngs(s.folder, "floor")) maps += figure(p, s.name + ": " + p.filename().string());
@@ -111,6 +126,7 @@ std::string run_section(const PipelineRun& run, std::string& glb_out) {
     }
     if (s.kind == "eval")
       for (const auto& p : pngs(s.folder)) plots += figure(p, p.stem().string());
+    if (s.kind == "sweep") sweep = sweep_section(s);
     if (s.kind == "mesh" && glb_out.empty()) {
       std::error_code ec;
       for (const auto& e : fs::directory_iterator(s.folder, ec))
@@ -120,6 +136,7 @@ std::string run_section(const PipelineRun& run, std::string& glb_out) {
   if (!maps.empty()) html += "<h3>Floor maps</h3><div class=grid>" + maps + "</div>\n";
   if (!plots.empty()) html += "<h3>Localization</h3><div class=grid>" + plots + "</div>\n";
   if (!triptychs.empty()) html += "<h3>Camera image / render / difference</h3><div class=grid>" + triptychs + "</div>\n";
+  html += sweep;
   return html + "</section>\n";
 }
 

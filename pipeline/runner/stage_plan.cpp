@@ -15,6 +15,72 @@ void append(std::vector<std::string>& to, const std::vector<std::string>& from) 
   to.insert(to.end(), from.begin(), from.end());
 }
 
+fs::path laser_tum(const std::vector<std::pair<std::string, fs::path>>& trajectories) {
+  for (const auto& [name, tum] : trajectories)
+    if (name == "laser") return tum;
+  return {};
+}
+
+
+/// The seed paper's Fig. 3: every (sensor, particle count, seed) localized into a subfolder, then
+/// `texgrid disagreement` over all of them.
+StagePlan plan_sweep(const SweepSpec& sweep, const fs::path& map, const fs::path& robot) {
+  StagePlan stage{"sweep", "sweep", {}, {map, robot}, {}};
+  std::vector<std::string> sensors = sweep.sensors;
+  sensors.push_back(sweep.reference);
+  std::vector<std::string> disagreement = {"disagreement"};
+  for (const auto& sensor : sensors)
+    for (const int n : sweep.particles)
+      for (int seed = 1; seed <= sweep.seeds; ++seed) {
+        const std::string run = out(fmt::format("{}_p{}_s{}", sensor, n, seed));
+        std::vector<std::string> args = {"localize", map.string(), robot.string(), "--sensor", sensor, "--particles",
+                                         std::to_string(n), "--seed", std::to_string(seed), "--no-plots", "-o", run};
+        append(args, sweep.args);
+        stage.commands.push_back({args, ""});
+        disagreement.push_back(run);
+      }
+  std::string joined;
+  for (const auto& s : sweep.sensors) joined += (joined.empty() ? "" : ",") + s;
+  append(disagreement, {"--sensor", joined, "--reference", sweep.reference, "-o", out("disagreement.png"), "--json"});
+  stage.commands.push_back({disagreement, "disagreement.json"});
+  return stage;
+}
+
+/// Every run against the ground truth (and camera / floorline against laser, the Fig. 3 measure),
+/// plus one picture of every sensor over the map and their errors over time.
+StagePlan plan_eval(const std::vector<std::pair<std::string, fs::path>>& trajectories,
+                    const std::vector<std::pair<std::string, fs::path>>& runs, const fs::path& map,
+                    const fs::path& groundtruth) {
+  StagePlan eval{"eval", "eval", {}, {}, {}};
+  for (const auto& [name, tum] : trajectories) {
+    eval.inputs.push_back(tum);
+    if (!groundtruth.empty())
+      eval.commands.push_back({{"eval", tum.string(), groundtruth.string(), "--json"}, name + "_vs_truth.json"});
+  }
+  if (!groundtruth.empty()) eval.inputs.push_back(groundtruth);
+  bool has_laser = false;
+  for (const auto& [name, tum] : trajectories) has_laser = has_laser || name == "laser";
+  for (const auto& [name, tum] : trajectories)
+    if (has_laser && (name == "camera" || name == "floorline"))
+      eval.commands.push_back({{"eval", tum.string(), laser_tum(trajectories).string(), "--json"},
+                               name + "_vs_laser.json"});
+  if (runs.empty()) return eval;
+  std::vector<std::string> paths = {"--path", "dead_reckoning=" + (runs.front().second / "dead_reckoning.tum").string()};
+  for (const auto& [name, folder] : runs) append(paths, {"--path", name + "=" + (folder / "trajectory_best.tum").string()});
+  if (!groundtruth.empty()) {
+    std::vector<std::string> args = {"plot", "--map", map.string(), "--truth", groundtruth.string(),
+                                     "-o", out("all_sensors.png"), "--errors", out("errors_vs_truth.png")};
+    append(args, paths);
+    eval.commands.push_back({args, ""});
+  }
+  if (has_laser && runs.size() > 1) {
+    std::vector<std::string> args = {"plot", "--reference", "laser", "--errors", out("disagreement_vs_laser.png")};
+    append(args, std::vector<std::string>(paths.begin() + 2, paths.end()));
+    eval.commands.push_back({args, ""});
+  }
+  return eval;
+}
+
 }  // namespace
 
 std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& workdir_in) {
@@ -72,8 +138,9 @@ std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& w
     stages.push_back(std::move(mesh));
   }
 
-  if (robot.empty() || spec.localize.empty()) return stages;
+  if (robot.empty() || (spec.localize.empty() && !spec.sweep)) return stages;
   const fs::path map = workdir / ("floor-" + spec.backends.front());
+  std::vector<std::pair<std::string, fs::path>> runs;  // non-global runs: name -> localize folder
   std::vector<std::pair<std::string, fs::path>> trajectories;
   for (const auto& run : spec.localize) {
     std::vector<std::string> args = {"localize", map.string(), robot.string(), "--sensor", run.sensor,
@@ -82,24 +149,15 @@ std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& w
     if (run.global) args.push_back("--global");
     append(args, run.args);
     stages.push_back({"localize-" + run.name, "localize", {{args, ""}}, {map, robot}, {}});
-    trajectories.emplace_back(run.name, workdir / ("localize-" + run.name) / "trajectory_best.tum");
+    const fs::path folder = workdir / ("localize-" + run.name);
+    trajectories.emplace_back(run.name, folder / "trajectory_best.tum");
+    if (!run.global) runs.emplace_back(run.name, folder);
   }
-
-  if (!spec.eval) return stages;
-  StagePlan eval{"eval", "eval", {}, {}, {}};
-  for (const auto& [name, tum] : trajectories) {
-    eval.inputs.push_back(tum);
-    if (!groundtruth.empty())
-      eval.commands.push_back({{"eval", tum.string(), groundtruth.string(), "--json"}, name + "_vs_truth.json"});
+  if (spec.sweep) stages.push_back(plan_sweep(*spec.sweep, map, robot));
+  if (spec.eval) {
+    StagePlan eval = plan_eval(trajectories, runs, map, groundtruth);
+    if (!eval.commands.empty()) stages.push_back(std::move(eval));
   }
-  if (!groundtruth.empty()) eval.inputs.push_back(groundtruth);
-  // The paper's Fig. 3 measure: camera against laser disagreement.
-  for (const auto& [name, tum] : trajectories)
-    if (name == "camera" || name == "floorline")
-      for (const auto& [ref, ref_tum] : trajectories)
-        if (ref == "laser")
-          eval.commands.push_back({{"eval", tum.string(), ref_tum.string(), "--json"}, name + "_vs_laser.json"});
-  if (!eval.commands.empty()) stages.push_back(std::move(eval));
   return stages;
 }
 

@@ -91,6 +91,7 @@ nlohmann::json summarize_stage(const std::string& kind, const fs::path& folder) 
     return out;
   }
   if (kind == "localize") return scalars(read_json(folder / "summary.json"));
+  if (kind == "sweep") return read_json(folder / "disagreement.json");
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     if (!entry.is_regular_file()) continue;
     const auto name = entry.path().filename().string();
@@ -114,6 +115,14 @@ std::string summary_line(const std::string& kind, const nlohmann::json& s) {
   if (kind == "mesh") {
     std::string line;
     for (const auto& [k, v] : s.items()) line += fmt::format("{}{} ({:.1f} MB)", line.empty() ? "" : ", ", k, v.get<double>() / 1e6);
+    return line;
+  }
+  if (kind == "sweep" && s.contains("sensors")) {
+    std::string line;
+    for (const auto& [sensor, rows] : s["sensors"].items())
+      for (const auto& r : rows)
+        line += fmt::format("{}{}@{}: mean {:.2f} max {:.2f} m", line.empty() ? "" : "; ", sensor, r.value("particles", 0),
+                            r.value("mean_xy_m", 0.0), r.value("max_xy_m", 0.0));
     return line;
   }
   if (kind == "eval") {

@@ -19,3 +19,10 @@ localize:
   - {sensor: camera, particles: 100, seed: 1}
   - {sensor: floorline, particles: 100, seed: 1}
 eval: true
+# The seed paper's Fig. 3: camera (and floorline) against laser, every seed against every seed.
+# The paper ran six seeds; three keep the demo short.
+sweep:
+  sensors: [camera, floorline]
+  reference: laser
+  particles: [12, 25, 50, 100]
+  seeds: 3
