@@ -1,2 +1,4 @@
 # Camera sensor-model throughput (issue 8): updates/s at 100 and 1,000 particles, time shares.
 texgrid_bench(camera_update_bench camera_update_bench.cpp LIBS texgrid::camera_model TBB::tbb fmt::fmt)
+# The paper's experiment table (issue 8): Fig. 3 particle counts x seeds, kidnapped robot, new hallway.
+texgrid_bench(camera_paper_bench camera_paper_bench.cpp LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid fmt::fmt)

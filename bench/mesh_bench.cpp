@@ -82,7 +82,11 @@ int main(int argc, char** argv) {
 
   const std::vector<Row> rows = {
       run("blocks, one quad per face (baseline)", [&] { return pipeline::mesh_blocks(set, {.greedy = false}); }),
-      run("blocks, greedy (texgrid default)", [&] { return pipeline::mesh_blocks(set); }),
+      run("blocks, greedy, exact colors", [&] { return pipeline::mesh_blocks(set, {.color_tolerance = 0}); }),
+      run("blocks, greedy, colors within 4/255", [&] { return pipeline::mesh_blocks(set, {.color_tolerance = 4}); }),
+      run(fmt::format("blocks, greedy, within {}/255 (default)", pipeline::BlockMeshConfig{}.color_tolerance),
+          [&] { return pipeline::mesh_blocks(set); }),
+      run("blocks, greedy, colors within 16/255", [&] { return pipeline::mesh_blocks(set, {.color_tolerance = 16}); }),
       run("smooth, adaptivity 0 (baseline)", [&] {
         pipeline::SmoothMeshConfig c;
         c.adaptivity = 0.0;
@@ -90,12 +94,15 @@ int main(int argc, char** argv) {
       }),
       run("smooth, adaptivity 0.2 (texgrid default)", [&] { return pipeline::mesh_smooth(set); }),
   };
-  fmt::print("{:<42} {:>12} {:>10} {:>10}\n", "style", "triangles", "seconds", "PLY MB");
-  for (const auto& r : rows) fmt::print("{:<42} {:>12} {:>10.3f} {:>10.1f}\n", r.name, r.triangles, r.seconds, r.ply_mb);
-  fmt::print("greedy merging: {:.1f}x fewer triangles, {:.2f}x the time of the baseline\n",
+  fmt::print("{:<44} {:>12} {:>10} {:>10}\n", "style", "triangles", "seconds", "PLY MB");
+  for (const auto& r : rows) fmt::print("{:<44} {:>12} {:>10.3f} {:>10.1f}\n", r.name, r.triangles, r.seconds, r.ply_mb);
+  fmt::print("greedy merging, exact colors: {:.1f}x fewer triangles, {:.2f}x the time of the baseline\n",
              static_cast<double>(rows[0].triangles) / rows[1].triangles, rows[1].seconds / rows[0].seconds);
+  fmt::print("greedy merging, default tolerance: {:.1f}x fewer triangles than the baseline, {:.1f}x fewer than exact colors\n",
+             static_cast<double>(rows[0].triangles) / rows[3].triangles,
+             static_cast<double>(rows[1].triangles) / rows[3].triangles);
   fmt::print("adaptivity 0.2: {:.1f}x fewer triangles, {:.2f}x the time of the baseline\n",
-             static_cast<double>(rows[2].triangles) / rows[3].triangles, rows[3].seconds / rows[2].seconds);
+             static_cast<double>(rows[5].triangles) / rows[6].triangles, rows[6].seconds / rows[5].seconds);
 
   Result<pipeline::FloorMaps> maps = Error{};
   const double floor_s = median_seconds(3, [&] { maps = pipeline::make_floor_maps(grid); });

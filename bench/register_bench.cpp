@@ -1,10 +1,14 @@
 // texgrid registration vs Open3D point-to-plane ICP (bench/open3d_icp.py, Debian's python3-open3d)
 // on the same clouds from the same initial poses, in one run: time and error per scan, and ratios.
-// Cases: PCL's two real room scans (from the tutorial's guess and from a worse one; no ground truth,
-// so the reference is texgrid's result from the tutorial guess and fitness is shown for both tools)
-// and a synthetic ring of six stations with known poses.
-// texgrid's time includes its preprocessing (voxels, outliers, normals); Open3D gets texgrid's
-// preprocessed clouds and only its ICP is timed.
+// Cases: the simulated lab (sample_data/worlds/lab.yaml, `register_bench [full|small]`, default
+// full: nine stations at 0.06 deg) from `texgrid simulate`'s hand-placement errors (+-0.3 m,
+// +-5 deg yaw, +-1 deg tilt) and from larger ones (+-0.5 m, +-10 deg yaw); PCL's two real room scans
+// (from the tutorial's guess and from a worse one; no ground truth, so the reference is texgrid's
+// result from the tutorial guess and fitness is shown for both tools); a synthetic ring of six
+// stations with known poses.
+// Open3D gets texgrid's preprocessed clouds (voxels, outliers) and only its ICP is timed (its
+// per-level voxels and normals included); texgrid is timed from the raw scans ("all") and without
+// its preprocessing ("align", the work Open3D's time covers). The ratio is on "align".
 #include <fmt/format.h>
 
 #include <chrono>
@@ -12,11 +16,15 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <tbb/parallel_for.h>
 #include <unistd.h>
+
+#include <random>
 
 #include "formats/cloud_io.hpp"
 #include "pipeline/register/registration.hpp"
 #include "tests/register_fixtures.hpp"
+#include "tests/register_lab.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -34,22 +42,38 @@ struct Case {
 struct Run {
   std::vector<Pose3> poses;
   double seconds = 0.0;
+  double preprocess_seconds = 0.0;  ///< texgrid: preprocessing alone, measured apart
 };
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 pipeline::RegistrationConfig config_for(const Case& c) {
   pipeline::RegistrationConfig config;
   config.preprocess.voxel_m = config.map_voxel_m = c.voxel_m;
   config.pair.levels_m = c.levels_m;
   config.pair.min_fitness = 0.2;
+  config.preprocess.normal_neighbors = 0;  // register_scans makes its own per level
   return config;
 }
 
 Run run_texgrid(const Case& c) {
+  Run run;
+  auto pre_start = std::chrono::steady_clock::now();
+  std::vector<formats::ColorCloud> pre(c.scans.size());
+  tbb::parallel_for(std::size_t{0}, c.scans.size(), [&](std::size_t k) {
+    pre[k] = pipeline::preprocess_scan(c.scans[k].cloud, config_for(c).preprocess, c.scans[k].id).value();
+  });
+  run.preprocess_seconds = seconds_since(pre_start);
   const auto start = std::chrono::steady_clock::now();
   auto report = pipeline::register_scans(c.scans, config_for(c));
-  Run run;
-  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!report) throw std::runtime_error(c.name + ": " + report.error().message);
+  run.seconds = seconds_since(start);
+  if (!report) {  // reported in the table as the initial poses, with the reason here
+    fmt::print("texgrid FAILED on {}: {}\n", c.name, report.error().message);
+    for (const auto& scan : c.scans) run.poses.push_back(scan.T_world_scanner);
+    return run;
+  }
   for (const auto& s : report->scans) run.poses.push_back(s.T_world_scanner);
   return run;
 }
@@ -111,6 +135,27 @@ Case ring_case() {
   return c;
 }
 
+/// The lab from the simulator's hand-placement errors, and from +-0.5 m / +-10 deg yaw ones.
+std::vector<Case> lab_cases(const std::string& preset) {
+  const auto lab = test::simulated_lab(preset, {}, 1);
+  Case typical{"lab_" + preset, lab.scans, lab.truth, 0.05, {0.4, 0.1, 0.05}};
+  Case large = typical;
+  large.name = "lab_" + preset + "_0.5m_10deg";
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (std::size_t k = 1; k < large.scans.size(); ++k)
+    large.scans[k].T_world_scanner = test::station(0.5 * (k % 2 ? 1 : -1), 0.5 * u(rng), 0.0, 0.0) * lab.truth[k] *
+                                     test::station(0.0, 0.0, 0.0, (k % 2 ? -10.0 : 10.0) * M_PI / 180.0);
+  return {typical, large};
+}
+
+std::string load() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
 std::vector<Case> room_cases() {
   const fs::path dir = fs::path(TEXGRID_SHARED_DATA) / "real" / "pcl_room_scans";
   if (!fs::exists(dir)) return {};
@@ -129,35 +174,52 @@ std::vector<Case> room_cases() {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  const std::string preset = argc > 1 ? argv[1] : "full";
+  if (preset != "full" && preset != "small") {
+    fmt::print(stderr, "usage: register_bench [full|small]\n");
+    return 1;
+  }
   const fs::path dir = fs::temp_directory_path() / fmt::format("texgrid_register_bench_{}", ::getpid());
   fs::create_directories(dir);
-  std::vector<Case> cases = room_cases();
+  fmt::print("load average at start: {}\n", load());
+  std::vector<Case> cases = lab_cases(preset);
+  for (auto& c : room_cases()) cases.push_back(std::move(c));
   cases.push_back(ring_case());
   std::map<std::string, Run> ours;
   for (const auto& c : cases) ours[c.name] = run_texgrid(c);
   for (auto& c : cases)
     if (c.reference.empty()) c.reference = ours["room_tutorial_guess"].poses;  // no ground truth for real scans
   std::map<std::string, Run> theirs = run_open3d(cases, dir);
-  fmt::print("{:<22} {:<6} {:>13} {:>13} {:>9} {:>9}\n", "case", "scan", "texgrid cm/deg", "open3d cm/deg",
+  fmt::print("{:<24} {:<8} {:>14} {:>14} {:>9} {:>9}\n", "case", "scan", "texgrid cm/deg", "open3d cm/deg",
              "fit tg", "fit o3d");
   for (const auto& c : cases) {
     const auto& base = c.scans.front().cloud;
+    double worst[4] = {0, 0, 0, 0};
     for (std::size_t k = 1; k < c.scans.size(); ++k) {
       const auto e1 = test::pose_error(c.reference[k], ours[c.name].poses[k]);
       const auto e2 = test::pose_error(c.reference[k], theirs[c.name].poses[k]);
       const auto fit = [&](const Pose3& T) {
         return c.scans.size() == 2 ? pipeline::estimate_overlap(base, c.scans[1].cloud, T, 2.0 * c.voxel_m) : NAN;
       };
-      fmt::print("{:<22} {:<6} {:>6.2f}/{:<6.3f} {:>6.2f}/{:<6.3f} {:>9.3f} {:>9.3f}\n", c.name, c.scans[k].id,
-                 100 * e1.translation_m, e1.rotation_rad * 180 / M_PI, 100 * e2.translation_m,
-                 e2.rotation_rad * 180 / M_PI, fit(ours[c.name].poses[k]), fit(theirs[c.name].poses[k]));
+      const double row[4] = {100 * e1.translation_m, e1.rotation_rad * 180 / M_PI, 100 * e2.translation_m,
+                             e2.rotation_rad * 180 / M_PI};
+      for (int i = 0; i < 4; ++i) worst[i] = std::max(worst[i], row[i]);
+      fmt::print("{:<24} {:<8} {:>6.2f}/{:<7.3f} {:>6.2f}/{:<7.3f} {:>9.3f} {:>9.3f}\n", c.name, c.scans[k].id, row[0],
+                 row[1], row[2], row[3], fit(ours[c.name].poses[k]), fit(theirs[c.name].poses[k]));
     }
+    fmt::print("{:<24} {:<8} {:>6.2f}/{:<7.3f} {:>6.2f}/{:<7.3f}\n", c.name, "worst", worst[0], worst[1], worst[2],
+               worst[3]);
   }
-  fmt::print("\n{:<22} {:>11} {:>11} {:>22}\n", "case", "texgrid s", "open3d s", "open3d/texgrid time");
-  for (const auto& c : cases)
-    fmt::print("{:<22} {:>11.3f} {:>11.3f} {:>22.2f}\n", c.name, ours[c.name].seconds, theirs[c.name].seconds,
-               theirs[c.name].seconds / ours[c.name].seconds);
+  fmt::print("\n{:<24} {:>9} {:>13} {:>11} {:>24} {:>10}\n", "case", "texgrid s", "(align only)", "open3d s",
+             "open3d/texgrid (align)", "(all)");
+  for (const auto& c : cases) {
+    const auto& t = ours[c.name];
+    const double align = std::max(t.seconds - t.preprocess_seconds, 1e-6);
+    fmt::print("{:<24} {:>9.3f} {:>13.3f} {:>11.3f} {:>24.2f} {:>10.2f}\n", c.name, t.seconds, align,
+               theirs[c.name].seconds, theirs[c.name].seconds / align, theirs[c.name].seconds / t.seconds);
+  }
+  fmt::print("load average at end: {}\n", load());
   fs::remove_all(dir);
   return 0;
 }

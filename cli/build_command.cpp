@@ -61,7 +61,9 @@ int run_build(const BuildOptions& opts, const GlobalOptions& global) {
     auto file_hash = pipeline::fnv1a64_file(path);
     if (!file_hash) return report(file_hash.error());
     inputs.push_back({path, *file_hash});
-    const pipeline::InsertStats stats = grid->insert_scan(read->cloud, entry.T_world_scanner);
+    // Reading is the first half of the bar, ray casting (reported per million rays) the second.
+    const pipeline::InsertStats stats =
+        grid->insert_scan(read->cloud, entry.T_world_scanner, [&](double f) { bar.update(0.5 + 0.5 * f); });
     bar.finish();
     total_points += stats.points;
     total_rays += stats.rays;

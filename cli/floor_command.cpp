@@ -86,6 +86,9 @@ int run_from_map(const FloorOptions& o) {
   }
   auto written = pipeline::write_floor_maps(o.map_dir, *maps);
   if (!written) return report(written.error());
+  const auto& st = maps->stats;
+  spdlog::info("floor: clean-up: {} spill cells freed, {} wall-hole cells closed, {} streak cells filled; {} tiles with a raised local floor",
+               st.spill_cells, st.closed_cells, st.filled_free_cells, st.raised_floor_tiles);
   const auto& g = maps->occupancy;
   spdlog::info("floor: {} x {} cells at {} m, band z {:.3f}..{:.3f} m: {} occupied, {} free, {} unknown -> {} in {}",
                g.width, g.height, g.resolution, maps->band_min_z, maps->band_max_z, maps->stats.occupied_cells,
@@ -106,6 +109,17 @@ Command add_floor_command(CLI::App& app, const GlobalOptions& /*global*/) {
   sub->add_option("--z-min", opts->floor.z_min, "MAPDIR: bottom of the obstacle band above the floor [m]")->capture_default_str();
   sub->add_option("--z-max", opts->floor.z_max, "MAPDIR: top of the band above the floor (robot height) [m]")->capture_default_str();
   sub->add_option("--floor-z", opts->floor_z, "MAPDIR: floor height [m, world z] or 'auto' (RANSAC)")->capture_default_str();
+  sub->add_option("--local-floor-rise", opts->floor.local_floor.max_rise_m,
+                  "MAPDIR: a 1 m tile's floor may lie this far above the global floor (registration offsets/tilt) [m]; 0: off")
+      ->capture_default_str();
+  sub->add_option("--spill-sigmas", opts->floor.spill_sigmas,
+                  "MAPDIR: a face's front cell whose points fit an even split at this many sigmas is range-noise spill; -1: off")
+      ->capture_default_str();
+  sub->add_option("--close-gap", opts->floor.close_gap_m, "MAPDIR: close holes in walls up to this wide [m]; 0: off")
+      ->capture_default_str();
+  sub->add_option("--fill-gap", opts->floor.fill_free_gap_m,
+                  "MAPDIR: unknown streaks up to this wide between free cells become free [m]; 0: off")
+      ->capture_default_str();
   sub->add_option("--slice-z", opts->slice_z, "MAPDIR: also write slice.yaml/.pgm, the horizontal slice this high above the floor [m]");
   sub->add_option("--max-range", opts->log_map.max_range, "Readings at or beyond are no return [m]; 0: the log's");
   sub->add_option("--max-scans", opts->log_map.max_scans, "Use only the first N scans; 0: all");

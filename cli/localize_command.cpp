@@ -36,6 +36,8 @@ struct LocalizeOptions {
   std::string odom_noise = "auto";  ///< auto | none | T,R,D (translation, rotation, drift sigmas)
   std::uint64_t seed = 1;
   bool no_kld = false, no_recovery = false;
+  bool no_plots = false;  ///< trajectories and summary only (sweeps of many runs)
+  std::size_t global_candidates = 0;  ///< --global-candidates; 0: the sensor model's
   localize::LocalizerConfig config;
   localize::LaserModelConfig laser;
   localize::CameraModelConfig camera;
@@ -120,6 +122,7 @@ nlohmann::json summary_json(const LocalizeOptions& o, const localize::Localizati
   const std::size_t updates = r.steps.size() - 1;
   nlohmann::json j = {{"map", o.map_dir}, {"log", o.log}, {"sensor", o.sensor}, {"model", o.model},
                       {"motion", o.motion}, {"seed", o.seed}, {"global", o.config.global},
+                      {"particles_requested", o.config.particles},
                       {"steps", r.steps.size()}, {"updates", updates}, {"scans_used", r.scans_used},
                       {"scans_skipped", r.scans_skipped}, {"odometry_degraded", degraded},
                       {"particles", particles}, {"n_eff", n_eff}, {"update_ms", ms},
@@ -168,7 +171,7 @@ Status write_outputs(const LocalizeOptions& o, const formats::Grid2D& map, const
       }); !st) {
     return st;
   }
-  return write_plots(out / "plots", map, r, log);
+  return o.no_plots ? Status{} : write_plots(out / "plots", map, r, log);
 }
 
 int run_localize(LocalizeOptions o, const GlobalOptions& global) {
@@ -189,6 +192,7 @@ int run_localize(LocalizeOptions o, const GlobalOptions& global) {
   const auto initial = localize::pose_at(log->groundtruth, log->scans.front().t, 0.5).value_or(log->scans.front().robot_pose);
   if (o.no_kld) o.config.filter.kld.enabled = false;
   if (o.no_recovery) o.config.filter.recovery.enabled = false;
+  if (o.global_candidates > 0) o.config.global_candidates = o.global_candidates;
   o.config.filter.kld.max_particles = std::max(o.config.filter.kld.max_particles, o.config.particles);
   o.config.filter.kld.min_particles = std::min(o.config.filter.kld.min_particles, o.config.particles);
   ProgressBar bar("localizing", global.quiet);
@@ -196,7 +200,7 @@ int run_localize(LocalizeOptions o, const GlobalOptions& global) {
                                                  [&](double f) { bar.update(f); });
   bar.finish();
   if (auto st = write_outputs(o, *map, result, *log, degraded); !st) return report(st);
-  if (const auto* camera = dynamic_cast<const localize::CameraSensorModel*>(sensor->get())) {
+  if (const auto* camera = dynamic_cast<const localize::CameraSensorModel*>(sensor->get()); camera && !o.no_plots) {
     if (auto st = localize::write_camera_comparisons(fs::path(o.out_dir) / "plots", *camera, *log, result); !st) return report(st);
   }
   const auto e = localize::compare_trajectories(result.best, log->groundtruth);
@@ -220,7 +224,10 @@ Command add_localize_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--max-particles", o->config.filter.kld.max_particles, "KLD maximum")->capture_default_str();
   sub->add_flag("--no-kld", o->no_kld, "Keep the particle count fixed");
   sub->add_flag("--no-recovery", o->no_recovery, "No augmented-MCL random particles");
+  sub->add_flag("--no-plots", o->no_plots, "Write trajectories and summary.json only, no PNGs");
   sub->add_flag("--global", o->config.global, "Unknown start: particles uniform over the free space");
+  sub->add_option("--global-candidates", o->global_candidates,
+                  "Global: uniform draws per particle weighed by the first update (default: laser 40, camera 1)");
   sub->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   sub->add_option("--odom-noise", o->odom_noise, "auto | none | T,R,D: odometry degradation (auto: logs without ground truth)")->capture_default_str();
   sub->add_option("--beams", o->laser.beams, "Beams used per scan")->capture_default_str();

@@ -21,6 +21,7 @@ Command add_mesh_command(CLI::App& app, const GlobalOptions& global) {
     bool points = false, no_merge = false;
     double adaptivity = pipeline::SmoothMeshConfig{}.adaptivity;
     int smoothing = pipeline::SmoothMeshConfig{}.smoothing_steps;
+    int color_tolerance = pipeline::BlockMeshConfig{}.color_tolerance;
   };
   auto opts = std::make_shared<Options>();
   sub->add_option("MAPDIR", opts->mapdir, "Map folder written by `texgrid build`")->required();
@@ -31,6 +32,10 @@ Command add_mesh_command(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str();
   sub->add_flag("--points", opts->points, "Write the occupied voxel centres as a colored point cloud instead");
   sub->add_flag("--no-merge", opts->no_merge, "blocks: one quad per exposed voxel face (no greedy merging)");
+  sub->add_option("--color-tolerance", opts->color_tolerance,
+                  "blocks: merge faces whose r, g, b differ by at most this (0..255) from the merged rectangle's first; 0: exact")
+      ->check(CLI::Range(0, 255))
+      ->capture_default_str();
   sub->add_option("--adaptivity", opts->adaptivity, "smooth: OpenVDB adaptivity in [0, 1]")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
@@ -53,6 +58,7 @@ Command add_mesh_command(CLI::App& app, const GlobalOptions& global) {
             pipeline::MeshConfig config;
             config.style = *style;
             config.blocks.greedy = !opts->no_merge;
+            config.blocks.color_tolerance = opts->color_tolerance;
             config.smooth.adaptivity = opts->adaptivity;
             config.smooth.smoothing_steps = opts->smoothing;
             const pipeline::MeshResult result = pipeline::mesh_grid(*grid, config);

@@ -55,7 +55,7 @@ VoxelView render_voxels(const VoxelScene& scene, const Pinhole& camera, const fo
   view.color = cv::Mat::zeros(camera.height, camera.width, CV_8UC3);
   view.classes = cv::Mat(camera.height, camera.width, CV_8UC1);
   for (std::size_t i = 0; i < n; ++i) {
-    const PixelSample s = scene.sample(hits[i]);
+    const PixelSample s = scene.sample(hits[i], rays[i].direction);
     const int r = int(i / camera.width), c = int(i % camera.width);
     view.classes.at<std::uint8_t>(r, c) = std::uint8_t(s.cls);
     switch (s.cls) {

@@ -51,6 +51,7 @@ void dilate_free(std::vector<std::uint8_t>& states, const Box& box, int steps) {
   const auto kFree = std::uint8_t(VoxelState::kFree), kUnknown = std::uint8_t(VoxelState::kUnknown);
   for (int step = 0; step < steps; ++step) {
     std::vector<std::uint8_t> next = states;
+    bool changed = false;
     for (int z = 1; z + 1 < box.dims[2]; ++z)
       for (int y = 1; y + 1 < box.dims[1]; ++y)
         for (int x = 1; x + 1 < box.dims[0]; ++x) {
@@ -58,10 +59,43 @@ void dilate_free(std::vector<std::uint8_t>& states, const Box& box, int steps) {
           if (states[i] != kUnknown) continue;
           if (states[i - sx] == kFree || states[i + sx] == kFree || states[i - sy] == kFree || states[i + sy] == kFree ||
               states[i - sz] == kFree || states[i + sz] == kFree)
-            next[i] = kFree;
+            next[i] = kFree, changed = true;
         }
     states = std::move(next);
+    if (!changed) break;
   }
+}
+
+/// Risers of horizontal surfaces (issue 8). A floor at z = 0 lies on a voxel boundary: 6 mm of
+/// range noise splits its points over two voxel layers, and grazing rays to farther floor points
+/// carve free voxels out of both, so the floor is a patchwork of one-voxel steps and holes. The
+/// camera, 19 cm above it, sees the side faces ("risers") of those patches at grazing angles, but a
+/// scanner ray marks only the faces turned towards its station: a riser facing away from the
+/// stations that hit its voxel reads as never observed, and nearly every view of the floor ran
+/// over t1. What the camera sees there is the surface the scanner saw from above. Per voxel: its
+/// +z / -z faces that were observed and are exposed (face_bit(2, ...)); a riser of such a voxel
+/// counts as observed for rays that come from that side of the surface (sample()). A table's
+/// underside stays missing texture: it is no side face, and its rays come from below its top.
+template <typename At>
+std::vector<std::uint8_t> horizontal_surfaces(const std::vector<SceneVoxel>& voxels, const std::vector<std::uint8_t>& states,
+                                              const At& at, std::size_t& risers) {
+  const auto occupied = [&](VoxelIndex3 k, int axis, int step) {
+    k[axis] += step;
+    return states[at(k)] == std::uint8_t(VoxelState::kOccupied);
+  };
+  std::vector<std::uint8_t> out(voxels.size(), 0);
+  risers = 0;
+  for (std::size_t i = 0; i < voxels.size(); ++i) {
+    const SceneVoxel& v = voxels[i];
+    if (!v.has_color) continue;
+    for (const int side : {+1, -1})
+      if ((v.face_mask & face_bit(2, side > 0)) != 0 && !occupied(v.key, 2, side)) out[i] |= face_bit(2, side > 0);
+    if (out[i] == 0) continue;
+    for (int axis = 0; axis < 2; ++axis)
+      for (const int side : {+1, -1})
+        risers += (v.face_mask & face_bit(axis, side > 0)) == 0 && !occupied(v.key, axis, side) ? 1 : 0;
+  }
+  return out;
 }
 
 }  // namespace
@@ -85,6 +119,11 @@ VoxelState VoxelScene::state(const VoxelIndex3& key) const {
 Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
   if (!(input.resolution > 0.0)) return BadInput(fmt::format("voxel scene: resolution {} is not positive", input.resolution));
   if (input.occupied.empty()) return BadInput("voxel scene: the grid has no occupied voxel");
+  // A caller built against an older VoxelSceneInput (a stale binary: the field did not exist) hands
+  // in whatever lies past its struct; unchecked, that dilated for billions of steps (issue 8).
+  if (input.free_dilation_voxels < 0 || input.free_dilation_voxels > kMaxFreeDilation)
+    return BadInput(fmt::format("voxel scene: free_dilation_voxels {} is outside [0, {}]", input.free_dilation_voxels,
+                                kMaxFreeDilation));
   // 1) Dense box over every known voxel, one voxel of margin (unknown) on each side.
   VoxelIndex3 lo{std::numeric_limits<std::int32_t>::max(), std::numeric_limits<std::int32_t>::max(),
                  std::numeric_limits<std::int32_t>::max()};
@@ -180,6 +219,7 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
   scene.states_ = std::move(states);
   scene.occupied_index_ = std::move(occupied_index);
   scene.voxels_ = input.occupied;
+  scene.horizontal_ = horizontal_surfaces(scene.voxels_, scene.states_, at, stats.riser_faces);
   scene.stats_ = stats;
   return scene;
 }
@@ -193,7 +233,7 @@ bool VoxelScene::enters_known_space(const Hit& hit, const Eigen::Vector3f& ray_d
   return n.dot(ray_direction) < 0.0f;
 }
 
-PixelSample VoxelScene::sample(const Hit& hit) const {
+PixelSample VoxelScene::sample(const Hit& hit, const Eigen::Vector3f& ray_direction) const {
   PixelSample out;
   if (!hit.valid() || hit.material != kSurfaceMaterial) return out;
   // The hit lies on a face plane; half a voxel against the normal (which faces the ray's origin)
@@ -209,8 +249,14 @@ PixelSample VoxelScene::sample(const Hit& hit) const {
   out.cls = PixelClass::kMissingTexture;
   const auto i = dense_index(key);
   if (!i || occupied_index_[*i] < 0) return out;  // float round-off at a rectangle's edge
-  const SceneVoxel& voxel = voxels_[std::size_t(occupied_index_[*i])];
-  if (!voxel.has_color || (voxel.face_mask & face_bit(axis, positive)) == 0) return out;
+  const std::size_t v = std::size_t(occupied_index_[*i]);
+  const SceneVoxel& voxel = voxels_[v];
+  if (!voxel.has_color) return out;
+  bool observed = (voxel.face_mask & face_bit(axis, positive)) != 0;
+  if (!observed && axis != 2 && ray_direction.z() != 0.0f) {  // a riser, seen from the surface's side
+    observed = (horizontal_[v] & face_bit(2, ray_direction.z() < 0.0f)) != 0;
+  }
+  if (!observed) return out;
   out.cls = PixelClass::kTextured;
   out.rgb = voxel.rgb;
   return out;

@@ -47,8 +47,9 @@ struct VoxelSceneInput {
   /// Unknown voxels within this many steps (6-neighbourhood) of free space count as free for the
   /// unknown-space test: scans mark free space along sparse rays, and the gaps between far rays
   /// would otherwise turn most of a view into missing occupancy. 0: the grid as it is.
-  int free_dilation_voxels = 2;
+  int free_dilation_voxels = 2;  ///< in [0, kMaxFreeDilation]
 };
+inline constexpr int kMaxFreeDilation = 16;
 
 enum class VoxelState : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
 
@@ -68,20 +69,24 @@ struct VoxelSceneStats {
   std::size_t exposed_faces = 0;   ///< occupied-voxel faces not covered by another occupied voxel
   std::size_t boundary_faces = 0;  ///< free|unknown faces
   std::size_t quads = 0;           ///< after merging
+  std::size_t riser_faces = 0;     ///< unobserved exposed side faces of voxels on a horizontal surface (sample())
 };
 
 class VoxelScene {
  public:
-  /// Fails (kBadInput) on a non-positive resolution, no occupied voxel, a duplicate key or a
-  /// bounding box over 2^31 voxels.
+  /// Fails (kBadInput) on a non-positive resolution, no occupied voxel, a free dilation outside
+  /// [0, kMaxFreeDilation], a duplicate key or a bounding box over 2^31 voxels.
   static Result<VoxelScene> build(const VoxelSceneInput& input);
 
   double resolution() const { return resolution_; }
   const TriangleScene& triangles() const { return scene_; }
   const VoxelSceneStats& stats() const { return stats_; }
   VoxelState state(const VoxelIndex3& key) const;
-  /// The class and color of a hit of `scene_` (invalid hit: missing occupancy).
-  PixelSample sample(const Hit& hit) const;
+  /// The class and color of a hit of `scene_` by a ray of `ray_direction` (invalid hit: missing
+  /// occupancy). A face counts as observed when it was seen while mapping, or when it is a riser
+  /// (side face) of a voxel whose top (bottom) was seen and is exposed and the ray comes down (up)
+  /// onto it: the patchy layers of a floor on a voxel boundary (voxel_scene.cpp).
+  PixelSample sample(const Hit& hit, const Eigen::Vector3f& ray_direction) const;
   /// Whether the hit is a free|unknown face crossed from the unknown side (into known space).
   bool enters_known_space(const Hit& hit, const Eigen::Vector3f& ray_direction) const;
 
@@ -95,6 +100,7 @@ class VoxelScene {
   std::vector<std::uint8_t> states_;        ///< VoxelState per box voxel, x fastest
   std::vector<std::int32_t> occupied_index_;///< per box voxel: index into voxels_, -1 when none
   std::vector<SceneVoxel> voxels_;
+  std::vector<std::uint8_t> horizontal_;    ///< per voxel: observed, exposed +z / -z faces (face_bit(2, ...))
   VoxelSceneStats stats_;
 };
 

@@ -5,3 +5,5 @@ texgrid_test(camera_model_test camera_model_test.cpp LIBS texgrid::camera_model 
 texgrid_test(camera_real_test camera_real_test.cpp LIBS texgrid::camera_model texgrid::grid texgrid::register opencv_imgcodecs)
 texgrid_test(render_cli_test render_cli_test.cpp LIBS texgrid::grid opencv_imgcodecs)
 add_dependencies(render_cli_test texgrid)
+texgrid_test(camera_floor_test camera_floor_test.cpp LIBS texgrid::camera_model texgrid::grid)
+texgrid_test(camera_sim_test camera_sim_test.cpp LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid)

@@ -164,7 +164,9 @@ TEST(FloorMap, SliceAtTableHeightShowsTheTop) {
 }
 
 TEST(FloorMap, ProbabilityMapIsMapServerScaleMode) {
-  const auto maps = pipeline::make_floor_maps(room());
+  pipeline::FloorConfig raw;  // floor_prob is the belief itself, before the trinary map's clean-up
+  raw.spill_sigmas = -1.0, raw.close_gap_m = 0.0, raw.fill_free_gap_m = 0.0;
+  const auto maps = pipeline::make_floor_maps(room(), raw);
   ASSERT_TRUE(maps);
   const fs::path dir = temp_dir("prob");
   ASSERT_TRUE(pipeline::write_floor_maps(dir, *maps));

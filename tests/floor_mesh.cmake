@@ -1,11 +1,13 @@
 # Floor maps and voxel meshes (issue 6).
 texgrid_test(floor_map_test floor_map_test.cpp
   LIBS texgrid::floor texgrid::grid texgrid::formats yaml-cpp opencv_core opencv_imgcodecs)
+texgrid_test(floor_refine_test floor_refine_test.cpp
+  LIBS texgrid::floor texgrid::grid texgrid::formats)
 texgrid_test(voxel_mesh_test voxel_mesh_test.cpp
   LIBS texgrid::mesh texgrid::grid texgrid::formats assimp::assimp)
 texgrid_test(floor_mesh_cli_test floor_mesh_cli_test.cpp
   LIBS texgrid::grid texgrid::formats assimp::assimp)
 add_dependencies(floor_mesh_cli_test texgrid)
 texgrid_test(floor_mesh_lab_test floor_mesh_lab_test.cpp
-  LIBS texgrid::formats assimp::assimp Eigen3::Eigen)
+  LIBS texgrid::sim texgrid::render texgrid::formats Eigen3::Eigen)
 add_dependencies(floor_mesh_lab_test texgrid)

@@ -3,3 +3,5 @@ texgrid_test(grid_test grid_test.cpp LIBS texgrid::grid TBB::tbb)
 texgrid_test(grid_backends_test grid_backends_test.cpp LIBS texgrid::grid TBB::tbb)
 texgrid_test(grid_build_cli_test grid_build_cli_test.cpp LIBS texgrid::grid yaml-cpp)
 add_dependencies(grid_build_cli_test texgrid)
+# Real SUN3D RGB-D frames through the RGB-D ingest (skips without ../shared/data).
+texgrid_test(grid_real_test grid_real_test.cpp LIBS texgrid::grid texgrid::register)

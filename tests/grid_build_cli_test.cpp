@@ -5,6 +5,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "formats/cloud_io.hpp"
@@ -34,8 +36,9 @@ class BuildCommand : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
-  int build(const std::string& args) const {
-    const std::string cmd = std::string(TEXGRID_BINARY) + " -q build " + args + " > " + (dir_ / "log.txt").string() + " 2>&1";
+  int build(const std::string& args, bool quiet = true) const {
+    const std::string cmd = std::string(TEXGRID_BINARY) + (quiet ? " -q" : "") + " build " + args + " > " +
+                            (dir_ / "log.txt").string() + " 2>&1";
     const int status = std::system(cmd.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
@@ -67,6 +70,23 @@ TEST_F(BuildCommand, BothBackendsWriteMapsThatLoadToTheSameGrid) {
   auto ply = formats::read_cloud(dir_ / "map_vdb" / "voxels.ply");
   ASSERT_TRUE(ply.ok()) << ply.error().message;
   EXPECT_EQ(ply->cloud.size(), vdb->occupied().size());
+}
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Each scan's bar runs to 100 % (stderr is a file here: a line per 10 %), nothing with -q.
+TEST_F(BuildCommand, ProgressPerScanUnlessQuiet) {
+  const auto scans = (dir_ / "scans.yaml").string();
+  ASSERT_EQ(build(scans + " -o " + (dir_ / "m1").string(), false), 0);
+  const std::string log = read_text(dir_ / "log.txt");
+  for (const char* line : {"scan 1/2 scan_00 100%", "scan 2/2 scan_01 100%", "scan 2/2 scan_01 50%"}) {
+    EXPECT_NE(log.find(line), std::string::npos) << line << " not in:\n" << log;
+  }
+  ASSERT_EQ(build(scans + " -o " + (dir_ / "m2").string(), true), 0);
+  EXPECT_EQ(read_text(dir_ / "log.txt").find("scan 1/2"), std::string::npos);
 }
 
 TEST_F(BuildCommand, BadInputsGiveTheDesignExitCodes) {

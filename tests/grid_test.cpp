@@ -76,8 +76,44 @@ TEST(ScanUpdate, SingleRayMarksExactlyTheReferenceVoxels) {
   // The ray goes to the end voxel's centre (one ray per end voxel).
   std::set<VoxelKey> expected = reference_crossed(T.translation(), center_of(end, config.resolution), config.resolution);
   expected.erase(end);
-  EXPECT_EQ(std::set<VoxelKey>(update.misses.begin(), update.misses.end()), expected);
+  const std::vector<VoxelKey> misses = update.miss_keys();
+  EXPECT_EQ(std::set<VoxelKey>(misses.begin(), misses.end()), expected);
+  EXPECT_EQ(misses.size(), expected.size());
   EXPECT_EQ(update.stats.rays, 1u);
+}
+
+// Progress comes per million rays and ends at 1; a scan with no rays still reports its end.
+TEST(ScanUpdate, ProgressReportsTheFractionOfRaysCast) {
+  formats::ColorCloud cloud;
+  cloud.points = {Eigen::Vector3f(1.01f, 0.01f, 0.01f), Eigen::Vector3f(0.01f, 2.01f, 0.01f)};
+  for (const bool empty : {false, true}) {
+    std::vector<double> seen;
+    const ScanUpdate update = compute_scan_update(empty ? formats::ColorCloud{} : cloud, at({0.01, 0.01, 0.01}),
+                                                  GridConfig{}, [&](double f) { seen.push_back(f); });
+    ASSERT_EQ(seen.size(), 1u) << "fewer than a million rays: one report";
+    EXPECT_DOUBLE_EQ(seen.back(), 1.0);
+    EXPECT_EQ(update.stats.rays, empty ? 0u : 2u);
+  }
+}
+
+// The three ways of deduplicating crossed voxels give the same misses: per-thread bitmaps (small
+// boxes), one shared atomic bitmap (this 800 x 800 x 150 voxel box), sorted lists (no bitmap).
+TEST(ScanUpdate, EveryDeduplicationGivesTheSameMisses) {
+  formats::ColorCloud cloud;
+  for (const float sx : {-1.f, 1.f}) {
+    for (const float sy : {-1.f, 1.f}) {
+      for (int i = 0; i < 50; ++i) cloud.points.emplace_back(sx * (19.9f - 0.05f * i), sy * (19.9f - 0.07f * i), 0.6f * (i % 13) - 3.6f);
+    }
+  }
+  const formats::Pose3 T = at({0.3, -0.2, 1.5});
+  GridConfig sorted;
+  sorted.dense_dedupe_max_voxels = 0;
+  const ScanUpdate shared = compute_scan_update(cloud, T, GridConfig{});
+  const ScanUpdate lists = compute_scan_update(cloud, T, sorted);
+  ASSERT_GT(shared.stats.voxels_missed, 20000u);
+  EXPECT_EQ(shared.miss_keys(), lists.miss_keys());
+  cloud.points.resize(50);  // one quadrant: a box small enough for per-thread bitmaps
+  EXPECT_EQ(compute_scan_update(cloud, T, GridConfig{}).miss_keys(), compute_scan_update(cloud, T, sorted).miss_keys());
 }
 
 TEST(ScanUpdate, HitsWinAndRepeatedEndVoxelsCastOneRay) {
@@ -89,7 +125,7 @@ TEST(ScanUpdate, HitsWinAndRepeatedEndVoxelsCastOneRay) {
   const ScanUpdate update = compute_scan_update(cloud, at({0.01, 0.01, 0.01}), GridConfig{});
   EXPECT_EQ(update.stats.rays, 2u);
   ASSERT_EQ(update.hits.size(), 2u);
-  for (const VoxelKey& m : update.misses) EXPECT_NE(m, update.hits[0].key);
+  for (const VoxelKey& m : update.miss_keys()) EXPECT_NE(m, update.hits[0].key);
 }
 
 TEST(TexturedGrid, NonFinitePointsAreIgnored) {

@@ -4,3 +4,4 @@ texgrid_test(localize_filter_test localize_filter_test.cpp LIBS texgrid::localiz
 texgrid_test(localize_carmen_test localize_carmen_test.cpp LIBS texgrid::localize)
 texgrid_test(localize_cli_test localize_cli_test.cpp LIBS texgrid::localize nlohmann_json::nlohmann_json)
 add_dependencies(localize_cli_test texgrid)
+texgrid_test(localize_sim_test localize_sim_test.cpp LIBS texgrid::localize texgrid::sim)

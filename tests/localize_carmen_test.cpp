@@ -67,7 +67,7 @@ TEST_P(CarmenBuilding, TracksWithDegradedOdometry) {
 INSTANTIATE_TEST_SUITE_P(Real, CarmenBuilding,
                          ::testing::Values(Building{"aces-corrected.log.gz", 250}, Building{"csail-corrected.log.gz", 250},
                                            Building{"freiburg-101-corrected.log.gz", 200}),
-                         [](const auto& info) { return std::string(info.param.file).substr(0, std::string(info.param.file).find('-')) + std::to_string(info.index); });
+                         [](const auto& p) { return std::string(p.param.file).substr(0, std::string(p.param.file).find('-')) + std::to_string(p.index); });
 
 }  // namespace
 }  // namespace texgrid::localize

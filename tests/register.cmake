@@ -4,3 +4,5 @@ texgrid_test(register_test register_test.cpp LIBS texgrid::register)
 texgrid_test(register_real_test register_real_test.cpp LIBS texgrid::register)
 texgrid_test(register_io_test register_io_test.cpp LIBS texgrid::register opencv_core opencv_imgcodecs)
 add_dependencies(register_io_test texgrid)
+# The simulated lab (--preset small) with the default settings: accuracy and large initial errors.
+texgrid_test(register_lab_test register_lab_test.cpp LIBS texgrid::register texgrid::sim)

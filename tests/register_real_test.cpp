@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <iostream>
 
 #include "formats/cloud_io.hpp"
 #include "formats/rgbd_frames.hpp"
@@ -133,9 +134,12 @@ TEST(RegisterReal, Sun3dFramesRecoverPerturbedGroundTruth) {
     const auto& s = report->scans[k];
     ASSERT_TRUE(s.registered) << s.failure;
     const auto e = pose_error(from_truth->scans[k].T_world_scanner, s.T_world_scanner);
-    EXPECT_LT(e.translation_m, 0.02) << s.id;
-    EXPECT_LT(e.rotation_rad, 0.5 * kDeg) << s.id;
+    // The issue asks for 2 cm / 0.5 deg; the perturbed start lands on the same optimum to 0.1 mm.
+    EXPECT_LT(e.translation_m, 0.005) << s.id;
+    EXPECT_LT(e.rotation_rad, 0.1 * kDeg) << s.id;
     const auto g = pose_error(truth[k], s.T_world_scanner);
+    std::cout << s.id << ": " << 100 * e.translation_m << " cm / " << e.rotation_rad / kDeg << " deg from the unperturbed run, "
+              << 100 * g.translation_m << " cm / " << g.rotation_rad / kDeg << " deg from the published pose\n";
     EXPECT_LT(g.translation_m, 0.06) << s.id;
     EXPECT_LT(g.rotation_rad, 1.0 * kDeg) << s.id;
   }

@@ -19,12 +19,13 @@ namespace {
 fs::path fake_run() {
   const fs::path dir = fs::temp_directory_path() / ("texgrid_report_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  for (const char* sub : {"floor-openvdb", "localize-laser/plots", "mesh-openvdb"}) fs::create_directories(dir / sub);
+  for (const char* sub : {"floor-openvdb", "localize-laser/plots", "mesh-openvdb", "sweep"}) fs::create_directories(dir / sub);
   cv::Mat img(60, 80, CV_8UC3, cv::Scalar(40, 160, 220));
   cv::circle(img, {40, 30}, 12, cv::Scalar(0, 0, 255), -1);
   cv::imwrite((dir / "floor-openvdb" / "floor_color.png").string(), img);
   cv::imwrite((dir / "localize-laser" / "plots" / "trajectories.png").string(), img);
   cv::imwrite((dir / "localize-laser" / "plots" / "compare_000.png").string(), img);
+  cv::imwrite((dir / "sweep" / "disagreement.png").string(), img);
   fs::copy_file(fs::path(TEXGRID_TEST_DATA_DIR) / "report" / "triangle.glb", dir / "mesh-openvdb" / "map_blocks.glb");
   return dir;
 }
@@ -34,6 +35,10 @@ PipelineRun run_of(const fs::path& dir) {
   run.stages.push_back({"floor-openvdb", "floor", false, 1.5, {{"resolution", 0.05}}, dir / "floor-openvdb"});
   run.stages.push_back({"mesh-openvdb", "mesh", true, 0.5, {{"map_blocks.glb", 624}}, dir / "mesh-openvdb"});
   run.stages.push_back({"localize-laser", "localize", false, 3.0, {{"mean_error_m", 0.05}}, dir / "localize-laser"});
+  const nlohmann::json sweep = {{"reference", "laser"},
+                                {"sensors", {{"camera", {{{"particles", 12}, {"pairs", 36}, {"mean_xy_m", 0.31},
+                                                          {"stddev_xy_m", 0.1}, {"max_xy_m", 0.74}}}}}}};
+  run.stages.push_back({"sweep", "sweep", false, 9.0, sweep, dir / "sweep"});
   return run;
 }
 
@@ -57,6 +62,8 @@ TEST(Report, IsSelfContained) {
   EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
   EXPECT_NE(html.find("Camera image / render / difference"), std::string::npos);
   EXPECT_NE(html.find("localize-laser"), std::string::npos);
+  EXPECT_NE(html.find("(seed paper, Fig. 3)"), std::string::npos);
+  EXPECT_NE(html.find("<td>camera</td><td>12</td><td>36</td><td>0.310</td>"), std::string::npos);
   // nothing is fetched: no external script or image sources
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
   EXPECT_EQ(html.find("<script src="), std::string::npos);
@@ -76,6 +83,6 @@ TEST(Report, RendersInHeadlessChromium) {
       "--disable-component-update --disable-sync --user-data-dir=" + profile +
       " --virtual-time-budget=10000 --dump-dom file://" + (dir / "report.html").string() + " 2>/dev/null");
   ASSERT_FALSE(dom.empty()) << "chromium printed no DOM";
-  EXPECT_NE(dom.find("data-images=\"3/3\""), std::string::npos) << "not every image decoded";
+  EXPECT_NE(dom.find("data-images=\"4/4\""), std::string::npos) << "not every image decoded";
   EXPECT_NE(dom.find("data-viewer=\"ok\""), std::string::npos) << "the 3D view did not load the mesh";
 }

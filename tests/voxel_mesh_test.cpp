@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <set>
 
 #include "floor_mesh_room.hpp"
@@ -68,8 +69,34 @@ TEST(BlockMesh, DropsFacesBetweenOccupiedVoxels) {
   const auto merged = pipeline::mesh_blocks(pair);
   EXPECT_EQ(merged.mesh.num_triangles(), 12u);  // a 2 x 1 x 1 box: six rectangles
   EXPECT_NEAR(pipeline::signed_volume(merged.mesh), 2 * std::pow(0.05, 3), 1e-9);  // float vertices
-  pair.voxels[1].color = {10, 20, 31};  // different colors never merge
-  EXPECT_EQ(pipeline::mesh_blocks(pair).mesh.num_triangles(), 20u);
+  pair.voxels[1].color = {10, 20, 31};  // different colors: merged only within the tolerance
+  EXPECT_EQ(pipeline::mesh_blocks(pair, {.color_tolerance = 0}).mesh.num_triangles(), 20u);
+  const auto tolerant = pipeline::mesh_blocks(pair, {.color_tolerance = 1});
+  EXPECT_EQ(tolerant.mesh.num_triangles(), 12u);
+  // The four long sides are merged and get the mean (30.5 rounds to 31); the two ends keep their own.
+  std::size_t mean_colored = 0;
+  for (const auto& c : tolerant.mesh.colors) mean_colored += c == formats::Rgb{10, 20, 31};
+  EXPECT_EQ(mean_colored, 4u * 4u + 4u);
+}
+
+TEST(BlockMesh, ColorToleranceMergesNoiseTexturedFloors) {
+  // A 40 x 40 floor slab whose colors scatter +-6 around a carpet blue, as the lab's noise texture.
+  pipeline::VoxelSet floor;
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int> noise(-6, 6);
+  for (int x = 0; x < 40; ++x) {
+    for (int y = 0; y < 40; ++y) {
+      const auto c = [&](int base) { return static_cast<std::uint8_t>(base + noise(rng)); };
+      floor.voxels.push_back({{x, y, 0}, {c(70), c(95), c(130)}});
+    }
+  }
+  const auto exact = pipeline::mesh_blocks(floor, {.color_tolerance = 0});
+  const auto tolerant = pipeline::mesh_blocks(floor, {.color_tolerance = 12});
+  EXPECT_LT(tolerant.mesh.num_triangles() * 20, exact.mesh.num_triangles());
+  EXPECT_NEAR(pipeline::signed_volume(tolerant.mesh), voxel_volume(floor), 1e-6);
+  for (const auto& c : tolerant.mesh.colors) {  // means stay inside the input's spread
+    EXPECT_TRUE(c.r >= 64 && c.r <= 76 && c.g >= 89 && c.g <= 101 && c.b >= 124 && c.b <= 136);
+  }
 }
 
 TEST(BlockMesh, UnmergedRoomIsAClosedManifoldOfTheRightTopology) {

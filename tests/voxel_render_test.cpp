@@ -105,6 +105,17 @@ TEST(VoxelScene, RejectsBadInput) {
   auto in = test::camera_room();
   in.resolution = 0.0;
   EXPECT_FALSE(VoxelScene::build(in));
+  // A dilation read from garbage (a binary built before the field existed) fails instead of stalling.
+  for (const int steps : {-1, kMaxFreeDilation + 1, 1 << 30}) {
+    in = test::camera_room();
+    in.free_dilation_voxels = steps;
+    const auto bad = VoxelScene::build(in);
+    ASSERT_FALSE(bad) << steps;
+    EXPECT_NE(bad.error().message.find("free_dilation_voxels"), std::string::npos);
+  }
+  in = test::camera_room();
+  in.free_dilation_voxels = kMaxFreeDilation;  // the largest allowed stops once nothing changes
+  EXPECT_TRUE(VoxelScene::build(in));
   in = test::camera_room();
   in.occupied.push_back(in.occupied.front());
   const auto dup = VoxelScene::build(in);

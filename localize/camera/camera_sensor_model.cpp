@@ -59,6 +59,7 @@ const formats::CameraFrame* CameraSensorModel::frame_for(const Observation& z) c
 cv::Mat CameraSensorModel::camera_image(const Observation& z) const {
   const auto* frame = frame_for(z);
   if (frame == nullptr) return {};
+  if (config_.images) return config_.images(*frame, z.log);
   const auto path = frame->file.is_absolute() || z.log == nullptr ? frame->file : z.log->dir / frame->file;
   cv::Mat image = cv::imread(path.string(), cv::IMREAD_COLOR);
   if (image.empty()) spdlog::warn("{}: cannot read the camera image; step skipped", path.string());

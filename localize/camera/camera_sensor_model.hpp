@@ -3,6 +3,7 @@
 // each particle's view rendered with Embree at scoring resolution, compared with the downsampled
 // camera image (image_score.hpp), with delayed resampling when too many views miss texture.
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <span>
@@ -23,6 +24,9 @@ struct CameraModelConfig {
   std::optional<render::Pinhole> intrinsics;    ///< full-size intrinsics; default: from the camera config
   float max_range_m = 30.0f;                    ///< [m] rays end here (missing occupancy beyond)
   double max_image_dt_s = 0.25;                 ///< [s] an observation uses the log's nearest frame within this
+  /// Where a frame's image comes from (simulated runs held in memory); default: frame.file read
+  /// from the log's folder.
+  std::function<cv::Mat(const formats::CameraFrame&, const formats::RobotLog*)> images;
 };
 
 /// The FrozenGrid as render/'s plain scene input (keys, mean colors, observed faces, free keys).

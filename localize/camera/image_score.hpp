@@ -16,7 +16,12 @@ struct CameraScoreConfig {
   int width = 64, height = 48;          ///< [px] scoring resolution (render and downsampled camera image)
   /// sigma^2 of p ∝ exp(-l^2 / 2 sigma^2). The paper only says "empirically chosen"; l^2 sums
   /// width·height·3 normalized values (0 for identical images, about 2 per value for unrelated ones).
-  double sigma2 = 1000.0;
+  /// From data (bench/camera_paper_bench, simulated lab, 24 frames): over a tracking cloud of 64
+  /// poses around the truth (0.1 m, 3 deg) the median sd(l^2) is ~1,580 (l^2 at the truth ~1,300);
+  /// sigma^2 = sd / 2 gives the cloud a log-weight spread of 1 (a pose one sd worse weighs 1/e),
+  /// informative without collapsing the set onto one particle. Per-pixel independence (sigma^2 =
+  /// l^2 at truth / 9216 ~ 0.14) would make every update pick a single particle.
+  double sigma2 = 800.0;
   double missing_texture_t1 = 0.025;    ///< t1: fraction of a render's pixels missing texture
   double delayed_t2 = 0.5;              ///< t2: fraction of the particles over t1 that delays resampling
   double max_missing_occupancy = 0.5;   ///< more than this fraction missing occupancy: probability zero

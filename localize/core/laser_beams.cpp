@@ -15,6 +15,8 @@ BeamSet select_beams(const formats::LaserScan& scan, const LaserModelConfig& con
   if (config.max_range > 0.0) beams.max_range = scan.max_range > 0.0 ? std::min(scan.max_range, config.max_range) : config.max_range;
   const std::size_t n = scan.ranges.size();
   const std::size_t m = std::min(config.beams, n);
+  for (auto* v : {&beams.range, &beams.cos_b, &beams.sin_b, &beams.end_x, &beams.end_y}) v->reserve(m);
+  beams.end_x_f.reserve(m), beams.end_y_f.reserve(m), beams.no_return.reserve(m);
   for (std::size_t k = 0; k < m; ++k) {
     const std::size_t i = m == 1 ? n / 2 : (k * (n - 1)) / (m - 1);
     const double r = scan.ranges[i];
@@ -26,6 +28,8 @@ BeamSet select_beams(const formats::LaserScan& scan, const LaserModelConfig& con
     if (!beams.no_return.back()) {
       beams.end_x.push_back(beams.origin_x + r * beams.cos_b.back());
       beams.end_y.push_back(beams.origin_y + r * beams.sin_b.back());
+      beams.end_x_f.push_back(float(beams.end_x.back()));
+      beams.end_y_f.push_back(float(beams.end_y.back()));
     }
   }
   return beams;

@@ -34,6 +34,7 @@ struct BeamSet {
   std::vector<double> cos_b, sin_b;       ///< beam direction in the robot frame
   std::vector<bool> no_return;            ///< reading >= max range, or invalid
   std::vector<double> end_x, end_y;       ///< end points of the returning beams, robot frame [m]
+  std::vector<float> end_x_f, end_y_f;    ///< the same in float (the likelihood field's hot loop)
   double max_range = 0.0;                 ///< [m] in effect
   std::size_t size() const { return range.size(); }
 };

@@ -22,6 +22,8 @@ class LaserModel : public SensorModel {
                       std::span<double> out) const final;
   bool accepts(const Observation& z) const final { return z.laser != nullptr && !z.laser->ranges.empty(); }
   double terms(const Observation& z) const final;
+  /// A beam costs a few nanoseconds: the first update weighs 40 uniform draws per particle.
+  std::size_t global_candidates() const override { return 40; }
   const LaserModelConfig& config() const { return config_; }
 
  protected:
@@ -41,8 +43,9 @@ class LikelihoodFieldModel final : public LaserModel {
 
  private:
   const formats::Grid2D* grid_;
-  std::vector<float> log_p_;  ///< per cell: log(z_hit N(d; 0, sigma) + z_rand / range)
+  std::vector<float> log_p_;  ///< per cell: log(z_hit N(d; 0, sigma) + z_rand / range); last: off the map
   float log_p_outside_ = 0.f; ///< an end point off the map: as far from any wall as the table goes
+  double log_z_max_ = 0.0;    ///< a no-return beam
 };
 
 /// Ray casting through the grid, accelerated by the distance field (steps as long as the

@@ -44,14 +44,16 @@ void ParticleFilter::init_gaussian(const formats::Pose2& mean, const formats::Po
     p = {mean.x + dx, mean.y + dy, formats::wrap_angle(mean.yaw + dyaw)};
   }
   reset(std::move(poses));
+  target_count_ = n;
 }
 
-void ParticleFilter::init_uniform(std::size_t n) {
+void ParticleFilter::init_uniform(std::size_t n, std::size_t candidates_per_particle) {
   if (n == 0) throw std::invalid_argument("ParticleFilter: zero particles");
   if (free_space_ == nullptr) throw std::invalid_argument("ParticleFilter: global init needs the free space");
-  std::vector<formats::Pose2> poses(n);
+  std::vector<formats::Pose2> poses(n * std::max<std::size_t>(candidates_per_particle, 1));
   for (auto& p : poses) p = free_space_->sample(rng_);
   reset(std::move(poses));
+  target_count_ = n;
 }
 
 UpdateStats ParticleFilter::update(const formats::Pose2& delta, const MotionModel& motion,
@@ -93,7 +95,9 @@ UpdateStats ParticleFilter::update(const formats::Pose2& delta, const MotionMode
 void weigh_particles(const SensorModel& sensor, const Observation& z, std::span<const formats::Pose2> poses,
                      std::span<double> out, int threads) {
   const auto body = [&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, poses.size(), 256), [&](const auto& r) {
+    // Chunks of >= 512 particles: 1,000 particles still split over two threads, and the per-chunk
+    // set-up (the model's beam selection) stays a small fraction of the work at 10,000.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, poses.size(), 512), [&](const auto& r) {
       sensor.log_likelihood(z, poses.subspan(r.begin(), r.size()), out.subspan(r.begin(), r.size()));
     });
   };
@@ -135,7 +139,7 @@ ParticleFilter::ResampleResult ParticleFilter::resample() {
     result.inject_probability = std::max(0.0, 1.0 - std::exp(*log_w_fast_ - *log_w_slow_));
   }
   const auto& kld = config_.kld;
-  const std::size_t count = kld.enabled ? std::max(kld.max_particles, std::size_t(1)) : poses_.size();
+  const std::size_t count = kld.enabled ? std::max(kld.max_particles, std::size_t(1)) : target_count_;
   // Low-variance draws of the largest allowed set, taken in random order until the KLD bound
   // is met: any prefix is itself a fair sample.
   auto draws = low_variance_resample(weights(), count, rng_);  // poses_ == the recorded set here

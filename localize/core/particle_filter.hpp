@@ -52,7 +52,10 @@ class ParticleFilter {
   /// Tracking: n particles ~ N(mean, diag(sigma^2)) per axis.
   void init_gaussian(const formats::Pose2& mean, const formats::Pose2& sigma, std::size_t n);
   /// Global localization: n particles uniform over the reachable free space (needs free_space).
-  void init_uniform(std::size_t n);
+  /// With `candidates_per_particle` k > 1 the first set holds k * n draws: the first observation
+  /// weighs them all and resampling keeps n (or what KLD-sampling asks for), so the true pose's
+  /// neighbourhood is sampled k times denser when it matters most.
+  void init_uniform(std::size_t n, std::size_t candidates_per_particle = 1);
 
   /// One iteration of section V for the odometry increment `delta` and the observation z.
   UpdateStats update(const formats::Pose2& delta, const MotionModel& motion, const SensorModel& sensor,
@@ -96,6 +99,7 @@ class ParticleFilter {
   std::vector<std::uint32_t> parents_;    ///< of poses_, into the last recorded step
   std::vector<Step> history_;             ///< all steps, or only the last without keep_lineage
   std::size_t step_count_ = 0;
+  std::size_t target_count_ = 0;          ///< particles kept by resampling without KLD
   std::optional<double> log_w_slow_, log_w_fast_;  ///< per-term average likelihoods, log
 };
 

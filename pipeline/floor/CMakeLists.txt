@@ -2,6 +2,7 @@
 add_library(texgrid_floor
   floor_plane.cpp
   floor_map.cpp
+  floor_refine.cpp
   floor_io.cpp
 )
 add_library(texgrid::floor ALIAS texgrid_floor)

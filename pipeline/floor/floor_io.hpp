@@ -2,6 +2,7 @@
 // Writes FloorMaps into a map folder. Every file is written atomically.
 //   floor.yaml + floor.pgm            ROS map_server, mode trinary (0 occupied, 254 free, 205 unknown)
 //   floor_prob.yaml + floor_prob.pgm  map_server mode scale: gray = (1 - P(occupied)) * 255, 205 unknown
+//                                     (the band's belief as built, before floor_refine.hpp's clean-up)
 //   slice.yaml + slice.pgm            the horizontal slice (only when FloorMaps has one)
 //   floor_color.png                   top-down view: topmost voxel color shaded by height, scale bar
 //   floor_height.png + .yaml          16-bit heights of the topmost voxels and the metres they encode

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 
+#include "pipeline/floor/floor_refine.hpp"
+
 namespace texgrid::pipeline {
 namespace {
 
@@ -64,15 +66,18 @@ std::pair<int, int> band_layers(double z_lo, double z_hi, double voxel) {
 
 float probability(float log_odds) { return 1.0f / (1.0f + std::exp(-log_odds)); }
 
-/// Occupied if any voxel of layers [first, last] is occupied, free if `min_free` were seen free,
+/// Occupied if any band voxel is occupied, free if `min_free` were seen free,
 /// unknown otherwise; probability = max belief over the observed voxels (0.5 where none).
-formats::Grid2D band_map(const FrozenGrid& grid, formats::Grid2D map, std::pair<int, int> layers,
-                         std::size_t min_free, std::size_t* band_voxels) {
+/// `in_band(key)` says which voxels count; `points` (when given) gets the colored points of the
+/// occupied band voxels per cell.
+template <class InBand>
+formats::Grid2D band_map(const FrozenGrid& grid, formats::Grid2D map, InBand&& in_band, std::size_t min_free,
+                         std::size_t* band_voxels, std::vector<std::uint32_t>* points = nullptr) {
   const std::size_t n = map.cells.size();
   std::vector<std::uint8_t> occupied(n, 0);
   std::vector<std::size_t> free_count(n, 0);
   std::vector<float> max_log_odds(n, -std::numeric_limits<float>::infinity());
-  const auto in_band = [&](const VoxelKey& k) { return k.z >= layers.first && k.z <= layers.second; };
+  if (points) points->assign(n, 0);
   std::size_t voxels = 0;
   for (const auto& v : grid.occupied()) {
     if (!in_band(v.key)) continue;
@@ -80,6 +85,7 @@ formats::Grid2D band_map(const FrozenGrid& grid, formats::Grid2D map, std::pair<
     for_each_cell(map, v.key, grid.resolution(), [&](std::size_t c) {
       occupied[c] = 1;
       max_log_odds[c] = std::max(max_log_odds[c], v.log_odds);
+      if (points) (*points)[c] += v.texture.color_count;
     });
   }
   for (const auto& v : grid.free()) {
@@ -121,6 +127,15 @@ TopView top_view(const FrozenGrid& grid, const formats::Grid2D& frame, double z_
   return view;
 }
 
+/// The 2D clean-up steps of floor_refine.hpp, as the config says.
+void refine(formats::Grid2D& map, const std::vector<std::uint32_t>& points, const FloorConfig& config, FloorStats& stats) {
+  const auto cells = [&](double metres) { return static_cast<int>(std::floor(metres / map.resolution + kEps)); };
+  const auto freed = thin_range_spill(map, points, config.spill_sigmas);
+  stats.spill_cells = static_cast<std::size_t>(std::count(freed.begin(), freed.end(), std::uint8_t{1}));
+  stats.closed_cells = close_occupied_gaps(map, cells(config.close_gap_m), freed);
+  stats.filled_free_cells = fill_free_gaps(map, cells(config.fill_free_gap_m));
+}
+
 Status check_config(const FloorConfig& config, const FrozenGrid& grid) {
   const auto usage = [](std::string message) { return Status(Error{ErrorCode::kUsage, std::move(message)}); };
   if (!(config.z_max > config.z_min)) return usage(fmt::format("floor: --z-max ({}) must be above --z-min ({})", config.z_max, config.z_min));
@@ -148,11 +163,19 @@ Result<FloorMaps> make_floor_maps(const FrozenGrid& grid, const FloorConfig& con
   maps.band_min_z = maps.floor_z + config.z_min;
   maps.band_max_z = maps.floor_z + config.z_max;
   const auto layers = band_layers(maps.band_min_z, maps.band_max_z, grid.resolution());
-  maps.occupancy = band_map(grid, frame, layers, config.min_free_voxels, &maps.stats.band_voxels);
+  const LocalFloor local = estimate_local_floor(grid, maps.floor_z, config.local_floor);
+  maps.stats.raised_floor_tiles = local.raised_tiles;
+  const auto in_band = [&](const VoxelKey& k) {
+    if (k.z < layers.first || k.z > layers.second) return false;
+    return local.raised_tiles == 0 || grid.center(k).z() >= local.surface_at(k) + config.z_min - 1e-6;
+  };
+  std::vector<std::uint32_t> points;
+  maps.occupancy = band_map(grid, frame, in_band, config.min_free_voxels, &maps.stats.band_voxels, &points);
+  refine(maps.occupancy, points, config, maps.stats);
   if (config.slice_z) {
     maps.slice_world_z = maps.floor_z + *config.slice_z;
     const int layer = static_cast<int>(std::floor(maps.slice_world_z / grid.resolution()));
-    maps.slice = band_map(grid, frame, {layer, layer}, 1, nullptr);
+    maps.slice = band_map(grid, frame, [layer](const VoxelKey& k) { return k.z == layer; }, 1, nullptr);
   }
   maps.top = top_view(grid, frame, maps.floor_z + config.view_z_max);
   for (const auto cell : maps.occupancy.cells) {

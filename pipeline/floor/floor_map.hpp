@@ -23,7 +23,11 @@ struct FloorConfig {
   std::optional<double> slice_z;     ///< [m] above the floor: also make the horizontal slice there
   double view_z_max = 2.0;           ///< [m] above the floor: voxels higher up (ceilings) are left out of the top view
   std::size_t min_free_voxels = 1;   ///< a cell is free when no band voxel is occupied and this many were seen free
+  double spill_sigmas = 2.0;         ///< thin_range_spill: binomial test of a front cell's points against an even split; < 0 = off
+  double close_gap_m = 0.2;          ///< [m] close_occupied_gaps: holes in walls up to this wide (narrower than any robot) are closed; 0 = off
+  double fill_free_gap_m = 0.1;      ///< [m] fill_free_gaps: unknown streaks up to this wide between free cells become free; 0 = off
   FloorRansacConfig ransac;
+  LocalFloorConfig local_floor;      ///< per-tile floor height (the band starts z_min above it); max_rise_m = 0: off
 };
 
 /// Top-down view: per cell, the topmost occupied voxel up to view_z_max (Grid2D's cell layout).
@@ -36,6 +40,8 @@ struct TopView {
 struct FloorStats {
   std::size_t occupied_cells = 0, free_cells = 0, unknown_cells = 0;
   std::size_t band_voxels = 0;  ///< occupied + free voxels inside the band
+  std::size_t spill_cells = 0, closed_cells = 0, filled_free_cells = 0;  ///< what floor_refine.hpp's steps changed
+  std::size_t raised_floor_tiles = 0;  ///< tiles whose local floor lies above floor_z
 };
 
 struct FloorMaps {

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <random>
@@ -95,6 +96,54 @@ Result<FloorPlane> estimate_floor(const FrozenGrid& grid, const FloorRansacConfi
   floor.inliers = inliers.size();
   floor.candidates = candidates.size();
   return floor;
+}
+
+double LocalFloor::surface_at(const VoxelKey& key) const {
+  const int tx = static_cast<int>(std::floor(static_cast<double>(key.x) / tile_voxels)) - first_tile.x();
+  const int ty = static_cast<int>(std::floor(static_cast<double>(key.y) / tile_voxels)) - first_tile.y();
+  return surface_z[static_cast<std::size_t>(std::clamp(ty, 0, height - 1)) * width + std::clamp(tx, 0, width - 1)];
+}
+
+LocalFloor estimate_local_floor(const FrozenGrid& grid, double floor_z, const LocalFloorConfig& config) {
+  LocalFloor local;
+  const double res = grid.resolution();
+  local.tile_voxels = std::max(1, static_cast<int>(std::lround(config.tile_m / res)));
+  const int lowest = static_cast<int>(std::floor(floor_z / res)) - 2;
+  const int layers = std::max(0, static_cast<int>(std::ceil(config.max_rise_m / res))) + 3;
+  const auto tile_of = [&](const VoxelKey& k) {
+    return Eigen::Vector2i(static_cast<int>(std::floor(static_cast<double>(k.x) / local.tile_voxels)),
+                           static_cast<int>(std::floor(static_cast<double>(k.y) / local.tile_voxels)));
+  };
+  Eigen::Vector2i lo = Eigen::Vector2i::Constant(std::numeric_limits<int>::max()), hi = -lo;
+  for (const auto& v : grid.occupied()) lo = lo.cwiseMin(tile_of(v.key)), hi = hi.cwiseMax(tile_of(v.key));
+  if (grid.occupied().empty()) lo = hi = Eigen::Vector2i::Zero();
+  local.first_tile = lo;
+  local.width = hi.x() - lo.x() + 1, local.height = hi.y() - lo.y() + 1;
+  const std::size_t tiles = static_cast<std::size_t>(local.width) * local.height;
+  local.surface_z.assign(tiles, static_cast<float>(floor_z));
+  if (config.max_rise_m <= 0.0) return local;
+  std::vector<std::size_t> counts(tiles * layers, 0);
+  for (const auto& v : grid.occupied()) {
+    const int layer = v.key.z - lowest;
+    if (layer < 0 || layer >= layers || grid.state({v.key.x, v.key.y, v.key.z + 1}) == VoxelState::kOccupied) continue;
+    const Eigen::Vector2i t = tile_of(v.key) - lo;
+    ++counts[(static_cast<std::size_t>(t.y()) * local.width + t.x()) * layers + layer];
+  }
+  for (std::size_t t = 0; t < tiles; ++t) {
+    const std::size_t* c = &counts[t * layers];
+    const std::size_t fullest = *std::max_element(c, c + layers);
+    const auto dense = [&](int l) { return l >= 0 && c[l] >= config.min_voxels && c[l] >= config.dense_share * fullest; };
+    for (int l = layers - 1; l >= 0; --l) {
+      if (!dense(l)) continue;
+      const double surface = (lowest + l + (dense(l - 1) ? 0 : 1)) * res;
+      if (surface > floor_z + 1e-6) {
+        local.surface_z[t] = static_cast<float>(std::min(surface, floor_z + config.max_rise_m));
+        ++local.raised_tiles;
+      }
+      break;
+    }
+  }
+  return local;
 }
 
 }  // namespace texgrid::pipeline

@@ -7,7 +7,9 @@ add_library(texgrid_grid
   map_dir.cpp
   octomap/textured_octree.cpp
   octomap/octomap_grid.cpp
+  octomap/ot_file_check.cpp
   openvdb/openvdb_grid.cpp
+  openvdb/vdb_file_check.cpp
 )
 add_library(texgrid::grid ALIAS texgrid_grid)
 target_include_directories(texgrid_grid PUBLIC ${PROJECT_SOURCE_DIR})

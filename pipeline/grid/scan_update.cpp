@@ -5,10 +5,9 @@
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
-#include <atomic>
-#include <bit>
 #include <cstdint>
 
+#include "pipeline/grid/dense_voxel_set.hpp"
 #include "pipeline/grid/ray_traversal.hpp"
 
 namespace texgrid::pipeline {
@@ -24,43 +23,59 @@ struct Endpoint {
   }
 };
 
-struct Classified {
-  std::vector<Endpoint> hits, clears;
-  std::vector<Eigen::Vector3d> world;  ///< points in the world frame (hits) or cut at max range (clears)
+/// Point i of a cloud in the world frame, cut at max range when it lies beyond.
+struct WorldPoints {
+  const formats::ColorCloud& cloud;
+  const formats::Pose3& T;
+  const GridConfig& config;
+  Eigen::Vector3d origin = T.translation();
+
+  /// The world point and whether it was cut (a clear-only ray).
+  Eigen::Vector3d operator()(std::size_t i, bool* cut = nullptr) const {
+    Eigen::Vector3d w = T * cloud.points[i].cast<double>();
+    const double range = (w - origin).norm();
+    const bool clear = config.max_range > 0.0 && range > config.max_range;
+    if (clear) w = origin + (w - origin) * (config.max_range / range);
+    if (cut != nullptr) *cut = clear;
+    return w;
+  }
 };
 
-// Step 1: world coordinates, kind and end voxel of every point.
-Classified classify_points(const formats::ColorCloud& cloud, const formats::Pose3& T, const GridConfig& config,
-                           InsertStats& stats) {
-  const std::size_t n = cloud.size();
-  const Eigen::Vector3d origin = T.translation();
-  Classified out;
-  out.world.resize(n);
+struct Classified {
+  std::vector<Endpoint> hits, clears;  ///< sorted
+};
+
+// Step 1: kind and end voxel of every point (world points are recomputed where needed: cheaper
+// than keeping them).
+Classified classify_points(const WorldPoints& world, InsertStats& stats) {
+  const std::size_t n = world.cloud.size();
+  const double res = world.config.resolution;
+  std::vector<VoxelKey> keys(n);
   std::vector<PointKind> kind(n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      const Eigen::Vector3f& p = cloud.points[i];
-      if (!p.allFinite()) {
+      if (!world.cloud.points[i].allFinite()) {
         kind[i] = PointKind::kNonFinite;
         continue;
       }
-      Eigen::Vector3d w = T * p.cast<double>();
-      const double range = (w - origin).norm();
-      const bool clear = config.max_range > 0.0 && range > config.max_range;
-      if (clear) w = origin + (w - origin) * (config.max_range / range);
-      out.world[i] = w;
-      kind[i] = !key_in_range(w, config.resolution) ? PointKind::kOutOfBounds
-                                                    : (clear ? PointKind::kClear : PointKind::kHit);
+      bool clear = false;
+      const Eigen::Vector3d w = world(i, &clear);
+      kind[i] = !key_in_range(w, res) ? PointKind::kOutOfBounds : (clear ? PointKind::kClear : PointKind::kHit);
+      if (kind[i] != PointKind::kOutOfBounds) keys[i] = key_of(w, res);
     }
   });
+  std::size_t counts[4] = {};
+  for (const PointKind k : kind) ++counts[static_cast<int>(k)];
+  stats.nonfinite_skipped += counts[static_cast<int>(PointKind::kNonFinite)];
+  stats.out_of_bounds += counts[static_cast<int>(PointKind::kOutOfBounds)];
+  stats.beyond_max_range += counts[static_cast<int>(PointKind::kClear)];
+  Classified out;
+  out.hits.reserve(counts[static_cast<int>(PointKind::kHit)]);
+  out.clears.reserve(counts[static_cast<int>(PointKind::kClear)]);
   for (std::size_t i = 0; i < n; ++i) {
-    const Endpoint e{key_of(out.world[i], config.resolution), static_cast<std::uint32_t>(i)};
-    switch (kind[i]) {
-      case PointKind::kNonFinite: ++stats.nonfinite_skipped; break;
-      case PointKind::kOutOfBounds: ++stats.out_of_bounds; break;
-      case PointKind::kHit: out.hits.push_back(e); break;
-      case PointKind::kClear: out.clears.push_back(e); ++stats.beyond_max_range; break;
-    }
+    const Endpoint e{keys[i], static_cast<std::uint32_t>(i)};
+    if (kind[i] == PointKind::kHit) out.hits.push_back(e);
+    if (kind[i] == PointKind::kClear) out.clears.push_back(e);
   }
   tbb::parallel_sort(out.hits.begin(), out.hits.end());
   tbb::parallel_sort(out.clears.begin(), out.clears.end());
@@ -68,15 +83,16 @@ Classified classify_points(const formats::ColorCloud& cloud, const formats::Pose
 }
 
 // Step 2: one HitVoxel per distinct end voxel: color sum and count, faces seen by its rays.
-std::vector<HitVoxel> aggregate_hits(const Classified& c, const formats::ColorCloud& cloud,
-                                     const Eigen::Vector3d& origin, const GridConfig& config) {
+std::vector<HitVoxel> aggregate_hits(const Classified& c, const WorldPoints& world) {
+  const formats::ColorCloud& cloud = world.cloud;
   std::vector<HitVoxel> hits;
+  hits.reserve(c.hits.size());  // an upper bound; pages past the end are never touched
   for (const Endpoint& e : c.hits) {
     if (hits.empty() || hits.back().key != e.key) hits.push_back({e.key, {}});
     VoxelTexture& t = hits.back().texture;
-    const Eigen::Vector3d ray = c.world[e.index] - origin;
+    const Eigen::Vector3d ray = world(e.index) - world.origin;
     const double length = ray.norm();
-    if (length > 0.0) t.face_mask |= faces_seen(ray / length, config.face_min_cosine);
+    if (length > 0.0) t.face_mask |= faces_seen(ray / length, world.config.face_min_cosine);
     if (cloud.has_colors()) {
       const formats::Rgb& rgb = cloud.colors[e.index];
       t.color_sum[0] += rgb.r;
@@ -88,97 +104,92 @@ std::vector<HitVoxel> aggregate_hits(const Classified& c, const formats::ColorCl
   return hits;
 }
 
-// The voxels a set of rays crosses, deduplicated in an atomic bitmap over their bounding box.
-class DenseVoxelSet {
- public:
-  DenseVoxelSet(const VoxelKey& lo, const VoxelKey& hi)
-      : lo_(lo), ny_(hi.y - lo.y + 1), nz_(hi.z - lo.z + 1), nx_(hi.x - lo.x + 1),
-        words_((static_cast<std::size_t>(nx_ * ny_ * nz_) + 63) / 64, 0) {}
-  void insert(const VoxelKey& k) {
-    const std::size_t bit = index(k);
-    const std::uint64_t mask = std::uint64_t{1} << (bit % 64);
-    std::atomic_ref<std::uint64_t> word(words_[bit / 64]);
-    if ((word.load(std::memory_order_relaxed) & mask) == 0) word.fetch_or(mask, std::memory_order_relaxed);
-  }
-  /// Removes a key (not thread-safe); keys outside the box are ignored.
-  void erase(const VoxelKey& k) {
-    if (k.x < lo_.x || k.y < lo_.y || k.z < lo_.z || k.x - lo_.x >= nx_ || k.y - lo_.y >= ny_ || k.z - lo_.z >= nz_) return;
-    const std::size_t bit = index(k);
-    words_[bit / 64] &= ~(std::uint64_t{1} << (bit % 64));
-  }
-  /// All members, sorted by key (x-major, as VoxelKey's ordering): count per block of words,
-  /// then every block decodes its bits straight into its slice of one exactly sized vector.
-  void sorted_keys(std::vector<VoxelKey>& keys) const {
-    constexpr std::size_t kBlock = 4096;  // words per task
-    const std::size_t blocks = (words_.size() + kBlock - 1) / kBlock;
-    std::vector<std::size_t> offset(blocks + 1, 0);
-    tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
-      std::size_t n = 0;
-      for (std::size_t w = b * kBlock; w < std::min(words_.size(), (b + 1) * kBlock); ++w) n += std::popcount(words_[w]);
-      offset[b + 1] = n;
-    });
-    for (std::size_t b = 0; b < blocks; ++b) offset[b + 1] += offset[b];
-    keys.resize(offset[blocks]);
-    tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
-      std::size_t out = offset[b];
-      for (std::size_t w = b * kBlock; w < std::min(words_.size(), (b + 1) * kBlock); ++w) {
-        for (std::uint64_t bits = words_[w]; bits != 0; bits &= bits - 1) {
-          const auto i = static_cast<std::int64_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(bits)));
-          keys[out++] = {lo_.x + static_cast<std::int32_t>(i / (ny_ * nz_)),
-                         lo_.y + static_cast<std::int32_t>((i / nz_) % ny_), lo_.z + static_cast<std::int32_t>(i % nz_)};
-        }
-      }
-    });
-  }
+/// Rays are cast in rounds of this many, with a progress report after each.
+constexpr std::size_t kRaysPerProgress = 1'000'000;
 
- private:
-  std::size_t index(const VoxelKey& k) const {
-    return static_cast<std::size_t>(((std::int64_t{k.x} - lo_.x) * ny_ + (k.y - lo_.y)) * nz_ + (k.z - lo_.z));
+/// Runs cast(i) for every target index in parallel, in rounds of kRaysPerProgress.
+template <class Cast>
+void cast_rays(std::size_t count, const formats::ProgressFn& progress, Cast&& cast) {
+  if (count == 0 && progress) progress(1.0);
+  for (std::size_t begin = 0; begin < count; begin += kRaysPerProgress) {
+    const std::size_t end = std::min(count, begin + kRaysPerProgress);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, 64), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) cast(i);
+    });
+    if (progress) progress(static_cast<double>(end) / static_cast<double>(count));
   }
-  VoxelKey lo_;
-  std::int64_t ny_, nz_, nx_;
-  std::vector<std::uint64_t> words_;
-};
+}
+
+/// Removes the hits (sorted by key) from blocks sorted by origin, then drops emptied blocks.
+void erase_hits(const std::vector<HitVoxel>& hits, std::vector<VoxelBlock>& blocks) {
+  const auto by_origin = [](const VoxelBlock& b, const VoxelKey& origin) { return b.origin < origin; };
+  for (const HitVoxel& h : hits) {
+    const VoxelKey origin = VoxelBlock::origin_of(h.key);
+    const auto it = std::lower_bound(blocks.begin(), blocks.end(), origin, by_origin);
+    if (it != blocks.end() && it->origin == origin) it->reset(VoxelBlock::offset_of(h.key));
+  }
+  std::erase_if(blocks, [](const VoxelBlock& b) { return b.count() == 0; });
+}
+
+/// Boxes up to this many 64-bit words (8 MiB) get a bitmap per thread: plain ORs, no atomics.
+constexpr std::size_t kThreadBitmapMaxWords = std::size_t{1} << 20;
 
 // Step 3a: the crossed voxels deduplicated in a bitmap over the rays' bounding box [lo, hi].
 void misses_dense(const std::vector<Eigen::Vector3d>& targets, const Eigen::Vector3d& origin,
                   const std::vector<HitVoxel>& hits, const VoxelKey& lo, const VoxelKey& hi, double res,
-                  std::vector<VoxelKey>& misses) {
+                  const formats::ProgressFn& progress, std::vector<VoxelBlock>& misses) {
   DenseVoxelSet set(lo, hi);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, targets.size(), 64), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      traverse_ray(origin, targets[i], res, [&](const VoxelKey& k) { set.insert(k); });
-    }
-  });
+  const std::int64_t start = set.index(key_of(origin, res));
+  if (set.word_count() <= kThreadBitmapMaxWords) {  // a bitmap per thread, ORed together at the end
+    tbb::enumerable_thread_specific<std::vector<std::uint64_t>> local(set.word_count(), std::uint64_t{0});
+    cast_rays(targets.size(), progress, [&](std::size_t i) {
+      auto& words = local.local();
+      traverse_ray_indexed(origin, targets[i], res, set.stride(), start,
+                           [&](std::int64_t bit) { DenseVoxelSet::insert(words, bit); });
+    });
+    for (const auto& words : local) set.merge(words);
+  } else {
+    cast_rays(targets.size(), progress, [&](std::size_t i) {
+      traverse_ray_indexed(origin, targets[i], res, set.stride(), start, [&](std::int64_t bit) { set.insert(bit); });
+    });
+  }
   for (const HitVoxel& h : hits) set.erase(h.key);  // hits win over misses
-  set.sorted_keys(misses);
+  set.blocks(misses);
 }
 
-// Step 3b: the same set for boxes too large for a bitmap: thread-local lists, sort, unique.
+/// A crossed voxel as (block, bit): sorting these groups each block's bits together.
+struct BlockEntry {
+  VoxelKey origin;
+  unsigned offset = 0;
+  friend auto operator<=>(const BlockEntry&, const BlockEntry&) = default;
+};
+
+// Step 3b: the same set for boxes too large for a bitmap: thread-local lists, sorted by block.
 void misses_sorted(const std::vector<Eigen::Vector3d>& targets, const Eigen::Vector3d& origin,
-                   const std::vector<HitVoxel>& hits, double res, std::vector<VoxelKey>& misses) {
-  tbb::enumerable_thread_specific<std::vector<VoxelKey>> local;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, targets.size(), 64), [&](const auto& r) {
+                   const std::vector<HitVoxel>& hits, double res, const formats::ProgressFn& progress,
+                   std::vector<VoxelBlock>& misses) {
+  tbb::enumerable_thread_specific<std::vector<BlockEntry>> local;
+  cast_rays(targets.size(), progress, [&](std::size_t i) {
     auto& out = local.local();
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      traverse_ray(origin, targets[i], res, [&](const VoxelKey& k) { out.push_back(k); });
-    }
+    traverse_ray(origin, targets[i], res, [&](const VoxelKey& k) {
+      out.push_back({VoxelBlock::origin_of(k), VoxelBlock::offset_of(k)});
+    });
   });
-  std::vector<VoxelKey> crossed;
+  std::vector<BlockEntry> crossed;
   for (auto& part : local) crossed.insert(crossed.end(), part.begin(), part.end());
   tbb::parallel_sort(crossed.begin(), crossed.end());
-  crossed.erase(std::unique(crossed.begin(), crossed.end()), crossed.end());
   misses.clear();
-  auto h = hits.begin();
-  for (const VoxelKey& k : crossed) {  // set difference: hits win over misses
-    while (h != hits.end() && h->key < k) ++h;
-    if (h == hits.end() || h->key != k) misses.push_back(k);
+  for (const BlockEntry& e : crossed) {
+    if (misses.empty() || misses.back().origin != e.origin) misses.push_back({e.origin, {}});
+    misses.back().set(e.offset);
   }
+  erase_hits(hits, misses);
 }
 
 // Step 3: trace one ray per distinct end voxel, collect the crossed voxels, drop the hits.
 void trace_misses(const std::vector<Eigen::Vector3d>& targets, const Eigen::Vector3d& origin,
-                  const std::vector<HitVoxel>& hits, const GridConfig& config, std::vector<VoxelKey>& misses) {
+                  const std::vector<HitVoxel>& hits, const GridConfig& config, const formats::ProgressFn& progress,
+                  std::vector<VoxelBlock>& misses) {
   const double res = config.resolution;
   VoxelKey lo = key_of(origin, res), hi = lo;
   for (const auto& t : targets) {
@@ -190,16 +201,23 @@ void trace_misses(const std::vector<Eigen::Vector3d>& targets, const Eigen::Vect
   }
   const double volume = double(hi.x - lo.x + 1) * double(hi.y - lo.y + 1) * double(hi.z - lo.z + 1);
   if (volume <= static_cast<double>(config.dense_dedupe_max_voxels)) {
-    misses_dense(targets, origin, hits, lo, hi, res, misses);
+    misses_dense(targets, origin, hits, lo, hi, res, progress, misses);
   } else {
-    misses_sorted(targets, origin, hits, res, misses);
+    misses_sorted(targets, origin, hits, res, progress, misses);
   }
 }
 
 }  // namespace
 
+std::vector<VoxelKey> ScanUpdate::miss_keys() const {
+  std::vector<VoxelKey> keys;
+  for (const VoxelBlock& b : misses) b.for_each([&](unsigned offset) { keys.push_back(b.key_at(offset)); });
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
+
 void compute_scan_update(const formats::ColorCloud& cloud, const formats::Pose3& T_world_sensor,
-                         const GridConfig& config, ScanUpdate& update) {
+                         const GridConfig& config, ScanUpdate& update, const formats::ProgressFn& progress) {
   update.hits.clear();
   update.misses.clear();
   update.stats = InsertStats{};
@@ -207,22 +225,24 @@ void compute_scan_update(const formats::ColorCloud& cloud, const formats::Pose3&
   const Eigen::Vector3d origin = T_world_sensor.translation();
   if (!key_in_range(origin, config.resolution)) {
     update.stats.out_of_bounds = cloud.size();
+    if (progress) progress(1.0);
     return;
   }
-  const Classified classified = classify_points(cloud, T_world_sensor, config, update.stats);
-  update.hits = aggregate_hits(classified, cloud, origin, config);
+  const WorldPoints world{cloud, T_world_sensor, config};
+  const Classified classified = classify_points(world, update.stats);
+  update.hits = aggregate_hits(classified, world);
 
   std::vector<Eigen::Vector3d> targets;  // one per distinct end voxel
   targets.reserve(update.hits.size() + classified.clears.size());
   for (const HitVoxel& h : update.hits) targets.push_back(center_of(h.key, config.resolution));
   for (std::size_t i = 0; i < classified.clears.size(); ++i) {
     if (i > 0 && classified.clears[i].key == classified.clears[i - 1].key) continue;
-    targets.push_back(classified.world[classified.clears[i].index]);
+    targets.push_back(world(classified.clears[i].index));
   }
-  trace_misses(targets, origin, update.hits, config, update.misses);
+  trace_misses(targets, origin, update.hits, config, progress, update.misses);
   update.stats.rays = targets.size();
   update.stats.voxels_hit = update.hits.size();
-  update.stats.voxels_missed = update.misses.size();
+  for (const VoxelBlock& b : update.misses) update.stats.voxels_missed += b.count();
 }
 
 }  // namespace texgrid::pipeline

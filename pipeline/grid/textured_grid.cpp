@@ -29,26 +29,18 @@ OccupancyModel::OccupancyModel(const GridConfig& config)
       clamp_max(log_odds(config.clamp_max)),
       occupied(log_odds(config.occupied_threshold)) {}
 
-float OccupancyModel::updated(float value, bool is_hit) const {
-  value += is_hit ? hit : miss;  // OctoMap: add, then clamp
-  if (value < clamp_min) return clamp_min;
-  if (value > clamp_max) return clamp_max;
-  return value;
-}
-
 TexturedGrid::TexturedGrid(const GridConfig& config) : config_(config), model_(config) {}
 
 InsertStats TexturedGrid::insert_scan(const formats::ColorCloud& cloud_in_sensor_frame,
-                                      const formats::Pose3& T_world_sensor) {
+                                      const formats::Pose3& T_world_sensor,
+                                      const formats::ProgressFn& progress) {
   const auto start = std::chrono::steady_clock::now();
   tbb::task_arena arena(config_.threads > 0 ? config_.threads : tbb::task_arena::automatic);
   ScanUpdate update;
-  update.misses = std::move(miss_buffer_);
   arena.execute([&] {
-    compute_scan_update(cloud_in_sensor_frame, T_world_sensor, config_, update);
+    compute_scan_update(cloud_in_sensor_frame, T_world_sensor, config_, update, progress);
     apply(update);
   });
-  miss_buffer_ = std::move(update.misses);
   update.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return update.stats;
 }

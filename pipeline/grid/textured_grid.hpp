@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "formats/cloud_io.hpp"
 #include "formats/color_cloud.hpp"
 #include "formats/pose.hpp"
 #include "formats/status.hpp"
@@ -40,7 +41,12 @@ struct GridConfig {
 struct OccupancyModel {
   float hit = 0, miss = 0, clamp_min = 0, clamp_max = 0, occupied = 0;  ///< log-odds
   explicit OccupancyModel(const GridConfig& config);
-  float updated(float log_odds, bool is_hit) const;
+  float updated(float value, bool is_hit) const {
+    value += is_hit ? hit : miss;  // OctoMap: add, then clamp
+    if (value < clamp_min) return clamp_min;
+    if (value > clamp_max) return clamp_max;
+    return value;
+  }
   bool is_occupied(float log_odds) const { return log_odds >= occupied; }
 };
 float log_odds(double probability);
@@ -68,8 +74,10 @@ class TexturedGrid {
 
   /// Integrates one scan. `cloud_in_sensor_frame` points are in the sensor frame; T_world_sensor
   /// maps them to the world, its translation is the ray origin. Every voxel is updated at most
-  /// once per scan, hits win over misses. Deterministic for any thread count.
-  InsertStats insert_scan(const formats::ColorCloud& cloud_in_sensor_frame, const formats::Pose3& T_world_sensor);
+  /// once per scan, hits win over misses. Deterministic for any thread count. `progress` gets the
+  /// fraction of the scan's rays cast (after every million rays and at the end), from this thread.
+  InsertStats insert_scan(const formats::ColorCloud& cloud_in_sensor_frame, const formats::Pose3& T_world_sensor,
+                          const formats::ProgressFn& progress = {});
 
   /// The read-only map: occupied voxels with texture, free voxels, bounds.
   virtual FrozenGrid freeze() const = 0;
@@ -86,9 +94,6 @@ class TexturedGrid {
   virtual void apply(const ScanUpdate& update) = 0;
   GridConfig config_;
   OccupancyModel model_;
-
- private:
-  std::vector<VoxelKey> miss_buffer_;  ///< kept between scans: millions of keys, no fresh pages each scan
 };
 
 std::unique_ptr<TexturedGrid> make_textured_grid(Backend backend, const GridConfig& config);

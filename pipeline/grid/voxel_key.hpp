@@ -3,6 +3,7 @@
 // [x, x + 1) * resolution along each axis, so its centre is (x + 0.5) * resolution.
 #include <Eigen/Core>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -44,6 +45,40 @@ inline Eigen::Vector3d center_of(const VoxelKey& k, double resolution) {
 inline bool key_in_range(const Eigen::Vector3d& p, double resolution) {
   const double limit = kMaxKey * resolution;
   return std::abs(p.x()) < limit && std::abs(p.y()) < limit && std::abs(p.z()) < limit;
+}
+
+/// 8 x 8 x 8 voxels with a bit each, at an origin whose coordinates are multiples of 8. Bit n of the
+/// 512 (word n / 64) is voxel origin + (n >> 6, (n >> 3) & 7, n & 7): OpenVDB's leaf-node layout,
+/// so a block maps onto one leaf of the OpenVDB backend.
+struct VoxelBlock {
+  static constexpr std::int32_t kDim = 8;
+  VoxelKey origin;
+  std::array<std::uint64_t, 8> words{};
+
+  static VoxelKey origin_of(const VoxelKey& k) { return {k.x & ~7, k.y & ~7, k.z & ~7}; }
+  static unsigned offset_of(const VoxelKey& k) {
+    return (static_cast<unsigned>(k.x & 7) << 6) | (static_cast<unsigned>(k.y & 7) << 3) | static_cast<unsigned>(k.z & 7);
+  }
+  VoxelKey key_at(unsigned offset) const {
+    return {origin.x + static_cast<std::int32_t>(offset >> 6), origin.y + static_cast<std::int32_t>((offset >> 3) & 7),
+            origin.z + static_cast<std::int32_t>(offset & 7)};
+  }
+  bool test(unsigned offset) const { return (words[offset >> 6] >> (offset & 63)) & 1u; }
+  void reset(unsigned offset) { words[offset >> 6] &= ~(std::uint64_t{1} << (offset & 63)); }
+  void set(unsigned offset) { words[offset >> 6] |= std::uint64_t{1} << (offset & 63); }
+  std::size_t count() const;
+  /// Calls fn(offset) for every set bit, in increasing offset order.
+  template <class Fn>
+  void for_each(Fn&& fn) const {
+    for (unsigned w = 0; w < 8; ++w) {
+      for (std::uint64_t bits = words[w]; bits != 0; bits &= bits - 1) fn(w * 64 + static_cast<unsigned>(std::countr_zero(bits)));
+    }
+  }
+};
+inline std::size_t VoxelBlock::count() const {
+  std::size_t n = 0;
+  for (const std::uint64_t w : words) n += static_cast<std::size_t>(std::popcount(w));
+  return n;
 }
 
 /// The six faces of a voxel, as bits of a face mask.

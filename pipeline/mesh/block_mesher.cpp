@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <cstdint>
 #include <tuple>
 
@@ -56,9 +57,33 @@ std::vector<ExposedFace> exposed_faces(const mesh_detail::VoxelIndex& index, int
   return faces;
 }
 
+/// Faces merge when each of r, g, b differs from the rectangle's first face by at most `tolerance`.
+bool similar(std::uint32_t packed, std::uint32_t seed, int tolerance) {
+  if (packed == 0) return false;
+  if (tolerance == 0 || packed == seed) return packed == seed;
+  const formats::Rgb a = unpack(packed), b = unpack(seed);
+  return std::abs(a.r - b.r) <= tolerance && std::abs(a.g - b.g) <= tolerance && std::abs(a.b - b.b) <= tolerance;
+}
+
+/// Mean color of the faces in [u, u + w) x [v, v + h) of a slice mask (all set), packed.
+template <class Cell>
+std::uint32_t mean_color(Cell&& cell, int u, int v, int w, int h) {
+  std::array<std::uint64_t, 3> sum{};
+  for (int dv = 0; dv < h; ++dv) {
+    for (int du = 0; du < w; ++du) {
+      const formats::Rgb c = unpack(cell(u + du, v + dv));
+      sum[0] += c.r, sum[1] += c.g, sum[2] += c.b;
+    }
+  }
+  const std::uint64_t n = static_cast<std::uint64_t>(w) * h;
+  const auto channel = [&](int k) { return static_cast<std::uint8_t>((sum[k] + n / 2) / n); };
+  return pack({channel(0), channel(1), channel(2)});
+}
+
 /// Greedy meshing of one slice's faces (all with the same layer): grow each rectangle along u,
-/// then along v while the whole row matches. Without `greedy`, one rectangle per face.
-std::vector<FaceRect> merge_slice(const ExposedFace* begin, const ExposedFace* end, bool greedy) {
+/// then along v while the whole row matches (colors within `tolerance` of the first face; the
+/// rectangle gets their mean). Without `greedy`, one rectangle per face.
+std::vector<FaceRect> merge_slice(const ExposedFace* begin, const ExposedFace* end, bool greedy, int tolerance) {
   std::vector<FaceRect> rects;
   if (!greedy) {
     for (const ExposedFace* f = begin; f != end; ++f) rects.push_back({f->layer, f->u, f->v, 1, 1, f->color});
@@ -77,15 +102,14 @@ std::vector<FaceRect> merge_slice(const ExposedFace* begin, const ExposedFace* e
     for (int u = 0; u < width; ++u) {
       const std::uint32_t color = cell(u, v);
       if (color == 0) continue;
+      const auto matches = [&](std::uint32_t c) { return similar(c, color, tolerance); };
       int w = 1;
-      while (u + w < width && cell(u + w, v) == color) ++w;
+      while (u + w < width && matches(cell(u + w, v))) ++w;
       int h = 1;
-      while (v + h < height && std::all_of(&cell(u, v + h), &cell(u, v + h) + w,
-                                           [&](std::uint32_t c) { return c == color; })) {
-        ++h;
-      }
+      while (v + h < height && std::all_of(&cell(u, v + h), &cell(u, v + h) + w, matches)) ++h;
+      const std::uint32_t mean = tolerance == 0 ? color : mean_color(cell, u, v, w, h);
       for (int dv = 0; dv < h; ++dv) std::fill(&cell(u, v + dv), &cell(u, v + dv) + w, 0u);
-      rects.push_back({begin->layer, u + u_min, v + v_min, w, h, color});
+      rects.push_back({begin->layer, u + u_min, v + v_min, w, h, mean});
       u += w - 1;
     }
   }
@@ -93,7 +117,7 @@ std::vector<FaceRect> merge_slice(const ExposedFace* begin, const ExposedFace* e
 }
 
 /// All merged rectangles of one direction, slices processed in parallel, kept in slice order.
-std::vector<FaceRect> merge_direction(const std::vector<ExposedFace>& faces, bool greedy) {
+std::vector<FaceRect> merge_direction(const std::vector<ExposedFace>& faces, bool greedy, int tolerance) {
   std::vector<std::pair<std::size_t, std::size_t>> slices;  // [first, last) per layer
   for (std::size_t i = 0; i < faces.size();) {
     std::size_t j = i;
@@ -103,7 +127,7 @@ std::vector<FaceRect> merge_direction(const std::vector<ExposedFace>& faces, boo
   }
   std::vector<std::vector<FaceRect>> per_slice(slices.size());
   tbb::parallel_for(std::size_t{0}, slices.size(), [&](std::size_t s) {
-    per_slice[s] = merge_slice(faces.data() + slices[s].first, faces.data() + slices[s].second, greedy);
+    per_slice[s] = merge_slice(faces.data() + slices[s].first, faces.data() + slices[s].second, greedy, tolerance);
   });
   std::vector<FaceRect> rects;
   for (auto& slice : per_slice) rects.insert(rects.end(), slice.begin(), slice.end());
@@ -138,7 +162,8 @@ MeshResult mesh_blocks(const VoxelSet& voxels, const BlockMeshConfig& config) {
     for (const int sign : {-1, 1}) {
       const std::vector<ExposedFace> faces = exposed_faces(index, axis, sign);
       result.stats.exposed_faces += faces.size();
-      for (const FaceRect& r : merge_direction(faces, config.greedy)) add_rect(voxels, axis, sign, r, result.mesh);
+      const int tolerance = std::clamp(config.color_tolerance, 0, 255);
+      for (const FaceRect& r : merge_direction(faces, config.greedy, tolerance)) add_rect(voxels, axis, sign, r, result.mesh);
     }
   }
   result.stats.triangles = result.mesh.num_triangles();

@@ -16,6 +16,8 @@ namespace texgrid::pipeline {
 
 struct BlockMeshConfig {
   bool greedy = true;  ///< merge coplanar same-color faces; false = one quad per exposed face
+  int color_tolerance = 8;  ///< [0, 255] greedy: merge faces whose r, g, b each lie within this of the
+                            ///< rectangle's first face (the rectangle gets their mean); 0 = exact match
 };
 
 struct SmoothMeshConfig {

@@ -1,7 +1,9 @@
 # texgrid::register: scans aligned into one frame (pairwise GICP/NDT/ICP, pose graph, targets),
-# and RGB-D frames turned into colored scans. PCL is included only by the pcl_*.cpp files.
+# and RGB-D frames turned into colored scans. PCL is included only by the pcl_*.cpp files; GICP and
+# point-to-plane ICP are our own Gauss-Newton (gicp.cpp), NDT is PCL's.
 add_library(texgrid_register
   cloud_metrics.cpp
+  gicp.cpp
   multi_scan.cpp
   pair_align.cpp
   pcl_align.cpp

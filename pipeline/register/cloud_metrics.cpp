@@ -1,14 +1,27 @@
 #include "pipeline/register/cloud_metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace texgrid::pipeline::detail {
 
-NeighborGrid::NeighborGrid(const std::vector<Eigen::Vector3f>& points, double cell_m)
-    : points_(points), cell_m_(cell_m) {
-  cells_.reserve(points.size() / 4 + 1);
-  for (std::size_t i = 0; i < points.size(); ++i) cells_[key_of(points[i])].push_back(static_cast<std::uint32_t>(i));
+NeighborGrid::NeighborGrid(const std::vector<Eigen::Vector3f>& points, double max_radius_m)
+    : cell_m_(2.0 * max_radius_m) {
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
+  keyed.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (points[i].allFinite()) keyed.emplace_back(key_of(points[i]), static_cast<std::uint32_t>(i));
+  std::sort(keyed.begin(), keyed.end());
+  points_.reserve(keyed.size());
+  index_.reserve(keyed.size());
+  cells_.reserve(keyed.size() / 4 + 1);
+  for (std::size_t k = 0; k < keyed.size(); ++k) {
+    if (k == 0 || keyed[k].first != keyed[k - 1].first) cells_[keyed[k].first] = {static_cast<std::uint32_t>(k), 0};
+    cells_[keyed[k].first].second = static_cast<std::uint32_t>(k + 1);
+    points_.push_back(points[keyed[k].second]);
+    index_.push_back(keyed[k].second);
+  }
 }
 
 std::uint64_t NeighborGrid::pack(std::int64_t x, std::int64_t y, std::int64_t z) {
@@ -23,25 +36,48 @@ std::uint64_t NeighborGrid::key_of(const Eigen::Vector3f& p) const {
               static_cast<std::int64_t>(std::floor(p.z() / cell_m_)));
 }
 
-std::optional<NeighborGrid::Hit> NeighborGrid::nearest_within(const Eigen::Vector3f& q, double radius_m) const {
-  if (!q.allFinite()) return std::nullopt;
-  const auto cx = static_cast<std::int64_t>(std::floor(q.x() / cell_m_));
-  const auto cy = static_cast<std::int64_t>(std::floor(q.y() / cell_m_));
-  const auto cz = static_cast<std::int64_t>(std::floor(q.z() / cell_m_));
-  Hit best{0, std::numeric_limits<float>::max()};
-  const auto r2 = static_cast<float>(radius_m * radius_m);
-  for (std::int64_t dx = -1; dx <= 1; ++dx)
-    for (std::int64_t dy = -1; dy <= 1; ++dy)
-      for (std::int64_t dz = -1; dz <= 1; ++dz) {
+template <class Visit>
+void NeighborGrid::visit_near(const Eigen::Vector3f& q, Visit&& visit) const {
+  // Per axis, [q - r, q + r] with r = cell / 2 lies in the query's cell and the neighbour on the
+  // side of the nearer face: the lower of the two cells is floor(q / cell - 0.5).
+  const auto lo = [this](float v) { return static_cast<std::int64_t>(std::floor(v / cell_m_ - 0.5)); };
+  const std::int64_t cx = lo(q.x()), cy = lo(q.y()), cz = lo(q.z());
+  for (std::int64_t dx = 0; dx <= 1; ++dx)
+    for (std::int64_t dy = 0; dy <= 1; ++dy)
+      for (std::int64_t dz = 0; dz <= 1; ++dz) {
         const auto it = cells_.find(pack(cx + dx, cy + dy, cz + dz));
         if (it == cells_.end()) continue;
-        for (const auto i : it->second) {
-          const float d2 = (points_[i] - q).squaredNorm();
-          if (d2 < best.squared_distance_m2) best = {i, d2};
-        }
+        for (std::uint32_t i = it->second.first; i < it->second.second; ++i) visit(i, (points_[i] - q).squaredNorm());
       }
-  if (best.squared_distance_m2 > r2) return std::nullopt;
+}
+
+std::optional<NeighborGrid::Hit> NeighborGrid::nearest_within(const Eigen::Vector3f& q, double radius_m) const {
+  if (!q.allFinite()) return std::nullopt;
+  Hit best{0, std::numeric_limits<float>::max()};
+  visit_near(q, [&](std::uint32_t i, float d2) {
+    if (d2 < best.squared_distance_m2) best = {i, d2};
+  });
+  if (best.squared_distance_m2 > static_cast<float>(radius_m * radius_m)) return std::nullopt;
+  best.index = index_[best.index];
   return best;
+}
+
+void NeighborGrid::k_nearest_within(const Eigen::Vector3f& q, std::size_t k, double radius_m,
+                                    std::vector<Hit>& out) const {
+  out.clear();
+  if (!q.allFinite() || k == 0) return;
+  const auto r2 = static_cast<float>(radius_m * radius_m);
+  visit_near(q, [&](std::uint32_t i, float d2) {
+    if (d2 <= r2) out.push_back({i, d2});
+  });
+  const auto closer = [](const Hit& a, const Hit& b) {
+    return a.squared_distance_m2 < b.squared_distance_m2 ||
+           (a.squared_distance_m2 == b.squared_distance_m2 && a.index < b.index);
+  };
+  const std::size_t n = std::min(k, out.size());
+  std::partial_sort(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n), out.end(), closer);
+  out.resize(n);
+  for (auto& h : out) h.index = index_[h.index];
 }
 
 PairMetrics measure_pair(const NeighborGrid& target, const formats::ColorCloud& source,

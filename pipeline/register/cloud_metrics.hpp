@@ -12,25 +12,34 @@
 
 namespace texgrid::pipeline::detail {
 
-/// Points bucketed in cubic cells of edge `cell_m`; queries look at the 27 cells around.
+/// Points bucketed in cubic cells (a voxel hash, KISS-ICP style) for searches up to max_radius_m:
+/// the cells are 2 x max_radius_m wide, so a query looks at the 2 x 2 x 2 cells nearest to it. The
+/// grid keeps its own copy of the points, ordered by cell, and reports indices into the points it
+/// was given.
 class NeighborGrid {
  public:
-  NeighborGrid(const std::vector<Eigen::Vector3f>& points, double cell_m);
+  NeighborGrid(const std::vector<Eigen::Vector3f>& points, double max_radius_m);
 
   struct Hit {
     std::size_t index = 0;
     float squared_distance_m2 = 0.0F;
   };
-  /// The nearest point within radius_m (must be <= the cell edge), if any.
+  /// The nearest point within radius_m (must be <= max_radius_m), if any.
   std::optional<Hit> nearest_within(const Eigen::Vector3f& query, double radius_m) const;
+  /// The (up to) k nearest points within radius_m (<= max_radius_m), nearest first, into `out`.
+  void k_nearest_within(const Eigen::Vector3f& query, std::size_t k, double radius_m, std::vector<Hit>& out) const;
+  double max_radius_m() const { return 0.5 * cell_m_; }
 
  private:
   std::uint64_t key_of(const Eigen::Vector3f& p) const;
   static std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z);
+  template <class Visit>
+  void visit_near(const Eigen::Vector3f& query, Visit&& visit) const;
 
-  const std::vector<Eigen::Vector3f>& points_;
-  double cell_m_;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  double cell_m_;  ///< [m] 2 x max_radius_m
+  std::vector<Eigen::Vector3f> points_;  ///< ordered by cell
+  std::vector<std::uint32_t> index_;     ///< index_[i]: where points_[i] was in the input
+  std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cells_;  ///< [begin, end) in points_
 };
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;

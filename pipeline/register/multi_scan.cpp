@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <chrono>
 
 #include "formats/cloud_ops.hpp"
 #include "pipeline/register/cloud_metrics.hpp"
@@ -21,7 +22,7 @@ constexpr double kOverlapVoxelM = 0.2;  ///< [m] clouds are thinned to this for 
 struct Stage {
   const std::vector<ScanInput>& inputs;
   const RegistrationConfig& config;
-  std::vector<ColorCloud> clouds;  ///< preprocessed, scanner frame
+  std::vector<PreparedCloud> clouds;  ///< preprocessed and prepared for every level once, scanner frame
   std::vector<ColorCloud> coarse;  ///< thinned for overlap estimates, scanner frame
   RegistrationReport report;
 };
@@ -31,7 +32,7 @@ ColorCloud merged_map(const Stage& s, const std::vector<std::size_t>& members, s
   ColorCloud map;
   for (const auto k : members) {
     if (k == skip) continue;
-    const ColorCloud w = formats::transformed(s.clouds[k], s.report.scans[k].T_world_scanner);
+    const ColorCloud w = formats::transformed(s.clouds[k].cloud, s.report.scans[k].T_world_scanner);
     map.points.insert(map.points.end(), w.points.begin(), w.points.end());
   }
   return formats::voxel_downsample(map, s.config.map_voxel_m);
@@ -52,6 +53,19 @@ Status fail_scan(Stage& s, std::size_t k, const std::string& why) {
   if (!s.config.allow_partial) return StageFailed(fmt::format("scan {}: {}", out.id, why));
   spdlog::warn("scan {}: {}; left out (--allow-partial)", out.id, why);
   return {};
+}
+
+/// Step 3 for one scan, from two guesses: the parent's correction carried over to it (right when the
+/// initial errors are shared, e.g. drift) and its own initial pose (right when they are independent,
+/// e.g. hand placement; carrying a parent's error over doubles it). The better fit wins.
+RegistrationResult align_to_map(const Stage& s, const PreparedCloud& map, std::size_t k, const Pose3& carried) {
+  const Pose3& own = s.inputs[k].T_world_scanner;
+  RegistrationResult best = align_prepared(map, s.clouds[k], carried, s.config.pair);
+  const Pose3 d = carried.inverse() * own;
+  if (d.translation().norm() < 0.02 && Eigen::AngleAxisd(d.linear()).angle() < 0.01) return best;
+  RegistrationResult other = align_prepared(map, s.clouds[k], own, s.config.pair);
+  if (other.ok() && (!best.ok() || other.fitness > best.fitness)) best = std::move(other);
+  return best;
 }
 
 /// Steps 2-3: maximum spanning tree on overlap (Prim), each new scan aligned to the growing map.
@@ -85,10 +99,9 @@ Status grow_map(Stage& s, const std::vector<Pose3>& initial, const formats::Prog
       if (auto st = fail_scan(s, next, why); !st) return st;
       continue;
     }
-    // The parent's correction carries over to its child: relative initial poses are what we trust.
-    const Pose3 guess = s.report.scans[parent].T_world_scanner * initial[parent].inverse() * initial[next];
     auto& out = s.report.scans[next];
-    out.to_map = align_pair(merged_map(s, order), s.clouds[next], guess, s.config.pair);
+    out.to_map = align_to_map(s, prepare_cloud(merged_map(s, order), s.config.pair), next,
+                              s.report.scans[parent].T_world_scanner * initial[parent].inverse() * initial[next]);
     spdlog::info("scan {} -> map ({} scans): fitness {:.3f}, rmse {:.4f} m, {} iterations{}", out.id, order.size(),
                  out.to_map.fitness, out.to_map.rmse_m, out.to_map.iterations,
                  out.to_map.ok() ? "" : ", FAILED: " + out.to_map.failure);
@@ -118,7 +131,7 @@ void refine_globally(Stage& s) {
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
     const auto [i, j] = candidates[k];
     const Pose3 guess = s.report.scans[i].T_world_scanner.inverse() * s.report.scans[j].T_world_scanner;
-    pairs[k] = {j, i, align_pair(s.clouds[i], s.clouds[j], guess, fine), false};
+    pairs[k] = {j, i, align_prepared(s.clouds[i], s.clouds[j], guess, fine), false};
   });
   std::vector<PoseGraphEdge> edges;
   for (auto& p : pairs) {
@@ -148,7 +161,7 @@ void final_figures(Stage& s) {
     const ColorCloud others = merged_map(s, s.report.order, k);
     if (others.empty()) continue;
     const detail::NeighborGrid grid(others.points, inlier_m);
-    const auto m = detail::measure_pair(grid, s.clouds[k], out.T_world_scanner, inlier_m, inlier_m);
+    const auto m = detail::measure_pair(grid, s.clouds[k].cloud, out.T_world_scanner, inlier_m, inlier_m);
     out.final_fitness = m.fitness;
     out.final_rmse_m = m.rmse_m;
   }
@@ -159,11 +172,17 @@ void final_figures(Stage& s) {
 Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, const RegistrationConfig& config,
                                           const formats::ProgressFn& progress) {
   if (scans.empty()) return StageFailed("no scans to register");
-  Stage s{scans, config, std::vector<ColorCloud>(scans.size()), std::vector<ColorCloud>(scans.size()), {}};
+  const auto start = std::chrono::steady_clock::now();
+  const auto seconds = [&start] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  Stage s{scans, config, std::vector<PreparedCloud>(scans.size()), std::vector<ColorCloud>(scans.size()), {}};
   s.report.method = config.pair.method;
+  PreprocessConfig preprocess = config.preprocess;
+  preprocess.normal_neighbors = 0;  // every level gets its own normals and covariances (prepare_cloud)
   std::vector<Result<ColorCloud>> pre(scans.size(), Result<ColorCloud>(ColorCloud{}));
-  tbb::parallel_for(std::size_t{0}, scans.size(),
-                    [&](std::size_t k) { pre[k] = preprocess_scan(scans[k].cloud, config.preprocess, scans[k].id); });
+  tbb::parallel_for(std::size_t{0}, scans.size(), [&](std::size_t k) {
+    pre[k] = preprocess_scan(scans[k].cloud, preprocess, scans[k].id);
+    if (pre[k] && config.refine) s.clouds[k] = prepare_cloud(*pre[k], config.pair);
+  });
   std::vector<Pose3> initial;
   for (std::size_t k = 0; k < scans.size(); ++k) {
     s.report.scans.push_back({scans[k].id, scans[k].T_world_scanner, false, {}, {}, 0.0, 0.0});
@@ -172,10 +191,11 @@ Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, c
       if (auto st = fail_scan(s, k, pre[k].error().message); !st) return st.error();
       continue;
     }
-    s.clouds[k] = std::move(pre[k]).value();
-    s.coarse[k] = formats::voxel_downsample(s.clouds[k], kOverlapVoxelM);
+    if (!config.refine) s.clouds[k].cloud = std::move(pre[k]).value();
+    s.coarse[k] = formats::voxel_downsample(s.clouds[k].cloud, kOverlapVoxelM);
   }
   if (progress) progress(0.2);
+  const double prepared_s = seconds();
   if (config.refine) {
     if (auto st = grow_map(s, initial, progress); !st) return st.error();
   } else {
@@ -188,8 +208,12 @@ Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, c
     if (s.report.order.empty()) return StageFailed("no usable scan to register");
   }
   if (progress) progress(0.7);
+  const double grown_s = seconds();
   if (config.refine) refine_globally(s);
+  const double refined_s = seconds();
   final_figures(s);
+  spdlog::info("registration: preprocessing {:.2f} s, map {:.2f} s, pairs + pose graph {:.2f} s, figures {:.2f} s",
+               prepared_s, grown_s - prepared_s, refined_s - grown_s, seconds() - refined_s);
   if (progress) progress(1.0);
   return s.report;
 }

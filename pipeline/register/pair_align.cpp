@@ -6,6 +6,7 @@
 
 #include "formats/cloud_ops.hpp"
 #include "pipeline/register/cloud_metrics.hpp"
+#include "pipeline/register/gicp.hpp"
 #include "pipeline/register/pcl_backend.hpp"
 #include "pipeline/register/registration.hpp"
 
@@ -52,42 +53,96 @@ std::string judge(const RegistrationResult& r, const formats::Pose3& guess, cons
 
 }  // namespace
 
-RegistrationResult align_pair(const formats::ColorCloud& target, const formats::ColorCloud& source,
-                              const formats::Pose3& guess, const PairConfig& config) {
+PreparedCloud prepare_cloud(formats::ColorCloud cloud, const PairConfig& config) {
+  PreparedCloud out;
+  out.cloud = std::move(cloud);
+  for (const double level : config.levels_m)
+    out.levels.push_back(std::make_shared<const detail::LevelCloud>(
+        detail::make_level(out.cloud, level, config.correspondence_factor * level)));
+  return out;
+}
+
+namespace {
+
+/// The prepared level of edge `voxel_m`, or one made now.
+std::shared_ptr<const detail::LevelCloud> level_of(const PreparedCloud& c, double voxel_m, const PairConfig& config) {
+  for (const auto& l : c.levels)
+    if (std::abs(l->voxel_m - voxel_m) < 1e-9 && l->grid->max_radius_m() >= config.correspondence_factor * voxel_m - 1e-9)
+      return l;
+  return std::make_shared<const detail::LevelCloud>(
+      detail::make_level(c.cloud, voxel_m, config.correspondence_factor * voxel_m));
+}
+
+struct LevelOutcome {
+  formats::Pose3 T_target_source = formats::Pose3::Identity();
+  bool converged = false;
+  int iterations = 0;
+  std::optional<detail::Matrix6d> information;  ///< GICP / ICP: the cost's own Hessian
+};
+
+/// One level: our Gauss-Newton GICP / point-to-plane ICP, or PCL's NDT.
+LevelOutcome align_one_level(const detail::LevelCloud& t, const detail::LevelCloud& s, const formats::Pose3& T,
+                             const PairConfig& config) {
+  const double max_corr = config.correspondence_factor * t.voxel_m;
+  if (config.method == RegistrationMethod::kNdt) {
+    formats::ColorCloud tc, sc;
+    tc.points = t.points;
+    sc.points = s.points;
+    const auto r = detail::align_level(tc, sc, T, {config.method, t.voxel_m, max_corr, config.max_iterations});
+    return {r.T_target_source, r.converged, r.iterations, std::nullopt};
+  }
+  detail::GaussNewtonParams params;
+  params.model = config.method == RegistrationMethod::kGicp ? detail::ErrorModel::kPlaneToPlane
+                                                            : detail::ErrorModel::kPointToPlane;
+  params.max_correspondence_m = max_corr;
+  params.max_iterations = config.max_iterations;
+  const auto r = detail::align_gauss_newton(t, s, T, params);
+  return {r.T_target_source, r.converged, r.iterations, r.information};
+}
+
+}  // namespace
+
+RegistrationResult align_prepared(const PreparedCloud& target, const PreparedCloud& source,
+                                  const formats::Pose3& guess, const PairConfig& config) {
   RegistrationResult result;
   result.T_target_source = guess;
-  if (target.size() < kMinLevelPoints || source.size() < kMinLevelPoints) {
-    result.failure = fmt::format("too few points (target {}, source {})", target.size(), source.size());
+  if (target.cloud.size() < kMinLevelPoints || source.cloud.size() < kMinLevelPoints) {
+    result.failure = fmt::format("too few points (target {}, source {})", target.cloud.size(), source.cloud.size());
     return result;
   }
   formats::Pose3 T = guess;
   bool last_converged = false;
+  std::optional<detail::Matrix6d> information;
   for (const double level : config.levels_m) {
-    formats::ColorCloud t = formats::voxel_downsample(target, level);
-    const formats::ColorCloud s = formats::voxel_downsample(source, level);
-    if (t.size() < kMinLevelPoints || s.size() < kMinLevelPoints) continue;  // level too coarse for these clouds
-    if (config.method == RegistrationMethod::kIcp) t.normals = detail::estimate_normals(t, 16);
-    const detail::LevelParams params{config.method, level, config.correspondence_factor * level,
-                                     config.max_iterations};
-    const auto aligned = detail::align_level(t, s, T, params);
+    const auto t = level_of(target, level, config), s = level_of(source, level, config);
+    if (t->size() < kMinLevelPoints || s->size() < kMinLevelPoints) continue;  // level too coarse for these clouds
+    const auto aligned = align_one_level(*t, *s, T, config);
     result.iterations += aligned.iterations;
     last_converged = aligned.converged;
+    information = aligned.information;
     if (aligned.T_target_source.matrix().allFinite()) T = aligned.T_target_source;
   }
   result.T_target_source = T;
   result.converged = last_converged;
   const double finest = config.levels_m.empty() ? 0.05 : *std::min_element(config.levels_m.begin(), config.levels_m.end());
   const double inlier_m = config.inlier_factor * finest;
-  const detail::NeighborGrid grid(target.points, 2.0 * inlier_m);
-  const auto m = detail::measure_pair(grid, source, T, inlier_m, 2.0 * inlier_m);
+  const detail::NeighborGrid grid(target.cloud.points, 2.0 * inlier_m);
+  const auto m = detail::measure_pair(grid, source.cloud, T, inlier_m, 2.0 * inlier_m);
   result.fitness = m.fitness;
   result.rmse_m = m.rmse_m;
   result.overlap = m.overlap;
   result.inliers = m.inliers;
-  result.information = m.information;
+  // The pose graph weighs an edge by what its cost constrains: GICP's own Hessian says that a
+  // planar scene does not fix an in-plane shift; the point-to-point figure would claim it does.
+  result.information = information ? *information : m.information;
   result.failure = judge(result, guess, config);
   if (result.failure.empty() && !result.converged) result.failure = "did not converge";
   return result;
+}
+
+RegistrationResult align_pair(const formats::ColorCloud& target, const formats::ColorCloud& source,
+                              const formats::Pose3& guess, const PairConfig& config) {
+  return align_prepared(prepare_cloud(target, config), prepare_cloud(source, config), guess, config);
 }
 
 }  // namespace texgrid::pipeline

@@ -1,9 +1,7 @@
-// PCL's registration methods behind detail::align_level. The only file of the module that
-// includes pcl/registration (slow templates: keep it small and stable).
+// PCL's NDT behind detail::align_level (GICP and point-to-plane ICP are texgrid's own, gicp.cpp).
+// The only file of the module that includes pcl/registration (slow templates: keep it small).
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/registration/gicp.h>
-#include <pcl/registration/icp.h>
 #include <pcl/registration/ndt.h>
 
 #include <algorithm>
@@ -30,12 +28,6 @@ typename pcl::PointCloud<Point>::Ptr to_pcl(const formats::ColorCloud& cloud, co
     q.x = p.x();
     q.y = p.y();
     q.z = p.z();
-    if constexpr (std::is_same_v<Point, pcl::PointNormal>) {
-      const Eigen::Vector3f n = cloud.has_normals() ? cloud.normals[i] : Eigen::Vector3f::UnitZ();
-      q.normal_x = n.x();
-      q.normal_y = n.y();
-      q.normal_z = n.z();
-    }
   }
   return out;
 }
@@ -63,31 +55,11 @@ LevelAlignment run(Reg& reg, const formats::ColorCloud& target, const formats::C
 
 LevelAlignment align_level(const formats::ColorCloud& target, const formats::ColorCloud& source,
                            const formats::Pose3& guess, const LevelParams& params) {
-  switch (params.method) {
-    case RegistrationMethod::kGicp: {
-      Counted<pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>> gicp;
-      gicp.setMaxCorrespondenceDistance(params.max_correspondence_m);
-      gicp.setTransformationEpsilon(1e-6);
-      gicp.setRotationEpsilon(1e-6);
-      gicp.setCorrespondenceRandomness(16);
-      return run<pcl::PointXYZ>(gicp, target, source, guess, params);
-    }
-    case RegistrationMethod::kNdt: {
-      Counted<pcl::NormalDistributionsTransform<pcl::PointXYZ, pcl::PointXYZ>> ndt;
-      ndt.setResolution(static_cast<float>(std::max(4.0 * params.voxel_m, 0.3)));
-      ndt.setStepSize(0.1);
-      ndt.setTransformationEpsilon(1e-5);
-      return run<pcl::PointXYZ>(ndt, target, source, guess, params);
-    }
-    case RegistrationMethod::kIcp: {
-      Counted<pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal>> icp;
-      icp.setMaxCorrespondenceDistance(params.max_correspondence_m);
-      icp.setTransformationEpsilon(1e-8);
-      icp.setEuclideanFitnessEpsilon(1e-8);
-      return run<pcl::PointNormal>(icp, target, source, guess, params);
-    }
-  }
-  return {};
+  Counted<pcl::NormalDistributionsTransform<pcl::PointXYZ, pcl::PointXYZ>> ndt;
+  ndt.setResolution(static_cast<float>(std::max(4.0 * params.voxel_m, 0.3)));
+  ndt.setStepSize(0.1);
+  ndt.setTransformationEpsilon(1e-5);
+  return run<pcl::PointXYZ>(ndt, target, source, guess, params);
 }
 
 }  // namespace texgrid::pipeline::detail

@@ -25,7 +25,7 @@ struct LevelParams {
   int max_iterations = 40;
 };
 
-/// `target` must carry normals for point-to-plane ICP.
+/// One level of PCL's NDT (params.method is not looked at: GICP and ICP are texgrid's own, gicp.hpp).
 LevelAlignment align_level(const formats::ColorCloud& target, const formats::ColorCloud& source,
                            const formats::Pose3& T_target_source_guess, const LevelParams& params);
 

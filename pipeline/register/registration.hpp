@@ -12,6 +12,7 @@
 // Frames: T_world_scanner maps scanner coordinates to world; a pair result T_target_source maps
 // source coordinates into the target's frame. Units: metres, radians.
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -24,6 +25,10 @@
 #include "formats/status.hpp"
 
 namespace texgrid::pipeline {
+
+namespace detail {
+struct LevelCloud;
+}
 
 enum class RegistrationMethod { kGicp, kNdt, kIcp };
 
@@ -114,6 +119,21 @@ Result<formats::ColorCloud> preprocess_scan(const formats::ColorCloud& cloud, co
 /// coarse to fine. Never throws on bad geometry: a failure is reported in `result.failure`.
 RegistrationResult align_pair(const formats::ColorCloud& target, const formats::ColorCloud& source,
                               const formats::Pose3& T_target_source_guess, const PairConfig& config);
+
+/// A cloud made ready for pairwise alignment once: thinned to every level of the config, with
+/// per-point covariances, normals and a search tree per level. A scan is prepared once and then
+/// shared by every pair it takes part in (as target or source).
+struct PreparedCloud {
+  formats::ColorCloud cloud;  ///< as given (preprocessed): the final figures are measured on it
+  std::vector<std::shared_ptr<const detail::LevelCloud>> levels;  ///< coarse to fine, as config.levels_m
+};
+
+PreparedCloud prepare_cloud(formats::ColorCloud cloud, const PairConfig& config);
+
+/// align_pair on prepared clouds. Levels of `config` the clouds were not prepared for are prepared
+/// on the fly.
+RegistrationResult align_prepared(const PreparedCloud& target, const PreparedCloud& source,
+                                  const formats::Pose3& T_target_source_guess, const PairConfig& config);
 
 /// Fraction of `source` points (moved by T_target_source) with a `target` point within radius_m.
 double estimate_overlap(const formats::ColorCloud& target, const formats::ColorCloud& source,

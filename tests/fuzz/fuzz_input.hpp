@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
 
 namespace texgrid::fuzz {
 
@@ -18,6 +19,13 @@ inline std::filesystem::path scratch_dir() {
     std::filesystem::create_directories(d);
     return d;
   }();
+  static const struct Cleanup {  // removed at a normal exit (a crash leaves it for inspection)
+    ~Cleanup() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  } cleanup;
+  (void)cleanup;
   return dir;
 }
 

@@ -3,7 +3,10 @@
 #include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
 
+#include <fstream>
+
 #include "formats/atomic_file.hpp"
+#include "pipeline/grid/octomap/ot_file_check.hpp"
 #include "pipeline/grid/octomap/textured_octree.hpp"
 #include "pipeline/grid/scan_update.hpp"
 
@@ -128,7 +131,9 @@ class OctomapGrid final : public TexturedGrid {
  protected:
   void apply(const ScanUpdate& update) override {
     // Lazy updates (no inner-node bookkeeping per voxel); inner nodes and pruning once per scan.
-    for (const VoxelKey& k : update.misses) tree_.updateNode(okey(k), model_.miss, true);
+    for (const VoxelBlock& b : update.misses) {
+      b.for_each([&](unsigned offset) { tree_.updateNode(okey(b.key_at(offset)), model_.miss, true); });
+    }
     for (const HitVoxel& h : update.hits) {
       TexturedOcTreeNode* node = tree_.updateNode(okey(h.key), model_.hit, true);
       node->texture().add(h.texture);  // a hit voxel is a full-depth leaf (never pruned)
@@ -150,13 +155,19 @@ std::unique_ptr<TexturedGrid> make_octomap_grid(const GridConfig& config) {
 Result<FrozenGrid> load_octomap_file(const std::filesystem::path& file, const GridConfig& config) {
   const std::string path = file.string();
   if (!std::filesystem::exists(file)) return BadInput(path + ": no such file");
-  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(path));
-  if (!tree) return BadInput(path + ": not a readable OctoMap .ot file");
-  const auto* textured = dynamic_cast<const TexturedOcTree*>(tree.get());
-  if (textured == nullptr) return BadInput(path + ": octree type '" + tree->getTreeType() + "', expected TexturedOcTree");
+  // OctoMap's own reader trusts the file (unbounded recursion, reads past the end): check first,
+  // then hand OctoMap exactly the node stream the check walked.
+  const auto layout = check_textured_ot_file(file);
+  if (!layout.ok()) return layout.error();
+  TexturedOcTree tree(layout.value().resolution);
+  if (layout.value().nodes > 0) {
+    std::ifstream in(file, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(layout.value().data_offset));
+    if (!in || !tree.readData(in)) return BadInput(path + ": cannot read the tree data");
+  }
   GridConfig loaded = config;
-  loaded.resolution = textured->getResolution();
-  return OctomapGrid::freeze_tree(*textured, loaded);
+  loaded.resolution = tree.getResolution();
+  return OctomapGrid::freeze_tree(tree, loaded);
 }
 
 }  // namespace texgrid::pipeline

@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "formats/atomic_file.hpp"
+#include "pipeline/grid/openvdb/vdb_file_check.hpp"
 #include "pipeline/grid/scan_update.hpp"
 
 namespace texgrid::pipeline {
@@ -19,6 +20,7 @@ void initialize_openvdb() {
 openvdb::Coord coord(const VoxelKey& k) { return {k.x, k.y, k.z}; }
 VoxelKey key(const openvdb::Coord& c) { return {c.x(), c.y(), c.z()}; }
 
+/// The grids of a grid.vdb file (header comment).
 struct VdbGrids {
   openvdb::FloatGrid::Ptr log_odds = openvdb::FloatGrid::create(0.0f);
   openvdb::Vec3IGrid::Ptr color_sum = openvdb::Vec3IGrid::create(openvdb::Vec3i(0, 0, 0));
@@ -26,51 +28,62 @@ struct VdbGrids {
   openvdb::Int32Grid::Ptr face_mask = openvdb::Int32Grid::create(0);
 };
 
-/// Runs fn(begin, end) in parallel over runs of `keys` (sorted x-major) that share a leaf column
-/// (x >> 3): distinct runs never write the same leaf, so they may run at once once the leaves exist.
-template <class Fn>
-void for_each_leaf_column(const std::vector<VoxelKey>& keys, Fn&& fn) {
-  std::vector<std::size_t> starts;
-  for (std::size_t i = 0; i < keys.size(); ++i) {
-    if (i == 0 || (keys[i].x >> 3) != (keys[i - 1].x >> 3)) starts.push_back(i);
+/// The read-only map from a log-odds grid and texture_at(coord) (nullptr: never hit).
+template <class TextureAt>
+FrozenGrid freeze_grids(const openvdb::FloatGrid& log_odds, const OccupancyModel& model, double resolution,
+                        TextureAt&& texture_at) {
+  std::vector<OccupiedVoxel> occupied;
+  std::vector<FreeVoxel> free;
+  for (auto it = log_odds.cbeginValueOn(); it; ++it) {
+    const openvdb::Coord c = it.getCoord();
+    if (!model.is_occupied(*it)) {
+      free.push_back({key(c), *it});
+      continue;
+    }
+    const VoxelTexture* t = texture_at(c);
+    occupied.push_back({key(c), *it, t != nullptr ? *t : VoxelTexture{}});
   }
-  starts.push_back(keys.size());
-  tbb::parallel_for(std::size_t{0}, starts.size() - 1, [&](std::size_t r) { fn(starts[r], starts[r + 1]); });
+  return FrozenGrid(resolution, std::move(occupied), std::move(free));
 }
 
+/// The file's grids as a map (load_openvdb_file).
+FrozenGrid freeze_file_grids(const VdbGrids& grids, const GridConfig& config) {
+  auto sum = grids.color_sum->getConstAccessor();
+  auto count = grids.color_count->getConstAccessor();
+  auto faces = grids.face_mask->getConstAccessor();
+  VoxelTexture scratch;
+  return freeze_grids(*grids.log_odds, OccupancyModel(config), config.resolution, [&](const openvdb::Coord& c) {
+    if (!count.isValueOn(c)) return static_cast<const VoxelTexture*>(nullptr);
+    const openvdb::Vec3i s = sum.getValue(c);
+    scratch = {{static_cast<std::uint32_t>(s.x()), static_cast<std::uint32_t>(s.y()), static_cast<std::uint32_t>(s.z())},
+               static_cast<std::uint32_t>(count.getValue(c)),
+               static_cast<std::uint8_t>(faces.getValue(c))};
+    return static_cast<const VoxelTexture*>(&scratch);
+  });
+}
+
+/// While building, a hit voxel's texture lives in a table, found through an Int32 index grid
+/// (table row + 1; 0 = never hit): 4 bytes per voxel of a touched leaf instead of the 20 of the
+/// file's three texture grids, which save() writes out.
 class OpenVdbGrid final : public TexturedGrid {
  public:
   explicit OpenVdbGrid(const GridConfig& config) : TexturedGrid(config) {
     initialize_openvdb();
-    name_and_place();
+    log_odds_->setName("log_odds");
+    log_odds_->setTransform(transform());
   }
-  OpenVdbGrid(const GridConfig& config, VdbGrids grids) : TexturedGrid(config), grids_(std::move(grids)) {}
 
   FrozenGrid freeze() const override {
-    std::vector<OccupiedVoxel> occupied;
-    std::vector<FreeVoxel> free;
-    auto sum = grids_.color_sum->getConstAccessor();
-    auto count = grids_.color_count->getConstAccessor();
-    auto faces = grids_.face_mask->getConstAccessor();
-    for (auto it = grids_.log_odds->cbeginValueOn(); it; ++it) {
-      const openvdb::Coord c = it.getCoord();
-      if (!model_.is_occupied(*it)) {
-        free.push_back({key(c), *it});
-        continue;
-      }
-      OccupiedVoxel v{key(c), *it, {}};
-      const openvdb::Vec3i s = sum.getValue(c);
-      v.texture.color_sum = {static_cast<std::uint32_t>(s.x()), static_cast<std::uint32_t>(s.y()),
-                             static_cast<std::uint32_t>(s.z())};
-      v.texture.color_count = static_cast<std::uint32_t>(count.getValue(c));
-      v.texture.face_mask = static_cast<std::uint8_t>(faces.getValue(c));
-      occupied.push_back(v);
-    }
-    return FrozenGrid(config_.resolution, std::move(occupied), std::move(free));
+    auto index = texture_index_->getConstAccessor();
+    return freeze_grids(*log_odds_, model_, config_.resolution, [&](const openvdb::Coord& c) {
+      const int row = index.getValue(c);
+      return row > 0 ? &textures_[static_cast<std::size_t>(row - 1)] : nullptr;
+    });
   }
 
   Status save(const std::filesystem::path& mapdir) const override {
     const auto path = mapdir / kOpenVdbFile;
+    const VdbGrids grids = file_grids();
     return formats::write_path_atomic(path, [&](const std::filesystem::path& temp) -> Status {
       openvdb::MetaMap meta;
       meta.insertMeta("texgrid_resolution", openvdb::DoubleMetadata(config_.resolution));
@@ -79,10 +92,10 @@ class OpenVdbGrid final : public TexturedGrid {
       meta.insertMeta("clamp_min", openvdb::DoubleMetadata(config_.clamp_min));
       meta.insertMeta("clamp_max", openvdb::DoubleMetadata(config_.clamp_max));
       meta.insertMeta("occupied_threshold", openvdb::DoubleMetadata(config_.occupied_threshold));
-      const openvdb::GridCPtrVec grids{grids_.log_odds, grids_.color_sum, grids_.color_count, grids_.face_mask};
+      const openvdb::GridCPtrVec out{grids.log_odds, grids.color_sum, grids.color_count, grids.face_mask};
       try {
         openvdb::io::File file(temp.string());
-        file.write(grids, meta);
+        file.write(out, meta);
         file.close();
       } catch (const std::exception& e) {
         return BadInput(path.string() + ": cannot write: " + e.what());
@@ -93,69 +106,86 @@ class OpenVdbGrid final : public TexturedGrid {
 
   std::vector<std::string> file_names() const override { return {kOpenVdbFile}; }
   std::size_t memory_bytes() const override {
-    return grids_.log_odds->memUsage() + grids_.color_sum->memUsage() + grids_.color_count->memUsage() +
-           grids_.face_mask->memUsage();
+    return log_odds_->memUsage() + texture_index_->memUsage() + textures_.capacity() * sizeof(VoxelTexture);
   }
   Backend backend() const override { return Backend::kOpenVdb; }
 
  protected:
   void apply(const ScanUpdate& update) override {
     apply_misses(update.misses);
-    auto lo = grids_.log_odds->getAccessor();
-    auto sum = grids_.color_sum->getAccessor();
-    auto count = grids_.color_count->getAccessor();
-    auto faces = grids_.face_mask->getAccessor();
-    for (const HitVoxel& h : update.hits) {
+    auto lo = log_odds_->getAccessor();
+    auto index = texture_index_->getAccessor();
+    for (const HitVoxel& h : update.hits) {  // sorted by key: table rows are deterministic
       const openvdb::Coord c = coord(h.key);
       lo.setValueOn(c, model_.updated(lo.getValue(c), true));  // inactive voxels read the background, 0
-      const openvdb::Vec3i s = sum.getValue(c);
-      VoxelTexture t{{static_cast<std::uint32_t>(s.x()), static_cast<std::uint32_t>(s.y()),
-                      static_cast<std::uint32_t>(s.z())},
-                     static_cast<std::uint32_t>(count.getValue(c)),
-                     static_cast<std::uint8_t>(faces.getValue(c))};
-      t.add(h.texture);
+      const int row = index.getValue(c);
+      if (row > 0) {
+        textures_[static_cast<std::size_t>(row - 1)].add(h.texture);
+        continue;
+      }
+      textures_.push_back({});
+      textures_.back().add(h.texture);
+      index.setValueOn(c, static_cast<int>(textures_.size()));
+    }
+  }
+
+ private:
+  openvdb::math::Transform::Ptr transform() const {
+    const double res = config_.resolution;
+    auto t = openvdb::math::Transform::createLinearTransform(res);
+    t->postTranslate(openvdb::Vec3d(0.5 * res));  // voxel key k spans [k, k + 1) * res
+    return t;
+  }
+
+  /// The file's four grids: log_odds shared, the texture grids filled from the table.
+  VdbGrids file_grids() const {
+    VdbGrids g;
+    g.log_odds = log_odds_;
+    auto sum = g.color_sum->getAccessor();
+    auto count = g.color_count->getAccessor();
+    auto faces = g.face_mask->getAccessor();
+    for (auto it = texture_index_->cbeginValueOn(); it; ++it) {
+      const openvdb::Coord c = it.getCoord();
+      const VoxelTexture& t = textures_[static_cast<std::size_t>(*it - 1)];
       sum.setValueOn(c, openvdb::Vec3i(static_cast<int>(t.color_sum[0]), static_cast<int>(t.color_sum[1]),
                                        static_cast<int>(t.color_sum[2])));
       count.setValueOn(c, static_cast<int>(t.color_count));
       faces.setValueOn(c, t.face_mask);
     }
-  }
-
- private:
-  void name_and_place() {
-    const double res = config_.resolution;
-    auto transform = openvdb::math::Transform::createLinearTransform(res);
-    transform->postTranslate(openvdb::Vec3d(0.5 * res));  // voxel key k spans [k, k + 1) * res
-    const std::pair<openvdb::GridBase::Ptr, const char*> named[] = {{grids_.log_odds, "log_odds"},
-                                                                    {grids_.color_sum, "color_sum"},
-                                                                    {grids_.color_count, "color_count"},
-                                                                    {grids_.face_mask, "face_mask"}};
+    const std::pair<openvdb::GridBase::Ptr, const char*> named[] = {
+        {g.color_sum, "color_sum"}, {g.color_count, "color_count"}, {g.face_mask, "face_mask"}};
     for (const auto& [grid, name] : named) {
       grid->setName(name);
-      grid->setTransform(transform->copy());
+      grid->setTransform(transform());
     }
+    return g;
   }
 
-  // Misses touch millions of voxels: create their leaves first (serial), then update in parallel.
-  void apply_misses(const std::vector<VoxelKey>& misses) {
-    auto& tree = grids_.log_odds->tree();
+  // Misses come as 8^3 blocks, each one OpenVDB leaf: touch every leaf once (serial, the tree
+  // changes shape), then update the leaves' values and masks in parallel (no two blocks share one).
+  void apply_misses(const std::vector<VoxelBlock>& misses) {
+    using Leaf = openvdb::FloatTree::LeafNodeType;
+    std::vector<Leaf*> leaves(misses.size());
     {
-      auto acc = grids_.log_odds->getAccessor();
-      for (const VoxelKey& k : misses) acc.touchLeaf(coord(k));
+      auto acc = log_odds_->getAccessor();
+      for (std::size_t i = 0; i < misses.size(); ++i) leaves[i] = acc.touchLeaf(coord(misses[i].origin));
     }
-    for_each_leaf_column(misses, [&](std::size_t begin, std::size_t end) {
-      openvdb::FloatGrid::Accessor acc(tree);
-      for (std::size_t i = begin; i < end; ++i) {
-        const openvdb::Coord c = coord(misses[i]);
-        auto* leaf = acc.probeLeaf(c);
-        const auto offset = openvdb::FloatTree::LeafNodeType::coordToOffset(c);
-        const float before = leaf->isValueOn(offset) ? leaf->getValue(offset) : 0.0f;
-        leaf->setValueOn(offset, model_.updated(before, false));
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, misses.size(), 16), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        float* values = leaves[i]->buffer().data();
+        auto& mask = leaves[i]->getValueMask();
+        misses[i].for_each([&](unsigned offset) {
+          const float before = mask.isOn(offset) ? values[offset] : 0.0f;  // inactive: background
+          values[offset] = model_.updated(before, false);
+          mask.setOn(offset);
+        });
       }
     });
   }
 
-  VdbGrids grids_;
+  openvdb::FloatGrid::Ptr log_odds_ = openvdb::FloatGrid::create(0.0f);
+  openvdb::Int32Grid::Ptr texture_index_ = openvdb::Int32Grid::create(0);
+  std::vector<VoxelTexture> textures_;  ///< one row per voxel ever hit, in order of first hit
 };
 
 template <class GridT>
@@ -181,6 +211,7 @@ Result<FrozenGrid> load_openvdb_file(const std::filesystem::path& file_path, con
   initialize_openvdb();
   const std::string path = file_path.string();
   if (!std::filesystem::exists(file_path)) return BadInput(path + ": no such file");
+  if (Status checked = check_openvdb_file(file_path); !checked.ok()) return checked.error();  // before OpenVDB trusts it
   try {
     openvdb::io::File file(path);
     file.open();
@@ -202,7 +233,7 @@ Result<FrozenGrid> load_openvdb_file(const std::filesystem::path& file_path, con
       if (!s.ok()) return s.error();
     }
     file.close();
-    return OpenVdbGrid(loaded, {*lo, *sum, *count, *faces}).freeze();
+    return freeze_file_grids({*lo, *sum, *count, *faces}, loaded);
   } catch (const std::exception& e) {
     return BadInput(path + ": not a readable OpenVDB file: " + e.what());
   }

@@ -1,0 +1,203 @@
+// The seed paper's camera-localization experiments (section VI, issue 8) on the simulated lab and
+// hallway, printed beside the paper's numbers: camera vs laser XY disagreement of the best-lineage
+// trajectories for 12, 25, 50 and 100 particles x six seeds (Fig. 3: mean over all poses of the six
+// runs, max over them), the smallest particle count that tracks the whole run in all six seeds,
+// the kidnapped robot with 1,000 particles (convergence update) in the hallway and in the changed
+// ("new") hallway, and camera vs laser tracking there with 100 particles.
+// Map: every station at --step degrees (default 0.3, the sim's demo density; the paper-scale full
+// preset is 0.06), ground-truth station poses; the whole robot loop.
+// Run by hand: build-*/bench/camera_paper_bench [--step DEG] [--seeds N]
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <optional>
+#include <random>
+
+#include "tests/camera_sim.hpp"
+
+namespace {
+
+using namespace texgrid;
+using Clock = std::chrono::steady_clock;
+
+const std::string kWorlds = std::string(TEXGRID_SAMPLE_DATA) + "/worlds/";
+constexpr double kTrackedMaxError = 0.5;  ///< [m] a run "tracks" when its best lineage never strays further from truth
+
+struct Filters {
+  test::CameraSimWorld world;
+  std::optional<localize::CameraSensorModel> camera;
+  std::optional<localize::LikelihoodFieldModel> laser;
+};
+
+/// Simulates a world and sets up both sensor models over the one map (the paper's point).
+std::unique_ptr<Filters> prepare(const std::string& map_world, double step, const std::string& run_world = {}) {
+  const auto t0 = Clock::now();
+  auto w = test::simulate_camera_world(kWorlds + map_world, {.angular_step_deg = step}, run_world.empty() ? "" : kWorlds + run_world);
+  if (!w) {
+    fmt::print(stderr, "{}: {}\n", map_world, w.error().message);
+    std::exit(1);
+  }
+  auto f = std::make_unique<Filters>();
+  f->world = std::move(*w);
+  f->camera.emplace(render::VoxelScene::build(localize::scene_input(f->world.grid)).value(),
+                    test::in_memory_images(f->world.run));
+  f->laser.emplace(f->world.floor);
+  fmt::print("{}{}: {} occupied voxels, {} robot frames, {} riser faces; prepared in {:.0f} s\n", map_world,
+             run_world.empty() ? "" : " (robot in " + run_world + ")", f->world.grid.occupied().size(),
+             f->world.run.log.scans.size(), f->camera->scene().stats().riser_faces,
+             std::chrono::duration<double>(Clock::now() - t0).count());
+  return f;
+}
+
+std::size_t delayed(const localize::LocalizationResult& r) {
+  std::size_t n = 0;
+  for (std::size_t i = 1; i < r.steps.size(); ++i) n += r.steps[i].stats.resampling_delayed ? 1 : 0;
+  return n;
+}
+
+struct Cell {
+  double mean_sum = 0, max = 0, truth_mean_sum = 0, truth_max = 0, laser_truth_mean_sum = 0, delayed_sum = 0;
+  int runs = 0, tracked = 0;
+};
+
+std::string fmt_step(const std::optional<std::size_t>& s) { return s ? std::to_string(*s) : "never"; }
+
+/// Kidnapped robot: 1,000 particles uniform over the floor map's free space, first 40 frames.
+std::optional<std::size_t> kidnapped(const Filters& f, std::uint64_t seed, std::size_t& updates) {
+  test::CameraSimWorld w;  // the log cut to its first 40 frames (images stay indexed as before)
+  w.floor = f.world.floor;
+  w.run.log = f.world.run.log;
+  if (w.run.log.scans.size() > 40) w.run.log.scans.resize(40);
+  const auto r = test::run_filter(w, *f.camera, test::fixed_filter(1000, true), seed);
+  updates = r.steps.size() - 1;
+  return r.stays_converged ? r.convergence_step : std::nullopt;
+}
+
+/// sigma^2 from data: at every 4th lab frame, l^2 of 64 poses drawn around the true pose (0.1 m,
+/// 3 deg: a tracking cloud). log w = -l^2 / 2 sigma^2, so sigma^2 = sd(l^2) / 2 gives the cloud a
+/// log-weight spread of 1: informative (a pose 1 sd worse weighs e^-1 as much) without collapsing
+/// the set onto one particle. Prints the median over frames of sd(l^2) and of l^2 at the truth.
+void sigma2_from_data(const Filters& lab) {
+  const auto& log = lab.world.run.log;
+  const auto& model = *lab.camera;
+  const auto camera = model.camera_for(localize::Observation{0.0, nullptr, nullptr, &log});
+  const auto pinhole = model.scoring_camera(camera);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> dxy(0.0, 0.1), dyaw(0.0, 3.0 * M_PI / 180.0);
+  std::vector<double> sds, at_truth;
+  for (std::size_t i = 0; i < log.images.size(); i += 4) {
+    const auto truth = localize::pose_at(log.groundtruth, log.images[i].t, 0.05);
+    if (!truth) continue;
+    const cv::Mat z = localize::scoring_image(lab.world.run.images[i], model.config().score);
+    std::vector<double> l2;
+    for (int k = 0; k <= 64; ++k) {
+      formats::Pose2 p = *truth;
+      if (k > 0) p.x += dxy(rng), p.y += dxy(rng), p.yaw += dyaw(rng);
+      const auto view = model.render_view(model.camera_pose(p, camera), pinhole);
+      localize::ParticleScore s = localize::classify(view, model.config().score);
+      localize::score(s, view, z, model.config().score);
+      if (!s.scored) continue;
+      (k == 0 ? at_truth : l2).push_back(s.l2_squared);
+    }
+    if (l2.size() < 8) continue;
+    double mean = 0, var = 0;
+    for (double v : l2) mean += v / double(l2.size());
+    for (double v : l2) var += (v - mean) * (v - mean) / double(l2.size() - 1);
+    sds.push_back(std::sqrt(var));
+  }
+  const auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  fmt::print("sigma^2 from data: {} lab frames, median sd(l^2) over a 0.1 m / 3 deg cloud {:.0f}, median l^2 at the "
+             "truth {:.0f} (of 9216 values; unrelated images ~18432) -> sigma^2 = sd / 2 = {:.0f} (default {})\n",
+             sds.size(), median(sds), median(at_truth), median(sds) / 2.0, model.config().score.sigma2);
+}
+
+void lab_table(const Filters& lab, int seeds) {
+  const std::size_t counts[] = {3, 6, 12, 25, 50, 100};
+  std::map<std::size_t, Cell> cells;
+  for (const std::size_t n : counts) {
+    for (int s = 1; s <= seeds; ++s) {
+      const auto cam = test::run_filter(lab.world, *lab.camera, test::fixed_filter(n), std::uint64_t(s));
+      const auto las = test::run_filter(lab.world, *lab.laser, test::fixed_filter(n), std::uint64_t(s));
+      const auto d = test::errors(cam.best, las.best);
+      const auto t = test::errors(cam.best, lab.world.run.log.groundtruth);
+      const auto lt = test::errors(las.best, lab.world.run.log.groundtruth);
+      if (!d || !t || !lt) continue;
+      Cell& c = cells[n];
+      c.mean_sum += d->mean_xy, c.max = std::max(c.max, d->max_xy);
+      c.truth_mean_sum += t->mean_xy, c.truth_max = std::max(c.truth_max, t->max_xy);
+      c.laser_truth_mean_sum += lt->mean_xy, c.delayed_sum += double(delayed(cam));
+      ++c.runs;
+      c.tracked += t->max_xy <= kTrackedMaxError ? 1 : 0;
+    }
+  }
+  fmt::print("\nFig. 3, lab: camera vs laser disagreement (best lineage, {} seeds each; paper read off Fig. 3)\n", seeds);
+  fmt::print("{:>9} | {:>9} | {:>8} | {:>16} | {:>14} | {:>14} | {:>7} | {:>7} | {}\n", "particles", "mean [m]", "max [m]",
+             "camera-truth mean", "camera-truth max", "laser-truth mean", "delayed", "tracked", "paper");
+  std::optional<std::size_t> minimum;
+  for (const std::size_t n : counts) {
+    const Cell& c = cells[n];
+    if (c.runs == 0) continue;
+    const double k = c.runs;
+    const char* paper = n == 50 ? "< 0.34 mean (one robot width), < 0.68 max" : n == 12 ? "fewest that track" : "";
+    fmt::print("{:>9} | {:>9.3f} | {:>8.3f} | {:>16.3f} | {:>14.3f} | {:>14.3f} | {:>7.1f} | {:>4}/{:<2} | {}\n", n,
+               c.mean_sum / k, c.max, c.truth_mean_sum / k, c.truth_max, c.laser_truth_mean_sum / k, c.delayed_sum / k,
+               c.tracked, c.runs, paper);
+    if (!minimum && c.tracked == c.runs) minimum = n;
+  }
+  fmt::print("fewest particles tracking the whole lab run in every seed (max error <= {} m): {} (paper: 12)\n",
+             kTrackedMaxError, minimum ? std::to_string(*minimum) : "none of these");
+}
+
+void hallway_rows(const Filters& f, const char* name, const char* paper_kidnapped, const char* paper_tracking) {
+  std::size_t updates = 0;
+  const auto step = kidnapped(f, 7, updates);
+  fmt::print("{:<13} kidnapped, 1000 particles: converged at update {} of {} | paper: {}\n", name, fmt_step(step), updates,
+             paper_kidnapped);
+  const auto cam = test::run_filter(f.world, *f.camera, test::fixed_filter(100), 1);
+  const auto las = test::run_filter(f.world, *f.laser, test::fixed_filter(100), 1);
+  const auto d = test::errors(cam.best, las.best);
+  const auto t = test::errors(cam.best, f.world.run.log.groundtruth);
+  if (!d || !t) return;
+  fmt::print("{:<13} tracking, 100 particles: camera vs laser mean {:.3f} m, max {:.3f} m; camera vs truth mean {:.3f} m, "
+             "max {:.3f} m; {} of {} updates delayed | paper: {}\n",
+             name, d->mean_xy, d->max_xy, t->mean_xy, t->max_xy, delayed(cam), cam.steps.size() - 1, paper_tracking);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double step = 0.3;
+  int seeds = 6;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (std::strcmp(argv[i], "--step") == 0) step = std::atof(argv[i + 1]);
+    if (std::strcmp(argv[i], "--seeds") == 0) seeds = std::max(1, std::atoi(argv[i + 1]));
+  }
+  const auto t0 = Clock::now();
+  fmt::print("camera paper benchmark: scanner step {} deg, sigma^2 {}, t1 {}, t2 {}\n", step,
+             localize::CameraScoreConfig{}.sigma2, localize::CameraScoreConfig{}.missing_texture_t1,
+             localize::CameraScoreConfig{}.delayed_t2);
+  {
+    const auto lab = prepare("lab.yaml", step);
+    sigma2_from_data(*lab);
+    if (std::getenv("TEXGRID_SIGMA2_ONLY") != nullptr) return 0;
+    lab_table(*lab, seeds);
+  }
+  fmt::print("\nHallway (paper: Figs. 1, 4, 5)\n");
+  {
+    const auto hallway = prepare("hallway.yaml", step);
+    hallway_rows(*hallway, "hallway", "11", "0.25 mean, 0.74 max (Fig. 4)");
+  }
+  {
+    const auto changed = prepare("hallway.yaml", step, "hallway_changed.yaml");
+    hallway_rows(*changed, "new hallway", "27", "0.59 mean, 1.47 max (Fig. 5)");
+  }
+  fmt::print("\ntotal {:.0f} s\n", std::chrono::duration<double>(Clock::now() - t0).count());
+  return 0;
+}

@@ -1,0 +1,130 @@
+#include "pipeline/grid/openvdb/vdb_file_check.hpp"
+
+#include <openvdb/version.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
+#include <fstream>
+#include <string>
+
+namespace texgrid::pipeline {
+namespace {
+
+constexpr std::uint32_t kMaxString = 4096;      // names, type names: texgrid's are < 32 bytes
+constexpr std::uint32_t kMaxMetaValue = 1 << 20;
+constexpr std::int32_t kMaxMetaEntries = 1024;
+constexpr std::int32_t kMaxGrids = 64;
+
+/// Little-endian records read with bounds: every length is checked against the bytes left.
+class Reader {
+ public:
+  Reader(std::istream& in, std::uint64_t size, std::string path) : in_(in), size_(size), path_(std::move(path)) {}
+
+  template <class T>
+  bool read(T& value) {
+    if (size_ - at_ < sizeof(T) || !in_.read(reinterpret_cast<char*>(&value), sizeof(T))) return fail("file ends early");
+    at_ += sizeof(T);
+    return true;
+  }
+  bool read_string(std::string& text, std::uint32_t max) {
+    std::uint32_t length = 0;
+    if (!read(length)) return false;
+    if (length > max || length > size_ - at_) return fail("string length " + std::to_string(length) + " out of range");
+    text.resize(length);
+    if (!in_.read(text.data(), length)) return fail("file ends early");
+    at_ += length;
+    return true;
+  }
+  bool skip(std::uint64_t bytes) {
+    if (bytes > size_ - at_) return fail("record of " + std::to_string(bytes) + " bytes runs past the end");
+    in_.seekg(static_cast<std::streamoff>(bytes), std::ios::cur);
+    at_ += bytes;
+    return static_cast<bool>(in_) || fail("cannot seek");
+  }
+  bool fail(const std::string& why) {
+    if (error_.empty()) error_ = path_ + ": byte " + std::to_string(at_) + ": " + why;
+    return false;
+  }
+  std::uint64_t at() const { return at_; }
+  std::uint64_t size() const { return size_; }
+  Status status() const { return error_.empty() ? Status() : Status(BadInput(error_)); }
+
+ private:
+  std::istream& in_;
+  std::uint64_t size_;
+  std::uint64_t at_ = 0;
+  std::string path_;
+  std::string error_;
+};
+
+bool check_header(Reader& r) {
+  std::int64_t magic = 0;
+  std::uint32_t version = 0, major = 0, minor = 0;
+  char offsets = 0;
+  std::string uuid(36, '\0');
+  if (!r.read(magic)) return false;
+  if (magic != openvdb::OPENVDB_MAGIC) return r.fail("not an OpenVDB file (bad magic number)");
+  if (!r.read(version) || !r.read(major) || !r.read(minor) || !r.read(offsets)) return false;
+  if (version < openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION || version > openvdb::OPENVDB_FILE_VERSION) {
+    return r.fail("OpenVDB file version " + std::to_string(version) + " is not one this build reads");
+  }
+  if (offsets != 1) return r.fail("file has no grid offsets (texgrid writes them)");
+  for (char& c : uuid) {
+    if (!r.read(c)) return false;
+    if (!(std::isxdigit(static_cast<unsigned char>(c)) || c == '-')) return r.fail("bad UUID");
+  }
+  return true;
+}
+
+bool check_metadata(Reader& r) {
+  std::int32_t count = 0;
+  if (!r.read(count)) return false;
+  if (count < 0 || count > kMaxMetaEntries) return r.fail("metadata count " + std::to_string(count) + " out of range");
+  std::string name, type;
+  for (std::int32_t i = 0; i < count; ++i) {
+    std::uint32_t bytes = 0;
+    if (!r.read_string(name, kMaxString) || !r.read_string(type, kMaxString) || !r.read(bytes)) return false;
+    if (bytes > kMaxMetaValue) return r.fail("metadata '" + name + "' of " + std::to_string(bytes) + " bytes");
+    if (!r.skip(bytes)) return false;
+  }
+  return true;
+}
+
+bool check_grids(Reader& r) {
+  std::int32_t count = 0;
+  if (!r.read(count)) return false;
+  if (count < 1 || count > kMaxGrids) return r.fail("grid count " + std::to_string(count) + " out of range");
+  const std::string types[] = {"Tree_float_5_4_3", "Tree_vec3i_5_4_3", "Tree_int32_5_4_3"};
+  for (std::int32_t i = 0; i < count; ++i) {
+    std::string name, type, parent;
+    std::int64_t grid = 0, block = 0, end = 0;
+    if (!r.read_string(name, kMaxString) || !r.read_string(type, kMaxString) || !r.read_string(parent, kMaxString)) return false;
+    if (std::find(std::begin(types), std::end(types), type) == std::end(types)) return r.fail("grid type '" + type + "' is not texgrid's");
+    if (!parent.empty()) return r.fail("instanced grid '" + name + "' (texgrid writes none)");
+    if (!r.read(grid) || !r.read(block) || !r.read(end)) return false;
+    // Each grid's data follows its descriptor; the next descriptor starts at the grid's end.
+    const auto at = static_cast<std::int64_t>(r.at()), size = static_cast<std::int64_t>(r.size());
+    if (!(at <= grid && grid < block && block <= end && end <= size)) {
+      return r.fail("grid '" + name + "' data range [" + std::to_string(grid) + ", " + std::to_string(end) + ") outside the file");
+    }
+    if (!r.skip(static_cast<std::uint64_t>(end - at))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Status check_openvdb_file(const std::filesystem::path& file) {
+  const std::string path = file.string();
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(file, ec);
+  if (ec) return BadInput(path + ": cannot read: " + ec.message());
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return BadInput(path + ": cannot open");
+  Reader r(in, size, path);
+  if (check_header(r) && check_metadata(r)) (void)check_grids(r);
+  return r.status();
+}
+
+}  // namespace texgrid::pipeline

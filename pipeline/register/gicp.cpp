@@ -1,0 +1,193 @@
+// Gauss-Newton GICP / point-to-plane ICP on Eigen (see gicp.hpp).
+#include "pipeline/register/gicp.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "formats/cloud_ops.hpp"
+
+namespace texgrid::pipeline::detail {
+namespace {
+
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+/// Blocks of this many points are reduced on their own and then summed in order: the same sums
+/// whatever the thread count or schedule.
+constexpr std::size_t kBlock = 1024;
+
+/// Plane regularisation of small_gicp / Segal et al.: eigenvalues (1, 1, eps) along the PCA axes.
+constexpr double kPlaneEps = 1e-3;
+
+/// Damping of the Gauss-Newton system, relative to its largest diagonal entry.
+constexpr double kDamping = 1e-2;
+
+/// Converged when the mean cost per correspondence changes by less than this fraction.
+constexpr double kFlatCost = 1e-3;
+
+/// Covariance neighbours are looked for within this many voxel edges.
+constexpr double kCovarianceRadiusVoxels = 2.5;
+
+struct Normal {
+  Matrix6d H = Matrix6d::Zero();
+  Vector6d b = Vector6d::Zero();
+  double cost = 0.0;
+  std::size_t count = 0;
+  void add(const Normal& o) {
+    H += o.H;
+    b += o.b;
+    cost += o.cost;
+    count += o.count;
+  }
+};
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return S;
+}
+
+/// exp of [rho, phi] on SE(3) (left Jacobian for the translation part).
+formats::Pose3 se3_exp(const Vector6d& d) {
+  const Eigen::Vector3d rho = d.head<3>(), phi = d.tail<3>();
+  const double theta = phi.norm();
+  formats::Pose3 T = formats::Pose3::Identity();
+  const Eigen::Matrix3d W = skew(phi);
+  Eigen::Matrix3d V = Eigen::Matrix3d::Identity() + 0.5 * W;
+  if (theta > 1e-10) {
+    T.linear() = Eigen::AngleAxisd(theta, phi / theta).toRotationMatrix();
+    V = Eigen::Matrix3d::Identity() + (1.0 - std::cos(theta)) / (theta * theta) * W +
+        (theta - std::sin(theta)) / (theta * theta * theta) * W * W;
+  }
+  T.translation() = V * rho;
+  return T;
+}
+
+/// The linear system of one block of source points at pose T.
+Normal block_system(const LevelCloud& target, const LevelCloud& source, const formats::Pose3& T,
+                    const GaussNewtonParams& params, std::size_t begin, std::size_t end) {
+  Normal n;
+  const Eigen::Matrix3d R = T.linear();
+  for (std::size_t i = begin; i < end; ++i) {
+    const Eigen::Vector3d p = source.points[i].cast<double>();
+    const Eigen::Vector3d Tp = T * p;
+    const auto hit = target.grid->nearest_within(Tp.cast<float>(), params.max_correspondence_m);
+    if (!hit) continue;
+    const std::size_t j = hit->index;
+    const Eigen::Vector3d e = target.points[j].cast<double>() - Tp;
+    // d(T exp(d) p)/dd = R [I, -[p]x]; the residual q - T p has the opposite sign.
+    Eigen::Matrix<double, 3, 6> J;
+    J.leftCols<3>() = -R;
+    J.rightCols<3>() = R * skew(p);
+    if (params.model == ErrorModel::kPlaneToPlane) {
+      const Eigen::Matrix3d C = target.covariances[j].cast<double>() + R * source.covariances[i].cast<double>() * R.transpose();
+      const Eigen::Matrix3d W = C.inverse();
+      n.H.noalias() += J.transpose() * W * J;
+      n.b.noalias() += J.transpose() * W * e;
+      n.cost += e.dot(W * e);
+    } else {
+      const Eigen::Vector3d nq = target.normals[j].cast<double>();
+      const Eigen::Matrix<double, 1, 6> Jn = nq.transpose() * J;
+      const double r = nq.dot(e);
+      n.H.noalias() += Jn.transpose() * Jn;
+      n.b.noalias() += Jn.transpose() * r;
+      n.cost += r * r;
+    }
+    ++n.count;
+  }
+  return n;
+}
+
+Normal linear_system(const LevelCloud& target, const LevelCloud& source, const formats::Pose3& T,
+                     const GaussNewtonParams& params) {
+  const std::size_t blocks = (source.size() + kBlock - 1) / kBlock;
+  std::vector<Normal> parts(blocks);
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t k) {
+    parts[k] = block_system(target, source, T, params, k * kBlock, std::min(source.size(), (k + 1) * kBlock));
+  });
+  Normal total;
+  for (const auto& p : parts) total.add(p);  // in block order: deterministic
+  return total;
+}
+
+}  // namespace
+
+LevelCloud make_level(const formats::ColorCloud& cloud, double voxel_m, double search_m, int neighbors) {
+  LevelCloud level;
+  level.voxel_m = voxel_m;
+  level.points = voxel_m > 0.0 ? formats::voxel_downsample(cloud, voxel_m).points : cloud.points;
+  level.grid = std::make_shared<NeighborGrid>(level.points, search_m);
+  level.covariances.assign(level.size(), Eigen::Matrix3f::Identity());
+  level.normals.assign(level.size(), Eigen::Vector3f::UnitZ());
+  if (neighbors < 3) return level;
+  // The k nearest of a cloud thinned to voxel_m lie within about 2 voxels: a finer grid finds them
+  // faster than the correspondence grid.
+  const double covariance_m = voxel_m > 0.0 ? std::min(search_m, kCovarianceRadiusVoxels * voxel_m) : search_m;
+  const NeighborGrid local(level.points, covariance_m);
+  tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t i) {
+    thread_local std::vector<NeighborGrid::Hit> near;
+    local.k_nearest_within(level.points[i], static_cast<std::size_t>(neighbors), covariance_m, near);
+    if (near.size() < 3) return;  // isolated point: isotropic covariance, no normal
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& h : near) mean += level.points[h.index].cast<double>();
+    mean /= static_cast<double>(near.size());
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (const auto& h : near) {
+      const Eigen::Vector3d d = level.points[h.index].cast<double>() - mean;
+      C.noalias() += d * d.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);  // eigenvalues ascending
+    const Eigen::Matrix3d U = eig.eigenvectors();
+    const Eigen::Vector3d values(kPlaneEps, 1.0, 1.0);
+    level.covariances[i] = (U * values.asDiagonal() * U.transpose()).cast<float>();
+    Eigen::Vector3d normal = U.col(0);
+    if (normal.dot(-level.points[i].cast<double>()) < 0.0) normal = -normal;  // towards the origin (sensor)
+    level.normals[i] = normal.cast<float>();
+  });
+  return level;
+}
+
+GaussNewtonResult align_gauss_newton(const LevelCloud& target, const LevelCloud& source,
+                                     const formats::Pose3& guess, const GaussNewtonParams& params) {
+  GaussNewtonResult out;
+  out.T_target_source = guess;
+  if (!target.grid || target.size() < 6 || source.size() < 6) return out;
+  formats::Pose3 T = guess;
+  double previous_cost = 0.0;
+  for (int it = 0; it < params.max_iterations; ++it) {
+    const Normal n = linear_system(target, source, T, params);
+    out.iterations = it + 1;
+    out.correspondences = n.count;
+    if (n.count < 6) return out;
+    out.information = n.H;
+    // Levenberg-style damping: a direction the geometry does not constrain (a planar scene's
+    // in-plane shift) gets no curvature of its own, and Gauss-Newton would step far along it on
+    // noise; a small multiple of the largest curvature keeps such steps short.
+    Matrix6d H = n.H;
+    H.diagonal().array() += kDamping * std::max(H.diagonal().maxCoeff(), 1e-12);
+    const Vector6d d = H.ldlt().solve(-n.b);
+    if (!d.allFinite()) return out;
+    T = T * se3_exp(d);
+    T.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();  // stay on SO(3)
+    out.T_target_source = T;
+    const bool small_step = d.head<3>().norm() < params.translation_eps_m && d.tail<3>().norm() < params.rotation_eps_rad;
+    // A cost that no longer falls means the remaining steps only slide along what the geometry
+    // leaves free (and lose overlap doing so): stop there.
+    const double mean_cost = n.cost / static_cast<double>(n.count);
+    const bool flat = it > 0 && std::abs(previous_cost - mean_cost) < kFlatCost * mean_cost;
+    previous_cost = mean_cost;
+    if (small_step || flat) {
+      out.converged = true;
+      return out;
+    }
+  }
+  // Out of iterations: still a usable pose (PCL's GICP reports the same); the judge decides.
+  out.converged = true;
+  return out;
+}
+
+}  // namespace texgrid::pipeline::detail

@@ -1,0 +1,59 @@
+#pragma once
+// texgrid's own Generalized-ICP and point-to-plane ICP: Gauss-Newton on SE(3) with Eigen, exact
+// nearest neighbours within the correspondence distance, per-point covariances computed
+// once per cloud and level, and deterministic TBB reductions (fixed blocks summed in order). The
+// nearest neighbours come from a voxel hash (NeighborGrid) built once per cloud and level.
+//
+// GICP (Segal et al. 2009): residual e = q - T p, cost sum e^T (C_q + R C_p R^T)^-1 e, covariances
+// from k neighbours with their eigenvalues set to (1, 1, 1e-3) (plane-to-plane). Point-to-plane:
+// residual n_q^T (q - T p). Both use the right perturbation T exp(d), d = [rho, phi].
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "formats/color_cloud.hpp"
+#include "formats/pose.hpp"
+#include "pipeline/register/cloud_metrics.hpp"
+
+namespace texgrid::pipeline::detail {
+
+/// One level of one cloud, ready to be a source or a target.
+struct LevelCloud {
+  double voxel_m = 0.0;                      ///< [m] voxel edge it was thinned to
+  std::vector<Eigen::Vector3f> points;       ///< the cloud's own frame
+  std::vector<Eigen::Matrix3f> covariances;  ///< plane-regularised, per point
+  std::vector<Eigen::Vector3f> normals;      ///< unit, smallest-eigenvalue direction, per point
+  std::shared_ptr<const NeighborGrid> grid;  ///< over `points`, cell edge = the largest search radius
+  std::size_t size() const { return points.size(); }
+};
+
+/// Voxel-thinned copy of `cloud` with covariances and normals from the `neighbors` nearest points
+/// within search_m, and a grid for searches up to search_m (the correspondence distance).
+LevelCloud make_level(const formats::ColorCloud& cloud, double voxel_m, double search_m, int neighbors = 10);
+
+enum class ErrorModel { kPlaneToPlane, kPointToPlane };
+
+struct GaussNewtonParams {
+  ErrorModel model = ErrorModel::kPlaneToPlane;
+  double max_correspondence_m = 0.3;  ///< [m] at most the target grid's search_m
+  int max_iterations = 40;
+  double translation_eps_m = 1e-5;    ///< [m] converged when a step moves less than this ...
+  double rotation_eps_rad = 1e-5;     ///< [rad] ... and turns less than this
+};
+
+struct GaussNewtonResult {
+  formats::Pose3 T_target_source = formats::Pose3::Identity();
+  bool converged = false;
+  int iterations = 0;
+  std::size_t correspondences = 0;  ///< at the last iteration
+  /// Gauss-Newton Hessian J^T W J at the last iteration: the information of T_target_source (right
+  /// perturbation [rho, phi]); a direction the geometry leaves free gets none.
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
+/// Aligns `source` onto `target` from the guess. A step without correspondences or with a singular
+/// system stops the level (converged = false) and keeps the last good pose.
+GaussNewtonResult align_gauss_newton(const LevelCloud& target, const LevelCloud& source,
+                                     const formats::Pose3& T_target_source_guess, const GaussNewtonParams& params);
+
+}  // namespace texgrid::pipeline::detail

@@ -1,0 +1,108 @@
+// The grid loaders on damaged files (issue 10): texgrid checks a grid file's structure before
+// OctoMap or OpenVDB parse it, so a truncated, corrupted or hostile file is a kBadInput naming the
+// file, never a crash, a hang or a stack overflow.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <fstream>
+#include <string>
+
+#include "pipeline/grid/octomap/octomap_grid.hpp"
+#include "pipeline/grid/octomap/ot_file_check.hpp"
+#include "pipeline/grid/openvdb/openvdb_grid.hpp"
+#include "pipeline/grid/textured_grid.hpp"
+
+namespace texgrid::pipeline {
+namespace {
+
+constexpr std::size_t kNodeBytes = 22;  // float log-odds, 3 x uint32 color sum, uint32 count, uint8 faces, child bits
+
+class GridFileGuard : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("texgrid_guard_test_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::filesystem::path write(const std::string& name, const std::string& bytes) const {
+    std::ofstream(dir_ / name, std::ios::binary) << bytes;
+    return dir_ / name;
+  }
+  /// An OctoMap header, then `nodes` nodes whose child bits are `children(i)`.
+  static std::string ot_file(std::size_t size, std::size_t nodes, unsigned char (*children)(std::size_t)) {
+    std::string s = "# Octomap OcTree file\n# comment\nid TexturedOcTree\nsize " + std::to_string(size) + "\nres 0.1\ndata\n";
+    for (std::size_t i = 0; i < nodes; ++i) {
+      s += std::string(kNodeBytes - 1, '\0');
+      s += static_cast<char>(children(i));
+    }
+    return s;
+  }
+  void expect_bad(Backend backend, const std::filesystem::path& file, const std::string& why) const {
+    const auto loaded = load_grid_file(backend, file, GridConfig{});
+    ASSERT_FALSE(loaded.ok()) << why;
+    EXPECT_EQ(loaded.error().code, ErrorCode::kBadInput) << why;
+    EXPECT_NE(loaded.error().message.find(file.filename().string()), std::string::npos) << loaded.error().message;
+  }
+
+  std::filesystem::path dir_;
+};
+
+TEST_F(GridFileGuard, SavedOctomapFileLoadsAndPassesTheCheck) {
+  auto grid = make_textured_grid(Backend::kOctomap, GridConfig{});
+  formats::ColorCloud cloud;
+  for (int i = 0; i < 50; ++i) cloud.points.emplace_back(1.0f + 0.01f * i, 0.5f, 0.2f);
+  grid->insert_scan(cloud, formats::Pose3::Identity());
+  ASSERT_TRUE(grid->save(dir_).ok());
+  const auto file = dir_ / kOctomapTexturedFile;
+  const auto layout = check_textured_ot_file(file);
+  ASSERT_TRUE(layout.ok()) << layout.error().message;
+  EXPECT_GT(layout.value().nodes, 16u);
+  EXPECT_DOUBLE_EQ(layout.value().resolution, 0.05);
+  const auto loaded = load_grid_file(Backend::kOctomap, file, GridConfig{});
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_TRUE(loaded.value() == grid->freeze());
+}
+
+TEST_F(GridFileGuard, EmptyTexturedTreeLoads) {
+  const auto loaded = load_grid_file(Backend::kOctomap, write("empty.ot", ot_file(0, 0, nullptr)), GridConfig{});
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+}
+
+TEST_F(GridFileGuard, DamagedOctomapFilesAreRefused) {
+  // A chain of single children 40 deep: OctoMap would build nodes below its depth 16.
+  expect_bad(Backend::kOctomap, write("deep.ot", ot_file(40, 40, [](std::size_t) -> unsigned char { return 1; })), "deep");
+  // Every node claims 8 children and the data stops: OctoMap would read past the end.
+  expect_bad(Backend::kOctomap, write("truncated.ot", ot_file(100, 3, [](std::size_t) -> unsigned char { return 0xff; })), "truncated");
+  expect_bad(Backend::kOctomap, write("count.ot", ot_file(5, 1, [](std::size_t) -> unsigned char { return 0; })), "size mismatch");
+  expect_bad(Backend::kOctomap, write("trailing.ot", ot_file(1, 1, [](std::size_t) -> unsigned char { return 0; }) + "x"), "trailing");
+  std::string wrong_id = ot_file(1, 1, [](std::size_t) -> unsigned char { return 0; });
+  wrong_id.replace(wrong_id.find("TexturedOcTree"), 14, "CountingOcTree");
+  expect_bad(Backend::kOctomap, write("counting.ot", wrong_id), "other tree type");
+  for (const char* res : {"res 0\n", "res -1\n", "res nan\n", "res inf\n", "res 1e999\n"}) {
+    std::string bad_res = ot_file(1, 1, [](std::size_t) -> unsigned char { return 0; });
+    bad_res.replace(bad_res.find("res 0.1\n"), 8, res);
+    expect_bad(Backend::kOctomap, write("res.ot", bad_res), res);
+  }
+  expect_bad(Backend::kOctomap, write("nodata.ot", "# Octomap OcTree file\nid TexturedOcTree\nsize 1\nres 0.1\n"), "no data line");
+  expect_bad(Backend::kOctomap, write("long.ot", "# Octomap OcTree file\n" + std::string(100000, '#')), "endless line");
+}
+
+TEST_F(GridFileGuard, DamagedOpenVdbFilesAreRefused) {
+  auto grid = make_textured_grid(Backend::kOpenVdb, GridConfig{});
+  formats::ColorCloud cloud;
+  for (int i = 0; i < 50; ++i) cloud.points.emplace_back(1.0f + 0.01f * i, 0.5f, 0.2f);
+  grid->insert_scan(cloud, formats::Pose3::Identity());
+  ASSERT_TRUE(grid->save(dir_).ok());
+  std::ifstream in(dir_ / grid->file_names().front(), std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(good.size(), 200u);
+  expect_bad(Backend::kOpenVdb, write("magic.vdb", "XXXX" + good.substr(4)), "magic");
+  for (std::size_t cut : {8u, 40u, 120u, static_cast<unsigned>(good.size() / 2), static_cast<unsigned>(good.size() - 1)}) {
+    expect_bad(Backend::kOpenVdb, write("cut.vdb", good.substr(0, cut)), "truncated at " + std::to_string(cut));
+  }
+}
+
+}  // namespace
+}  // namespace texgrid::pipeline
