@@ -41,6 +41,7 @@ struct LocalizeOptions {
   localize::LocalizerConfig config;
   localize::LaserModelConfig laser;
   localize::CameraModelConfig camera;
+  localize::FloorlineModelConfig floorline;
 };
 
 Result<localize::OdometryNoiseConfig> parse_noise(const std::string& text) {
@@ -66,7 +67,7 @@ Result<formats::Grid2D> read_map(const fs::path& map) {
 }
 
 Result<std::unique_ptr<localize::SensorModel>> make_sensor(const LocalizeOptions& o, const formats::Grid2D& map) {
-  if (o.sensor == "floorline") return std::unique_ptr<localize::SensorModel>(new localize::FloorlineSensorModel(map));
+  if (o.sensor == "floorline") return std::unique_ptr<localize::SensorModel>(new localize::FloorlineSensorModel(map, o.floorline));
   if (o.sensor == "camera") {  // the 3D textured grid of MAPDIR, rendered (issue 8)
     auto scene = localize::load_voxel_scene(o.map_dir);
     if (!scene) return scene.error();
@@ -236,6 +237,9 @@ Command add_localize_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--update-min-a", o->config.update_min_rotation, "... or this turn [rad]")->capture_default_str();
   sub->add_option("--max-scans", o->config.max_scans, "Use only the first N scans; 0: all");
   sub->add_option("--sigma2", o->camera.score.sigma2, "Camera: sigma^2 of exp(-l^2 / 2 sigma^2)")->capture_default_str();
+  sub->add_option("--floorline-scale", o->floorline.likelihood_scale,
+                  "Floorline: factor on the summed log-likelihood (beams are not independent)")->capture_default_str();
+  sub->add_option("--floorline-z-rand", o->floorline.z_rand, "Floorline: weight of a random reading")->capture_default_str();
   sub->add_option("--threads", o->config.filter.threads, "Weighting threads; 0: all");
   return {sub, [o, sub, &global] {
             // --particles alone fixes the largest set too (KLD may still shrink it).
