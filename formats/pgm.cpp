@@ -102,7 +102,7 @@ Result<GrayImage> read_pgm(std::istream& in, const std::string& source) {
   if (!height) return height.error();
   auto maxval = header_number(in, source, "maxval");
   if (!maxval) return maxval.error();
-  if (*width < 1 || *height < 1 || *width * *height > kMaxPixels)
+  if (*width < 1 || *height < 1 || *width > kMaxPixels / *height)  // no overflow: each is < 10^12
     return BadInput(fmt::format("{}: PGM size {} x {} is empty or too large", source, *width, *height));
   if (*maxval < 1 || *maxval > 65535) return BadInput(fmt::format("{}: PGM maxval {} not in 1..65535", source, *maxval));
   // exactly one whitespace byte separates the header from a P5 body; next_header_token consumed it.

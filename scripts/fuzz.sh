@@ -9,6 +9,8 @@
 #   bash scripts/fuzz.sh            # CI: 30 s per target
 #   bash scripts/fuzz.sh 600        # on demand: 10 minutes per target
 #   bash scripts/fuzz.sh 60 ply pcd # only these targets
+# The mutation sequence is seeded (TEXGRID_FUZZ_SEED, default 1) so that a CI run repeats what was
+# verified; set another seed to explore further.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-30}"
@@ -54,7 +56,7 @@ for t in "${targets[@]}"; do
   marker="$build/$t.started"
   touch "$marker"
   (cd "$build" && "./tests/fuzz/${t}_fuzz" "$work" "$seeds" "${dict[@]}" -max_total_time="$seconds" \
-      -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -print_final_stats=1 -detect_leaks=1 \
+      -seed="${TEXGRID_FUZZ_SEED:-1}" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -print_final_stats=1 -detect_leaks=1 \
       -artifact_prefix="$artifacts/" >"$log" 2>&1)
   rc=$?
   execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{print $2}' | tail -1)

@@ -205,6 +205,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{map_yaml("m.pgm"), "P2\n3 1\n255\n1    2", "truncated PGM: expected 3 samples, found 2"},
                       BadCase{map_yaml("m.pgm"), "P6\n2 1\n255\n", "not a PGM (magic 'P6'"},
                       BadCase{map_yaml("m.pgm"), "P5\n1000000 1000000\n255\n", "too large"},
+                      // found by fuzzing: the product of two 12-digit sizes overflowed
+                      BadCase{map_yaml("m.pgm"), "P2\n222255255255\n055255255\n0 1\n", "too large"},
                       BadCase{map_yaml("m.pgm"), "P5\n2 x\n255\n", "byte 5: PGM height 'x'"},
                       BadCase{map_yaml("m.pgm"), "P2\n2 1\n255\n3 300\n", "sample 1: '300'"},
                       BadCase{map_yaml("m.pgm"), "", "m.pgm"},

@@ -87,6 +87,14 @@ TEST_F(GridFileGuard, DamagedOctomapFilesAreRefused) {
   }
   expect_bad(Backend::kOctomap, write("nodata.ot", "# Octomap OcTree file\nid TexturedOcTree\nsize 1\nres 0.1\n"), "no data line");
   expect_bad(Backend::kOctomap, write("long.ot", "# Octomap OcTree file\n" + std::string(100000, '#')), "endless line");
+  // Found by fuzzing: an occupied (log-odds > 0) pruned root stands for 8^16 voxels, which loading
+  // would list one by one.
+  std::string pruned = ot_file(1, 1, [](std::size_t) -> unsigned char { return 0; });
+  const float occupied = 2.0f;
+  pruned.replace(pruned.size() - kNodeBytes, sizeof occupied, reinterpret_cast<const char*>(&occupied), sizeof occupied);
+  const auto file = write("pruned.ot", pruned);
+  expect_bad(Backend::kOctomap, file, "pruned occupied root");
+  EXPECT_NE(load_grid_file(Backend::kOctomap, file, GridConfig{}).error().message.find("expand to more than"), std::string::npos);
 }
 
 TEST_F(GridFileGuard, DamagedOpenVdbFilesAreRefused) {

@@ -3,6 +3,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@ namespace {
 constexpr std::size_t kMaxHeaderLines = 64;
 constexpr std::size_t kMaxLineBytes = 256;
 constexpr std::size_t kTreeDepth = 16;  // OctoMap's tree_depth: leaves sit at depth 16
+constexpr std::uint64_t kMaxOccupiedVoxels = std::uint64_t{1} << 26;  // 67M: ~8,000 m^3 solid at 5 cm
 /// TexturedOcTreeNode::readData: float log-odds, color_sum[3], color_count, face_mask; then the
 /// child bit byte OctoMap writes after every node.
 constexpr std::size_t kNodeBytes = sizeof(float) + sizeof(VoxelTexture::color_sum) +
@@ -80,7 +82,7 @@ Status read_header(std::istream& in, const std::string& path, Header& header) {
 /// Walks the depth-first node stream; returns the number of nodes.
 Result<std::uint64_t> walk_nodes(std::istream& in, const std::string& path, std::uint64_t data_offset, std::uint64_t max_nodes) {
   std::vector<unsigned> pending;  // per open ancestor: children not read yet
-  std::uint64_t nodes = 0;
+  std::uint64_t nodes = 0, occupied_voxels = 0;
   char node[kNodeBytes];
   do {
     if (nodes == max_nodes) return BadInput(path + ": more nodes than the header's size " + std::to_string(max_nodes));
@@ -92,6 +94,16 @@ Result<std::uint64_t> walk_nodes(std::istream& in, const std::string& path, std:
       if (pending.size() == kTreeDepth) return BadInput(path + ": byte " + std::to_string(at) + ": node below OctoMap's depth 16");
       pending.push_back(static_cast<unsigned>(std::popcount(children)));
       continue;
+    }
+    // An occupied leaf above depth 16 (a pruned region) stands for 8^(16 - depth) voxels, and
+    // loading lists every occupied voxel: bound that before OctoMap or we allocate for it.
+    float log_odds = 0.0f;
+    std::memcpy(&log_odds, node, sizeof log_odds);
+    if (log_odds > 0.0f) {
+      occupied_voxels += std::uint64_t{1} << (3 * (kTreeDepth - pending.size()));
+      if (occupied_voxels > kMaxOccupiedVoxels)
+        return BadInput(path + ": byte " + std::to_string(at) + ": occupied leaves expand to more than " +
+                        std::to_string(kMaxOccupiedVoxels) + " voxels");
     }
     while (!pending.empty() && --pending.back() == 0) pending.pop_back();
   } while (!pending.empty());
