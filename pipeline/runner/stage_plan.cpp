@@ -58,11 +58,11 @@ StagePlan plan_eval(const std::vector<std::pair<std::string, fs::path>>& traject
       eval.commands.push_back({{"eval", tum.string(), groundtruth.string(), "--json"}, name + "_vs_truth.json"});
   }
   if (!groundtruth.empty()) eval.inputs.push_back(groundtruth);
-  bool has_laser = false;
-  for (const auto& [name, tum] : trajectories) has_laser = has_laser || name == "laser";
+  const fs::path laser = laser_tum(trajectories);
+  const bool has_laser = !laser.empty();
   for (const auto& [name, tum] : trajectories)
     if (has_laser && (name == "camera" || name == "floorline"))
-      eval.commands.push_back({{"eval", tum.string(), laser_tum(trajectories).string(), "--json"},
+      eval.commands.push_back({{"eval", tum.string(), laser.string(), "--json"},
                                name + "_vs_laser.json"});
   if (runs.empty()) return eval;
   std::vector<std::string> paths = {"--path", "dead_reckoning=" + (runs.front().second / "dead_reckoning.tum").string()};
