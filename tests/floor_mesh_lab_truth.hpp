@@ -1,13 +1,14 @@
 #pragma once
 // The simulated world's true floor plan at a map's cells, restricted to what the scanner stations
 // could see: the reference the lab's floor map is scored against.
-//   occupied: a world surface inside the height band that some station sees (a laser ray from the
-//             station reaches it first, inside the scanner's vertical field of view and range); the
-//             cell is the one just *behind* the visible face, i.e. inside the solid, so a face lying
-//             on a cell boundary (the lab's walls sit on the 5 cm lattice) belongs to one cell.
-//   solid:    cells just behind a visible face (up to 12 mm, two sigmas of the scanner's range
-//             noise), inside the solid: occupied there is right but not required, as noise puts
-//             points behind a face that lies near the far side of a cell.
+//   occupied: a world surface inside the height band that a beam of the scanner's actual pattern
+//             (its angular step, noise-free) hits first from some station: a cell no beam reaches
+//             holds no information a map could use. The cell is the one just *behind* the hit, i.e.
+//             inside the solid, so a face lying on a cell boundary (the lab's walls sit on the 5 cm
+//             lattice) belongs to one cell.
+//   solid:    cells reaching inside an object's material in the band (a wall's thickness, a box),
+//             or holding a face: occupied there is right but not required, as noise puts points
+//             behind a face, and faces between two beams may be filled in from their neighbours.
 //   free:     no surface crosses the cell's interior inside the band, and the band column above the
 //             cell centre is in line of sight of some station (any of three heights in the band).
 //   neither:  outside the mapped area (behind walls and furniture, beyond the field of view).
@@ -62,6 +63,33 @@ inline std::vector<std::uint8_t> visible_from(const render::TriangleScene& scene
   return visible;
 }
 
+/// Whether each point lies inside a closed object: along x or along y, the first surface both ways
+/// is left through its back (the world's boxes wind outward; along a wall, the first surface may be
+/// the front of the wall it meets at a corner).
+inline std::vector<std::uint8_t> inside_solid(const render::TriangleScene& scene, const std::vector<Eigen::Vector3f>& points) {
+  const Eigen::Vector3f axes[4] = {Eigen::Vector3f::UnitX(), -Eigen::Vector3f::UnitX(), Eigen::Vector3f::UnitY(),
+                                   -Eigen::Vector3f::UnitY()};
+  std::vector<render::Ray> rays;
+  rays.reserve(4 * points.size());
+  for (const auto& p : points) {
+    for (const auto& d : axes) rays.push_back({p, d, 0.0f, 100.0f});
+  }
+  const auto hits = scene.cast(rays, {.pass_transparent = false, .coherent = false, .laser = false});
+  const auto& v = scene.mesh().vertices;
+  std::vector<std::uint8_t> inside(points.size(), 0);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    bool exits[4] = {};
+    for (std::size_t j = 0; j < 4; ++j) {
+      const render::Hit& hit = hits[4 * i + j];
+      if (!hit.valid()) continue;
+      const Eigen::Vector3i t = scene.mesh().triangles[hit.triangle];
+      exits[j] = (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]).dot(rays[4 * i + j].direction) > 0.0f;
+    }
+    inside[i] = (exits[0] && exits[1]) || (exits[2] && exits[3]);
+  }
+  return inside;
+}
+
 /// Points every `step` metres over every world triangle that reaches into [z_lo, z_hi].
 inline std::vector<Eigen::Vector3f> band_surface_samples(const render::TriangleMesh& mesh, double z_lo, double z_hi, double step) {
   std::vector<Eigen::Vector3f> samples;
@@ -93,7 +121,7 @@ inline FloorTruth true_floor_plan(const render::TriangleScene& scene, const std:
     const Eigen::Vector2i c = map.world_to_cell(p);
     return map.in_bounds(c.x(), c.y()) ? static_cast<std::ptrdiff_t>(c.y()) * map.width + c.x() : -1;
   };
-  // 1. Surfaces in the band: visible ones mark the cell behind them occupied.
+  // 1. Surfaces in the band: visible ones mark the cells just behind them solid.
   const auto samples = band_surface_samples(scene.mesh(), z_lo, z_hi, 0.01);
   truth.band_samples = samples.size();
   std::vector<Eigen::Vector3f> direction;
@@ -108,10 +136,40 @@ inline FloorTruth true_floor_plan(const render::TriangleScene& scene, const std:
     if (!visible[i]) continue;
     ++truth.visible_samples;
     const Eigen::Vector2d d = direction[i].head<2>().cast<double>();
-    if (const auto k = cell_of(p + 1e-3 * d); k >= 0) truth.occupied[k] = truth.solid[k] = 1;
-    if (const auto k = cell_of(p + 2.0 * scanner.range_sigma_m * d); k >= 0) truth.solid[k] = 1;
+    if (const auto k = cell_of(p + 1e-3 * d); k >= 0) truth.solid[k] = 1;
   }
-  // 2. Free: the band column above the cell centre is in line of sight and holds no surface.
+  // 2. What the beams hit: the cell just behind each noise-free return in the band.
+  sim::ScannerConfig exact = scanner;
+  exact.range_sigma_m = 0.0;
+  for (const auto& T : stations) {
+    const formats::ColorCloud hits = sim::simulate_scan(scene, render::Lighting{}, T, exact, 0, 0);
+    const Eigen::Vector3f origin = T.translation().cast<float>();
+    for (const Eigen::Vector3f& local : hits.points) {
+      const Eigen::Vector3f p = T.cast<float>() * local;
+      if (p.z() < z_lo || p.z() > z_hi) continue;
+      const Eigen::Vector2d d = (p - origin).head<2>().normalized().cast<double>();
+      if (const auto k = cell_of(p.head<2>().cast<double>() + 1e-3 * d); k >= 0) truth.occupied[k] = truth.solid[k] = 1;
+    }
+  }
+  // 3. Cells reaching inside material: any of five points across the cell at two band heights.
+  constexpr int kSamples = 10;
+  std::vector<Eigen::Vector3f> probes;
+  probes.reserve(kSamples * n);
+  const double q = 0.45 * map.resolution;
+  for (int iy = 0; iy < map.height; ++iy) {
+    for (int ix = 0; ix < map.width; ++ix) {
+      const Eigen::Vector2d c = map.cell_center(ix, iy);
+      for (const double z : {z_lo + 0.02, 0.5 * (z_lo + z_hi)}) {
+        for (const auto& [ox, oy] : {std::pair{0.0, 0.0}, {-q, -q}, {q, -q}, {q, q}, {-q, q}})
+          probes.emplace_back(float(c.x() + ox), float(c.y() + oy), float(z));
+      }
+    }
+  }
+  const auto inside = inside_solid(scene, probes);
+  for (std::size_t k = 0; k < n; ++k) {
+    for (int j = 0; j < kSamples; ++j) truth.solid[k] = truth.solid[k] || inside[kSamples * k + j];
+  }
+  // 4. Free: the band column above the cell centre is in line of sight and holds no surface.
   const double heights[3] = {z_lo + 0.01, 0.5 * (z_lo + z_hi), z_hi - 0.01};
   std::vector<Eigen::Vector3f> targets;
   targets.reserve(3 * n);

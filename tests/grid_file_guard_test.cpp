@@ -56,7 +56,7 @@ TEST_F(GridFileGuard, SavedOctomapFileLoadsAndPassesTheCheck) {
   grid->insert_scan(cloud, formats::Pose3::Identity());
   ASSERT_TRUE(grid->save(dir_).ok());
   const auto file = dir_ / kOctomapTexturedFile;
-  const auto layout = check_textured_ot_file(file);
+  const auto layout = check_textured_ot_file(file, GridConfig{}.max_loaded_voxels);
   ASSERT_TRUE(layout.ok()) << layout.error().message;
   EXPECT_GT(layout.value().nodes, 16u);
   EXPECT_DOUBLE_EQ(layout.value().resolution, 0.05);
@@ -95,6 +95,25 @@ TEST_F(GridFileGuard, DamagedOctomapFilesAreRefused) {
   const auto file = write("pruned.ot", pruned);
   expect_bad(Backend::kOctomap, file, "pruned occupied root");
   EXPECT_NE(load_grid_file(Backend::kOctomap, file, GridConfig{}).error().message.find("expand to more than"), std::string::npos);
+}
+
+TEST_F(GridFileGuard, OctomapFileOverTheVoxelBoundIsRefused) {
+  // Found by fuzzing: pruned leaves that together stand for more voxels than loading may list
+  // (free ones too: loading lists free space).
+  auto grid = make_textured_grid(Backend::kOctomap, GridConfig{});
+  formats::ColorCloud cloud;
+  for (int i = 0; i < 50; ++i) cloud.points.emplace_back(1.0f + 0.01f * i, 0.5f, 0.2f);
+  grid->insert_scan(cloud, formats::Pose3::Identity());
+  ASSERT_TRUE(grid->save(dir_).ok());
+  const auto file = dir_ / kOctomapTexturedFile;
+  const std::size_t voxels = grid->freeze().occupied().size() + grid->freeze().free().size();
+  GridConfig tight;
+  tight.max_loaded_voxels = voxels - 1;
+  const auto refused = load_grid_file(Backend::kOctomap, file, tight);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("expand to more than"), std::string::npos) << refused.error().message;
+  tight.max_loaded_voxels = voxels;
+  EXPECT_TRUE(load_grid_file(Backend::kOctomap, file, tight).ok());
 }
 
 TEST_F(GridFileGuard, DamagedOpenVdbFilesAreRefused) {

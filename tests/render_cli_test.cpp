@@ -26,7 +26,7 @@ fs::path build_room_map(const fs::path& dir) {
   const Eigen::Vector3f origin(1.5f, 1.5f, 0.5f);
   for (float a = 0.01f; a < 3.0f; a += 0.02f) {
     for (float b = 0.01f; b < 1.5f; b += 0.02f) {
-      for (const Eigen::Vector3f p : {Eigen::Vector3f(0.0f, a, b), Eigen::Vector3f(3.0f, a, b), Eigen::Vector3f(a, 0.0f, b),
+      for (const Eigen::Vector3f& p : {Eigen::Vector3f(0.0f, a, b), Eigen::Vector3f(3.0f, a, b), Eigen::Vector3f(a, 0.0f, b),
                                       Eigen::Vector3f(a, 3.0f, b)}) {
         cloud.points.push_back(p - origin);
         cloud.colors.push_back({std::uint8_t(60 + 60 * p.x()), std::uint8_t(60 + 60 * p.y()), std::uint8_t(80 + 100 * p.z())});

@@ -34,6 +34,10 @@ struct GridConfig {
   /// Rays of one scan are deduplicated in a dense bitmap over the scan's bounding box when it has
   /// at most this many voxels, otherwise by sorting (same result, slower).
   std::size_t dense_dedupe_max_voxels = std::size_t{1} << 30;
+  /// Loading a map lists every voxel it holds (occupied and free, a pruned octree node counting
+  /// as the voxels it stands for); a file holding more is refused before anything is allocated.
+  /// 2^26 voxels (~1.5 GiB listed) is ~8,400 m^3 of known space at 5 cm.
+  std::uint64_t max_loaded_voxels = std::uint64_t{1} << 26;
 };
 
 /// GridConfig's probabilities as the float log-odds both backends compute with (OctoMap's

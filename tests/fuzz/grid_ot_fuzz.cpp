@@ -4,6 +4,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto file = texgrid::fuzz::write_input("grid.ot", data, size);
-  (void)texgrid::pipeline::load_grid_file(texgrid::pipeline::Backend::kOctomap, file, texgrid::pipeline::GridConfig{});
+  texgrid::pipeline::GridConfig config;
+  config.max_loaded_voxels = std::uint64_t{1} << 20;  // the real bound (2^26) is ~1.5 GiB: over the fuzzer's memory limit
+  (void)texgrid::pipeline::load_grid_file(texgrid::pipeline::Backend::kOctomap, file, config);
   return 0;
 }

@@ -157,7 +157,7 @@ Result<FrozenGrid> load_octomap_file(const std::filesystem::path& file, const Gr
   if (!std::filesystem::exists(file)) return BadInput(path + ": no such file");
   // OctoMap's own reader trusts the file (unbounded recursion, reads past the end): check first,
   // then hand OctoMap exactly the node stream the check walked.
-  const auto layout = check_textured_ot_file(file);
+  const auto layout = check_textured_ot_file(file, config.max_loaded_voxels);
   if (!layout.ok()) return layout.error();
   TexturedOcTree tree(layout.value().resolution);
   if (layout.value().nodes > 0) {

@@ -3,7 +3,6 @@
 #include <bit>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -16,7 +15,6 @@ namespace {
 constexpr std::size_t kMaxHeaderLines = 64;
 constexpr std::size_t kMaxLineBytes = 256;
 constexpr std::size_t kTreeDepth = 16;  // OctoMap's tree_depth: leaves sit at depth 16
-constexpr std::uint64_t kMaxOccupiedVoxels = std::uint64_t{1} << 26;  // 67M: ~8,000 m^3 solid at 5 cm
 /// TexturedOcTreeNode::readData: float log-odds, color_sum[3], color_count, face_mask; then the
 /// child bit byte OctoMap writes after every node.
 constexpr std::size_t kNodeBytes = sizeof(float) + sizeof(VoxelTexture::color_sum) +
@@ -80,9 +78,10 @@ Status read_header(std::istream& in, const std::string& path, Header& header) {
 }
 
 /// Walks the depth-first node stream; returns the number of nodes.
-Result<std::uint64_t> walk_nodes(std::istream& in, const std::string& path, std::uint64_t data_offset, std::uint64_t max_nodes) {
+Result<std::uint64_t> walk_nodes(std::istream& in, const std::string& path, std::uint64_t data_offset,
+                                 std::uint64_t max_nodes, std::uint64_t max_voxels) {
   std::vector<unsigned> pending;  // per open ancestor: children not read yet
-  std::uint64_t nodes = 0, occupied_voxels = 0;
+  std::uint64_t nodes = 0, voxels = 0;
   char node[kNodeBytes];
   do {
     if (nodes == max_nodes) return BadInput(path + ": more nodes than the header's size " + std::to_string(max_nodes));
@@ -95,16 +94,12 @@ Result<std::uint64_t> walk_nodes(std::istream& in, const std::string& path, std:
       pending.push_back(static_cast<unsigned>(std::popcount(children)));
       continue;
     }
-    // An occupied leaf above depth 16 (a pruned region) stands for 8^(16 - depth) voxels, and
-    // loading lists every occupied voxel: bound that before OctoMap or we allocate for it.
-    float log_odds = 0.0f;
-    std::memcpy(&log_odds, node, sizeof log_odds);
-    if (log_odds > 0.0f) {
-      occupied_voxels += std::uint64_t{1} << (3 * (kTreeDepth - pending.size()));
-      if (occupied_voxels > kMaxOccupiedVoxels)
-        return BadInput(path + ": byte " + std::to_string(at) + ": occupied leaves expand to more than " +
-                        std::to_string(kMaxOccupiedVoxels) + " voxels");
-    }
+    // A leaf above depth 16 (a pruned region) stands for 8^(16 - depth) voxels, and loading lists
+    // every voxel: bound that before OctoMap builds the tree or we allocate for it.
+    voxels += std::uint64_t{1} << (3 * (kTreeDepth - pending.size()));
+    if (voxels > max_voxels)
+      return BadInput(path + ": byte " + std::to_string(at) + ": leaves expand to more than " +
+                      std::to_string(max_voxels) + " voxels (GridConfig::max_loaded_voxels)");
     while (!pending.empty() && --pending.back() == 0) pending.pop_back();
   } while (!pending.empty());
   return nodes;
@@ -112,7 +107,7 @@ Result<std::uint64_t> walk_nodes(std::istream& in, const std::string& path, std:
 
 }  // namespace
 
-Result<OtFileLayout> check_textured_ot_file(const std::filesystem::path& file) {
+Result<OtFileLayout> check_textured_ot_file(const std::filesystem::path& file, std::uint64_t max_voxels) {
   const std::string path = file.string();
   std::ifstream in(file, std::ios::binary);
   if (!in) return BadInput(path + ": cannot open");
@@ -124,7 +119,7 @@ Result<OtFileLayout> check_textured_ot_file(const std::filesystem::path& file) {
   layout.resolution = header.res;
   layout.data_offset = static_cast<std::uint64_t>(in.tellg());
   if (header.size > 0) {
-    auto nodes = walk_nodes(in, path, layout.data_offset, header.size);
+    auto nodes = walk_nodes(in, path, layout.data_offset, header.size, max_voxels);
     if (!nodes.ok()) return nodes.error();
     layout.nodes = nodes.value();
     if (layout.nodes != header.size) {

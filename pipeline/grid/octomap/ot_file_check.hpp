@@ -18,7 +18,8 @@ struct OtFileLayout {
 
 /// kBadInput naming the file and the line or byte offset unless `file` is a well-formed
 /// TexturedOcTree file: OctoMap header, `id TexturedOcTree`, finite positive `res`, and a node
-/// stream of exactly `size` nodes, none below depth 16, ending at the end of the file.
-Result<OtFileLayout> check_textured_ot_file(const std::filesystem::path& file);
+/// stream of exactly `size` nodes, none below depth 16, ending at the end of the file, whose leaves
+/// stand for at most `max_voxels` voxels (a leaf at depth d stands for 8^(16-d)).
+Result<OtFileLayout> check_textured_ot_file(const std::filesystem::path& file, std::uint64_t max_voxels);
 
 }  // namespace texgrid::pipeline
