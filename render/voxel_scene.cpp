@@ -9,12 +9,14 @@
 namespace texgrid::render {
 namespace {
 
-constexpr std::uint32_t kSurfaceMaterial = 0;
+constexpr std::uint32_t kSurfaceMaterial = 0;      ///< drawn surface_depth_voxels deep
 constexpr std::uint32_t kBoundaryMaterial = 1;
+constexpr std::uint32_t kDeepSurfaceMaterial = 2;  ///< drawn double_layer_depth_voxels deep
 
 /// What a face between voxel v and its neighbour in one direction is: nothing, an occupied
-/// voxel's exposed face, or a free voxel's face towards unknown space.
-enum FaceLabel : std::uint8_t { kNone = 0, kSurface = 1, kBoundary = 2 };
+/// voxel's exposed face (with an occupied voxel behind it: kDeepSurface), or a free voxel's face
+/// towards unknown space.
+enum FaceLabel : std::uint8_t { kNone = 0, kSurface = 1, kBoundary = 2, kDeepSurface = 3 };
 
 struct Box {
   VoxelIndex3 origin{}, dims{};
@@ -121,6 +123,8 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
   if (input.occupied.empty()) return BadInput("voxel scene: the grid has no occupied voxel");
   // A caller built against an older VoxelSceneInput (a stale binary: the field did not exist) hands
   // in whatever lies past its struct; unchecked, that dilated for billions of steps (issue 8).
+  for (const double d : {input.surface_depth_voxels, input.double_layer_depth_voxels})
+    if (!(d >= 0.0 && d <= 1.0)) return BadInput(fmt::format("voxel scene: face depth {} voxels is outside [0, 1]", d));
   if (input.free_dilation_voxels < 0 || input.free_dilation_voxels > kMaxFreeDilation)
     return BadInput(fmt::format("voxel scene: free_dilation_voxels {} is outside [0, {}]", input.free_dilation_voxels,
                                 kMaxFreeDilation));
@@ -180,19 +184,26 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
             k[axis] = box.origin[axis] + s, k[ua] = box.origin[ua] + u, k[va] = box.origin[va] + v;
             VoxelIndex3 n = k;
             n[axis] += dir;
+            VoxelIndex3 behind = k;
+            behind[axis] -= dir;
             const auto self = VoxelState(states[at(k)]), other = VoxelState(states[at(n)]);
             std::uint8_t label = kNone;
-            if (self == VoxelState::kOccupied && other != VoxelState::kOccupied) label = kSurface;
+            if (self == VoxelState::kOccupied && other != VoxelState::kOccupied)
+              label = VoxelState(states[at(behind)]) == VoxelState::kOccupied ? kDeepSurface : kSurface;
             if (self == VoxelState::kFree && other == VoxelState::kUnknown) label = kBoundary;
-            if (label == kSurface) ++stats.exposed_faces;
+            if (label == kSurface || label == kDeepSurface) ++stats.exposed_faces;
             if (label == kBoundary) ++stats.boundary_faces;
             mask[std::size_t(v) * nu + u] = label;
             any = any || label != kNone;
           }
         }
         if (!any) continue;
-        const float plane = float(box.origin[axis] + s + (dir > 0 ? 1 : 0)) * res;
+        const float face = float(box.origin[axis] + s + (dir > 0 ? 1 : 0)) * res;
         merge_slice(mask, nu, nv, [&](std::uint8_t label, int u, int v, int w, int h) {
+          const double depth = label == kSurface       ? input.surface_depth_voxels
+                               : label == kDeepSurface ? input.double_layer_depth_voxels
+                                                       : 0.0;
+          const float plane = face - float(dir * depth) * res;
           const float u0 = float(box.origin[ua] + u) * res, u1 = float(box.origin[ua] + u + w) * res;
           const float v0 = float(box.origin[va] + v) * res, v1 = float(box.origin[va] + v + h) * res;
           std::array<Eigen::Vector3f, 4> p;
@@ -202,19 +213,22 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
           }
           if (dir < 0) std::swap(p[1], p[3]);  // counter-clockwise seen from outside
           const Eigen::Vector2f z = Eigen::Vector2f::Zero();
-          mesh.add_quad(p, {z, z, z, z}, label == kSurface ? kSurfaceMaterial : kBoundaryMaterial);
+          mesh.add_quad(p, {z, z, z, z},
+                        label == kSurface ? kSurfaceMaterial : label == kDeepSurface ? kDeepSurfaceMaterial : kBoundaryMaterial);
           ++stats.quads;
         });
       }
     }
   }
-  std::vector<Material> materials(2);
+  std::vector<Material> materials(3);
   materials[kSurfaceMaterial].name = "voxel surface";
   materials[kBoundaryMaterial].name = "free/unknown boundary";
+  materials[kDeepSurfaceMaterial].name = "voxel surface, occupied voxel behind";
   auto triangles = TriangleScene::build(std::move(mesh), std::move(materials));
   if (!triangles) return triangles.error();
   VoxelScene scene(std::move(*triangles));
   scene.resolution_ = input.resolution;
+  scene.depth_voxels_ = {input.surface_depth_voxels, input.double_layer_depth_voxels};
   scene.origin_ = box.origin, scene.dims_ = box.dims;
   scene.states_ = std::move(states);
   scene.occupied_index_ = std::move(occupied_index);
@@ -235,15 +249,17 @@ bool VoxelScene::enters_known_space(const Hit& hit, const Eigen::Vector3f& ray_d
 
 PixelSample VoxelScene::sample(const Hit& hit, const Eigen::Vector3f& ray_direction) const {
   PixelSample out;
-  if (!hit.valid() || hit.material != kSurfaceMaterial) return out;
-  // The hit lies on a face plane; half a voxel against the normal (which faces the ray's origin)
-  // is inside the voxel that was hit, and the face seen is the one whose outward normal is n.
+  if (!hit.valid() || (hit.material != kSurfaceMaterial && hit.material != kDeepSurfaceMaterial)) return out;
+  // The hit lies on a face's plane, drawn `depth` voxels into the voxel: (0.5 - depth) voxels
+  // against the normal (which faces the ray's origin) is the voxel's centre, and the face seen is
+  // the one whose outward normal is n.
+  const double depth = depth_voxels_[hit.material == kSurfaceMaterial ? 0 : 1];
   int axis = 0;
   for (int a = 1; a < 3; ++a)
     if (std::abs(hit.normal[a]) > std::abs(hit.normal[axis])) axis = a;
   const bool positive = hit.normal[axis] > 0.0f;
   Eigen::Vector3d p = hit.position.cast<double>();
-  p[axis] -= (positive ? 0.5 : -0.5) * resolution_;
+  p[axis] -= (positive ? 1.0 : -1.0) * (0.5 - depth) * resolution_;
   const VoxelIndex3 key{std::int32_t(std::floor(p.x() / resolution_)), std::int32_t(std::floor(p.y() / resolution_)),
                         std::int32_t(std::floor(p.z() / resolution_))};
   out.cls = PixelClass::kMissingTexture;

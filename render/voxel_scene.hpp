@@ -48,6 +48,14 @@ struct VoxelSceneInput {
   /// unknown-space test: scans mark free space along sparse rays, and the gaps between far rays
   /// would otherwise turn most of a view into missing occupancy. 0: the grid as it is.
   int free_dilation_voxels = 2;  ///< in [0, kMaxFreeDilation]
+  /// Where an exposed face is drawn, as a depth into its voxel [voxels], in [0, 1] (issue 8). A
+  /// voxel only says that a surface lies somewhere inside it: drawn on the voxel's outer face,
+  /// every surface comes out towards the viewer, by half a voxel on average. Where the voxel
+  /// behind the face is occupied too (a surface near a voxel boundary, its range noise spread over
+  /// two layers: the lab's floor at z = 0 renders at +5 cm from a 19 cm camera), the surface lies
+  /// about on the boundary between the two: drawn one voxel deep. 0 / 0: the voxels' own faces.
+  double surface_depth_voxels = 0.5;
+  double double_layer_depth_voxels = 1.0;
 };
 inline constexpr int kMaxFreeDilation = 16;
 
@@ -96,6 +104,7 @@ class VoxelScene {
 
   TriangleScene scene_;
   double resolution_ = 0.05;
+  std::array<double, 2> depth_voxels_{};    ///< surface_depth_voxels, double_layer_depth_voxels
   VoxelIndex3 origin_{}, dims_{};           ///< dense state box (key of its first voxel, size)
   std::vector<std::uint8_t> states_;        ///< VoxelState per box voxel, x fastest
   std::vector<std::int32_t> occupied_index_;///< per box voxel: index into voxels_, -1 when none

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <memory>
 #include <string>
 
 #include "pipeline/grid/octomap/octomap_grid.hpp"
@@ -30,6 +31,15 @@ class GridFileGuard : public ::testing::Test {
     std::ofstream(dir_ / name, std::ios::binary) << bytes;
     return dir_ / name;
   }
+  /// A grid of one short line of points, saved into the test folder.
+  std::unique_ptr<TexturedGrid> saved_line_grid(Backend backend) const {
+    auto grid = make_textured_grid(backend, GridConfig{});
+    formats::ColorCloud cloud;
+    for (int i = 0; i < 50; ++i) cloud.points.emplace_back(1.0f + 0.01f * i, 0.5f, 0.2f);
+    grid->insert_scan(cloud, formats::Pose3::Identity());
+    EXPECT_TRUE(grid->save(dir_).ok());
+    return grid;
+  }
   /// An OctoMap header, then `nodes` nodes whose child bits are `children(i)`.
   static std::string ot_file(std::size_t size, std::size_t nodes, unsigned char (*children)(std::size_t)) {
     std::string s = "# Octomap OcTree file\n# comment\nid TexturedOcTree\nsize " + std::to_string(size) + "\nres 0.1\ndata\n";
@@ -50,11 +60,7 @@ class GridFileGuard : public ::testing::Test {
 };
 
 TEST_F(GridFileGuard, SavedOctomapFileLoadsAndPassesTheCheck) {
-  auto grid = make_textured_grid(Backend::kOctomap, GridConfig{});
-  formats::ColorCloud cloud;
-  for (int i = 0; i < 50; ++i) cloud.points.emplace_back(1.0f + 0.01f * i, 0.5f, 0.2f);
-  grid->insert_scan(cloud, formats::Pose3::Identity());
-  ASSERT_TRUE(grid->save(dir_).ok());
+  const auto grid = saved_line_grid(Backend::kOctomap);
   const auto file = dir_ / kOctomapTexturedFile;
   const auto layout = check_textured_ot_file(file, GridConfig{}.max_loaded_voxels);
   ASSERT_TRUE(layout.ok()) << layout.error().message;
@@ -100,11 +106,7 @@ TEST_F(GridFileGuard, DamagedOctomapFilesAreRefused) {
 TEST_F(GridFileGuard, OctomapFileOverTheVoxelBoundIsRefused) {
   // Found by fuzzing: pruned leaves that together stand for more voxels than loading may list
   // (free ones too: loading lists free space).
-  auto grid = make_textured_grid(Backend::kOctomap, GridConfig{});
-  formats::ColorCloud cloud;
-  for (int i = 0; i < 50; ++i) cloud.points.emplace_back(1.0f + 0.01f * i, 0.5f, 0.2f);
-  grid->insert_scan(cloud, formats::Pose3::Identity());
-  ASSERT_TRUE(grid->save(dir_).ok());
+  const auto grid = saved_line_grid(Backend::kOctomap);
   const auto file = dir_ / kOctomapTexturedFile;
   const std::size_t voxels = grid->freeze().occupied().size() + grid->freeze().free().size();
   GridConfig tight;
@@ -117,11 +119,7 @@ TEST_F(GridFileGuard, OctomapFileOverTheVoxelBoundIsRefused) {
 }
 
 TEST_F(GridFileGuard, DamagedOpenVdbFilesAreRefused) {
-  auto grid = make_textured_grid(Backend::kOpenVdb, GridConfig{});
-  formats::ColorCloud cloud;
-  for (int i = 0; i < 50; ++i) cloud.points.emplace_back(1.0f + 0.01f * i, 0.5f, 0.2f);
-  grid->insert_scan(cloud, formats::Pose3::Identity());
-  ASSERT_TRUE(grid->save(dir_).ok());
+  const auto grid = saved_line_grid(Backend::kOpenVdb);
   std::ifstream in(dir_ / grid->file_names().front(), std::ios::binary);
   const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_GT(good.size(), 200u);

@@ -6,8 +6,10 @@
 
 namespace texgrid::pipeline::detail {
 
-NeighborGrid::NeighborGrid(const std::vector<Eigen::Vector3f>& points, double max_radius_m)
+NeighborGrid::NeighborGrid(const std::vector<Eigen::Vector3f>& points, double max_radius_m,
+                           const std::vector<Eigen::Vector3f>& normals)
     : cell_m_(2.0 * max_radius_m) {
+  const bool with_normals = normals.size() == points.size() && !points.empty();
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
   keyed.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i)
@@ -20,6 +22,7 @@ NeighborGrid::NeighborGrid(const std::vector<Eigen::Vector3f>& points, double ma
     if (k == 0 || keyed[k].first != keyed[k - 1].first) cells_[keyed[k].first] = {static_cast<std::uint32_t>(k), 0};
     cells_[keyed[k].first].second = static_cast<std::uint32_t>(k + 1);
     points_.push_back(points[keyed[k].second]);
+    if (with_normals) normals_.push_back(normals[keyed[k].second]);
     index_.push_back(keyed[k].second);
   }
 }
@@ -51,12 +54,19 @@ void NeighborGrid::visit_near(const Eigen::Vector3f& q, Visit&& visit) const {
       }
 }
 
-std::optional<NeighborGrid::Hit> NeighborGrid::nearest_within(const Eigen::Vector3f& q, double radius_m) const {
+std::optional<NeighborGrid::Hit> NeighborGrid::nearest_within(const Eigen::Vector3f& q, double radius_m,
+                                                              const Eigen::Vector3f* facing) const {
   if (!q.allFinite()) return std::nullopt;
   Hit best{0, std::numeric_limits<float>::max()};
-  visit_near(q, [&](std::uint32_t i, float d2) {
-    if (d2 < best.squared_distance_m2) best = {i, d2};
-  });
+  if (facing && !normals_.empty()) {
+    visit_near(q, [&](std::uint32_t i, float d2) {
+      if (d2 < best.squared_distance_m2 && normals_[i].dot(*facing) >= 0.0F) best = {i, d2};
+    });
+  } else {
+    visit_near(q, [&](std::uint32_t i, float d2) {
+      if (d2 < best.squared_distance_m2) best = {i, d2};
+    });
+  }
   if (best.squared_distance_m2 > static_cast<float>(radius_m * radius_m)) return std::nullopt;
   best.index = index_[best.index];
   return best;

@@ -14,18 +14,23 @@ namespace texgrid::pipeline::detail {
 
 /// Points bucketed in cubic cells (a voxel hash, KISS-ICP style) for searches up to max_radius_m:
 /// the cells are 2 x max_radius_m wide, so a query looks at the 2 x 2 x 2 cells nearest to it. The
-/// grid keeps its own copy of the points, ordered by cell, and reports indices into the points it
-/// was given.
+/// grid keeps its own copy of the points (and of their normals, when given), ordered by cell, and
+/// reports indices into the points it was given.
 class NeighborGrid {
  public:
-  NeighborGrid(const std::vector<Eigen::Vector3f>& points, double max_radius_m);
+  /// `normals`: empty, or one per point (then nearest_within can skip points facing away).
+  NeighborGrid(const std::vector<Eigen::Vector3f>& points, double max_radius_m,
+               const std::vector<Eigen::Vector3f>& normals = {});
 
   struct Hit {
     std::size_t index = 0;
     float squared_distance_m2 = 0.0F;
   };
-  /// The nearest point within radius_m (must be <= max_radius_m), if any.
-  std::optional<Hit> nearest_within(const Eigen::Vector3f& query, double radius_m) const;
+  /// The nearest point within radius_m (must be <= max_radius_m), if any. With `facing` (and
+  /// normals given), only points whose normal is not opposite to it (dot >= 0) count: the two faces
+  /// of a thin wall, each seen from its own side, are then never matched to each other.
+  std::optional<Hit> nearest_within(const Eigen::Vector3f& query, double radius_m,
+                                    const Eigen::Vector3f* facing = nullptr) const;
   /// The (up to) k nearest points within radius_m (<= max_radius_m), nearest first, into `out`.
   void k_nearest_within(const Eigen::Vector3f& query, std::size_t k, double radius_m, std::vector<Hit>& out) const;
   double max_radius_m() const { return 0.5 * cell_m_; }
@@ -38,6 +43,7 @@ class NeighborGrid {
 
   double cell_m_;  ///< [m] 2 x max_radius_m
   std::vector<Eigen::Vector3f> points_;  ///< ordered by cell
+  std::vector<Eigen::Vector3f> normals_; ///< ordered by cell, or empty
   std::vector<std::uint32_t> index_;     ///< index_[i]: where points_[i] was in the input
   std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cells_;  ///< [begin, end) in points_
 };

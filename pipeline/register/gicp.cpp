@@ -7,6 +7,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 #include "formats/cloud_ops.hpp"
 
@@ -75,7 +77,9 @@ Normal block_system(const LevelCloud& target, const LevelCloud& source, const fo
   for (std::size_t i = begin; i < end; ++i) {
     const Eigen::Vector3d p = source.points[i].cast<double>();
     const Eigen::Vector3d Tp = T * p;
-    const auto hit = target.grid->nearest_within(Tp.cast<float>(), params.max_correspondence_m);
+    const Eigen::Vector3f facing = (R * source.normals[i].cast<double>()).cast<float>();
+    const auto hit = target.grid->nearest_within(Tp.cast<float>(), params.max_correspondence_m,
+                                                 params.match_facing ? &facing : nullptr);
     if (!hit) continue;
     const std::size_t j = hit->index;
     const Eigen::Vector3d e = target.points[j].cast<double>() - Tp;
@@ -120,35 +124,86 @@ LevelCloud make_level(const formats::ColorCloud& cloud, double voxel_m, double s
   LevelCloud level;
   level.voxel_m = voxel_m;
   level.points = voxel_m > 0.0 ? formats::voxel_downsample(cloud, voxel_m).points : cloud.points;
-  level.grid = std::make_shared<NeighborGrid>(level.points, search_m);
   level.covariances.assign(level.size(), Eigen::Matrix3f::Identity());
-  level.normals.assign(level.size(), Eigen::Vector3f::UnitZ());
-  if (neighbors < 3) return level;
-  // The k nearest of a cloud thinned to voxel_m lie within about 2 voxels: a finer grid finds them
-  // faster than the correspondence grid.
-  const double covariance_m = voxel_m > 0.0 ? std::min(search_m, kCovarianceRadiusVoxels * voxel_m) : search_m;
-  const NeighborGrid local(level.points, covariance_m);
-  tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t i) {
-    thread_local std::vector<NeighborGrid::Hit> near;
-    local.k_nearest_within(level.points[i], static_cast<std::size_t>(neighbors), covariance_m, near);
-    if (near.size() < 3) return;  // isolated point: isotropic covariance, no normal
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& h : near) mean += level.points[h.index].cast<double>();
-    mean /= static_cast<double>(near.size());
-    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-    for (const auto& h : near) {
-      const Eigen::Vector3d d = level.points[h.index].cast<double>() - mean;
-      C.noalias() += d * d.transpose();
-    }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);  // eigenvalues ascending
-    const Eigen::Matrix3d U = eig.eigenvectors();
-    const Eigen::Vector3d values(kPlaneEps, 1.0, 1.0);
-    level.covariances[i] = (U * values.asDiagonal() * U.transpose()).cast<float>();
-    Eigen::Vector3d normal = U.col(0);
-    if (normal.dot(-level.points[i].cast<double>()) < 0.0) normal = -normal;  // towards the origin (sensor)
-    level.normals[i] = normal.cast<float>();
-  });
+  level.normals.assign(level.size(), Eigen::Vector3f::Zero());  // isolated points: no normal, match any side
+  if (neighbors >= 3) {
+    // The k nearest of a cloud thinned to voxel_m lie within about 2 voxels: a finer grid finds
+    // them faster than the correspondence grid.
+    const double covariance_m = voxel_m > 0.0 ? std::min(search_m, kCovarianceRadiusVoxels * voxel_m) : search_m;
+    const NeighborGrid local(level.points, covariance_m);
+    tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t i) {
+      thread_local std::vector<NeighborGrid::Hit> near;
+      local.k_nearest_within(level.points[i], static_cast<std::size_t>(neighbors), covariance_m, near);
+      if (near.size() < 3) return;  // isolated point: isotropic covariance, no normal
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& h : near) mean += level.points[h.index].cast<double>();
+      mean /= static_cast<double>(near.size());
+      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+      for (const auto& h : near) {
+        const Eigen::Vector3d d = level.points[h.index].cast<double>() - mean;
+        C.noalias() += d * d.transpose();
+      }
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);  // eigenvalues ascending
+      const Eigen::Matrix3d U = eig.eigenvectors();
+      const Eigen::Vector3d values(kPlaneEps, 1.0, 1.0);
+      level.covariances[i] = (U * values.asDiagonal() * U.transpose()).cast<float>();
+      Eigen::Vector3d normal = U.col(0);
+      if (normal.dot(-level.points[i].cast<double>()) < 0.0) normal = -normal;  // towards the origin (sensor)
+      level.normals[i] = normal.cast<float>();
+    });
+  }
+  level.grid = std::make_shared<NeighborGrid>(level.points, search_m, level.normals);
   return level;
+}
+
+namespace {
+
+/// Which way a normal faces, coarsely (the dominant axis and its sign; 6 for no normal): the merge
+/// keeps both faces of a thin wall that fall into one voxel.
+std::uint64_t facing_bucket(const Eigen::Vector3f& n) {
+  if (n.squaredNorm() == 0.0F) return 6;
+  Eigen::Index axis = 0;
+  n.cwiseAbs().maxCoeff(&axis);
+  return static_cast<std::uint64_t>(2 * axis + (n[axis] < 0.0F ? 1 : 0));
+}
+
+std::uint64_t voxel_key(const Eigen::Vector3f& p, double voxel_m, std::uint64_t bucket) {
+  constexpr std::int64_t kOffset = 1 << 19;  // +-5e5 voxels per axis
+  const auto u = [&](float v) {
+    return static_cast<std::uint64_t>((static_cast<std::int64_t>(std::floor(v / voxel_m)) + kOffset) & 0xFFFFF);
+  };
+  return (u(p.x()) << 43) | (u(p.y()) << 23) | (u(p.z()) << 3) | bucket;
+}
+
+}  // namespace
+
+LevelCloud merge_levels(const std::vector<std::pair<const LevelCloud*, formats::Pose3>>& parts, double search_m) {
+  LevelCloud out;
+  if (parts.empty()) return out;
+  out.voxel_m = parts.front().first->voxel_m;
+  std::size_t total = 0;
+  for (const auto& part : parts) total += part.first->size();
+  std::unordered_map<std::uint64_t, std::uint32_t> kept;
+  kept.reserve(total);
+  out.points.reserve(total);
+  out.covariances.reserve(total);
+  out.normals.reserve(total);
+  for (const auto& [level, T] : parts) {
+    const Eigen::Isometry3f Tf = T.cast<float>();
+    const Eigen::Matrix3f R = Tf.linear();
+    for (std::size_t i = 0; i < level->size(); ++i) {
+      const Eigen::Vector3f p = Tf * level->points[i];
+      const Eigen::Vector3f n = R * level->normals[i];
+      if (out.voxel_m > 0.0 &&
+          !kept.emplace(voxel_key(p, out.voxel_m, facing_bucket(n)), static_cast<std::uint32_t>(out.points.size())).second)
+        continue;  // this voxel and facing already has a point: the first part's is kept
+      out.points.push_back(p);
+      out.normals.push_back(n);
+      out.covariances.push_back(R * level->covariances[i] * R.transpose());
+    }
+  }
+  out.grid = std::make_shared<NeighborGrid>(out.points, search_m, out.normals);
+  return out;
 }
 
 GaussNewtonResult align_gauss_newton(const LevelCloud& target, const LevelCloud& source,

@@ -22,7 +22,7 @@ struct LevelCloud {
   double voxel_m = 0.0;                      ///< [m] voxel edge it was thinned to
   std::vector<Eigen::Vector3f> points;       ///< the cloud's own frame
   std::vector<Eigen::Matrix3f> covariances;  ///< plane-regularised, per point
-  std::vector<Eigen::Vector3f> normals;      ///< unit, smallest-eigenvalue direction, per point
+  std::vector<Eigen::Vector3f> normals;      ///< unit, smallest-eigenvalue direction facing the sensor; 0 = none
   std::shared_ptr<const NeighborGrid> grid;  ///< over `points`, cell edge = the largest search radius
   std::size_t size() const { return points.size(); }
 };
@@ -31,11 +31,17 @@ struct LevelCloud {
 /// within search_m, and a grid for searches up to search_m (the correspondence distance).
 LevelCloud make_level(const formats::ColorCloud& cloud, double voxel_m, double search_m, int neighbors = 10);
 
+/// One level of several clouds in one frame (the growing map): each part's points, covariances and
+/// normals moved by its pose, nothing estimated again (so every normal still faces the sensor that
+/// saw it); one point kept per voxel and facing, the first part's. The parts share one voxel edge.
+LevelCloud merge_levels(const std::vector<std::pair<const LevelCloud*, formats::Pose3>>& parts, double search_m);
+
 enum class ErrorModel { kPlaneToPlane, kPointToPlane };
 
 struct GaussNewtonParams {
   ErrorModel model = ErrorModel::kPlaneToPlane;
   double max_correspondence_m = 0.3;  ///< [m] at most the target grid's search_m
+  bool match_facing = true;           ///< a source point only matches target points facing its way
   int max_iterations = 40;
   double translation_eps_m = 1e-5;    ///< [m] converged when a step moves less than this ...
   double rotation_eps_rad = 1e-5;     ///< [rad] ... and turns less than this

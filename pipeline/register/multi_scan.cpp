@@ -8,6 +8,7 @@
 
 #include "formats/cloud_ops.hpp"
 #include "pipeline/register/cloud_metrics.hpp"
+#include "pipeline/register/gicp.hpp"
 #include "pipeline/register/pose_graph.hpp"
 #include "pipeline/register/registration.hpp"
 
@@ -16,6 +17,10 @@ namespace {
 
 using formats::ColorCloud;
 using formats::Pose3;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 constexpr double kOverlapVoxelM = 0.2;  ///< [m] clouds are thinned to this for overlap estimates
 
@@ -38,6 +43,23 @@ ColorCloud merged_map(const Stage& s, const std::vector<std::size_t>& members, s
   return formats::voxel_downsample(map, s.config.map_voxel_m);
 }
 
+/// The growing map, prepared: every level merged from the members' own levels (their covariances
+/// and sensor-facing normals moved into the world, nothing estimated again), the merged cloud for
+/// the figures.
+PreparedCloud prepared_map(const Stage& s, const std::vector<std::size_t>& members) {
+  PreparedCloud map;
+  map.cloud = merged_map(s, members);
+  const auto& levels = s.config.pair.levels_m;
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    std::vector<std::pair<const detail::LevelCloud*, Pose3>> parts;
+    for (const auto k : members) parts.emplace_back(s.clouds[k].levels[l].get(), s.report.scans[k].T_world_scanner);
+    map.levels.push_back(std::make_shared<const detail::LevelCloud>(
+        detail::merge_levels(parts, s.config.pair.correspondence_factor * levels[l])));
+  }
+  map.figures = figures_grid(map.cloud, s.config.pair);
+  return map;
+}
+
 /// Symmetric overlap of i and j at the current poses: the larger of the two directed fractions.
 double pair_overlap(const Stage& s, std::size_t i, std::size_t j) {
   const Pose3 T_i_j = s.report.scans[i].T_world_scanner.inverse() * s.report.scans[j].T_world_scanner;
@@ -57,15 +79,13 @@ Status fail_scan(Stage& s, std::size_t k, const std::string& why) {
 
 /// Step 3 for one scan, from two guesses: the parent's correction carried over to it (right when the
 /// initial errors are shared, e.g. drift) and its own initial pose (right when they are independent,
-/// e.g. hand placement; carrying a parent's error over doubles it). The better fit wins.
+/// e.g. hand placement; carrying a parent's error over doubles it). The better coarse fit goes on.
 RegistrationResult align_to_map(const Stage& s, const PreparedCloud& map, std::size_t k, const Pose3& carried) {
   const Pose3& own = s.inputs[k].T_world_scanner;
-  RegistrationResult best = align_prepared(map, s.clouds[k], carried, s.config.pair);
   const Pose3 d = carried.inverse() * own;
-  if (d.translation().norm() < 0.02 && Eigen::AngleAxisd(d.linear()).angle() < 0.01) return best;
-  RegistrationResult other = align_prepared(map, s.clouds[k], own, s.config.pair);
-  if (other.ok() && (!best.ok() || other.fitness > best.fitness)) best = std::move(other);
-  return best;
+  if (d.translation().norm() < 0.02 && Eigen::AngleAxisd(d.linear()).angle() < 0.01)
+    return align_prepared(map, s.clouds[k], carried, s.config.pair);
+  return align_prepared_best(map, s.clouds[k], {carried, own}, s.config.pair);
 }
 
 /// Steps 2-3: maximum spanning tree on overlap (Prim), each new scan aligned to the growing map.
@@ -100,8 +120,13 @@ Status grow_map(Stage& s, const std::vector<Pose3>& initial, const formats::Prog
       continue;
     }
     auto& out = s.report.scans[next];
-    out.to_map = align_to_map(s, prepare_cloud(merged_map(s, order), s.config.pair), next,
+    const auto map_start = std::chrono::steady_clock::now();
+    const PreparedCloud map = prepared_map(s, order);
+    const double map_s = seconds_since(map_start);
+    out.to_map = align_to_map(s, map, next,
                               s.report.scans[parent].T_world_scanner * initial[parent].inverse() * initial[next]);
+    spdlog::debug("scan {}: map of {} points made in {:.2f} s, aligned in {:.2f} s", out.id, map.cloud.size(), map_s,
+                  seconds_since(map_start) - map_s);
     spdlog::info("scan {} -> map ({} scans): fitness {:.3f}, rmse {:.4f} m, {} iterations{}", out.id, order.size(),
                  out.to_map.fitness, out.to_map.rmse_m, out.to_map.iterations,
                  out.to_map.ok() ? "" : ", FAILED: " + out.to_map.failure);
@@ -131,7 +156,10 @@ void refine_globally(Stage& s) {
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
     const auto [i, j] = candidates[k];
     const Pose3 guess = s.report.scans[i].T_world_scanner.inverse() * s.report.scans[j].T_world_scanner;
+    const auto pair_start = std::chrono::steady_clock::now();
     pairs[k] = {j, i, align_prepared(s.clouds[i], s.clouds[j], guess, fine), false};
+    spdlog::debug("pair {} -> {}: {} iterations, fitness {:.3f}, {:.2f} s", s.inputs[j].id, s.inputs[i].id,
+                  pairs[k].result.iterations, pairs[k].result.fitness, seconds_since(pair_start));
   });
   std::vector<PoseGraphEdge> edges;
   for (auto& p : pairs) {
@@ -173,15 +201,19 @@ Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, c
                                           const formats::ProgressFn& progress) {
   if (scans.empty()) return StageFailed("no scans to register");
   const auto start = std::chrono::steady_clock::now();
-  const auto seconds = [&start] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const auto seconds = [&start] { return seconds_since(start); };
   Stage s{scans, config, std::vector<PreparedCloud>(scans.size()), std::vector<ColorCloud>(scans.size()), {}};
   s.report.method = config.pair.method;
   PreprocessConfig preprocess = config.preprocess;
   preprocess.normal_neighbors = 0;  // every level gets its own normals and covariances (prepare_cloud)
   std::vector<Result<ColorCloud>> pre(scans.size(), Result<ColorCloud>(ColorCloud{}));
   tbb::parallel_for(std::size_t{0}, scans.size(), [&](std::size_t k) {
+    const auto scan_start = std::chrono::steady_clock::now();
     pre[k] = preprocess_scan(scans[k].cloud, preprocess, scans[k].id);
+    const double pre_s = seconds_since(scan_start);
     if (pre[k] && config.refine) s.clouds[k] = prepare_cloud(*pre[k], config.pair);
+    spdlog::debug("scan {}: {} points, {} after preprocessing ({:.2f} s), levels prepared in {:.2f} s", scans[k].id,
+                  scans[k].cloud.size(), pre[k] ? pre[k]->size() : 0, pre_s, seconds_since(scan_start) - pre_s);
   });
   std::vector<Pose3> initial;
   for (std::size_t k = 0; k < scans.size(); ++k) {

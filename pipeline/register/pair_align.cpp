@@ -53,12 +53,27 @@ std::string judge(const RegistrationResult& r, const formats::Pose3& guess, cons
 
 }  // namespace
 
+namespace {
+
+double finest_level(const PairConfig& config) {
+  return config.levels_m.empty() ? 0.05 : *std::min_element(config.levels_m.begin(), config.levels_m.end());
+}
+
+double inlier_distance(const PairConfig& config) { return config.inlier_factor * finest_level(config); }
+
+}  // namespace
+
+std::shared_ptr<const detail::NeighborGrid> figures_grid(const formats::ColorCloud& cloud, const PairConfig& config) {
+  return std::make_shared<const detail::NeighborGrid>(cloud.points, 2.0 * inlier_distance(config));
+}
+
 PreparedCloud prepare_cloud(formats::ColorCloud cloud, const PairConfig& config) {
   PreparedCloud out;
   out.cloud = std::move(cloud);
   for (const double level : config.levels_m)
     out.levels.push_back(std::make_shared<const detail::LevelCloud>(
         detail::make_level(out.cloud, level, config.correspondence_factor * level)));
+  out.figures = figures_grid(out.cloud, config);
   return out;
 }
 
@@ -124,10 +139,11 @@ RegistrationResult align_prepared(const PreparedCloud& target, const PreparedClo
   }
   result.T_target_source = T;
   result.converged = last_converged;
-  const double finest = config.levels_m.empty() ? 0.05 : *std::min_element(config.levels_m.begin(), config.levels_m.end());
-  const double inlier_m = config.inlier_factor * finest;
-  const detail::NeighborGrid grid(target.cloud.points, 2.0 * inlier_m);
-  const auto m = detail::measure_pair(grid, source.cloud, T, inlier_m, 2.0 * inlier_m);
+  const double inlier_m = inlier_distance(config);
+  const auto grid = target.figures && target.figures->max_radius_m() >= 2.0 * inlier_m - 1e-9
+                        ? target.figures
+                        : figures_grid(target.cloud, config);
+  const auto m = detail::measure_pair(*grid, source.cloud, T, inlier_m, 2.0 * inlier_m);
   result.fitness = m.fitness;
   result.rmse_m = m.rmse_m;
   result.overlap = m.overlap;
@@ -136,6 +152,42 @@ RegistrationResult align_prepared(const PreparedCloud& target, const PreparedClo
   // planar scene does not fix an in-plane shift; the point-to-point figure would claim it does.
   result.information = information ? *information : m.information;
   result.failure = judge(result, guess, config);
+  if (result.failure.empty() && !result.converged) result.failure = "did not converge";
+  return result;
+}
+
+RegistrationResult align_prepared_best(const PreparedCloud& target, const PreparedCloud& source,
+                                       const std::vector<formats::Pose3>& guesses, const PairConfig& config) {
+  if (guesses.empty()) return align_prepared(target, source, formats::Pose3::Identity(), config);
+  const auto t = level_of(target, config.levels_m.front(), config), s = level_of(source, config.levels_m.front(), config);
+  const auto fine = level_of(target, finest_level(config), config);
+  if (guesses.size() < 2 || config.levels_m.size() < 2 || config.method == RegistrationMethod::kNdt ||
+      t->size() < kMinLevelPoints || s->size() < kMinLevelPoints) {  // each guess all the way: the best fit wins
+    RegistrationResult best = align_prepared(target, source, guesses.front(), config);
+    for (std::size_t g = 1; g < guesses.size(); ++g) {
+      RegistrationResult other = align_prepared(target, source, guesses[g], config);
+      if (other.ok() && (!best.ok() || other.fitness > best.fitness)) best = std::move(other);
+    }
+    return best;
+  }
+  const double inlier_m = std::min(inlier_distance(config), fine->grid->max_radius_m());
+  std::size_t best = 0;
+  double best_score = -1.0;
+  std::vector<LevelOutcome> coarse;
+  for (std::size_t g = 0; g < guesses.size(); ++g) {
+    coarse.push_back(align_one_level(*t, *s, guesses[g], config));
+    const formats::Pose3& T = coarse.back().T_target_source;
+    if (!T.matrix().allFinite()) continue;
+    std::size_t near = 0;
+    for (const auto& p : s->points)
+      if (fine->grid->nearest_within((T * p.cast<double>()).cast<float>(), inlier_m)) ++near;
+    if (static_cast<double>(near) > best_score) best_score = static_cast<double>(near), best = g;
+  }
+  PairConfig rest = config;
+  rest.levels_m.erase(rest.levels_m.begin());
+  RegistrationResult result = align_prepared(target, source, coarse[best].T_target_source, rest);
+  for (const auto& c : coarse) result.iterations += c.iterations;
+  result.failure = judge(result, guesses[best], config);
   if (result.failure.empty() && !result.converged) result.failure = "did not converge";
   return result;
 }

@@ -28,6 +28,7 @@ namespace texgrid::pipeline {
 
 namespace detail {
 struct LevelCloud;
+class NeighborGrid;
 }
 
 enum class RegistrationMethod { kGicp, kNdt, kIcp };
@@ -126,14 +127,24 @@ RegistrationResult align_pair(const formats::ColorCloud& target, const formats::
 struct PreparedCloud {
   formats::ColorCloud cloud;  ///< as given (preprocessed): the final figures are measured on it
   std::vector<std::shared_ptr<const detail::LevelCloud>> levels;  ///< coarse to fine, as config.levels_m
+  std::shared_ptr<const detail::NeighborGrid> figures;  ///< over `cloud`, for the figures (null: made when needed)
 };
 
 PreparedCloud prepare_cloud(formats::ColorCloud cloud, const PairConfig& config);
+
+/// The grid over `cloud` that align_prepared measures fitness and overlap on.
+std::shared_ptr<const detail::NeighborGrid> figures_grid(const formats::ColorCloud& cloud, const PairConfig& config);
 
 /// align_pair on prepared clouds. Levels of `config` the clouds were not prepared for are prepared
 /// on the fly.
 RegistrationResult align_prepared(const PreparedCloud& target, const PreparedCloud& source,
                                   const formats::Pose3& T_target_source_guess, const PairConfig& config);
+
+/// align_prepared from the best of several guesses: each is aligned at the coarsest level only and
+/// scored there (its points within the inlier distance of the target's finest level); the best goes
+/// on through the finer levels. The cost of a second guess is one coarse level, not a whole run.
+RegistrationResult align_prepared_best(const PreparedCloud& target, const PreparedCloud& source,
+                                       const std::vector<formats::Pose3>& guesses, const PairConfig& config);
 
 /// Fraction of `source` points (moved by T_target_source) with a `target` point within radius_m.
 double estimate_overlap(const formats::ColorCloud& target, const formats::ColorCloud& source,
