@@ -44,7 +44,9 @@ Result<CameraConfig> read_camera_config(const std::filesystem::path& path) {
   if (!root->IsMap()) return BadInput(fmt::format("{}: expected a mapping of camera fields", where));
   static const std::set<std::string> kKnown = {"width", "height", "hfov_deg", "height_m", "pitch_deg", "x_m", "y_m"};
   for (const auto& kv : *root) {
-    const auto key = kv.first.as<std::string>();
+    const auto text = yaml::key_text(kv.first, where);
+    if (!text) return text.error();
+    const std::string& key = *text;
     if (!kKnown.count(key))
       return BadInput(fmt::format("{} ({}): unknown field '{}' (expected width, height, hfov_deg, height_m, pitch_deg, x_m, y_m)",
                                   where, yaml::line_of(kv.first), key));

@@ -17,13 +17,17 @@ Result<TargetSet> read_targets(const std::filesystem::path& path) {
                                 yaml::line_of(*root)));
   TargetSet set;
   for (const auto& scan : scans) {
-    const auto id = scan.first.as<std::string>();
+    const auto id_text = yaml::key_text(scan.first, file);
+    if (!id_text) return id_text.error();
+    const std::string& id = *id_text;
     if (!scan.second.IsMap())
       return BadInput(fmt::format("{}: scan '{}' ({}): expected a mapping of target name -> [x, y, z]", file, id,
                                   yaml::line_of(scan.second)));
     auto& targets = set.scans[id];
     for (const auto& target : scan.second) {
-      const auto name = target.first.as<std::string>();
+      const auto name_text = yaml::key_text(target.first, fmt::format("{}: scan '{}'", file, id));
+      if (!name_text) return name_text.error();
+      const std::string& name = *name_text;
       YAML::Node holder;
       holder["xyz"] = target.second;
       double xyz[3];

@@ -20,6 +20,13 @@ inline std::string line_of(const YAML::Node& node) {
   return mark.line >= 0 ? fmt::format("line {}", mark.line + 1) : std::string("?");
 }
 
+/// A mapping key as text; a key that is itself a sequence or a mapping (`? [a]: 1`) is a
+/// kBadInput naming `where` and its line.
+inline Result<std::string> key_text(const YAML::Node& key, const std::string& where) {
+  if (!key.IsScalar()) return BadInput(fmt::format("{} ({}): expected a plain key, got a sequence or mapping", where, line_of(key)));
+  return key.Scalar();
+}
+
 /// Loads a YAML file; a missing file or a syntax error is a kBadInput naming the file (and line/column).
 inline Result<YAML::Node> load_file(const std::filesystem::path& path) {
   std::error_code ec;

@@ -70,7 +70,9 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"width: 320\nheight: 240\nhfov_deg: 48\nheight_m: -1\n", "height_m"},
                       BadCase{"width: 320\nheight: 240\nhfov: 48\nheight_m: 0.19\n", "unknown field 'hfov'"},
                       BadCase{"width: [320\n", "line 2"},
-                      BadCase{"- 1\n- 2\n", "expected a mapping"}));
+                      BadCase{"- 1\n- 2\n", "expected a mapping"},
+                      // Found by fuzzing: a key that is a mapping threw out of yaml-cpp.
+                      BadCase{"? heigh[a: ", "expected a plain key"}));
 
 TEST(CameraConfig, MissingFileNamesIt) {
   auto read = read_camera_config("/nonexistent/camera.yaml");

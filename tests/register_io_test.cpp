@@ -94,6 +94,10 @@ TEST(Targets, FileReadAndErrorsNamed) {
   auto bad = formats::read_targets(dir / "bad.yaml");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("T1"), std::string::npos) << bad.error().message;
+  write_text(dir / "key.yaml", "scans:\n  a: {? [T1]: [1, 2, 3]}\n");
+  auto key = formats::read_targets(dir / "key.yaml");
+  ASSERT_FALSE(key.ok());
+  EXPECT_NE(key.error().message.find("expected a plain key"), std::string::npos) << key.error().message;
 }
 
 int run(const std::string& args, const fs::path& dir) {

@@ -37,7 +37,8 @@ nlohmann::json yaml_scalars(const YAML::Node& node, const std::string& prefix, i
   nlohmann::json out = nlohmann::json::object();
   if (!node.IsMap()) return out;
   for (const auto& kv : node) {
-    const std::string key = prefix + kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) continue;  // a `? [a]: 1` key names no setting
+    const std::string key = prefix + kv.first.Scalar();
     if (kv.second.IsScalar()) {
       try {
         out[key] = kv.second.as<double>();
