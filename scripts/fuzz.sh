@@ -1,20 +1,25 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (clang, ASan + UBSan, build-fuzz/) and fuzzes each reader for SECONDS
-# (default 30), starting from its seed corpus and dictionary. Prints executions, coverage and crashes
-# per target. Any crash, timeout (> 10 s on one input), leak or out-of-memory (> 2 GiB) fails
-# (exit 1): the input is kept as an artifact in build-fuzz/artifacts/<target>/ (or
-# $TEXGRID_FUZZ_ARTIFACTS/<target>/), copied into tests/fuzz/corpus/<target>/ as a regression case
-# (commit it with the fix; the *_fuzz_replay tests replay the corpus in every build), and printed
-# as base64 so that it survives a CI run that keeps only the log.
-#   bash scripts/fuzz.sh            # CI: 30 s per target
-#   bash scripts/fuzz.sh 600        # on demand: 10 minutes per target
+# Builds the libFuzzer targets (clang, ASan + UBSan, build-fuzz/) and fuzzes each reader from its
+# seed corpus and dictionary. Prints executions, coverage and crashes per target. Any crash,
+# timeout (> 10 s on one input), leak or out-of-memory (> 2 GiB) fails (exit 1): the input is kept
+# as an artifact in build-fuzz/artifacts/<target>/ (or $TEXGRID_FUZZ_ARTIFACTS/<target>/), copied
+# into tests/fuzz/corpus/<target>/ as a regression case (commit it with the fix; the
+# *_fuzz_replay tests replay the corpus in every build), and printed as base64 so that it survives
+# a CI run that keeps only the log.
+#   bash scripts/fuzz.sh            # CI: a fixed number of runs per target (about 25 s each on the
+#                                   # 2-core CI machine) from the seed corpus alone, seed 1: the
+#                                   # same inputs on every machine, so a clean run here is a clean CI
+#   bash scripts/fuzz.sh 600        # explore: 10 minutes per target, keeping what earlier runs found
 #   bash scripts/fuzz.sh 60 ply pcd # only these targets
-# The mutation sequence is seeded (TEXGRID_FUZZ_SEED, default 1) so that a CI run repeats what was
-# verified; set another seed to explore further.
+# The mutation sequence is seeded (TEXGRID_FUZZ_SEED, default 1); set another seed to explore.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-seconds="${1:-30}"
-shift || true
+seconds=""  # empty: the CI mode of fixed run counts
+if [ $# -gt 0 ] && [[ "$1" =~ ^[0-9]+$ ]]; then seconds=$1; shift; fi
+# CI run counts: about 25 s per target at the rates of the 2-core CI machine (README, Reliability).
+declare -A ci_runs=([ply]=90000 [pcd]=55000 [xyz]=4500 [tum]=600000 [kitti]=900000 [carmen]=650000
+  [scan_set]=95000 [camera_yaml]=100000 [map_yaml]=100000 [map_pgm]=85000 [world]=70000 [grid_vdb]=400
+  [grid_ot]=170000)
 build="${TEXGRID_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 artifacts_root="${TEXGRID_FUZZ_ARTIFACTS:-$build/artifacts}"
 targets=(ply pcd xyz tum kitti carmen scan_set camera_yaml map_yaml map_pgm world grid_vdb grid_ot)
@@ -29,7 +34,11 @@ start=$(date +%s)
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja "${launcher[@]}" -DTEXGRID_FUZZ=ON \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo >"$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
 cmake --build "$build" -j "${TEXGRID_JOBS:-$(nproc)}" --target "${targets[@]/%/_fuzz}" || exit 1
-echo "fuzz: build took $(( $(date +%s) - start )) s; fuzzing ${#targets[@]} targets for $seconds s each" >&2
+if [ -n "$seconds" ]; then
+  echo "fuzz: build took $(( $(date +%s) - start )) s; fuzzing ${#targets[@]} targets for $seconds s each" >&2
+else
+  echo "fuzz: build took $(( $(date +%s) - start )) s; fuzzing ${#targets[@]} targets, fixed runs from the seed corpus" >&2
+fi
 
 export LSAN_OPTIONS="suppressions=$root/tests/fuzz/lsan.supp:print_suppressions=0"  # upstream leaks, each explained there
 # known_upstream TARGET LOG: the report in LOG matches a line of TARGET in tests/fuzz/known_upstream.txt:
@@ -49,13 +58,19 @@ for t in "${targets[@]}"; do
   seeds="$root/tests/fuzz/corpus/$t"
   work="$build/corpus/$t"
   artifacts="$artifacts_root/$t"
+  if [ -n "$seconds" ]; then
+    budget=(-max_total_time="$seconds")
+  else
+    rm -rf "$work"  # the seed corpus alone, as on a clean clone
+    budget=(-runs="${ci_runs[$t]}" -max_total_time=300)
+  fi
   mkdir -p "$work" "$artifacts" "$seeds"
   dict=()
   [ -f "$root/tests/fuzz/dict/$t.dict" ] && dict=(-dict="$root/tests/fuzz/dict/$t.dict")
   log="$build/$t.log"
   marker="$build/$t.started"
   touch "$marker"
-  (cd "$build" && "./tests/fuzz/${t}_fuzz" "$work" "$seeds" "${dict[@]}" -max_total_time="$seconds" \
+  (cd "$build" && "./tests/fuzz/${t}_fuzz" "$work" "$seeds" "${dict[@]}" "${budget[@]}" \
       -seed="${TEXGRID_FUZZ_SEED:-1}" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -print_final_stats=1 -detect_leaks=1 \
       -artifact_prefix="$artifacts/" >"$log" 2>&1)
   rc=$?

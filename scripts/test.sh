@@ -3,7 +3,8 @@
 # (Release), run every GoogleTest suite through ctest.
 #   --sanitize  also build the unit tests of the reader, grid and algorithm-core suites with
 #               AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh, build-asan/) and run them
-#   --fuzz      also fuzz every file reader with libFuzzer for $TEXGRID_FUZZ_SECONDS (default 30) each
+#   --fuzz      also fuzz every file reader with libFuzzer, CI's fixed seeded runs (or for
+#               $TEXGRID_FUZZ_SECONDS each when set)
 #               (scripts/fuzz.sh, build-fuzz/)
 # CI (.ci/run) runs this plain, then scripts/sanitize.sh and scripts/fuzz.sh.
 set -euo pipefail
@@ -31,6 +32,6 @@ if [ "$sanitize" = 1 ]; then
   bash "$root/scripts/sanitize.sh"
 fi
 if [ "$fuzz" = 1 ]; then
-  echo "== fuzzing every reader for ${TEXGRID_FUZZ_SECONDS:-30} s each (scripts/fuzz.sh) ==" >&2
-  bash "$root/scripts/fuzz.sh" "${TEXGRID_FUZZ_SECONDS:-30}"
+  echo "== fuzzing every reader (scripts/fuzz.sh) ==" >&2
+  bash "$root/scripts/fuzz.sh" ${TEXGRID_FUZZ_SECONDS:+"$TEXGRID_FUZZ_SECONDS"}
 fi
