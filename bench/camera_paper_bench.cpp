@@ -7,6 +7,8 @@
 // Map: every station at --step degrees (default 0.3, the sim's demo density; the paper-scale full
 // preset is 0.06), ground-truth station poses; the whole robot loop.
 // Run by hand: build-*/bench/camera_paper_bench [--step DEG] [--seeds N]
+// (TEXGRID_SIGMA2_ONLY=1: the lab's sigma^2 from data only; TEXGRID_HALLWAY_ONLY=1: the hallway
+// rows only; TEXGRID_VOXEL_FACES=1: the map drawn on the voxels' own faces, two-sided, as before)
 #include <fmt/format.h>
 
 #include <chrono>
@@ -42,8 +44,10 @@ std::unique_ptr<Filters> prepare(const std::string& map_world, double step, cons
   }
   auto f = std::make_unique<Filters>();
   f->world = std::move(*w);
-  f->camera.emplace(render::VoxelScene::build(localize::scene_input(f->world.grid)).value(),
-                    test::in_memory_images(f->world.run));
+  auto in = localize::scene_input(f->world.grid);
+  if (std::getenv("TEXGRID_VOXEL_FACES") != nullptr)  // the voxels' own faces, two-sided (before the landscape study)
+    in.surface_depth_voxels = in.double_layer_depth_voxels = 0.0, in.one_sided_faces = false;
+  f->camera.emplace(render::VoxelScene::build(in).value(), test::in_memory_images(f->world.run));
   f->laser.emplace(f->world.floor);
   fmt::print("{}{}: {} occupied voxels, {} robot frames, {} riser faces; prepared in {:.0f} s\n", map_world,
              run_world.empty() ? "" : " (robot in " + run_world + ")", f->world.grid.occupied().size(),
@@ -183,7 +187,7 @@ int main(int argc, char** argv) {
   fmt::print("camera paper benchmark: scanner step {} deg, sigma^2 {}, t1 {}, t2 {}\n", step,
              localize::CameraScoreConfig{}.sigma2, localize::CameraScoreConfig{}.missing_texture_t1,
              localize::CameraScoreConfig{}.delayed_t2);
-  {
+  if (std::getenv("TEXGRID_HALLWAY_ONLY") == nullptr) {
     const auto lab = prepare("lab.yaml", step);
     sigma2_from_data(*lab);
     if (std::getenv("TEXGRID_SIGMA2_ONLY") != nullptr) return 0;

@@ -8,7 +8,8 @@
 // stations with known poses.
 // Open3D gets texgrid's preprocessed clouds (voxels, outliers) and only its ICP is timed (its
 // per-level voxels and normals included); texgrid is timed from the raw scans ("all") and without
-// its preprocessing ("align", the work Open3D's time covers). The ratio is on "align".
+// its preprocessing ("align", the work Open3D's time covers: the per-level voxels and covariances
+// included; register_scans reports the preprocessing's wall time). The ratio is on "align".
 #include <fmt/format.h>
 
 #include <chrono>
@@ -16,7 +17,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include <random>
@@ -42,7 +42,7 @@ struct Case {
 struct Run {
   std::vector<Pose3> poses;
   double seconds = 0.0;
-  double preprocess_seconds = 0.0;  ///< texgrid: preprocessing alone, measured apart
+  double preprocess_seconds = 0.0;  ///< texgrid: preprocessing alone (voxels, outliers), within the run
 };
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -60,15 +60,10 @@ pipeline::RegistrationConfig config_for(const Case& c) {
 
 Run run_texgrid(const Case& c) {
   Run run;
-  auto pre_start = std::chrono::steady_clock::now();
-  std::vector<formats::ColorCloud> pre(c.scans.size());
-  tbb::parallel_for(std::size_t{0}, c.scans.size(), [&](std::size_t k) {
-    pre[k] = pipeline::preprocess_scan(c.scans[k].cloud, config_for(c).preprocess, c.scans[k].id).value();
-  });
-  run.preprocess_seconds = seconds_since(pre_start);
   const auto start = std::chrono::steady_clock::now();
   auto report = pipeline::register_scans(c.scans, config_for(c));
   run.seconds = seconds_since(start);
+  if (report) run.preprocess_seconds = report->preprocess_seconds;  // measured inside the same run
   if (!report) {  // reported in the table as the initial poses, with the reason here
     fmt::print("texgrid FAILED on {}: {}\n", c.name, report.error().message);
     for (const auto& scan : c.scans) run.poses.push_back(scan.T_world_scanner);

@@ -32,6 +32,7 @@ struct Material {
   bool transparent = false;  ///< rays pass through it (glass): cameras and lasers see what is behind
   bool stops_laser = false;  ///< with `transparent`: laser casts stop here (and get no return) while
                              ///< cameras see through, e.g. glass doors onto a room no scan mapped
+  bool one_sided = false;    ///< rays pass through it from behind (the side its triangles run clockwise)
 };
 
 /// The texture's color at (u, v) [m]; deterministic, no state.

@@ -20,18 +20,27 @@ struct CastContext {
   bool laser = false;
 };
 
-// Per-triangle see-through flags.
-constexpr std::uint8_t kOpaque = 0, kSeeThrough = 1, kSeeThroughStopsLaser = 2;
+// Per-triangle see-through flags, plus a bit for one-sided triangles.
+constexpr std::uint8_t kOpaque = 0, kSeeThrough = 1, kSeeThroughStopsLaser = 2, kOneSided = 4;
 
-/// Rejects hits on transparent triangles so that traversal continues behind them.
+/// Rejects hits on transparent triangles, and on one-sided triangles from behind, so that
+/// traversal continues behind them.
 void transparent_filter(const RTCFilterFunctionNArguments* args) {
   const auto* context = reinterpret_cast<const CastContext*>(args->context);
-  if (!context->pass_transparent) return;
   const auto* flags = static_cast<const std::uint8_t*>(args->geometryUserPtr);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
     const std::uint8_t f = flags[RTCHitN_primID(args->hit, args->N, i)];
-    const bool passes = f == kSeeThrough || (f == kSeeThroughStopsLaser && !context->laser);
+    const std::uint8_t see = f & 3;
+    bool passes = context->pass_transparent && (see == kSeeThrough || (see == kSeeThroughStopsLaser && !context->laser));
+    if ((f & kOneSided) != 0) {
+      // Embree's Ng points to the side from which the triangle runs counter-clockwise (its
+      // front): a ray travelling along Ng arrives from behind.
+      const float dot = RTCRayN_dir_x(args->ray, args->N, i) * RTCHitN_Ng_x(args->hit, args->N, i) +
+                        RTCRayN_dir_y(args->ray, args->N, i) * RTCHitN_Ng_y(args->hit, args->N, i) +
+                        RTCRayN_dir_z(args->ray, args->N, i) * RTCHitN_Ng_z(args->hit, args->N, i);
+      passes = passes || dot > 0.0f;
+    }
     if (passes) args->valid[i] = 0;
   }
 }
@@ -70,6 +79,7 @@ Status TriangleScene::Impl::commit() {
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
     const Material& m = materials[mesh.material_ids[i]];
     transparent[i] = !m.transparent ? kOpaque : (m.stops_laser ? kSeeThroughStopsLaser : kSeeThrough);
+    if (m.one_sided) transparent[i] |= kOneSided;
     any_transparent = any_transparent || transparent[i];
   }
   if (any_transparent) {

@@ -6,17 +6,29 @@
 #include <cmath>
 #include <limits>
 
+#include "render/voxel_faces.hpp"
+
 namespace texgrid::render {
 namespace {
 
-constexpr std::uint32_t kSurfaceMaterial = 0;      ///< drawn surface_depth_voxels deep
-constexpr std::uint32_t kBoundaryMaterial = 1;
-constexpr std::uint32_t kDeepSurfaceMaterial = 2;  ///< drawn double_layer_depth_voxels deep
+using namespace voxel_faces;
 
-/// What a face between voxel v and its neighbour in one direction is: nothing, an occupied
-/// voxel's exposed face (with an occupied voxel behind it: kDeepSurface), or a free voxel's face
-/// towards unknown space.
-enum FaceLabel : std::uint8_t { kNone = 0, kSurface = 1, kBoundary = 2, kDeepSurface = 3 };
+// Materials; a surface's material says how deep into its voxel it is drawn (VoxelSceneInput).
+constexpr std::uint32_t kSurfaceMaterial = 0;       ///< surface_depth_voxels deep
+constexpr std::uint32_t kBoundaryMaterial = 1;
+constexpr std::uint32_t kBackSurfaceMaterial = 2;   ///< double_layer_depth_voxels deep
+constexpr std::uint32_t kFrontSurfaceMaterial = 3;  ///< 1 - double_layer_depth_voxels deep
+constexpr std::uint32_t kFaceMaterial = 4;          ///< on the voxel's face (vertical faces without vertical_depths)
+
+std::uint32_t material_of(std::uint8_t label) {
+  switch (label) {
+    case kSurface: return kSurfaceMaterial;
+    case kBackSurface: return kBackSurfaceMaterial;
+    case kFrontSurface: return kFrontSurfaceMaterial;
+    case kFace: return kFaceMaterial;
+    default: return kBoundaryMaterial;
+  }
+}
 
 struct Box {
   VoxelIndex3 origin{}, dims{};
@@ -166,6 +178,13 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
   }
   dilate_free(states, box, input.free_dilation_voxels);
   // 2) Per axis and direction, per slice: label the faces, merge them, add the quads.
+  const auto occupied = [&](const VoxelIndex3& k) {
+    for (int a = 0; a < 3; ++a)
+      if (k[a] < box.origin[a] || k[a] >= box.origin[a] + box.dims[a]) return false;
+    return states[at(k)] == std::uint8_t(VoxelState::kOccupied);
+  };
+  const std::array<double, 5> depth_voxels{input.surface_depth_voxels, 0.0, input.double_layer_depth_voxels,
+                                           1.0 - input.double_layer_depth_voxels, 0.0};
   TriangleMesh mesh;
   VoxelSceneStats stats;
   const float res = float(input.resolution);
@@ -182,16 +201,15 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
           for (int u = 0; u < nu; ++u) {
             VoxelIndex3 k{};
             k[axis] = box.origin[axis] + s, k[ua] = box.origin[ua] + u, k[va] = box.origin[va] + v;
-            VoxelIndex3 n = k;
-            n[axis] += dir;
-            VoxelIndex3 behind = k;
-            behind[axis] -= dir;
+            const VoxelIndex3 n = step(k, axis, dir);
             const auto self = VoxelState(states[at(k)]), other = VoxelState(states[at(n)]);
             std::uint8_t label = kNone;
-            if (self == VoxelState::kOccupied && other != VoxelState::kOccupied)
-              label = VoxelState(states[at(behind)]) == VoxelState::kOccupied ? kDeepSurface : kSurface;
+            if (self == VoxelState::kOccupied && other != VoxelState::kOccupied) {
+              ++stats.exposed_faces;
+              if (joins_layers(k, axis, dir, input.surface_steps, input.vertical_depths, occupied)) ++stats.joined_faces;
+              else label = surface_label(k, axis, dir, input.surface_steps, input.vertical_depths, occupied);
+            }
             if (self == VoxelState::kFree && other == VoxelState::kUnknown) label = kBoundary;
-            if (label == kSurface || label == kDeepSurface) ++stats.exposed_faces;
             if (label == kBoundary) ++stats.boundary_faces;
             mask[std::size_t(v) * nu + u] = label;
             any = any || label != kNone;
@@ -200,10 +218,7 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
         if (!any) continue;
         const float face = float(box.origin[axis] + s + (dir > 0 ? 1 : 0)) * res;
         merge_slice(mask, nu, nv, [&](std::uint8_t label, int u, int v, int w, int h) {
-          const double depth = label == kSurface       ? input.surface_depth_voxels
-                               : label == kDeepSurface ? input.double_layer_depth_voxels
-                                                       : 0.0;
-          const float plane = face - float(dir * depth) * res;
+          const float plane = face - float(dir * depth_voxels[material_of(label)]) * res;
           const float u0 = float(box.origin[ua] + u) * res, u1 = float(box.origin[ua] + u + w) * res;
           const float v0 = float(box.origin[va] + v) * res, v1 = float(box.origin[va] + v + h) * res;
           std::array<Eigen::Vector3f, 4> p;
@@ -213,22 +228,25 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
           }
           if (dir < 0) std::swap(p[1], p[3]);  // counter-clockwise seen from outside
           const Eigen::Vector2f z = Eigen::Vector2f::Zero();
-          mesh.add_quad(p, {z, z, z, z},
-                        label == kSurface ? kSurfaceMaterial : label == kDeepSurface ? kDeepSurfaceMaterial : kBoundaryMaterial);
+          mesh.add_quad(p, {z, z, z, z}, material_of(label));
           ++stats.quads;
         });
       }
     }
   }
-  std::vector<Material> materials(3);
+  std::vector<Material> materials(5);
   materials[kSurfaceMaterial].name = "voxel surface";
   materials[kBoundaryMaterial].name = "free/unknown boundary";
-  materials[kDeepSurfaceMaterial].name = "voxel surface, occupied voxel behind";
+  materials[kBackSurfaceMaterial].name = "voxel surface, outer of two layers";
+  materials[kFrontSurfaceMaterial].name = "voxel surface, inner of two layers";
+  materials[kFaceMaterial].name = "voxel face";
+  for (const std::uint32_t m : {kSurfaceMaterial, kBackSurfaceMaterial, kFrontSurfaceMaterial, kFaceMaterial})
+    materials[m].one_sided = input.one_sided_faces;  // VoxelSceneInput
   auto triangles = TriangleScene::build(std::move(mesh), std::move(materials));
   if (!triangles) return triangles.error();
   VoxelScene scene(std::move(*triangles));
   scene.resolution_ = input.resolution;
-  scene.depth_voxels_ = {input.surface_depth_voxels, input.double_layer_depth_voxels};
+  scene.depth_voxels_ = depth_voxels;
   scene.origin_ = box.origin, scene.dims_ = box.dims;
   scene.states_ = std::move(states);
   scene.occupied_index_ = std::move(occupied_index);
@@ -240,20 +258,23 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
 
 bool VoxelScene::enters_known_space(const Hit& hit, const Eigen::Vector3f& ray_direction) const {
   if (!hit.valid() || hit.material != kBoundaryMaterial) return false;
+  // Boundary quads are counter-clockwise seen from the unknown side: their normal points into it.
+  return outward_normal(hit).dot(ray_direction) < 0.0f;
+}
+
+Eigen::Vector3f VoxelScene::outward_normal(const Hit& hit) const {
   const auto& mesh = scene_.mesh();
   const Eigen::Vector3i& t = mesh.triangles[hit.triangle];
-  // Boundary quads are counter-clockwise seen from the unknown side: their normal points into it.
-  const Eigen::Vector3f n = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
-  return n.dot(ray_direction) < 0.0f;
+  return (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
 }
 
 PixelSample VoxelScene::sample(const Hit& hit, const Eigen::Vector3f& ray_direction) const {
   PixelSample out;
-  if (!hit.valid() || (hit.material != kSurfaceMaterial && hit.material != kDeepSurfaceMaterial)) return out;
+  if (!hit.valid() || hit.material == kBoundaryMaterial) return out;
   // The hit lies on a face's plane, drawn `depth` voxels into the voxel: (0.5 - depth) voxels
   // against the normal (which faces the ray's origin) is the voxel's centre, and the face seen is
   // the one whose outward normal is n.
-  const double depth = depth_voxels_[hit.material == kSurfaceMaterial ? 0 : 1];
+  const double depth = depth_voxels_[hit.material];
   int axis = 0;
   for (int a = 1; a < 3; ++a)
     if (std::abs(hit.normal[a]) > std::abs(hit.normal[axis])) axis = a;

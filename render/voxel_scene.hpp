@@ -49,13 +49,30 @@ struct VoxelSceneInput {
   /// would otherwise turn most of a view into missing occupancy. 0: the grid as it is.
   int free_dilation_voxels = 2;  ///< in [0, kMaxFreeDilation]
   /// Where an exposed face is drawn, as a depth into its voxel [voxels], in [0, 1] (issue 8). A
-  /// voxel only says that a surface lies somewhere inside it: drawn on the voxel's outer face,
-  /// every surface comes out towards the viewer, by half a voxel on average. Where the voxel
-  /// behind the face is occupied too (a surface near a voxel boundary, its range noise spread over
-  /// two layers: the lab's floor at z = 0 renders at +5 cm from a 19 cm camera), the surface lies
-  /// about on the boundary between the two: drawn one voxel deep. 0 / 0: the voxels' own faces.
+  /// voxel only says that a surface lies somewhere inside it, and drawn on the voxels' outer faces
+  /// the lab's surfaces came out 3.7 (floor) to 4.3 cm (walls) towards the viewer; for the floor
+  /// that is 20% of the 19 cm camera height, and it moved the score's minimum by 0.1-0.3 m. A lone
+  /// layer is drawn surface_depth_voxels deep (0.5: unbiased for a surface anywhere in its voxel).
+  /// A surface near a voxel boundary (the lab's floor at z = 0) spreads its range noise over two
+  /// layers: stacked, it lies about on their shared boundary, double_layer_depth_voxels deep into
+  /// the outer one. With surface_steps, a patchwork of the two layers (one-voxel steps) counts as
+  /// well: the outer layer drawn that deep, the inner one 1 minus that, the side faces that joined
+  /// them dropped. bench/camera_landscape_bench measures the variants.
   double surface_depth_voxels = 0.5;
   double double_layer_depth_voxels = 1.0;
+  /// Off by default. With vertical_depths the simulated lab's surfaces come within 1.1-1.4 cm and
+  /// the score's minimum nearer the truth (bench/camera_landscape_bench), yet tracking was no
+  /// better (mean 0.19 m against 0.17 m, 8 seeds), and on the real SUN3D frames (4 cm voxels,
+  /// noisy slanted surfaces) faces moved one by one leave cracks at concave edges that read as
+  /// missing occupancy: frame 116 scored best 0.2 m off its true pose (tests/camera_real_test.cpp).
+  bool surface_steps = false;
+  bool vertical_depths = false;  ///< the depths for vertical faces too (else floor, ceiling and tops only)
+  /// Rays pass through a surface face met from behind. Faces drawn inside their voxels no longer
+  /// close every voxel (a lone voxel's bottom drawn half a voxel up lies above its top drawn on a
+  /// layer boundary); and on the voxels' own faces, rays that slipped into a voxel (the camera in
+  /// one, a crack between merged rectangles) read as missing texture. false: two-sided.
+  bool one_sided_faces = true;
+  /// 0 / 0 / false / false / false: the voxels' own faces, as before issue 8's landscape study.
 };
 inline constexpr int kMaxFreeDilation = 16;
 
@@ -78,6 +95,7 @@ struct VoxelSceneStats {
   std::size_t boundary_faces = 0;  ///< free|unknown faces
   std::size_t quads = 0;           ///< after merging
   std::size_t riser_faces = 0;     ///< unobserved exposed side faces of voxels on a horizontal surface (sample())
+  std::size_t joined_faces = 0;    ///< exposed faces not drawn: they joined two layers of one surface
 };
 
 class VoxelScene {
@@ -101,10 +119,11 @@ class VoxelScene {
  private:
   VoxelScene(TriangleScene scene) : scene_(std::move(scene)) {}
   std::optional<std::size_t> dense_index(const VoxelIndex3& key) const;
+  Eigen::Vector3f outward_normal(const Hit& hit) const;  ///< of the quad hit (not unit length)
 
   TriangleScene scene_;
   double resolution_ = 0.05;
-  std::array<double, 2> depth_voxels_{};    ///< surface_depth_voxels, double_layer_depth_voxels
+  std::array<double, 5> depth_voxels_{};    ///< per material: how deep its faces are drawn [voxels]
   VoxelIndex3 origin_{}, dims_{};           ///< dense state box (key of its first voxel, size)
   std::vector<std::uint8_t> states_;        ///< VoxelState per box voxel, x fastest
   std::vector<std::int32_t> occupied_index_;///< per box voxel: index into voxels_, -1 when none

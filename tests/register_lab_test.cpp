@@ -1,6 +1,7 @@
 // Registration of the simulated lab (`texgrid simulate --preset small`: three stations at 0.6 deg)
-// with the default stage settings: every scan within 2 cm and 0.3 deg of ground truth, from the
-// simulator's hand-placement errors and from +-0.5 m / +-10 deg yaw ones.
+// with the default stage settings: every scan within 1 cm and 0.1 deg of ground truth (the issue
+// asks 2 cm / 0.3 deg here, 1 cm / 0.1 deg on the full preset; measured 0.13 cm / 0.02 deg), from
+// the simulator's hand-placement errors and from +-0.5 m / +-10 deg yaw ones.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -37,7 +38,7 @@ TEST(RegisterLab, SmallPresetFromTheSimulatorsPerturbedPoses) {
   ASSERT_EQ(lab.scans.size(), 3U);
   for (std::size_t k = 1; k < lab.scans.size(); ++k)  // the start is really off
     EXPECT_GT(test::pose_error(lab.truth[k], lab.scans[k].T_world_scanner).translation_m, 0.05);
-  expect_within(lab, lab.scans, 0.02, 0.3 * kDeg);
+  expect_within(lab, lab.scans, 0.01, 0.1 * kDeg);
 }
 
 TEST(RegisterLab, SmallPresetFromHalfMetreTenDegreeErrors) {
@@ -46,7 +47,7 @@ TEST(RegisterLab, SmallPresetFromHalfMetreTenDegreeErrors) {
   // Opposite errors on the two scans: each is 0.5 m and 10 deg off on its own.
   scans[1].T_world_scanner = test::station(0.5, 0.0, 0.0, 0.0) * lab.truth[1] * test::station(0, 0, 0, 10.0 * kDeg);
   scans[2].T_world_scanner = test::station(0.0, -0.5, 0.0, 0.0) * lab.truth[2] * test::station(0, 0, 0, -10.0 * kDeg);
-  expect_within(lab, scans, 0.02, 0.3 * kDeg);
+  expect_within(lab, scans, 0.01, 0.1 * kDeg);
 }
 
 }  // namespace

@@ -66,7 +66,7 @@ TEST_P(PairTest, RecoversRotationAndTranslationFromHalfMetreTenDegreeError) {
 
 INSTANTIATE_TEST_SUITE_P(Methods, PairTest,
                          ::testing::Values(RegistrationMethod::kGicp, RegistrationMethod::kNdt, RegistrationMethod::kIcp),
-                         [](const auto& info) { return std::string(pipeline::registration_method_name(info.param)); });
+                         [](const auto& test_info) { return std::string(pipeline::registration_method_name(test_info.param)); });
 
 TEST(Register, PartialOverlapPairIsRecovered) {
   const Pose3 A = station(2.5, 3.5, 1.2, 0.0), B = station(6.5, 3.0, 1.2, -0.4);
@@ -144,6 +144,40 @@ TEST(Register, LoopOfStationsCloses) {
   EXPECT_EQ(block.method, "gicp");
   EXPECT_EQ(block.scans.size(), truth.size());
   EXPECT_EQ(block.pairs.size(), report->pairs.size());
+}
+
+/// The room seen from a station, with the one face of a 0.15 m partition (y = 3.45 or 3.6 m, x 2-8 m,
+/// 2.2 m high) that faces it: each side of a thin wall is seen only from that side, as the simulated
+/// lab's partition is.
+formats::ColorCloud seen_with_partition(const Pose3& T_world_scanner, float face_y, std::uint64_t seed) {
+  formats::ColorCloud face;
+  for (float x = 2.0F; x <= 8.0F; x += 0.07F)
+    for (float z = 0.0F; z <= 2.2F; z += 0.07F) {
+      face.points.emplace_back(x, face_y, z);
+      face.colors.push_back({150, 150, 150});
+    }
+  auto view = test::view_from(room(), T_world_scanner, 8.0, 0.002, seed);
+  const auto part = test::view_from(face, T_world_scanner, 8.0, 0.002, seed + 1);
+  view.points.insert(view.points.end(), part.points.begin(), part.points.end());
+  view.colors.insert(view.colors.end(), part.colors.begin(), part.colors.end());
+  return view;
+}
+
+TEST(Register, ThinWallSeenFromBothSidesDoesNotPullTheScans) {
+  const Pose3 A = station(5.0, 1.5, 1.2, 0.2), B = station(5.0, 5.5, 1.3, -0.3);
+  const std::vector<pipeline::ScanInput> scans = {{"south", seen_with_partition(A, 3.45F, 31), A},
+                                                  {"north", seen_with_partition(B, 3.6F, 33), perturbed(B, 0.1, -0.1, 2.0 * kDeg)}};
+  double error_m[2] = {0.0, 0.0};
+  for (const bool facing : {true, false}) {
+    pipeline::RegistrationConfig config = fast_config();
+    config.pair.match_facing = facing;
+    const auto report = pipeline::register_scans(scans, config);
+    ASSERT_TRUE(report.ok()) << report.error().message;
+    error_m[facing ? 0 : 1] = pose_error(B, report->scans[1].T_world_scanner).translation_m;
+  }
+  EXPECT_LT(error_m[0], 0.002);
+  // Matched face to face, the partition pulls the north scan towards the south face (2.3 cm).
+  EXPECT_GT(error_m[1], 0.01) << error_m[0] << " m with the facing check, " << error_m[1] << " without";
 }
 
 TEST(Register, ScanWithoutOverlapFailsNamingIt) {

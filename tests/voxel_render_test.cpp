@@ -1,5 +1,6 @@
 // Rendering a textured voxel grid: merged faces, pixel classes (textured table top, never-observed
-// underside, hole to unknown space, outside the map), general pinhole intrinsics, bad inputs.
+// underside, hole to unknown space, outside the map), faces drawn where the surface likely is and
+// one-sided, general pinhole intrinsics, bad inputs.
 #include <gtest/gtest.h>
 
 #include "render/voxel_render.hpp"
@@ -33,7 +34,7 @@ TEST(VoxelRender, TableTopFromAboveIsTexturedWithTheVoxelColor) {
   const Pinhole cam{64, 48, 60.0, 60.0, 32.0, 24.0};
   const auto view = render_voxels(room(), cam, look({1.0, 1.0, 0.8}, {0, 0, -1}, {1, 0, 0}));
   EXPECT_EQ(view.textured, view.pixels());
-  // The centre ray hits voxel (20, 20, 8)'s top face at (1.0, 1.0, 0.45) - exactly on a corner,
+  // The centre ray hits voxel (20, 20, 8)'s top face (drawn at z = 0.425) at a voxel corner,
   // so check a pixel just off it against the voxel it must see.
   const auto in = test::camera_room();
   const Pinhole one{1, 1, 60.0, 60.0, 0.5, 0.5};
@@ -99,6 +100,63 @@ TEST(VoxelRender, PinholeScalingKeepsTheFieldOfView) {
   EXPECT_NEAR(2.0 * std::atan(0.5 * p.width / p.fx) * 180.0 / M_PI, 48.0, 1e-9);
 }
 
+/// The distance from `from` straight down to the first surface of a scene.
+float depth_below(const VoxelScene& scene, const Vector3d& from) {
+  const Ray down{from.cast<float>(), Eigen::Vector3f(0, 0, -1), 0.0f, 10.0f};
+  Hit hit;
+  scene.triangles().cast(std::span(&down, 1), std::span(&hit, 1), CastOptions{false, true});
+  return hit.distance;
+}
+
+TEST(VoxelScene, FacesAreDrawnWhereTheSurfaceLikelyIs) {
+  // The room's floor is one layer, z in [0, 0.05), unknown below: drawn half a voxel deep.
+  auto in = test::camera_room();
+  EXPECT_NEAR(depth_below(VoxelScene::build(in).value(), {0.3, 0.3, 0.8}), 0.8 - 0.025, 1e-4);
+  // A second layer under part of it (a surface near the boundary z = 0, its range noise spread
+  // over two layers): the outer layer's top is drawn on the boundary between them.
+  for (int y = 1; y < 10; ++y)
+    for (int x = 1; x < 10; ++x) in.occupied.push_back({{x, y, -1}, {90, 90, 90}, true, 0x3f});
+  const auto stacked = VoxelScene::build(in).value();
+  EXPECT_NEAR(depth_below(stacked, {0.3, 0.3, 0.8}), 0.8, 1e-4);
+  EXPECT_NEAR(depth_below(stacked, {1.5, 1.5, 0.8}), 0.8 - 0.025, 1e-4);  // the lone layer beside it
+  EXPECT_EQ(centre(render_voxels(stacked, Pinhole{8, 8, 8.0, 8.0, 4.0, 4.0}, look({0.3, 0.3, 0.8}, {0, 0, -1}, {1, 0, 0}))),
+            PixelClass::kTextured);
+  in.surface_depth_voxels = 0.0, in.double_layer_depth_voxels = 0.0;  // the voxels' own faces
+  EXPECT_NEAR(depth_below(VoxelScene::build(in).value(), {0.3, 0.3, 0.8}), 0.8 - 0.05, 1e-4);
+}
+
+TEST(VoxelScene, TwoLayerPatchworkIsOneSurfaceOnTheirBoundary) {
+  // A floor on the boundary z = 0 whose range noise put some columns into the layer below: with
+  // surface_steps both layers' tops are drawn at z = 0 and the risers between them are dropped.
+  auto in = test::camera_room();
+  for (auto& v : in.occupied)
+    if (v.key[2] == 0 && v.key[0] > 0 && v.key[0] < 39 && v.key[1] > 0 && v.key[1] < 39 && (v.key[0] / 2) % 2 == 1) v.key[2] = -1;
+  for (int y = 1; y < 39; ++y)
+    for (int x = 1; x < 39; ++x)
+      if ((x / 2) % 2 == 1) in.free.push_back({x, y, 0});
+  in.surface_steps = true;
+  const auto scene = VoxelScene::build(in).value();
+  EXPECT_GT(scene.stats().joined_faces, 0u);
+  EXPECT_NEAR(depth_below(scene, {0.075, 0.5, 0.8}), 0.8, 1e-4);  // column x = 1: the upper layer
+  EXPECT_NEAR(depth_below(scene, {0.125, 0.5, 0.8}), 0.8, 1e-4);  // column x = 2: the lower layer
+  in.surface_steps = false;  // a lone layer each: half a voxel deep, 5 cm apart
+  const auto lone = VoxelScene::build(in).value();
+  EXPECT_EQ(lone.stats().joined_faces, 0u);
+  EXPECT_NEAR(depth_below(lone, {0.125, 0.5, 0.8}) - depth_below(lone, {0.075, 0.5, 0.8}), 0.05, 1e-4);
+}
+
+TEST(VoxelRender, FacesMetFromBehindArePassed) {
+  // A camera inside the table slab's voxel (on the voxels' own faces, top at 0.45 m) looking up
+  // meets the top face from behind: one-sided faces let the ray on to the observed ceiling.
+  auto in = test::camera_room();
+  in.surface_depth_voxels = 0.0, in.double_layer_depth_voxels = 0.0;
+  const Pinhole cam{16, 12, 30.0, 30.0, 8.0, 6.0};
+  const auto pose = look({1.01, 1.01, 0.41}, {0, 0, 1}, {1, 0, 0});
+  EXPECT_EQ(render_voxels(VoxelScene::build(in).value(), cam, pose).textured, cam.width * std::size_t(cam.height));
+  in.one_sided_faces = false;  // two-sided: the top's back reads as missing texture
+  EXPECT_EQ(centre(render_voxels(VoxelScene::build(in).value(), cam, pose)), PixelClass::kMissingTexture);
+}
+
 TEST(VoxelScene, RejectsBadInput) {
   VoxelSceneInput empty;
   EXPECT_FALSE(VoxelScene::build(empty));
@@ -116,6 +174,13 @@ TEST(VoxelScene, RejectsBadInput) {
   in = test::camera_room();
   in.free_dilation_voxels = kMaxFreeDilation;  // the largest allowed stops once nothing changes
   EXPECT_TRUE(VoxelScene::build(in));
+  for (const double depth : {-0.1, 1.5}) {
+    in = test::camera_room();
+    in.surface_depth_voxels = depth;
+    const auto bad = VoxelScene::build(in);
+    ASSERT_FALSE(bad) << depth;
+    EXPECT_NE(bad.error().message.find("face depth"), std::string::npos);
+  }
   in = test::camera_room();
   in.occupied.push_back(in.occupied.front());
   const auto dup = VoxelScene::build(in);

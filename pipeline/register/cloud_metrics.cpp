@@ -1,6 +1,7 @@
 #include "pipeline/register/cloud_metrics.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -8,23 +9,68 @@ namespace texgrid::pipeline::detail {
 
 NeighborGrid::NeighborGrid(const std::vector<Eigen::Vector3f>& points, double max_radius_m,
                            const std::vector<Eigen::Vector3f>& normals)
-    : cell_m_(2.0 * max_radius_m) {
+    : cell_m_(max_radius_m) {
   const bool with_normals = normals.size() == points.size() && !points.empty();
+  std::vector<std::array<std::int64_t, 3>> cells;
+  std::vector<std::uint32_t> finite;
+  cells.reserve(points.size());
+  std::int64_t hi[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) continue;
+    std::array<std::int64_t, 3> c;
+    for (int a = 0; a < 3; ++a) {
+      c[static_cast<std::size_t>(a)] = static_cast<std::int64_t>(std::floor(points[i][a] / cell_m_));
+      lo_[a] = cells.empty() ? c[static_cast<std::size_t>(a)] : std::min(lo_[a], c[static_cast<std::size_t>(a)]);
+      hi[a] = cells.empty() ? c[static_cast<std::size_t>(a)] : std::max(hi[a], c[static_cast<std::size_t>(a)]);
+    }
+    cells.push_back(c);
+    finite.push_back(static_cast<std::uint32_t>(i));
+  }
+  std::int64_t dense_cells = cells.empty() ? 0 : 1;
+  for (int a = 0; a < 3 && dense_cells > 0; ++a) {
+    size_[a] = hi[a] - lo_[a] + 1;
+    dense_cells = size_[a] > kMaxDenseCells / dense_cells ? 0 : dense_cells * size_[a];
+  }
+  // Dense while the cell starts cost at most 32 bytes per point (else a sparse cloud over a large
+  // box, e.g. outdoors, would hold mostly empty cells).
+  const bool dense = dense_cells > 0 && dense_cells <= 8 * static_cast<std::int64_t>(cells.size());
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
-  keyed.reserve(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i)
-    if (points[i].allFinite()) keyed.emplace_back(key_of(points[i]), static_cast<std::uint32_t>(i));
+  keyed.reserve(cells.size());
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const auto& c = cells[k];
+    const auto key = dense ? static_cast<std::uint64_t>(((c[0] - lo_[0]) * size_[1] + (c[1] - lo_[1])) * size_[2] +
+                                                        (c[2] - lo_[2]))
+                           : pack(c[0], c[1], c[2]);
+    keyed.emplace_back(key, finite[k]);
+  }
   std::sort(keyed.begin(), keyed.end());
   points_.reserve(keyed.size());
   index_.reserve(keyed.size());
-  cells_.reserve(keyed.size() / 4 + 1);
+  if (dense) starts_.assign(static_cast<std::size_t>(dense_cells) + 1, 0);
+  else cells_.reserve(keyed.size() / 4 + 1);
   for (std::size_t k = 0; k < keyed.size(); ++k) {
-    if (k == 0 || keyed[k].first != keyed[k - 1].first) cells_[keyed[k].first] = {static_cast<std::uint32_t>(k), 0};
-    cells_[keyed[k].first].second = static_cast<std::uint32_t>(k + 1);
+    if (dense) {
+      ++starts_[keyed[k].first + 1];  // counts now, prefix sums below
+    } else {
+      if (k == 0 || keyed[k].first != keyed[k - 1].first) cells_[keyed[k].first] = {static_cast<std::uint32_t>(k), 0};
+      cells_[keyed[k].first].second = static_cast<std::uint32_t>(k + 1);
+    }
     points_.push_back(points[keyed[k].second]);
     if (with_normals) normals_.push_back(normals[keyed[k].second]);
     index_.push_back(keyed[k].second);
   }
+  for (std::size_t c = 1; c < starts_.size(); ++c) starts_[c] += starts_[c - 1];
+}
+
+std::pair<std::uint32_t, std::uint32_t> NeighborGrid::cell(std::int64_t x, std::int64_t y, std::int64_t z) const {
+  if (starts_.empty()) {
+    const auto it = cells_.find(pack(x, y, z));
+    return it == cells_.end() ? std::pair<std::uint32_t, std::uint32_t>{0, 0} : it->second;
+  }
+  x -= lo_[0], y -= lo_[1], z -= lo_[2];
+  if (x < 0 || y < 0 || z < 0 || x >= size_[0] || y >= size_[1] || z >= size_[2]) return {0, 0};
+  const auto c = static_cast<std::size_t>((x * size_[1] + y) * size_[2] + z);
+  return {starts_[c], starts_[c + 1]};
 }
 
 std::uint64_t NeighborGrid::pack(std::int64_t x, std::int64_t y, std::int64_t z) {
@@ -33,42 +79,50 @@ std::uint64_t NeighborGrid::pack(std::int64_t x, std::int64_t y, std::int64_t z)
   return (u(x) << 42) | (u(y) << 21) | u(z);
 }
 
-std::uint64_t NeighborGrid::key_of(const Eigen::Vector3f& p) const {
-  return pack(static_cast<std::int64_t>(std::floor(p.x() / cell_m_)),
-              static_cast<std::int64_t>(std::floor(p.y() / cell_m_)),
-              static_cast<std::int64_t>(std::floor(p.z() / cell_m_)));
-}
-
 template <class Visit>
-void NeighborGrid::visit_near(const Eigen::Vector3f& q, Visit&& visit) const {
-  // Per axis, [q - r, q + r] with r = cell / 2 lies in the query's cell and the neighbour on the
-  // side of the nearer face: the lower of the two cells is floor(q / cell - 0.5).
-  const auto lo = [this](float v) { return static_cast<std::int64_t>(std::floor(v / cell_m_ - 0.5)); };
-  const std::int64_t cx = lo(q.x()), cy = lo(q.y()), cz = lo(q.z());
-  for (std::int64_t dx = 0; dx <= 1; ++dx)
-    for (std::int64_t dy = 0; dy <= 1; ++dy)
-      for (std::int64_t dz = 0; dz <= 1; ++dz) {
-        const auto it = cells_.find(pack(cx + dx, cy + dy, cz + dz));
-        if (it == cells_.end()) continue;
-        for (std::uint32_t i = it->second.first; i < it->second.second; ++i) visit(i, (points_[i] - q).squaredNorm());
+void NeighborGrid::visit_near(const Eigen::Vector3f& q, const float& bound2, Visit&& visit) const {
+  const auto visit_cell = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+    const auto [begin, end] = cell(x, y, z);
+    for (std::uint32_t i = begin; i < end; ++i) visit(i, (points_[i] - q).squaredNorm());
+  };
+  std::int64_t c[3];
+  float below[3], above[3];  // squared distances to the lower and upper face of the query's cell
+  for (int a = 0; a < 3; ++a) {
+    const double s = q[a] / cell_m_;  // as the constructor computes it
+    c[a] = static_cast<std::int64_t>(std::floor(s));
+    const double f = (s - static_cast<double>(c[a])) * cell_m_;
+    below[a] = static_cast<float>(f * f);
+    above[a] = static_cast<float>((cell_m_ - f) * (cell_m_ - f));
+  }
+  visit_cell(c[0], c[1], c[2]);
+  const auto gap = [&](int a, int d) { return d < 0 ? below[a] : d > 0 ? above[a] : 0.0F; };
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        if (gap(0, dx) + gap(1, dy) + gap(2, dz) > bound2) continue;  // the whole cell is farther
+        visit_cell(c[0] + dx, c[1] + dy, c[2] + dz);
       }
 }
 
 std::optional<NeighborGrid::Hit> NeighborGrid::nearest_within(const Eigen::Vector3f& q, double radius_m,
                                                               const Eigen::Vector3f* facing) const {
   if (!q.allFinite()) return std::nullopt;
-  Hit best{0, std::numeric_limits<float>::max()};
+  float bound2 = static_cast<float>(radius_m * radius_m);
+  std::optional<Hit> best;
+  const auto take = [&](std::uint32_t i, float d2) {
+    if (d2 > bound2 || (best && d2 >= best->squared_distance_m2)) return;
+    best = Hit{i, d2};
+    bound2 = d2;
+  };
   if (facing && !normals_.empty()) {
-    visit_near(q, [&](std::uint32_t i, float d2) {
-      if (d2 < best.squared_distance_m2 && normals_[i].dot(*facing) >= 0.0F) best = {i, d2};
+    visit_near(q, bound2, [&](std::uint32_t i, float d2) {
+      if (normals_[i].dot(*facing) >= 0.0F) take(i, d2);
     });
   } else {
-    visit_near(q, [&](std::uint32_t i, float d2) {
-      if (d2 < best.squared_distance_m2) best = {i, d2};
-    });
+    visit_near(q, bound2, take);
   }
-  if (best.squared_distance_m2 > static_cast<float>(radius_m * radius_m)) return std::nullopt;
-  best.index = index_[best.index];
+  if (best) best->index = index_[best->index];
   return best;
 }
 
@@ -77,7 +131,7 @@ void NeighborGrid::k_nearest_within(const Eigen::Vector3f& q, std::size_t k, dou
   out.clear();
   if (!q.allFinite() || k == 0) return;
   const auto r2 = static_cast<float>(radius_m * radius_m);
-  visit_near(q, [&](std::uint32_t i, float d2) {
+  visit_near(q, r2, [&](std::uint32_t i, float d2) {
     if (d2 <= r2) out.push_back({i, d2});
   });
   const auto closer = [](const Hit& a, const Hit& b) {

@@ -13,9 +13,14 @@
 namespace texgrid::pipeline::detail {
 
 /// Points bucketed in cubic cells (a voxel hash, KISS-ICP style) for searches up to max_radius_m:
-/// the cells are 2 x max_radius_m wide, so a query looks at the 2 x 2 x 2 cells nearest to it. The
-/// grid keeps its own copy of the points (and of their normals, when given), ordered by cell, and
-/// reports indices into the points it was given.
+/// the cells are max_radius_m wide; a query looks at its own cell first, then at those of the 26
+/// around it that are nearer than the best point found so far (usually none: a correspondence a
+/// few cm away is found among the dozen points of one cell, not among the hundreds of 8 cells twice
+/// as wide). Cells are found in a dense array over the cloud's bounding box when that holds at
+/// most kMaxDenseCells and 8 per point (a room at a few cm: an empty cell costs no hash lookup),
+/// else in a hash.
+/// The grid keeps its own copy of the points (and of their normals, when given), ordered by cell,
+/// and reports indices into the points it was given.
 class NeighborGrid {
  public:
   /// `normals`: empty, or one per point (then nearest_within can skip points facing away).
@@ -33,19 +38,26 @@ class NeighborGrid {
                                     const Eigen::Vector3f* facing = nullptr) const;
   /// The (up to) k nearest points within radius_m (<= max_radius_m), nearest first, into `out`.
   void k_nearest_within(const Eigen::Vector3f& query, std::size_t k, double radius_m, std::vector<Hit>& out) const;
-  double max_radius_m() const { return 0.5 * cell_m_; }
+  double max_radius_m() const { return cell_m_; }
 
  private:
-  std::uint64_t key_of(const Eigen::Vector3f& p) const;
-  static std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z);
-  template <class Visit>
-  void visit_near(const Eigen::Vector3f& query, Visit&& visit) const;
+  static constexpr std::int64_t kMaxDenseCells = std::int64_t{1} << 23;  ///< 32 MiB of cell starts
 
-  double cell_m_;  ///< [m] 2 x max_radius_m
+  static std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z);
+  /// [begin, end) in points_ of cell (x, y, z); empty when the cell holds no point.
+  std::pair<std::uint32_t, std::uint32_t> cell(std::int64_t x, std::int64_t y, std::int64_t z) const;
+  /// Calls visit(i, squared distance) for the points of the cells within sqrt(bound2) of the
+  /// query, its own cell first; `visit` may lower bound2 (a reference) to prune the rest.
+  template <class Visit>
+  void visit_near(const Eigen::Vector3f& query, const float& bound2, Visit&& visit) const;
+
+  double cell_m_;  ///< [m] max_radius_m
   std::vector<Eigen::Vector3f> points_;  ///< ordered by cell
   std::vector<Eigen::Vector3f> normals_; ///< ordered by cell, or empty
   std::vector<std::uint32_t> index_;     ///< index_[i]: where points_[i] was in the input
   std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cells_;  ///< [begin, end) in points_
+  std::int64_t lo_[3] = {0, 0, 0}, size_[3] = {0, 0, 0};  ///< dense: the first cell and the extent per axis
+  std::vector<std::uint32_t> starts_;  ///< dense: cell c holds points_[starts_[c], starts_[c + 1]); empty = hashed
 };
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;

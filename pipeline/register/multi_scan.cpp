@@ -23,6 +23,9 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 constexpr double kOverlapVoxelM = 0.2;  ///< [m] clouds are thinned to this for overlap estimates
+/// A scan fitting the map this well (fraction of its points within the inlier distance) from its
+/// first guess is in the right basin: the second guess could only fit a few points better.
+constexpr double kConvincingFitness = 0.95;
 
 struct Stage {
   const std::vector<ScanInput>& inputs;
@@ -43,19 +46,32 @@ ColorCloud merged_map(const Stage& s, const std::vector<std::size_t>& members, s
   return formats::voxel_downsample(map, s.config.map_voxel_m);
 }
 
+/// Level `level` of the members (but `skip`) merged into the world frame (see prepared_map).
+detail::LevelCloud merged_level(const Stage& s, const std::vector<std::size_t>& members, std::size_t level,
+                                 std::size_t skip = SIZE_MAX) {
+  std::vector<std::pair<const detail::LevelCloud*, Pose3>> parts;
+  for (const auto k : members)
+    if (k != skip) parts.emplace_back(s.clouds[k].levels[level].get(), s.report.scans[k].T_world_scanner);
+  return detail::merge_levels(parts, s.config.pair.correspondence_factor * s.config.pair.levels_m[level]);
+}
+
+std::size_t finest_index(const RegistrationConfig& config) {
+  const auto& levels = config.pair.levels_m;
+  return static_cast<std::size_t>(std::min_element(levels.begin(), levels.end()) - levels.begin());
+}
+
 /// The growing map, prepared: every level merged from the members' own levels (their covariances
-/// and sensor-facing normals moved into the world, nothing estimated again), the merged cloud for
-/// the figures.
+/// and sensor-facing normals moved into the world, nothing estimated again); the finest merged level
+/// doubles as the cloud the figures are measured on.
 PreparedCloud prepared_map(const Stage& s, const std::vector<std::size_t>& members) {
   PreparedCloud map;
-  map.cloud = merged_map(s, members);
-  const auto& levels = s.config.pair.levels_m;
-  for (std::size_t l = 0; l < levels.size(); ++l) {
-    std::vector<std::pair<const detail::LevelCloud*, Pose3>> parts;
-    for (const auto k : members) parts.emplace_back(s.clouds[k].levels[l].get(), s.report.scans[k].T_world_scanner);
-    map.levels.push_back(std::make_shared<const detail::LevelCloud>(
-        detail::merge_levels(parts, s.config.pair.correspondence_factor * levels[l])));
+  if (s.config.pair.levels_m.empty()) {
+    map.cloud = merged_map(s, members);
+    return map;
   }
+  for (std::size_t l = 0; l < s.config.pair.levels_m.size(); ++l)
+    map.levels.push_back(std::make_shared<const detail::LevelCloud>(merged_level(s, members, l)));
+  map.cloud.points = map.levels[finest_index(s.config)]->points;
   map.figures = figures_grid(map.cloud, s.config.pair);
   return map;
 }
@@ -79,13 +95,17 @@ Status fail_scan(Stage& s, std::size_t k, const std::string& why) {
 
 /// Step 3 for one scan, from two guesses: the parent's correction carried over to it (right when the
 /// initial errors are shared, e.g. drift) and its own initial pose (right when they are independent,
-/// e.g. hand placement; carrying a parent's error over doubles it). The better coarse fit goes on.
+/// e.g. hand placement; carrying a parent's error over doubles it). The better fit wins; a first
+/// fit of kConvincingFitness or more leaves the second nothing to win, and it is not tried.
 RegistrationResult align_to_map(const Stage& s, const PreparedCloud& map, std::size_t k, const Pose3& carried) {
   const Pose3& own = s.inputs[k].T_world_scanner;
+  RegistrationResult best = align_prepared(map, s.clouds[k], carried, s.config.pair);
+  if (best.ok() && best.fitness >= kConvincingFitness) return best;
   const Pose3 d = carried.inverse() * own;
-  if (d.translation().norm() < 0.02 && Eigen::AngleAxisd(d.linear()).angle() < 0.01)
-    return align_prepared(map, s.clouds[k], carried, s.config.pair);
-  return align_prepared_best(map, s.clouds[k], {carried, own}, s.config.pair);
+  if (d.translation().norm() < 0.02 && Eigen::AngleAxisd(d.linear()).angle() < 0.01) return best;
+  RegistrationResult other = align_prepared(map, s.clouds[k], own, s.config.pair);
+  if (other.ok() && (!best.ok() || other.fitness > best.fitness)) best = std::move(other);
+  return best;
 }
 
 /// Steps 2-3: maximum spanning tree on overlap (Prim), each new scan aligned to the growing map.
@@ -184,15 +204,20 @@ void refine_globally(Stage& s) {
 /// Step 5: each registered scan against all the others at the final poses.
 void final_figures(Stage& s) {
   const double inlier_m = s.config.pair.inlier_factor * s.config.map_voxel_m;
-  for (const auto k : s.report.order) {
+  tbb::parallel_for(std::size_t{0}, s.report.order.size(), [&](std::size_t o) {
+    const auto k = s.report.order[o];
     auto& out = s.report.scans[k];
-    const ColorCloud others = merged_map(s, s.report.order, k);
-    if (others.empty()) continue;
+    ColorCloud others;
+    if (s.clouds[k].levels.empty())  // not refined (poses given): no levels were prepared
+      others = merged_map(s, s.report.order, k);
+    else
+      others.points = merged_level(s, s.report.order, finest_index(s.config), k).points;
+    if (others.empty()) return;
     const detail::NeighborGrid grid(others.points, inlier_m);
     const auto m = detail::measure_pair(grid, s.clouds[k].cloud, out.T_world_scanner, inlier_m, inlier_m);
     out.final_fitness = m.fitness;
     out.final_rmse_m = m.rmse_m;
-  }
+  });
 }
 
 }  // namespace
@@ -207,14 +232,16 @@ Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, c
   PreprocessConfig preprocess = config.preprocess;
   preprocess.normal_neighbors = 0;  // every level gets its own normals and covariances (prepare_cloud)
   std::vector<Result<ColorCloud>> pre(scans.size(), Result<ColorCloud>(ColorCloud{}));
-  tbb::parallel_for(std::size_t{0}, scans.size(), [&](std::size_t k) {
-    const auto scan_start = std::chrono::steady_clock::now();
-    pre[k] = preprocess_scan(scans[k].cloud, preprocess, scans[k].id);
-    const double pre_s = seconds_since(scan_start);
-    if (pre[k] && config.refine) s.clouds[k] = prepare_cloud(*pre[k], config.pair);
-    spdlog::debug("scan {}: {} points, {} after preprocessing ({:.2f} s), levels prepared in {:.2f} s", scans[k].id,
-                  scans[k].cloud.size(), pre[k] ? pre[k]->size() : 0, pre_s, seconds_since(scan_start) - pre_s);
-  });
+  // Preprocessing apart from the levels, so that the report can say what the alignment took.
+  tbb::parallel_for(std::size_t{0}, scans.size(),
+                    [&](std::size_t k) { pre[k] = preprocess_scan(scans[k].cloud, preprocess, scans[k].id); });
+  s.report.preprocess_seconds = seconds();
+  if (config.refine)
+    tbb::parallel_for(std::size_t{0}, scans.size(), [&](std::size_t k) {
+      if (pre[k]) s.clouds[k] = prepare_cloud(*pre[k], config.pair);
+    });
+  spdlog::debug("registration: scans preprocessed in {:.2f} s, their levels prepared in {:.2f} s",
+                s.report.preprocess_seconds, seconds() - s.report.preprocess_seconds);
   std::vector<Pose3> initial;
   for (std::size_t k = 0; k < scans.size(); ++k) {
     s.report.scans.push_back({scans[k].id, scans[k].T_world_scanner, false, {}, {}, 0.0, 0.0});
@@ -244,7 +271,7 @@ Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, c
   if (config.refine) refine_globally(s);
   const double refined_s = seconds();
   final_figures(s);
-  spdlog::info("registration: preprocessing {:.2f} s, map {:.2f} s, pairs + pose graph {:.2f} s, figures {:.2f} s",
+  spdlog::info("registration: preprocessing and levels {:.2f} s, map {:.2f} s, pairs + pose graph {:.2f} s, figures {:.2f} s",
                prepared_s, grown_s - prepared_s, refined_s - grown_s, seconds() - refined_s);
   if (progress) progress(1.0);
   return s.report;

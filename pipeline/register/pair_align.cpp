@@ -110,6 +110,7 @@ LevelOutcome align_one_level(const detail::LevelCloud& t, const detail::LevelClo
   params.model = config.method == RegistrationMethod::kGicp ? detail::ErrorModel::kPlaneToPlane
                                                             : detail::ErrorModel::kPointToPlane;
   params.max_correspondence_m = max_corr;
+  params.match_facing = config.match_facing;
   params.max_iterations = config.max_iterations;
   const auto r = detail::align_gauss_newton(t, s, T, params);
   return {r.T_target_source, r.converged, r.iterations, r.information};
@@ -152,42 +153,6 @@ RegistrationResult align_prepared(const PreparedCloud& target, const PreparedClo
   // planar scene does not fix an in-plane shift; the point-to-point figure would claim it does.
   result.information = information ? *information : m.information;
   result.failure = judge(result, guess, config);
-  if (result.failure.empty() && !result.converged) result.failure = "did not converge";
-  return result;
-}
-
-RegistrationResult align_prepared_best(const PreparedCloud& target, const PreparedCloud& source,
-                                       const std::vector<formats::Pose3>& guesses, const PairConfig& config) {
-  if (guesses.empty()) return align_prepared(target, source, formats::Pose3::Identity(), config);
-  const auto t = level_of(target, config.levels_m.front(), config), s = level_of(source, config.levels_m.front(), config);
-  const auto fine = level_of(target, finest_level(config), config);
-  if (guesses.size() < 2 || config.levels_m.size() < 2 || config.method == RegistrationMethod::kNdt ||
-      t->size() < kMinLevelPoints || s->size() < kMinLevelPoints) {  // each guess all the way: the best fit wins
-    RegistrationResult best = align_prepared(target, source, guesses.front(), config);
-    for (std::size_t g = 1; g < guesses.size(); ++g) {
-      RegistrationResult other = align_prepared(target, source, guesses[g], config);
-      if (other.ok() && (!best.ok() || other.fitness > best.fitness)) best = std::move(other);
-    }
-    return best;
-  }
-  const double inlier_m = std::min(inlier_distance(config), fine->grid->max_radius_m());
-  std::size_t best = 0;
-  double best_score = -1.0;
-  std::vector<LevelOutcome> coarse;
-  for (std::size_t g = 0; g < guesses.size(); ++g) {
-    coarse.push_back(align_one_level(*t, *s, guesses[g], config));
-    const formats::Pose3& T = coarse.back().T_target_source;
-    if (!T.matrix().allFinite()) continue;
-    std::size_t near = 0;
-    for (const auto& p : s->points)
-      if (fine->grid->nearest_within((T * p.cast<double>()).cast<float>(), inlier_m)) ++near;
-    if (static_cast<double>(near) > best_score) best_score = static_cast<double>(near), best = g;
-  }
-  PairConfig rest = config;
-  rest.levels_m.erase(rest.levels_m.begin());
-  RegistrationResult result = align_prepared(target, source, coarse[best].T_target_source, rest);
-  for (const auto& c : coarse) result.iterations += c.iterations;
-  result.failure = judge(result, guesses[best], config);
   if (result.failure.empty() && !result.converged) result.failure = "did not converge";
   return result;
 }

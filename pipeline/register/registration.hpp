@@ -54,6 +54,10 @@ struct PairConfig {
   double min_fitness = 0.3;            ///< below this fraction of inliers the pair failed
   double max_correction_m = 2.0;       ///< [m] a larger change from the initial guess = diverged
   double max_correction_rad = 0.7;     ///< [rad] idem for rotation
+  /// GICP / ICP match a point only to target points whose normal faces its way (normals face each
+  /// scan's origin: the clouds must be in scanner coordinates). Off, the two faces of a thin wall
+  /// seen from either side are matched to each other and pull the scans apart by its thickness.
+  bool match_facing = true;
 };
 
 /// What one pairwise alignment did (small_gicp style: results are data).
@@ -109,6 +113,7 @@ struct RegistrationReport {
   std::vector<ScanOutcome> scans;  ///< same order as the input
   std::vector<PairOutcome> pairs;
   std::vector<std::size_t> order;  ///< the order scans were added to the map (first = anchor)
+  double preprocess_seconds = 0.0;  ///< [s] wall time of step 1 (the rest of the run is alignment)
 };
 
 /// Drops non-finite points, voxel downsamples (mean color), removes statistical outliers and
@@ -139,12 +144,6 @@ std::shared_ptr<const detail::NeighborGrid> figures_grid(const formats::ColorClo
 /// on the fly.
 RegistrationResult align_prepared(const PreparedCloud& target, const PreparedCloud& source,
                                   const formats::Pose3& T_target_source_guess, const PairConfig& config);
-
-/// align_prepared from the best of several guesses: each is aligned at the coarsest level only and
-/// scored there (its points within the inlier distance of the target's finest level); the best goes
-/// on through the finer levels. The cost of a second guess is one coarse level, not a whole run.
-RegistrationResult align_prepared_best(const PreparedCloud& target, const PreparedCloud& source,
-                                       const std::vector<formats::Pose3>& guesses, const PairConfig& config);
 
 /// Fraction of `source` points (moved by T_target_source) with a `target` point within radius_m.
 double estimate_overlap(const formats::ColorCloud& target, const formats::ColorCloud& source,
