@@ -42,6 +42,23 @@ bool track(const SimRun& run, std::uint64_t sim_seed, std::size_t particles, dou
   return ok;
 }
 
+/// Per-update trace of a missed global run (first 30 updates), to tell a late convergence, a dip
+/// and a wrong convergence apart: weight near the truth, near the filter's own mean, particles, injected.
+void print_trace(const LocalizationResult& r, const SimRun& run) {
+  const std::size_t n = std::min<std::size_t>(r.steps.size(), 30);
+  const auto row = [&](const char* name, auto value) {
+    std::printf("  %-22s", name);
+    for (std::size_t k = 0; k < n; ++k) value(r.steps[k]);
+    std::printf("\n");
+  };
+  row("weight near truth", [](const StepRecord& s) { std::printf(" %.2f", s.weight_near_truth.value_or(0.0)); });
+  row("weight near own mean", [](const StepRecord& s) { std::printf(" %.2f", s.weight_near_mean); });
+  row("particles", [](const StepRecord& s) { std::printf(" %zu", s.stats.particles_after); });
+  row("injected", [](const StepRecord& s) { std::printf(" %zu", s.stats.injected); });
+  const auto e = errors(r.mean, run);
+  std::printf("  mean trajectory over the whole run: mean %.2f m, final %.2f m\n", e.mean_xy, e.final_xy);
+}
+
 bool global(const SimRun& run, std::uint64_t sim_seed, std::uint64_t seed) {
   const LikelihoodFieldModel model(run.map);
   LocalizerConfig config;
@@ -61,6 +78,7 @@ bool global(const SimRun& run, std::uint64_t sim_seed, std::uint64_t seed) {
               r.convergence_step ? std::to_string(*r.convergence_step).c_str() : "-", r.stays_converged ? "yes" : "no",
               min_w.c_str(),
               r.steps.back().stats.particles_after, s, ok ? "ok" : "MISSED");
+  if (!ok) print_trace(r, run);
   return ok;
 }
 
