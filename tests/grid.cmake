@@ -5,3 +5,5 @@ texgrid_test(grid_build_cli_test grid_build_cli_test.cpp LIBS texgrid::grid yaml
 add_dependencies(grid_build_cli_test texgrid)
 # Real SUN3D RGB-D frames through the RGB-D ingest (skips without ../shared/data).
 texgrid_test(grid_real_test grid_real_test.cpp LIBS texgrid::grid texgrid::register)
+# The simulated lab (small preset, true poses) against the world's true surfaces at 5 cm.
+texgrid_test(grid_lab_test grid_lab_test.cpp LIBS texgrid::grid texgrid::sim)
