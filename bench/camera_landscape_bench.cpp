@@ -6,7 +6,7 @@
 //   point      the voxel render at scoring size, one ray per pixel centre (no area average)
 //   mesh-point the world's own mesh, shaded as the simulator does, one ray per pixel centre
 //   mesh-area  the world's mesh at camera size, area-averaged like the camera image
-// Run by hand: build-*/bench/camera_landscape_bench [--frames N] [--step DEG] [--stations N]
+// Run by hand: build-*/bench/camera_landscape_bench [--frames N] [--first K] [--step DEG] [--stations N]
 //   TEXGRID_LANDSCAPE_TRACK=SEEDS: run the filter (50 particles) per scene variant instead
 //   (TEXGRID_LANDSCAPE_ONLY=K: variant K only); TEXGRID_LANDSCAPE_DEPTH=1: surface offsets too;
 //   TEXGRID_LANDSCAPE_MESH=1: the two mesh variants; TEXGRID_LANDSCAPE_DUMP=DIR: per-frame images
@@ -96,16 +96,42 @@ double l2_of(const cv::Mat& bgr_small, const cv::Mat& camera_normalized) {
   return localize::squared_l2(localize::normalize_channels(bgr_small), camera_normalized);
 }
 
+/// l^2 over the rendered (textured) pixels only, both images normalized over those pixels, scaled
+/// to the whole image: what the score would be if unrendered pixels neither counted nor shifted the
+/// normalization (the paper inpaints them instead).
+double masked_l2(const render::VoxelView& view, const cv::Mat& camera_small) {
+  const cv::Mat mask = view.classes == std::uint8_t(render::PixelClass::kTextured);
+  const int n = cv::countNonZero(mask);
+  if (n < mask.total() / 2) return 1e9;
+  cv::Mat a, b;
+  view.color.convertTo(a, CV_32FC3), camera_small.convertTo(b, CV_32FC3);
+  cv::Scalar ma, sa, mb, sb;
+  cv::meanStdDev(a, ma, sa, mask), cv::meanStdDev(b, mb, sb, mask);
+  double sum = 0;
+  for (int r = 0; r < a.rows; ++r)
+    for (int c = 0; c < a.cols; ++c) {
+      if (!mask.at<std::uint8_t>(r, c)) continue;
+      for (int k = 0; k < 3; ++k) {
+        const double x = (a.at<cv::Vec3f>(r, c)[k] - ma[k]) / std::max(sa[k], 1e-6);
+        const double y = (b.at<cv::Vec3f>(r, c)[k] - mb[k]) / std::max(sb[k], 1e-6);
+        sum += (x - y) * (x - y);
+      }
+    }
+  return sum * double(mask.total()) / n;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int frames = 40;
   double step = 0.6;
   std::size_t stations = 0;  // 0: all of the lab's 9
+  std::size_t first = 0;     // frames before this one are not scored
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--frames") == 0) frames = std::atoi(argv[i + 1]);
     if (std::strcmp(argv[i], "--step") == 0) step = std::atof(argv[i + 1]);
     if (std::strcmp(argv[i], "--stations") == 0) stations = std::size_t(std::atoi(argv[i + 1]));
+    if (std::strcmp(argv[i], "--first") == 0) first = std::size_t(std::atoi(argv[i + 1]));
   }
   const std::string world_file = std::string(TEXGRID_SAMPLE_DATA) + "/worlds/lab.yaml";
   auto w = test::simulate_camera_world(world_file, {.angular_step_deg = step, .max_stations = stations, .max_frames = frames});
@@ -152,6 +178,14 @@ int main(int argc, char** argv) {
         const auto e = test::errors(r.best, w->run.log.groundtruth);
         if (!e) continue;
         mean += e->mean_xy / seeds, max = std::max(max, e->max_xy);
+        if (std::getenv("TEXGRID_LANDSCAPE_VERBOSE")) {  // where along the run the error grows
+          fmt::print("  seed {} error per update [cm]:", seed);
+          for (std::size_t i = 0; i < r.best.size(); ++i) {
+            const auto t = localize::pose_at(w->run.log.groundtruth, r.best[i].t, 0.05);
+            if (t) fmt::print(" {:.0f}", 100 * std::hypot(r.best[i].pose.translation().x() - t->x, r.best[i].pose.translation().y() - t->y));
+          }
+          fmt::print("\n");
+        }
         for (std::size_t i = 1; i < r.steps.size(); ++i) delayed += r.steps[i].stats.resampling_delayed ? 1.0 / seeds : 0.0;
       }
       fmt::print("track {:>11}: {} seeds, 50 particles, camera vs truth: mean {:.3f} m, max {:.3f} m, {:.1f} of {} updates delayed\n",
@@ -165,14 +199,15 @@ int main(int argc, char** argv) {
   const auto pinhole = model.scoring_camera(camera);
   const bool with_mesh = std::getenv("TEXGRID_LANDSCAPE_MESH") != nullptr;
   std::vector<render::VoxelScene> scenes;
-  std::vector<std::string> names = {"model", "point", "mesh-point", "mesh-area"};
+  std::vector<std::string> names = {"model", "point", "mesh-point", "mesh-area", "masked"};
   for (const Depths& d : depths) {
     scenes.push_back(scene_of(d));
     names.push_back(name_of(d));
   }
+  const std::size_t first_scene = names.size() - scenes.size();
   std::vector<Landscape> acc(names.size());
   std::vector<std::array<DepthError, 3>> depth_acc(scenes.size());
-  for (std::size_t f = 0; f < log.images.size(); ++f) {
+  for (std::size_t f = first; f < log.images.size(); ++f) {
     const auto truth = localize::pose_at(log.groundtruth, log.images[f].t, 0.05);
     if (!truth) continue;
     const cv::Mat z = localize::scoring_image(w->run.images[f], cfg);
@@ -210,9 +245,34 @@ int main(int argc, char** argv) {
         }};
     for (int v = 0; v < 4; ++v)
       if (v < 2 || with_mesh) add_frame(acc[v], *truth, fns[v]);
+    cv::Mat camera_small;
+    cv::resize(w->run.images[f], camera_small, cv::Size(cfg.width, cfg.height), 0, 0, cv::INTER_AREA);
+    add_frame(acc[4], *truth, [&](const formats::Pose2& p) {
+      return masked_l2(model.render_view(model.camera_pose(p, camera), pinhole), camera_small);
+    });
+    if (std::getenv("TEXGRID_LANDSCAPE_BANDS")) {  // which image rows pull the minimum along the view axis
+      const auto normalized = [&](double fwd) {
+        const auto view = model.render_view(model.camera_pose(formats::compose(*truth, {fwd, 0.0, 0.0}), camera), pinhole);
+        return localize::normalize_channels(localize::inpainted(view, cfg));
+      };
+      double best = 1e18, best_fwd = 0;
+      for (int i = -6; i <= 6; ++i) {
+        const double v = localize::squared_l2(normalized(i * 0.05), z);
+        if (v < best) best = v, best_fwd = i * 0.05;
+      }
+      const cv::Mat a = normalized(0.0), b = normalized(best_fwd);
+      fmt::print("  frame {:2} best fwd {:+.2f}: l2 by 8-row band, truth -> best:", f, best_fwd);
+      for (int r0 = 0; r0 < cfg.height; r0 += 8) {
+        const cv::Rect band(0, r0, cfg.width, std::min(8, cfg.height - r0));
+        const double ta = localize::squared_l2(a(band).clone(), z(band).clone());
+        const double tb = localize::squared_l2(b(band).clone(), z(band).clone());
+        fmt::print(" {:.0f}->{:.0f}", ta, tb);
+      }
+      fmt::print("\n");
+    }
 
     for (std::size_t k = 0; k < scenes.size(); ++k) {
-      add_frame(acc[4 + k], *truth, [&](const formats::Pose2& p) {
+      add_frame(acc[first_scene + k], *truth, [&](const formats::Pose2& p) {
         const auto view = render::render_voxels(scenes[k], pinhole, model.camera_pose(p, camera), 30.0f);
         return l2_of(localize::inpainted(view, cfg), z);
       });
@@ -232,7 +292,7 @@ int main(int argc, char** argv) {
   if (std::getenv("TEXGRID_LANDSCAPE_DEPTH")) {
     fmt::print("voxel hit in front of the mesh's, along the mesh surface's normal, at the true poses: mean (mean abs) [cm]\n");
     for (std::size_t k = 0; k < scenes.size(); ++k) {
-      fmt::print("{:>11} |", names[4 + k]);
+      fmt::print("{:>11} |", names[first_scene + k]);
       for (const auto& d : depth_acc[k])
         fmt::print(" {:+6.2f} ({:5.2f}) n {:6} |", 100 * d.sum / std::max<std::size_t>(d.n, 1),
                    100 * d.abs_sum / std::max<std::size_t>(d.n, 1), d.n);

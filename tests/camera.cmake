@@ -1,7 +1,7 @@
 # Camera localization (issue 8): voxel-map rendering, the section V-B sensor model, real SUN3D frames.
 texgrid_test(voxel_render_test voxel_render_test.cpp LIBS texgrid::render)
 target_include_directories(voxel_render_test PRIVATE ${PROJECT_SOURCE_DIR})
-texgrid_test(camera_model_test camera_model_test.cpp LIBS texgrid::camera_model texgrid::localize opencv_imgcodecs)
+texgrid_test(camera_model_test camera_model_test.cpp LIBS texgrid::camera_model texgrid::localize opencv_imgcodecs opencv_photo)
 texgrid_test(camera_real_test camera_real_test.cpp LIBS texgrid::camera_model texgrid::grid texgrid::register opencv_imgcodecs)
 texgrid_test(render_cli_test render_cli_test.cpp LIBS texgrid::grid opencv_imgcodecs)
 add_dependencies(render_cli_test texgrid)

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/photo.hpp>
 #include <random>
 
 #include "localize/camera/camera_compare.hpp"
@@ -27,6 +28,31 @@ cv::Mat random_image(int w, int h, std::uint64_t seed) {
   for (auto it = m.begin<cv::Vec3b>(); it != m.end<cv::Vec3b>(); ++it)
     *it = cv::Vec3b(std::uint8_t(value(rng)), std::uint8_t(value(rng)), std::uint8_t(value(rng)));
   return m;
+}
+
+/// A hole at the image border of a two-color image (upper half cream, lower half brown), filled.
+TEST(ImageScore, InpaintingFillsHolesAtTheBorderFromTheirSurroundings) {
+  cv::Mat image(48, 64, CV_8UC3, cv::Scalar(180, 200, 210));
+  image.rowRange(24, 48).setTo(cv::Scalar(100, 60, 40));
+  const cv::Rect holes[] = {{0, 0, 20, 12}, {20, 0, 24, 10}, {0, 0, 64, 8}, {40, 30, 24, 18}};
+  for (const cv::Rect& hole : holes) {
+    cv::Mat damaged = image.clone(), mask(image.size(), CV_8UC1, cv::Scalar(0));
+    damaged(hole).setTo(cv::Scalar(0, 0, 0));  // what the renderer leaves in unrendered pixels
+    mask(hole).setTo(255);
+    const cv::Mat filled = inpaint_navier_stokes(damaged, mask, 3.0);
+    cv::Mat diff;
+    cv::absdiff(filled, image, diff);
+    double worst = 0.0;
+    cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+    EXPECT_LE(worst, 2.0) << hole;
+    if (hole.y > 0) continue;
+    // What this guards against: OpenCV alone fills holes at the top border from their own (black) pixels.
+    cv::Mat plain;
+    cv::inpaint(damaged, mask, plain, 3.0, cv::INPAINT_NS);
+    cv::absdiff(plain, image, diff);
+    cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+    EXPECT_GT(worst, 50.0) << hole;
+  }
 }
 
 TEST(ImageScore, NormalizationIsInvariantToGainAndOffset) {

@@ -25,29 +25,30 @@ TEST(CameraSim, TracksTheLabWith50Particles) {
   ASSERT_TRUE(w) << w.error().message;
   const localize::CameraSensorModel camera(render::VoxelScene::build(localize::scene_input(w->grid)).value(),
                                            in_memory_images(w->run));
-  // Three filter seeds: one seed's mean ranges over 0.1-0.27 m on this short run.
+  // Eight filter seeds: one seed's mean ranges over 0.09-0.28 m on this short run.
+  const std::uint64_t seeds[] = {1, 2, 3, 4, 5, 6, 7, 8};
+  const double n = double(std::size(seeds));
   double mean = 0.0, max = 0.0;
   std::size_t updates = 0, delayed_updates = 0;
-  for (const std::uint64_t seed : {1, 2, 3}) {
+  for (const std::uint64_t seed : seeds) {
     const auto r = run_filter(*w, camera, fixed_filter(50), seed);
     const auto e = errors(r.best, w->run.log.groundtruth);
     ASSERT_TRUE(e);
     std::cout << "camera, 50 particles, seed " << seed << ": mean " << e->mean_xy << " m, max " << e->max_xy << " m\n";
-    mean += e->mean_xy / 3.0, max = std::max(max, e->max_xy);
+    mean += e->mean_xy / n, max = std::max(max, e->max_xy);
     updates += r.steps.size() - 1, delayed_updates += delayed(r);
   }
   const auto dead = errors(run_filter(*w, camera, fixed_filter(1), 1).dead_reckoning, w->run.log.groundtruth);
   ASSERT_TRUE(dead);
-  std::cout << "camera, 50 particles, 3 seeds: mean " << mean << " m, max " << max << " m, " << updates << " updates, "
+  std::cout << "camera, 50 particles, " << n << " seeds: mean " << mean << " m, max " << max << " m, " << updates << " updates, "
             << delayed_updates << " delayed; dead reckoning mean " << dead->mean_xy << " m\n";
   EXPECT_GE(updates, 30u);
-  // Issue 8's target is 0.15 m mean: not met yet. Measured on this 4-station map: 0.23 m (max
-  // 0.39 m); 0.17 m (0.37 m) with the voxels' own faces drawn two-sided. Over 8 seeds the two are
-  // 0.22 / 0.20 m here and 0.17 / 0.17 m on the whole loop of the 9-station map, whose max falls
-  // from 0.74 to 0.53 m and delayed updates from 14 to 10 of 95 (bench/camera_landscape_bench):
-  // the guard is not tightened.
-  EXPECT_LE(mean, 0.30);
-  EXPECT_LE(max, 0.40);
+  // Issue 8's target is 0.15 m mean, 0.40 m max: not met yet. Measured over these 8 seeds: mean
+  // 0.173 m, max 0.426 m (one seed; the others 0.22-0.37 m). Before holes at the render's border
+  // were inpainted from their surroundings (OpenCV filled them from their own black pixels) the
+  // mean was 0.22 m here (0.23 m, max 0.39 m, over the first 3 seeds).
+  EXPECT_LE(mean, 0.20);
+  EXPECT_LE(max, 0.45);
   EXPECT_LE(delayed_updates, updates / 4);  // the floor near the robot is textured
 }
 

@@ -42,12 +42,45 @@ cv::Mat scoring_image(const cv::Mat& camera_bgr, const CameraScoreConfig& config
   return normalize_channels(small);
 }
 
+cv::Mat inpaint_navier_stokes(const cv::Mat& bgr, const cv::Mat& mask, double radius_px) {
+  // OpenCV's INPAINT_NS reads the masked pixels' own values for holes that touch the image's
+  // border (a window or an unmapped ceiling at the top of a render comes out black). So holes get
+  // a known margin of two pixels first: each border pixel takes the nearest known pixel inward
+  // along its row or column (the known pixels' mean where a whole line is masked), replicated.
+  const int rows = bgr.rows, cols = bgr.cols;
+  const cv::Scalar m = cv::mean(bgr, mask == 0);
+  const cv::Vec3b fallback(cv::saturate_cast<uchar>(m[0]), cv::saturate_cast<uchar>(m[1]), cv::saturate_cast<uchar>(m[2]));
+  const auto first_known = [&](int r, int c, int dr, int dc) {
+    for (; r >= 0 && r < rows && c >= 0 && c < cols; r += dr, c += dc)
+      if (mask.at<uchar>(r, c) == 0) return bgr.at<cv::Vec3b>(r, c);
+    return fallback;
+  };
+  cv::Mat rimmed(rows + 2, cols + 2, CV_8UC3);
+  bgr.copyTo(rimmed(cv::Rect(1, 1, cols, rows)));
+  for (int c = 0; c < cols; ++c) {
+    rimmed.at<cv::Vec3b>(0, c + 1) = first_known(0, c, 1, 0);
+    rimmed.at<cv::Vec3b>(rows + 1, c + 1) = first_known(rows - 1, c, -1, 0);
+  }
+  for (int r = 0; r < rows; ++r) {
+    rimmed.at<cv::Vec3b>(r + 1, 0) = first_known(r, 0, 0, 1);
+    rimmed.at<cv::Vec3b>(r + 1, cols + 1) = first_known(r, cols - 1, 0, -1);
+  }
+  rimmed.at<cv::Vec3b>(0, 0) = rimmed.at<cv::Vec3b>(0, 1);
+  rimmed.at<cv::Vec3b>(0, cols + 1) = rimmed.at<cv::Vec3b>(0, cols);
+  rimmed.at<cv::Vec3b>(rows + 1, 0) = rimmed.at<cv::Vec3b>(rows + 1, 1);
+  rimmed.at<cv::Vec3b>(rows + 1, cols + 1) = rimmed.at<cv::Vec3b>(rows + 1, cols);
+  constexpr int kMargin = 2;
+  cv::Mat padded, padded_mask(rows + 2 * kMargin, cols + 2 * kMargin, CV_8UC1, cv::Scalar(0)), out;
+  cv::copyMakeBorder(rimmed, padded, kMargin - 1, kMargin - 1, kMargin - 1, kMargin - 1, cv::BORDER_REPLICATE);
+  mask.copyTo(padded_mask(cv::Rect(kMargin, kMargin, cols, rows)));
+  cv::inpaint(padded, padded_mask, out, radius_px, cv::INPAINT_NS);
+  return out(cv::Rect(kMargin, kMargin, cols, rows)).clone();
+}
+
 cv::Mat inpainted(const render::VoxelView& view, const CameraScoreConfig& config) {
   if (view.textured == view.pixels()) return view.color;
-  cv::Mat mask = view.classes != std::uint8_t(render::PixelClass::kTextured);
-  cv::Mat out;
-  cv::inpaint(view.color, mask, out, config.inpaint_radius_px, cv::INPAINT_NS);
-  return out;
+  return inpaint_navier_stokes(view.color, view.classes != std::uint8_t(render::PixelClass::kTextured),
+                               config.inpaint_radius_px);
 }
 
 ParticleScore classify(const render::VoxelView& view, const CameraScoreConfig& config) {

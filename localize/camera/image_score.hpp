@@ -43,6 +43,9 @@ cv::Mat normalize_channels(const cv::Mat& bgr);
 double squared_l2(const cv::Mat& a, const cv::Mat& b);
 /// The camera image at scoring size (cv::INTER_AREA), normalized.
 cv::Mat scoring_image(const cv::Mat& camera_bgr, const CameraScoreConfig& config);
+/// OpenCV's Navier–Stokes inpainting of the nonzero pixels of `mask` in a CV_8UC3 image, also
+/// where a hole touches the image border (OpenCV alone fills those from the hole's own values).
+cv::Mat inpaint_navier_stokes(const cv::Mat& bgr, const cv::Mat& mask, double radius_px);
 /// The render's color with every non-textured pixel filled by Navier–Stokes inpainting.
 cv::Mat inpainted(const render::VoxelView& view, const CameraScoreConfig& config);
 
