@@ -13,6 +13,7 @@ add_executable(texgrid
   ingest_command.cpp
   localize_command.cpp
   mesh_command.cpp
+  output_guard.cpp
   plot_command.cpp
   pipeline_table.cpp
   register_command.cpp
@@ -33,3 +34,4 @@ target_link_libraries(texgrid PRIVATE texgrid::grid)
 target_link_libraries(texgrid PRIVATE texgrid::floor texgrid::mesh)
 target_link_libraries(texgrid PRIVATE texgrid::register)
 target_link_libraries(texgrid PRIVATE texgrid::camera_model)
+target_link_libraries(texgrid PRIVATE yaml-cpp)  # output_guard: the image a floor.yaml names

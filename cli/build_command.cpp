@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli/command.hpp"
+#include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
 #include "formats/cloud_io.hpp"
 #include "formats/scan_set.hpp"
@@ -51,6 +52,10 @@ int run_build(const BuildOptions& opts, const GlobalOptions& global) {
   inputs.push_back({opts.scans, *hash});
 
   auto grid = pipeline::make_textured_grid(*backend, opts.grid);
+  std::vector<std::string> written = grid->file_names();
+  written.insert(written.end(), {pipeline::kMapYaml, pipeline::kVoxelsPly});
+  if (auto st = refuse_overwriting_inputs_in(opts.mapdir, written, scan_set_files(opts.scans, *scans)); !st)
+    return report(st);
   std::size_t total_points = 0, total_rays = 0;
   for (std::size_t i = 0; i < scans->scans.size(); ++i) {
     const formats::ScanEntry& entry = scans->scans[i];

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "cli/command.hpp"
+#include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
 #include "formats/cloud_io.hpp"
 #include "formats/cloud_ops.hpp"
@@ -27,9 +28,8 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
       ->delimiter(',')
       ->expected(6);
   return {sub, [opts, &global] {
-            std::error_code ec;
-            if (std::filesystem::exists(opts->out, ec) && std::filesystem::equivalent(opts->in, opts->out, ec))
-              return report(BadInput(fmt::format("{}: output would overwrite the input; choose another OUT", opts->out)));
+            const std::filesystem::path inputs[] = {opts->in};
+            if (auto st = refuse_overwriting_inputs(opts->out, inputs, "OUT"); !st) return report(st);
             formats::CloudRead read = [&] {
               ProgressBar bar("reading " + opts->in, global.quiet);
               auto r = formats::read_cloud(opts->in, [&](double f) { bar.update(f); });

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "cli/command.hpp"
+#include "cli/output_guard.hpp"
 #include "cli/pipeline_table.hpp"
 #include "cli/subprocess.hpp"
 #include "pipeline/runner/pipeline_spec.hpp"
@@ -22,6 +23,24 @@ fs::path sample_data_dir(const std::string& option) {
   if (!option.empty()) return option;
   if (const char* env = std::getenv("TEXGRID_SAMPLE_DATA")) return env;
   return TEXGRID_SAMPLE_DATA_DIR;
+}
+
+/// The sample pipelines NAMES, refused when running them into `out` would overwrite one of their inputs.
+Result<std::vector<pipeline::PipelineSpec>> read_specs(const fs::path& samples, const std::vector<std::string>& names,
+                                                       const fs::path& out) {
+  std::vector<pipeline::PipelineSpec> specs;
+  std::vector<fs::path> inputs;
+  std::vector<std::string> written = {"report.html"};
+  for (const auto& name : names) {
+    auto spec = pipeline::read_pipeline_spec(samples / "pipelines" / (name + ".yaml"));
+    if (!spec) return spec.error();
+    const auto files = pipeline_input_files(*spec);
+    inputs.insert(inputs.end(), files.begin(), files.end());
+    written.push_back(name + "/");
+    specs.push_back(std::move(*spec));
+  }
+  if (auto st = refuse_overwriting_inputs_in(out, written, inputs); !st) return st.error();
+  return specs;
 }
 
 }  // namespace
@@ -43,13 +62,14 @@ Command add_demo_command(CLI::App& app, const GlobalOptions& global) {
   return {sub, [opts, &global] {
             const fs::path samples = sample_data_dir(opts->sample_data);
             const fs::path out = fs::absolute(opts->out);
+            auto specs = read_specs(samples, opts->pipelines, out);
+            if (!specs) return report(specs.error());
             std::vector<pipeline::PipelineRun> runs;
-            for (const auto& name : opts->pipelines) {
-              const fs::path file = samples / "pipelines" / (name + ".yaml");
-              auto spec = pipeline::read_pipeline_spec(file);
-              if (!spec) return report(spec.error());
+            for (std::size_t k = 0; k < specs->size(); ++k) {
+              const std::string& name = opts->pipelines[k];
+              const pipeline::PipelineSpec& spec = (*specs)[k];
               const fs::path workdir = out / name;
-              const auto stages = pipeline::plan_pipeline(*spec, workdir);
+              const auto stages = pipeline::plan_pipeline(spec, workdir);
               std::size_t done = 0;
               auto runner = [&](const std::vector<std::string>& args, const fs::path& stdout_file) {
                 std::vector<std::string> a = args;
@@ -63,8 +83,8 @@ Command add_demo_command(CLI::App& app, const GlobalOptions& global) {
               };
               auto outcomes = pipeline::run_stages(stages, workdir, {opts->force, "", TEXGRID_VERSION}, runner, on_done);
               if (!outcomes) return report(outcomes.error());
-              std::cout << pipeline_table(spec->name, *outcomes);
-              runs.push_back({spec->name, workdir, std::move(*outcomes)});
+              std::cout << pipeline_table(spec.name, *outcomes);
+              runs.push_back({spec.name, workdir, std::move(*outcomes)});
             }
             const auto assets = pipeline::load_report_assets(TEXGRID_VENDOR_DIR);
             if (assets.three_js.empty()) spdlog::warn("three.js not vendored into this build: the report has no 3D view");

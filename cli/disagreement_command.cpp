@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
+#include "cli/output_guard.hpp"
 #include "formats/trajectory.hpp"
 #include "localize/core/charts.hpp"
 #include "localize/core/disagreement.hpp"
@@ -86,6 +87,10 @@ Command add_disagreement_command(CLI::App& app, const GlobalOptions& /*global*/)
   sub->add_flag("--json", opts->json, "Print one JSON object on stdout instead of a table");
   sub->add_option("--max-dt", opts->eval.max_dt, "Association tolerance [s]")->capture_default_str();
   return {sub, [opts] {
+            std::vector<fs::path> inputs;
+            for (const fs::path dir : opts->runs)
+              inputs.insert(inputs.end(), {dir / "summary.json", dir / "trajectory_best.tum"});
+            if (auto st = refuse_overwriting_inputs(opts->out, inputs); !st) return report(st);
             std::vector<localize::SweepRun> runs;
             for (const auto& dir : opts->runs) {
               auto run = read_run(dir);

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "cli/command.hpp"
+#include "cli/output_guard.hpp"
 #include "formats/grid2d.hpp"
 #include "formats/robot_log.hpp"
 #include "localize/core/log_map.hpp"
@@ -49,6 +50,9 @@ int run_from_log(const FloorOptions& o) {
   if (!(o.log_map.resolution > 0.0)) return report(Error{ErrorCode::kUsage, "floor: --resolution must be > 0"});
   auto log = formats::read_robot_log(o.from_log);
   if (!log) return report(log.error());
+  const std::string written[] = {"floor.yaml", "floor.pgm", "floor_color.png"};
+  if (auto st = refuse_overwriting_inputs_in(o.out_dir, written, robot_log_files(o.from_log, *log)); !st)
+    return report(st);
   auto grid = localize::map_from_log(*log, o.log_map);
   if (!grid) return report(grid.error());
   if (auto st = write_floor(o.out_dir, *grid); !st) return report(st);
@@ -78,6 +82,11 @@ int run_from_map(const FloorOptions& o) {
   config.slice_z = o.slice_z;
   auto grid = pipeline::load_map(o.map_dir);
   if (!grid) return report(grid.error());
+  // The floor stage adds its maps beside the 3D map's files (design.md), never over them.
+  const std::string floor_files[] = {"floor.yaml", "floor.pgm", "floor_prob.yaml", "floor_prob.pgm", "slice.yaml",
+                                     "slice.pgm", "floor_color.png", "floor_height.png", "floor_height.yaml"};
+  if (auto st = refuse_overwriting_inputs_in(o.map_dir, floor_files, map_dir_files(o.map_dir), "MAPDIR"); !st)
+    return report(st);
   auto maps = pipeline::make_floor_maps(*grid, config);
   if (!maps) return report(maps.error());
   if (maps->plane) {

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli/command.hpp"
+#include "cli/output_guard.hpp"
 #include "formats/atomic_file.hpp"
 #include "formats/camera_config.hpp"
 #include "formats/robot_log.hpp"
@@ -63,9 +64,12 @@ nlohmann::json scan_json(const localize::FloorlineResult& result, const std::opt
 }
 
 // The laser scan K of LOGDIR, in the robot frame, and the log's camera when it has one.
-Result<std::vector<Eigen::Vector2d>> read_laser(const Options& o, std::optional<formats::CameraConfig>& camera) {
+// Appends the log's files to `inputs`.
+Result<std::vector<Eigen::Vector2d>> read_laser(const Options& o, std::optional<formats::CameraConfig>& camera,
+                                                std::vector<fs::path>& inputs) {
   auto log = formats::read_robot_log(o.laser_log);
   if (!log) return log.error();
+  for (const auto& f : robot_log_files(o.laser_log, *log)) inputs.push_back(f);
   if (o.index < 0 || o.index >= static_cast<int>(log->scans.size()))
     return Error{ErrorCode::kUsage, fmt::format("--index {}: {} has {} laser scans", o.index, o.laser_log,
                                                 log->scans.size())};
@@ -81,8 +85,9 @@ int run(const Options& o) {
     camera = *read;
   }
   std::vector<Eigen::Vector2d> laser;
+  std::vector<fs::path> inputs = {o.image, o.camera};
   if (!o.laser_log.empty()) {
-    auto read = read_laser(o, camera);
+    auto read = read_laser(o, camera, inputs);
     if (!read) return report(read.error());
     laser = std::move(read).value();
   }
@@ -93,6 +98,9 @@ int run(const Options& o) {
   std::optional<localize::LaserAgreement> agree;
   if (!o.laser_log.empty()) agree = localize::compare_with_laser(result.scan, laser);
 
+  const std::string written[] = {"hue.png",    "saturation.png", "value.png", "subtracted.png", "edges.png",
+                                 "opened.png", "dilated.png",    "scan.png",  "rays.png",       "scan.json"};
+  if (auto st = refuse_overwriting_inputs_in(o.out_dir, written, inputs); !st) return report(st);
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
   if (ec) return report(BadInput(fmt::format("{}: cannot create: {}", o.out_dir, ec.message())));

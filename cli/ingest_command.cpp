@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "cli/command.hpp"
+#include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
 #include "formats/cloud_io.hpp"
 #include "formats/cloud_ops.hpp"
@@ -29,6 +30,14 @@ int run_ingest_rgbd(const IngestOptions& o, const GlobalOptions& global) {
   if (!folder) return report(folder.error());
   const fs::path out_dir = fs::absolute(o.out).parent_path();
   const fs::path scan_dir = out_dir / "scans";
+  std::vector<fs::path> inputs = {folder->dir / "camera-intrinsics.txt"};
+  for (const auto& f : folder->frames) {
+    inputs.push_back(f.depth);
+    if (f.color) inputs.push_back(*f.color);
+    if (f.pose) inputs.push_back(*f.pose);
+  }
+  const std::string written[] = {fs::path(o.out).filename().string(), "scans/*.ply"};
+  if (auto st = refuse_overwriting_inputs_in(out_dir, written, inputs); !st) return report(st);
   std::error_code ec;
   fs::create_directories(scan_dir, ec);
   if (ec) return report(BadInput(fmt::format("{}: cannot create: {}", scan_dir.string(), ec.message())));

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "cli/command.hpp"
+#include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
 #include "formats/atomic_file.hpp"
 #include "formats/grid2d.hpp"
@@ -155,6 +156,11 @@ Status write_plots(const fs::path& dir, const formats::Grid2D& map, const locali
   return {};
 }
 
+/// Every name write_outputs, write_plots and the camera comparisons write under OUTDIR.
+const std::string kWritten[] = {"trajectory_best.tum", "trajectory_mean.tum", "dead_reckoning.tum", "reference.tum",
+                                "summary.json", "plots/trajectories.png", "plots/particles_step_*.png",
+                                "plots/compare_*.png"};
+
 Status write_outputs(const LocalizeOptions& o, const formats::Grid2D& map, const localize::LocalizationResult& r,
                      const formats::RobotLog& log, bool degraded) {
   const fs::path out(o.out_dir);
@@ -183,6 +189,10 @@ int run_localize(LocalizeOptions o, const GlobalOptions& global) {
   auto log = formats::read_robot_log(o.log);
   if (!log) return report(log.error());
   if (log->scans.empty()) return report(BadInput(fmt::format("{}: the log has no laser scans", o.log)));
+  auto inputs = robot_log_files(o.log, *log);
+  for (const auto& files : {floor_map_files(o.map_dir), map_dir_files(o.map_dir)})  // laser | camera sensor
+    inputs.insert(inputs.end(), files.begin(), files.end());
+  if (auto st = refuse_overwriting_inputs_in(o.out_dir, kWritten, inputs); !st) return report(st);
   if (o.config.max_scans > 0 && log->scans.size() > o.config.max_scans) log->scans.resize(o.config.max_scans);
   if (log->groundtruth.empty() && localize::ensure_increasing_timestamps(*log)) {
     spdlog::warn("{}: scan timestamps repeat; restamped at 10 Hz to associate poses by time", o.log);

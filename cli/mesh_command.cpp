@@ -7,12 +7,14 @@
 #include <memory>
 
 #include "cli/command.hpp"
+#include "cli/output_guard.hpp"
 #include "formats/cloud_io.hpp"
 #include "pipeline/grid/map_dir.hpp"
 #include "pipeline/mesh/mesh_io.hpp"
 #include "pipeline/mesh/voxel_mesher.hpp"
 
 namespace texgrid::cli {
+namespace fs = std::filesystem;
 
 Command add_mesh_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand("mesh", "Mesh of a map's occupied voxels (.ply .obj .glb .stl), or their centres as a cloud");
@@ -47,6 +49,11 @@ Command add_mesh_command(CLI::App& app, const GlobalOptions& global) {
             const auto start = std::chrono::steady_clock::now();
             auto grid = pipeline::load_map(opts->mapdir);
             if (!grid) return report(grid.error());
+            const auto inputs = map_dir_files(opts->mapdir);
+            std::vector<fs::path> outputs = {opts->output};
+            if (outputs[0].extension() == ".obj") outputs.push_back(fs::path(opts->output).replace_extension(".mtl"));
+            for (const auto& file : outputs)
+              if (auto st = refuse_overwriting_inputs(file, inputs); !st) return report(st);
             if (opts->points) {
               const formats::ColorCloud cloud = pipeline::voxel_centres(*grid);
               if (auto st = formats::write_cloud(opts->output, cloud); !st) return report(st);

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "cli/command.hpp"
+#include "cli/output_guard.hpp"
 #include "formats/grid2d.hpp"
 #include "formats/trajectory.hpp"
 #include "localize/core/charts.hpp"
@@ -78,6 +79,12 @@ Command add_plot_command(CLI::App& app, const GlobalOptions& /*global*/) {
               if (!t) return report(t.error());
               truth = std::move(*t);
             }
+            std::vector<fs::path> inputs = {opts->truth};
+            for (const auto& spec : opts->paths) inputs.push_back(spec.substr(spec.find('=') + 1));
+            if (!opts->map.empty())
+              for (const auto& f : floor_map_files(opts->map)) inputs.push_back(f);
+            for (const auto& [flag, out] : {std::pair{"-o", &opts->out}, std::pair{"--errors", &opts->errors}})
+              if (auto st = refuse_overwriting_inputs(*out, inputs, flag); !st) return report(st);
             if (!opts->out.empty()) {
               const fs::path yaml = fs::is_directory(opts->map) ? fs::path(opts->map) / "floor.yaml" : fs::path(opts->map);
               auto map = formats::read_map_server(yaml);

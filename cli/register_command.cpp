@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "cli/command.hpp"
+#include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
 #include "formats/cloud_io.hpp"
 #include "formats/scan_set.hpp"
@@ -90,13 +91,13 @@ formats::ScanSet registered_set(const formats::ScanSet& in, const pipeline::Regi
 }
 
 int run_register(const RegisterOptions& o, const GlobalOptions& global) {
-  std::error_code ec;
-  if (fs::exists(o.out, ec) && fs::equivalent(o.scans, o.out, ec))
-    return report(BadInput(fmt::format("{}: -o would overwrite the input scan set; choose another file", o.out)));
   const auto method = pipeline::parse_registration_method(o.method);
   if (!method) return report({ErrorCode::kUsage, fmt::format("--method: '{}' is not gicp, ndt or icp", o.method)});
   auto set = formats::read_scan_set(o.scans);
   if (!set) return report(set.error());
+  std::vector<fs::path> read_files = scan_set_files(o.scans, *set);
+  if (!o.targets.empty()) read_files.push_back(o.targets);
+  if (auto st = refuse_overwriting_inputs(o.out, read_files); !st) return report(st);
   auto inputs = read_scans(*set, global.quiet);
   if (!inputs) return report(inputs.error());
   if (!o.targets.empty())
@@ -116,6 +117,7 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
     if (!s.registered) spdlog::warn("scan {} left out: {}", s.id, s.failure);
     else spdlog::info("scan {}: fitness {:.3f}, rmse {:.4f} m", s.id, s.final_fitness, s.final_rmse_m);
   }
+  std::error_code ec;
   if (const fs::path parent = fs::absolute(o.out).parent_path(); !fs::exists(parent, ec))
     if (fs::create_directories(parent, ec); ec)
       return report(BadInput(fmt::format("{}: cannot create: {}", parent.string(), ec.message())));

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cli/command.hpp"
+#include "cli/output_guard.hpp"
 #include "localize/camera/camera_compare.hpp"
 #include "localize/camera/camera_sensor_model.hpp"
 #include "localize/core/plots.hpp"
@@ -42,6 +43,9 @@ Result<std::pair<int, int>> parse_size(const std::string& text) {
 int run_render(const RenderOptions& o) {
   const auto pose = parse_pose(o.pose);
   if (!pose) return report(pose.error());
+  auto inputs = map_dir_files(o.mapdir);
+  inputs.insert(inputs.end(), {o.camera, o.compare});
+  if (auto st = refuse_overwriting_inputs(o.output, inputs); !st) return report(st);
   formats::CameraConfig camera;
   if (!o.camera.empty()) {
     auto c = formats::read_camera_config(o.camera);

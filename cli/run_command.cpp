@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli/command.hpp"
+#include "cli/output_guard.hpp"
 #include "cli/pipeline_table.hpp"
 #include "cli/subprocess.hpp"
 #include "pipeline/runner/pipeline_spec.hpp"
@@ -17,6 +18,8 @@ int run_pipeline_file(const std::filesystem::path& pipeline, const std::filesyst
   auto spec = pipeline::read_pipeline_spec(pipeline);
   if (!spec) return report(spec.error());
   const auto stages = pipeline::plan_pipeline(*spec, workdir);
+  if (auto st = refuse_overwriting_inputs_in(workdir, pipeline_written(stages), pipeline_input_files(*spec)); !st)
+    return report(st);
   std::size_t done = 0;
   auto runner = [&](const std::vector<std::string>& args, const std::filesystem::path& out) {
     std::vector<std::string> a = args;

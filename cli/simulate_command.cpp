@@ -7,11 +7,17 @@
 #include <numeric>
 
 #include "cli/command.hpp"
+#include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
 #include "sim/simulate.hpp"
 #include "sim/world_yaml.hpp"
 
 namespace texgrid::cli {
+
+/// Every name sim::simulate_world writes under DIR.
+const std::string kWritten[] = {"scans/scan_*.ply",     "scans.yaml",          "scans_groundtruth.yaml",
+                                "robot/log.clf",        "robot/images.csv",    "robot/camera.yaml",
+                                "robot/groundtruth.tum", "robot/images/*.png", "world.glb"};
 
 Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand("simulate", "Colored terrestrial scans, a robot run (laser, camera, odometry) "
@@ -33,6 +39,8 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
             const auto start = std::chrono::steady_clock::now();
             auto world = sim::load_world(opts->world);
             if (!world) return report(world.error());
+            const std::filesystem::path inputs[] = {opts->world};
+            if (auto st = refuse_overwriting_inputs_in(opts->out, kWritten, inputs); !st) return report(st);
             auto config = sim::preset_config(opts->preset);
             if (!config) return report(config.error());
             config->seed = opts->seed;

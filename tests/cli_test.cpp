@@ -149,6 +149,7 @@ TEST_F(CliTest, ConvertOntoItsOwnInputIsRefused) {
   const std::string before = testing::read_text(dir_ / "grid.ply");
   const RunResult r = texgrid("convert " + path("grid.ply") + " " + path("grid.ply"));
   EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("would overwrite the input"));
   EXPECT_THAT(r.err, HasSubstr("grid.ply"));
   EXPECT_EQ(testing::read_text(dir_ / "grid.ply"), before);
 }
