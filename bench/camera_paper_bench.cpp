@@ -8,7 +8,9 @@
 // preset is 0.06), ground-truth station poses; the whole robot loop.
 // Run by hand: build-*/bench/camera_paper_bench [--step DEG] [--seeds N]
 // (TEXGRID_SIGMA2_ONLY=1: the lab's sigma^2 from data only; TEXGRID_HALLWAY_ONLY=1: the hallway
-// rows only; TEXGRID_VOXEL_FACES=1: the map drawn on the voxels' own faces, two-sided, as before)
+// rows only; TEXGRID_VOXEL_FACES=1: the map drawn on the voxels' own faces, two-sided, as before;
+// TEXGRID_GLOBAL_CANDIDATES=K: the kidnapped runs start from 1,000 x K uniform poses, resampled to
+// 1,000 at the first update)
 #include <fmt/format.h>
 
 #include <chrono>
@@ -75,7 +77,9 @@ std::optional<std::size_t> kidnapped(const Filters& f, std::uint64_t seed, std::
   w.floor = f.world.floor;
   w.run.log = f.world.run.log;
   if (w.run.log.scans.size() > 40) w.run.log.scans.resize(40);
-  const auto r = test::run_filter(w, *f.camera, test::fixed_filter(1000, true), seed);
+  auto config = test::fixed_filter(1000, true);
+  if (const char* c = std::getenv("TEXGRID_GLOBAL_CANDIDATES")) config.global_candidates = std::size_t(std::atoi(c));
+  const auto r = test::run_filter(w, *f.camera, config, seed);
   updates = r.steps.size() - 1;
   return r.stays_converged ? r.convergence_step : std::nullopt;
 }
