@@ -81,6 +81,12 @@ std::optional<std::size_t> kidnapped(const Filters& f, std::uint64_t seed, std::
   if (const char* c = std::getenv("TEXGRID_GLOBAL_CANDIDATES")) config.global_candidates = std::size_t(std::atoi(c));
   const auto r = test::run_filter(w, *f.camera, config, seed);
   updates = r.steps.size() - 1;
+  // Per update: weight within 0.5 m of the truth / delayed (d) / zero-weight particles.
+  fmt::print("  kidnapped per update: weight within 0.5 m of the truth / delayed / zero-weight particles:");
+  for (std::size_t i = 1; i < r.steps.size(); ++i)
+    fmt::print(" {:.2f}/{}/{}", r.steps[i].weight_near_truth.value_or(0.0), r.steps[i].stats.resampling_delayed ? "d" : "-",
+               r.steps[i].stats.zero_weight);
+  fmt::print("\n");
   return r.stays_converged ? r.convergence_step : std::nullopt;
 }
 
