@@ -30,6 +30,17 @@ std::uint32_t material_of(std::uint8_t label) {
   }
 }
 
+/// How deep into its voxel a face of each material is drawn [voxels], indexed by material.
+std::array<double, 5> material_depths(const VoxelSceneInput& input) {
+  std::array<double, 5> depth{};
+  depth[kSurfaceMaterial] = input.surface_depth_voxels;
+  depth[kBoundaryMaterial] = 0.0;
+  depth[kBackSurfaceMaterial] = input.double_layer_depth_voxels;
+  depth[kFrontSurfaceMaterial] = 1.0 - input.double_layer_depth_voxels;
+  depth[kFaceMaterial] = 0.0;
+  return depth;
+}
+
 struct Box {
   VoxelIndex3 origin{}, dims{};
   std::size_t size() const { return std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]); }
@@ -183,8 +194,7 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
       if (k[a] < box.origin[a] || k[a] >= box.origin[a] + box.dims[a]) return false;
     return states[at(k)] == std::uint8_t(VoxelState::kOccupied);
   };
-  const std::array<double, 5> depth_voxels{input.surface_depth_voxels, 0.0, input.double_layer_depth_voxels,
-                                           1.0 - input.double_layer_depth_voxels, 0.0};
+  const std::array<double, 5> depth_voxels = material_depths(input);
   TriangleMesh mesh;
   VoxelSceneStats stats;
   const float res = float(input.resolution);
