@@ -5,6 +5,9 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <vector>
+#include <algorithm>
 #include <stdexcept>
 
 namespace texgrid::localize {
@@ -42,36 +45,53 @@ cv::Mat scoring_image(const cv::Mat& camera_bgr, const CameraScoreConfig& config
   return normalize_channels(small);
 }
 
-cv::Mat inpaint_navier_stokes(const cv::Mat& bgr, const cv::Mat& mask, double radius_px) {
-  // OpenCV's INPAINT_NS reads the masked pixels' own values for holes that touch the image's
-  // border (a window or an unmapped ceiling at the top of a render comes out black). So holes get
-  // a known margin of two pixels first: each border pixel takes the nearest known pixel inward
-  // along its row or column (the known pixels' mean where a whole line is masked), replicated.
+namespace {
+
+/// A one-pixel rim around `bgr`: each rim pixel is the nearest known pixel inward along its row or
+/// column; where that whole line is masked, the nearest such value along the rim itself.
+cv::Mat known_rim(const cv::Mat& bgr, const cv::Mat& mask) {
   const int rows = bgr.rows, cols = bgr.cols;
-  const cv::Scalar m = cv::mean(bgr, mask == 0);
-  const cv::Vec3b fallback(cv::saturate_cast<uchar>(m[0]), cv::saturate_cast<uchar>(m[1]), cv::saturate_cast<uchar>(m[2]));
-  const auto first_known = [&](int r, int c, int dr, int dc) {
+  const auto first_known = [&](int r, int c, int dr, int dc) -> std::optional<cv::Vec3b> {
     for (; r >= 0 && r < rows && c >= 0 && c < cols; r += dr, c += dc)
       if (mask.at<uchar>(r, c) == 0) return bgr.at<cv::Vec3b>(r, c);
-    return fallback;
+    return std::nullopt;
   };
-  cv::Mat rimmed(rows + 2, cols + 2, CV_8UC3);
+  // The rim clockwise from the top-left corner, corners taking their neighbour's value.
+  std::vector<cv::Point> at;
+  std::vector<std::optional<cv::Vec3b>> value;
+  const auto add = [&](int r, int c, std::optional<cv::Vec3b> v) { at.emplace_back(c + 1, r + 1), value.push_back(v); };
+  for (int c = 0; c < cols; ++c) add(-1, c, first_known(0, c, 1, 0));
+  for (int r = 0; r < rows; ++r) add(r, cols, first_known(r, cols - 1, 0, -1));
+  for (int c = cols - 1; c >= 0; --c) add(rows, c, first_known(rows - 1, c, -1, 0));
+  for (int r = rows - 1; r >= 0; --r) add(r, -1, first_known(r, 0, 0, 1));
+  const int n = int(value.size());
+  const auto known = std::find_if(value.begin(), value.end(), [](const auto& v) { return v.has_value(); });
+  cv::Mat rimmed(rows + 2, cols + 2, CV_8UC3, cv::Scalar(0, 0, 0));
   bgr.copyTo(rimmed(cv::Rect(1, 1, cols, rows)));
-  for (int c = 0; c < cols; ++c) {
-    rimmed.at<cv::Vec3b>(0, c + 1) = first_known(0, c, 1, 0);
-    rimmed.at<cv::Vec3b>(rows + 1, c + 1) = first_known(rows - 1, c, -1, 0);
-  }
-  for (int r = 0; r < rows; ++r) {
-    rimmed.at<cv::Vec3b>(r + 1, 0) = first_known(r, 0, 0, 1);
-    rimmed.at<cv::Vec3b>(r + 1, cols + 1) = first_known(r, cols - 1, 0, -1);
+  if (known == value.end()) return rimmed;  // nothing known: nothing to inpaint from
+  for (int k = 0; k < n; ++k) {
+    int d = 0;
+    while (!value[(k + d) % n] && !value[(k - d + n) % n]) ++d;
+    rimmed.at<cv::Vec3b>(at[k]) = value[(k + d) % n] ? *value[(k + d) % n] : *value[(k - d + n) % n];
   }
   rimmed.at<cv::Vec3b>(0, 0) = rimmed.at<cv::Vec3b>(0, 1);
   rimmed.at<cv::Vec3b>(0, cols + 1) = rimmed.at<cv::Vec3b>(0, cols);
   rimmed.at<cv::Vec3b>(rows + 1, 0) = rimmed.at<cv::Vec3b>(rows + 1, 1);
   rimmed.at<cv::Vec3b>(rows + 1, cols + 1) = rimmed.at<cv::Vec3b>(rows + 1, cols);
+  return rimmed;
+}
+
+}  // namespace
+
+cv::Mat inpaint_navier_stokes(const cv::Mat& bgr, const cv::Mat& mask, double radius_px) {
+  // OpenCV's INPAINT_NS reads the masked pixels' own values for holes that touch the image's
+  // border (a window or an unmapped ceiling at the top of a render comes out black). So holes get
+  // a known margin of two pixels first (known_rim, replicated) and the result is cropped back.
   constexpr int kMargin = 2;
+  const int rows = bgr.rows, cols = bgr.cols;
   cv::Mat padded, padded_mask(rows + 2 * kMargin, cols + 2 * kMargin, CV_8UC1, cv::Scalar(0)), out;
-  cv::copyMakeBorder(rimmed, padded, kMargin - 1, kMargin - 1, kMargin - 1, kMargin - 1, cv::BORDER_REPLICATE);
+  cv::copyMakeBorder(known_rim(bgr, mask), padded, kMargin - 1, kMargin - 1, kMargin - 1, kMargin - 1,
+                     cv::BORDER_REPLICATE);
   mask.copyTo(padded_mask(cv::Rect(kMargin, kMargin, cols, rows)));
   cv::inpaint(padded, padded_mask, out, radius_px, cv::INPAINT_NS);
   return out(cv::Rect(kMargin, kMargin, cols, rows)).clone();
