@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 
 namespace texgrid::formats {
@@ -25,13 +29,13 @@ VoxelKey voxel_key(const Eigen::Vector3f& p, double voxel_m) {
           static_cast<std::int64_t>(std::floor(double(p.z()) / voxel_m))};
 }
 
-/// Appends the mean of points order[begin, end) (one voxel) to `dst`.
-void append_mean(const ColorCloud& src, const std::vector<std::size_t>& order, std::size_t begin, std::size_t end,
-                 ColorCloud& dst) {
+/// Appends the mean of points index_at(begin) .. index_at(end - 1) (one voxel) to `dst`.
+template <class IndexAt>
+void append_mean(const ColorCloud& src, const IndexAt& index_at, std::size_t begin, std::size_t end, ColorCloud& dst) {
   Eigen::Vector3d p = Eigen::Vector3d::Zero(), n = Eigen::Vector3d::Zero(), rgb = Eigen::Vector3d::Zero();
   double intensity = 0.0;
   for (std::size_t k = begin; k < end; ++k) {
-    const std::size_t i = order[k];
+    const std::size_t i = index_at(k);
     p += src.points[i].cast<double>();
     if (src.has_colors()) rgb += Eigen::Vector3d(src.colors[i].r, src.colors[i].g, src.colors[i].b);
     if (src.has_normals()) n += src.normals[i].cast<double>();
@@ -47,6 +51,77 @@ void append_mean(const ColorCloud& src, const std::vector<std::size_t>& order, s
   if (src.has_intensity()) dst.intensity.push_back(float(intensity / count));
 }
 
+/// One mean per run of points with equal keys along the order, in that order.
+template <class SameVoxel, class IndexAt>
+ColorCloud voxel_means(const ColorCloud& cloud, std::size_t n, const SameVoxel& same, const IndexAt& index_at) {
+  ColorCloud out;
+  for (std::size_t begin = 0; begin < n;) {
+    std::size_t end = begin + 1;
+    while (end < n && same(begin, end)) ++end;
+    append_mean(cloud, index_at, begin, end, out);
+    begin = end;
+  }
+  return out;
+}
+
+/// Voxel keys packed into one integer: offsets from the cloud's lowest voxel, `bits` per axis,
+/// x first, so that packed keys order like VoxelKey.
+struct Packing {
+  VoxelKey lo;
+  int bits[3];
+  int total;
+  std::uint64_t pack(const VoxelKey& k) const {
+    const auto offset = [&](std::size_t a) {  // unsigned: defined (and right) for any k >= lo
+      return static_cast<std::uint64_t>(k[a]) - static_cast<std::uint64_t>(lo[a]);
+    };
+    return ((offset(0) << bits[1] | offset(1)) << bits[2]) | offset(2);
+  }
+};
+
+/// The packing of the cloud's voxel keys; nullopt when they would need all 64 bits (then no
+/// shift in pack reaches 64), the cloud is empty or too large for 32-bit indices.
+std::optional<Packing> packing_of(const ColorCloud& cloud, double voxel_m) {
+  if (cloud.empty() || cloud.size() > std::numeric_limits<std::uint32_t>::max()) return std::nullopt;
+  Packing p{voxel_key(cloud.points.front(), voxel_m), {0, 0, 0}, 0};
+  VoxelKey hi = p.lo;
+  for (const auto& point : cloud.points) {
+    const VoxelKey k = voxel_key(point, voxel_m);
+    for (std::size_t a = 0; a < 3; ++a) p.lo[a] = std::min(p.lo[a], k[a]), hi[a] = std::max(hi[a], k[a]);
+  }
+  for (std::size_t a = 0; a < 3; ++a) {
+    p.bits[a] = 64 - std::countl_zero(static_cast<std::uint64_t>(hi[a]) - static_cast<std::uint64_t>(p.lo[a]));
+    p.total += p.bits[a];
+  }
+  if (p.total > 63) return std::nullopt;
+  return p;
+}
+
+/// voxel_downsample by a stable LSD radix sort of (packed key, index), a byte per pass over the
+/// bytes the keys use: linear in the point count, where a comparison sort of a scan's millions of
+/// indices (two key lookups per comparison) was the whole cost of thinning it. Key is uint32_t when
+/// the packed keys fit (a room at cm voxels), halving the memory that the sort walks.
+template <class Key>
+ColorCloud radix_downsample(const ColorCloud& cloud, double voxel_m, const Packing& packing) {
+  struct Item {
+    Key key;
+    std::uint32_t index;
+  };
+  std::vector<Item> items(cloud.size()), next(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    items[i] = {static_cast<Key>(packing.pack(voxel_key(cloud.points[i], voxel_m))), static_cast<std::uint32_t>(i)};
+  for (int shift = 0; shift < packing.total; shift += 8) {
+    std::array<std::size_t, 257> start{};
+    for (const auto& item : items) ++start[((item.key >> shift) & 0xFF) + 1];
+    for (std::size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
+    for (const auto& item : items) next[start[(item.key >> shift) & 0xFF]++] = item;  // stable: input order kept
+    items.swap(next);
+  }
+  next = {};
+  return voxel_means(
+      cloud, items.size(), [&](std::size_t a, std::size_t b) { return items[a].key == items[b].key; },
+      [&](std::size_t k) { return items[k].index; });
+}
+
 }  // namespace
 
 ColorCloud crop(const ColorCloud& cloud, const Eigen::Vector3f& min, const Eigen::Vector3f& max) {
@@ -60,20 +135,18 @@ ColorCloud crop(const ColorCloud& cloud, const Eigen::Vector3f& min, const Eigen
 
 ColorCloud voxel_downsample(const ColorCloud& cloud, double voxel_m) {
   if (!(voxel_m > 0.0)) throw std::invalid_argument("voxel_downsample: voxel_m must be positive");
-  std::vector<VoxelKey> keys(cloud.size());
+  // Points of one voxel are averaged in input order, so the result is bit-for-bit repeatable.
+  if (const auto packing = packing_of(cloud, voxel_m))
+    return packing->total <= 32 ? radix_downsample<std::uint32_t>(cloud, voxel_m, *packing)
+                                : radix_downsample<std::uint64_t>(cloud, voxel_m, *packing);
+  std::vector<VoxelKey> keys(cloud.size());  // keys wider than 63 bits, or an empty cloud
   for (std::size_t i = 0; i < cloud.size(); ++i) keys[i] = voxel_key(cloud.points[i], voxel_m);
   std::vector<std::size_t> order(cloud.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  // stable: points of one voxel are averaged in file order, so the result is bit-for-bit repeatable
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
-  ColorCloud out;
-  for (std::size_t begin = 0; begin < order.size();) {
-    std::size_t end = begin + 1;
-    while (end < order.size() && keys[order[end]] == keys[order[begin]]) ++end;
-    append_mean(cloud, order, begin, end, out);
-    begin = end;
-  }
-  return out;
+  return voxel_means(
+      cloud, order.size(), [&](std::size_t a, std::size_t b) { return keys[order[a]] == keys[order[b]]; },
+      [&](std::size_t k) { return order[k]; });
 }
 
 ColorCloud transformed(const ColorCloud& cloud, const Pose3& T) {

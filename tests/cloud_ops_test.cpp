@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
+#include <map>
 #include <random>
 
 #include "tests/cloud_test_util.hpp"
@@ -57,6 +60,39 @@ TEST(CloudOps, VoxelDownsampleIsDeterministicAndIndependentOfInputOrder) {
   ASSERT_EQ(r.size(), a.size());
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(a.points[i].isApprox(r.points[i], 1e-5f));
   EXPECT_THROW(voxel_downsample(c, 0.0), std::invalid_argument);
+}
+
+/// Mean point per voxel, voxels in key order, points of a voxel summed in input order: what
+/// voxel_downsample must give bit for bit, by a plain map.
+std::vector<Eigen::Vector3f> reference_means(const ColorCloud& c, double voxel_m) {
+  std::map<std::array<std::int64_t, 3>, std::vector<std::size_t>> voxels;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    std::array<std::int64_t, 3> key;
+    for (int a = 0; a < 3; ++a) key[std::size_t(a)] = std::int64_t(std::floor(double(c.points[i][a]) / voxel_m));
+    voxels[key].push_back(i);
+  }
+  std::vector<Eigen::Vector3f> out;
+  for (const auto& [key, members] : voxels) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const auto i : members) sum += c.points[i].cast<double>();
+    out.push_back((sum / double(members.size())).cast<float>());
+  }
+  return out;
+}
+
+TEST(CloudOps, VoxelDownsampleMatchesAPlainMapWhateverTheKeysWidth) {
+  // Spans of 20, 2e6 and 2e10 voxels per axis: packed keys of 32 bits or less, of up to 63, and
+  // wider than that (the comparison sort).
+  for (const double voxel_m : {0.5, 5e-6, 5e-10}) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<float> u(-5.f, 5.f);
+    ColorCloud c;
+    for (int i = 0; i < 3000; ++i) c.points.emplace_back(u(rng), u(rng), std::round(u(rng)));  // shared z voxels
+    const auto expected = reference_means(c, voxel_m);
+    const ColorCloud out = voxel_downsample(c, voxel_m);
+    ASSERT_EQ(out.size(), expected.size()) << voxel_m;
+    for (std::size_t i = 0; i < out.size(); ++i) ASSERT_EQ(out.points[i], expected[i]) << voxel_m << " point " << i;
+  }
 }
 
 TEST(CloudOps, TransformedMovesPointsAndRotatesNormals) {

@@ -1,5 +1,7 @@
 #include "pipeline/register/cloud_metrics.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,7 +12,6 @@ namespace texgrid::pipeline::detail {
 NeighborGrid::NeighborGrid(const std::vector<Eigen::Vector3f>& points, double max_radius_m,
                            const std::vector<Eigen::Vector3f>& normals)
     : cell_m_(max_radius_m) {
-  const bool with_normals = normals.size() == points.size() && !points.empty();
   std::vector<std::array<std::int64_t, 3>> cells;
   std::vector<std::uint32_t> finite;
   cells.reserve(points.size());
@@ -34,32 +35,54 @@ NeighborGrid::NeighborGrid(const std::vector<Eigen::Vector3f>& points, double ma
   // Dense while the cell starts cost at most 32 bytes per point (else a sparse cloud over a large
   // box, e.g. outdoors, would hold mostly empty cells).
   const bool dense = dense_cells > 0 && dense_cells <= 8 * static_cast<std::int64_t>(cells.size());
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
-  keyed.reserve(cells.size());
+  if (dense) fill_dense(points, normals, cells, finite, static_cast<std::size_t>(dense_cells));
+  else fill_hashed(points, normals, cells, finite);
+}
+
+void NeighborGrid::take(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
+                        std::uint32_t i, std::size_t at) {
+  points_[at] = points[i];
+  if (!normals_.empty()) normals_[at] = normals[i];
+  index_[at] = i;
+}
+
+void NeighborGrid::fill_dense(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
+                              const std::vector<std::array<std::int64_t, 3>>& cells,
+                              const std::vector<std::uint32_t>& finite, std::size_t dense_cells) {
+  // A counting sort: the cells are at most 8 per point, and each cell keeps its points in input order.
+  std::vector<std::uint32_t> key(cells.size());
+  starts_.assign(dense_cells + 1, 0);
   for (std::size_t k = 0; k < cells.size(); ++k) {
     const auto& c = cells[k];
-    const auto key = dense ? static_cast<std::uint64_t>(((c[0] - lo_[0]) * size_[1] + (c[1] - lo_[1])) * size_[2] +
-                                                        (c[2] - lo_[2]))
-                           : pack(c[0], c[1], c[2]);
-    keyed.emplace_back(key, finite[k]);
-  }
-  std::sort(keyed.begin(), keyed.end());
-  points_.reserve(keyed.size());
-  index_.reserve(keyed.size());
-  if (dense) starts_.assign(static_cast<std::size_t>(dense_cells) + 1, 0);
-  else cells_.reserve(keyed.size() / 4 + 1);
-  for (std::size_t k = 0; k < keyed.size(); ++k) {
-    if (dense) {
-      ++starts_[keyed[k].first + 1];  // counts now, prefix sums below
-    } else {
-      if (k == 0 || keyed[k].first != keyed[k - 1].first) cells_[keyed[k].first] = {static_cast<std::uint32_t>(k), 0};
-      cells_[keyed[k].first].second = static_cast<std::uint32_t>(k + 1);
-    }
-    points_.push_back(points[keyed[k].second]);
-    if (with_normals) normals_.push_back(normals[keyed[k].second]);
-    index_.push_back(keyed[k].second);
+    key[k] = static_cast<std::uint32_t>(((c[0] - lo_[0]) * size_[1] + (c[1] - lo_[1])) * size_[2] + (c[2] - lo_[2]));
+    ++starts_[key[k] + 1];
   }
   for (std::size_t c = 1; c < starts_.size(); ++c) starts_[c] += starts_[c - 1];
+  resize(cells.size(), normals.size() == points.size());
+  std::vector<std::uint32_t> next(starts_.begin(), starts_.end() - 1);
+  for (std::size_t k = 0; k < cells.size(); ++k) take(points, normals, finite[k], next[key[k]]++);
+}
+
+void NeighborGrid::fill_hashed(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
+                               const std::vector<std::array<std::int64_t, 3>>& cells,
+                               const std::vector<std::uint32_t>& finite) {
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
+  keyed.reserve(cells.size());
+  for (std::size_t k = 0; k < cells.size(); ++k) keyed.emplace_back(pack(cells[k][0], cells[k][1], cells[k][2]), finite[k]);
+  std::sort(keyed.begin(), keyed.end());  // by cell, then input order
+  resize(keyed.size(), normals.size() == points.size());
+  cells_.reserve(keyed.size() / 4 + 1);
+  for (std::size_t k = 0; k < keyed.size(); ++k) {
+    if (k == 0 || keyed[k].first != keyed[k - 1].first) cells_[keyed[k].first] = {static_cast<std::uint32_t>(k), 0};
+    cells_[keyed[k].first].second = static_cast<std::uint32_t>(k + 1);
+    take(points, normals, keyed[k].second, k);
+  }
+}
+
+void NeighborGrid::resize(std::size_t n, bool with_normals) {
+  points_.resize(n);
+  normals_.resize(with_normals && n > 0 ? n : 0);
+  index_.resize(n);
 }
 
 std::pair<std::uint32_t, std::uint32_t> NeighborGrid::cell(std::int64_t x, std::int64_t y, std::int64_t z) const {
@@ -117,7 +140,7 @@ std::optional<NeighborGrid::Hit> NeighborGrid::nearest_within(const Eigen::Vecto
   };
   if (facing && !normals_.empty()) {
     visit_near(q, bound2, [&](std::uint32_t i, float d2) {
-      if (normals_[i].dot(*facing) >= 0.0F) take(i, d2);
+      if (d2 <= bound2 && normals_[i].dot(*facing) >= 0.0F) take(i, d2);  // the normal read only when near
     });
   } else {
     visit_near(q, bound2, take);
@@ -144,32 +167,66 @@ void NeighborGrid::k_nearest_within(const Eigen::Vector3f& q, std::size_t k, dou
   for (auto& h : out) h.index = index_[h.index];
 }
 
+namespace {
+
+/// The sums measure_pair needs, over one block of source points.
+struct PairSums {
+  std::size_t near = 0, inliers = 0;
+  double sum_sq = 0.0;
+  Matrix6d information = Matrix6d::Zero();
+  void add(const PairSums& o) {
+    near += o.near;
+    inliers += o.inliers;
+    sum_sq += o.sum_sq;
+    information += o.information;
+  }
+};
+
+/// Blocks of this many source points are summed on their own and then in order: the same figures
+/// whatever the thread count or schedule.
+constexpr std::size_t kBlock = 4096;
+
+PairSums block_sums(const NeighborGrid& target, const formats::ColorCloud& source, const Eigen::Isometry3f& T,
+                    double inlier_m, double query_m, std::size_t begin, std::size_t end) {
+  PairSums s;
+  for (std::size_t i = begin; i < end; ++i) {
+    const auto& p = source.points[i];
+    const auto hit = target.nearest_within(T * p, query_m);
+    if (!hit) continue;
+    ++s.near;
+    if (hit->squared_distance_m2 > inlier_m * inlier_m) continue;
+    ++s.inliers;
+    s.sum_sq += hit->squared_distance_m2;
+    // Residual T·exp(eps)·p - q: d/d eps = R [I, -[p]x]; R drops out of J^T J.
+    Eigen::Matrix<double, 3, 6> J;
+    const Eigen::Vector3d pd = p.cast<double>();
+    J.leftCols<3>().setIdentity();
+    J.rightCols<3>() << 0.0, pd.z(), -pd.y(), -pd.z(), 0.0, pd.x(), pd.y(), -pd.x(), 0.0;
+    s.information.noalias() += J.transpose() * J;
+  }
+  return s;
+}
+
+}  // namespace
+
 PairMetrics measure_pair(const NeighborGrid& target, const formats::ColorCloud& source,
                          const formats::Pose3& T_target_source, double inlier_m, double overlap_m) {
   PairMetrics m;
   if (source.empty()) return m;
   const Eigen::Isometry3f T = T_target_source.cast<float>();
   const double query_m = std::max(inlier_m, overlap_m);
-  double sum_sq = 0.0;
-  std::size_t near = 0;
-  for (const auto& p : source.points) {
-    const auto hit = target.nearest_within(T * p, query_m);
-    if (!hit) continue;
-    ++near;
-    if (hit->squared_distance_m2 > inlier_m * inlier_m) continue;
-    ++m.inliers;
-    sum_sq += hit->squared_distance_m2;
-    // Residual T·exp(eps)·p - q: d/d eps = R [I, -[p]x]; R drops out of J^T J.
-    Eigen::Matrix<double, 3, 6> J;
-    const Eigen::Vector3d pd = p.cast<double>();
-    J.leftCols<3>().setIdentity();
-    J.rightCols<3>() << 0.0, pd.z(), -pd.y(), -pd.z(), 0.0, pd.x(), pd.y(), -pd.x(), 0.0;
-    m.information.noalias() += J.transpose() * J;
-  }
+  std::vector<PairSums> parts((source.size() + kBlock - 1) / kBlock);
+  tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t b) {
+    parts[b] = block_sums(target, source, T, inlier_m, query_m, b * kBlock, std::min(source.size(), (b + 1) * kBlock));
+  });
+  PairSums sums;
+  for (const auto& part : parts) sums.add(part);  // in block order: deterministic
+  m.inliers = sums.inliers;
+  m.information = sums.information;
   const auto n = static_cast<double>(source.size());
   m.fitness = static_cast<double>(m.inliers) / n;
-  m.overlap = static_cast<double>(near) / n;
-  m.rmse_m = m.inliers > 0 ? std::sqrt(sum_sq / static_cast<double>(m.inliers)) : 0.0;
+  m.overlap = static_cast<double>(sums.near) / n;
+  m.rmse_m = m.inliers > 0 ? std::sqrt(sums.sum_sq / static_cast<double>(m.inliers)) : 0.0;
   const double sigma = std::max(m.rmse_m, 0.25 * inlier_m);
   m.information /= sigma * sigma;
   return m;

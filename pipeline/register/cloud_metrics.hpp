@@ -2,6 +2,7 @@
 // Nearest neighbours within a radius on a voxel hash, and the figures of a pairwise alignment
 // (fitness, inlier RMSE, overlap, information matrix). Eigen only, no PCL.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <unordered_map>
@@ -44,6 +45,16 @@ class NeighborGrid {
   static constexpr std::int64_t kMaxDenseCells = std::int64_t{1} << 23;  ///< 32 MiB of cell starts
 
   static std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z);
+  /// The constructor's second half: points_, normals_ and index_ ordered by cell, and the cells.
+  void fill_dense(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
+                  const std::vector<std::array<std::int64_t, 3>>& cells, const std::vector<std::uint32_t>& finite,
+                  std::size_t dense_cells);
+  void fill_hashed(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
+                   const std::vector<std::array<std::int64_t, 3>>& cells, const std::vector<std::uint32_t>& finite);
+  void resize(std::size_t n, bool with_normals);
+  /// Input point i (and its normal) to place `at` of the cell order.
+  void take(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals, std::uint32_t i,
+            std::size_t at);
   /// [begin, end) in points_ of cell (x, y, z); empty when the cell holds no point.
   std::pair<std::uint32_t, std::uint32_t> cell(std::int64_t x, std::int64_t y, std::int64_t z) const;
   /// Calls visit(i, squared distance) for the points of the cells within sqrt(bound2) of the

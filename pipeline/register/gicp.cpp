@@ -6,9 +6,9 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
 
 #include "formats/cloud_ops.hpp"
 
@@ -177,31 +177,53 @@ std::uint64_t voxel_key(const Eigen::Vector3f& p, double voxel_m, std::uint64_t 
 
 }  // namespace
 
-LevelCloud merge_levels(const std::vector<std::pair<const LevelCloud*, formats::Pose3>>& parts, double search_m) {
-  LevelCloud out;
-  if (parts.empty()) return out;
-  out.voxel_m = parts.front().first->voxel_m;
-  std::size_t total = 0;
-  for (const auto& part : parts) total += part.first->size();
-  std::unordered_map<std::uint64_t, std::uint32_t> kept;
-  kept.reserve(total);
-  out.points.reserve(total);
-  out.covariances.reserve(total);
-  out.normals.reserve(total);
-  for (const auto& [level, T] : parts) {
-    const Eigen::Isometry3f Tf = T.cast<float>();
-    const Eigen::Matrix3f R = Tf.linear();
-    for (std::size_t i = 0; i < level->size(); ++i) {
-      const Eigen::Vector3f p = Tf * level->points[i];
-      const Eigen::Vector3f n = R * level->normals[i];
-      if (out.voxel_m > 0.0 &&
-          !kept.emplace(voxel_key(p, out.voxel_m, facing_bucket(n)), static_cast<std::uint32_t>(out.points.size())).second)
-        continue;  // this voxel and facing already has a point: the first part's is kept
-      out.points.push_back(p);
-      out.normals.push_back(n);
-      out.covariances.push_back(R * level->covariances[i] * R.transpose());
+/// No voxel_key: its top bit is always clear.
+constexpr std::uint64_t kNoKey = ~std::uint64_t{0};
+
+bool LevelMerger::keep(std::uint64_t key) {
+  const auto insert = [this](std::uint64_t k) {
+    const int shift = 64 - std::countr_zero(slots_.size());  // Fibonacci hashing: the product's top bits
+    for (std::size_t i = (k * 0x9E3779B97F4A7C15ULL) >> shift;; i = (i + 1) & (slots_.size() - 1)) {
+      if (slots_[i] == k) return false;
+      if (slots_[i] == kNoKey) {
+        slots_[i] = k;
+        ++kept_;
+        return true;
+      }
     }
+  };
+  if (2 * (kept_ + 1) > slots_.size()) {  // grow fourfold and put the kept keys back
+    std::vector<std::uint64_t> old(std::max<std::size_t>(64, 4 * slots_.size()), kNoKey);
+    old.swap(slots_);
+    kept_ = 0;
+    for (const auto k : old)
+      if (k != kNoKey) insert(k);
   }
+  return insert(key);
+}
+
+void LevelMerger::add(const LevelCloud& part, const formats::Pose3& T) {
+  if (empty_) merged_.voxel_m = part.voxel_m;
+  empty_ = false;
+  const std::size_t total = merged_.size() + part.size();
+  merged_.points.reserve(total);
+  merged_.covariances.reserve(total);
+  merged_.normals.reserve(total);
+  const Eigen::Isometry3f Tf = T.cast<float>();
+  const Eigen::Matrix3f R = Tf.linear();
+  for (std::size_t i = 0; i < part.size(); ++i) {
+    const Eigen::Vector3f p = Tf * part.points[i];
+    const Eigen::Vector3f n = R * part.normals[i];
+    if (merged_.voxel_m > 0.0 && !keep(voxel_key(p, merged_.voxel_m, facing_bucket(n))))
+      continue;  // this voxel and facing already has a point: the earlier part's is kept
+    merged_.points.push_back(p);
+    merged_.normals.push_back(n);
+    merged_.covariances.push_back(R * part.covariances[i] * R.transpose());
+  }
+}
+
+LevelCloud LevelMerger::cloud(double search_m) const {
+  LevelCloud out = merged_;
   out.grid = std::make_shared<NeighborGrid>(out.points, search_m, out.normals);
   return out;
 }

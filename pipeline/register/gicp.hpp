@@ -8,6 +8,7 @@
 // from k neighbours with their eigenvalues set to (1, 1, 1e-3) (plane-to-plane). Point-to-plane:
 // residual n_q^T (q - T p). Both use the right perturbation T exp(d), d = [rho, phi].
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -31,10 +32,28 @@ struct LevelCloud {
 /// within search_m, and a grid for searches up to search_m (the correspondence distance).
 LevelCloud make_level(const formats::ColorCloud& cloud, double voxel_m, double search_m, int neighbors = 10);
 
-/// One level of several clouds in one frame (the growing map): each part's points, covariances and
-/// normals moved by its pose, nothing estimated again (so every normal still faces the sensor that
-/// saw it); one point kept per voxel and facing, the first part's. The parts share one voxel edge.
-LevelCloud merge_levels(const std::vector<std::pair<const LevelCloud*, formats::Pose3>>& parts, double search_m);
+/// One level of several clouds in one frame (the growing map), merged a part at a time (a map that
+/// grows by a scan merges only that scan): each part's points, covariances and normals moved by its
+/// pose, nothing estimated again (so every normal still faces the sensor that saw it); one point
+/// kept per voxel and facing, the earliest part's. The parts share one voxel edge.
+class LevelMerger {
+ public:
+  void add(const LevelCloud& part, const formats::Pose3& T);
+  /// The parts added so far, with a grid for searches up to search_m.
+  LevelCloud cloud(double search_m) const;
+  const std::vector<Eigen::Vector3f>& points() const { return merged_.points; }
+
+ private:
+  /// Adds `key` to the kept voxel-and-facing keys; false when it was there already.
+  bool keep(std::uint64_t key);
+
+  LevelCloud merged_;  ///< without a grid
+  /// The kept keys, open addressing (linear probing, at most half full; kNoKey = free): merging
+  /// asks once per point of every scan, where a node-based set allocates per key.
+  std::vector<std::uint64_t> slots_;
+  std::size_t kept_ = 0;
+  bool empty_ = true;
+};
 
 enum class ErrorModel { kPlaneToPlane, kPointToPlane };
 

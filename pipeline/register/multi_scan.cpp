@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
+#include <set>
 
 #include "formats/cloud_ops.hpp"
 #include "pipeline/register/cloud_metrics.hpp"
@@ -26,6 +28,8 @@ constexpr double kOverlapVoxelM = 0.2;  ///< [m] clouds are thinned to this for 
 /// A scan fitting the map this well (fraction of its points within the inlier distance) from its
 /// first guess is in the right basin: the second guess could only fit a few points better.
 constexpr double kConvincingFitness = 0.95;
+/// [rad] Two poses of a scan this close in rotation (and within the next level's voxel) share a basin.
+constexpr double kSameBasinRad = 0.02;
 
 struct Stage {
   const std::vector<ScanInput>& inputs;
@@ -33,6 +37,11 @@ struct Stage {
   std::vector<PreparedCloud> clouds;  ///< preprocessed and prepared for every level once, scanner frame
   std::vector<ColorCloud> coarse;  ///< thinned for overlap estimates, scanner frame
   RegistrationReport report;
+  /// Over `coarse`, for searches up to overlap_radius_m: built once, asked by every pair.
+  std::vector<std::shared_ptr<const detail::NeighborGrid>> coarse_grids = {};
+  /// Per level: the registered scans merged in the order they were added (grow_map), so that the
+  /// growing map merges each scan once. Their poses stay as they are until refine_globally.
+  std::vector<detail::LevelMerger> map = {};
 };
 
 /// Merged world-frame cloud of the registered scans in `members`, voxel-thinned.
@@ -47,12 +56,12 @@ ColorCloud merged_map(const Stage& s, const std::vector<std::size_t>& members, s
 }
 
 /// Level `level` of the members (but `skip`) merged into the world frame (see prepared_map).
-detail::LevelCloud merged_level(const Stage& s, const std::vector<std::size_t>& members, std::size_t level,
+detail::LevelMerger merged_level(const Stage& s, const std::vector<std::size_t>& members, std::size_t level,
                                  std::size_t skip = SIZE_MAX) {
-  std::vector<std::pair<const detail::LevelCloud*, Pose3>> parts;
+  detail::LevelMerger merger;
   for (const auto k : members)
-    if (k != skip) parts.emplace_back(s.clouds[k].levels[level].get(), s.report.scans[k].T_world_scanner);
-  return detail::merge_levels(parts, s.config.pair.correspondence_factor * s.config.pair.levels_m[level]);
+    if (k != skip) merger.add(*s.clouds[k].levels[level], s.report.scans[k].T_world_scanner);
+  return merger;
 }
 
 std::size_t finest_index(const RegistrationConfig& config) {
@@ -60,17 +69,24 @@ std::size_t finest_index(const RegistrationConfig& config) {
   return static_cast<std::size_t>(std::min_element(levels.begin(), levels.end()) - levels.begin());
 }
 
-/// The growing map, prepared: every level merged from the members' own levels (their covariances
-/// and sensor-facing normals moved into the world, nothing estimated again); the finest merged level
-/// doubles as the cloud the figures are measured on.
-PreparedCloud prepared_map(const Stage& s, const std::vector<std::size_t>& members) {
+/// Scan k, registered, merged into every level of the growing map.
+void add_to_map(Stage& s, std::size_t k) {
+  s.map.resize(s.config.pair.levels_m.size());
+  for (std::size_t l = 0; l < s.map.size(); ++l) s.map[l].add(*s.clouds[k].levels[l], s.report.scans[k].T_world_scanner);
+}
+
+/// The growing map (the scans in s.report.order), prepared: every level merged from the members'
+/// own levels (their covariances and sensor-facing normals moved into the world, nothing estimated
+/// again); the finest merged level doubles as the cloud the figures are measured on.
+PreparedCloud prepared_map(const Stage& s) {
   PreparedCloud map;
   if (s.config.pair.levels_m.empty()) {
-    map.cloud = merged_map(s, members);
+    map.cloud = merged_map(s, s.report.order);
     return map;
   }
-  for (std::size_t l = 0; l < s.config.pair.levels_m.size(); ++l)
-    map.levels.push_back(std::make_shared<const detail::LevelCloud>(merged_level(s, members, l)));
+  for (std::size_t l = 0; l < s.map.size(); ++l)
+    map.levels.push_back(std::make_shared<const detail::LevelCloud>(
+        s.map[l].cloud(s.config.pair.correspondence_factor * s.config.pair.levels_m[l])));
   map.cloud.points = map.levels[finest_index(s.config)]->points;
   map.figures = figures_grid(map.cloud, s.config.pair);
   return map;
@@ -80,8 +96,10 @@ PreparedCloud prepared_map(const Stage& s, const std::vector<std::size_t>& membe
 double pair_overlap(const Stage& s, std::size_t i, std::size_t j) {
   const Pose3 T_i_j = s.report.scans[i].T_world_scanner.inverse() * s.report.scans[j].T_world_scanner;
   const double r = s.config.overlap_radius_m;
-  return std::max(estimate_overlap(s.coarse[i], s.coarse[j], T_i_j, r),
-                  estimate_overlap(s.coarse[j], s.coarse[i], T_i_j.inverse(), r));
+  const auto directed = [&](std::size_t target, std::size_t source, const Pose3& T_target_source) {
+    return detail::measure_pair(*s.coarse_grids[target], s.coarse[source], T_target_source, r, r).overlap;
+  };
+  return std::max(directed(i, j, T_i_j), directed(j, i, T_i_j.inverse()));
 }
 
 Status fail_scan(Stage& s, std::size_t k, const std::string& why) {
@@ -93,16 +111,27 @@ Status fail_scan(Stage& s, std::size_t k, const std::string& why) {
   return {};
 }
 
+/// Whether two poses of one scan lie within shift_m and turn_rad of each other.
+bool near(const Pose3& a, const Pose3& b, double shift_m, double turn_rad) {
+  const Pose3 d = a.inverse() * b;
+  return d.translation().norm() < shift_m && Eigen::AngleAxisd(d.linear()).angle() < turn_rad;
+}
+
 /// Step 3 for one scan, from two guesses: the parent's correction carried over to it (right when the
 /// initial errors are shared, e.g. drift) and its own initial pose (right when they are independent,
 /// e.g. hand placement; carrying a parent's error over doubles it). The better fit wins; a first
-/// fit of kConvincingFitness or more leaves the second nothing to win, and it is not tried.
+/// fit of kConvincingFitness or more leaves the second nothing to win, and it is not tried. Nor is
+/// it when the second guess's coarse level lands next to the first fit (within the next level's
+/// voxel): the finer levels would only take it back to the fit they already converged to.
 RegistrationResult align_to_map(const Stage& s, const PreparedCloud& map, std::size_t k, const Pose3& carried) {
   const Pose3& own = s.inputs[k].T_world_scanner;
   RegistrationResult best = align_prepared(map, s.clouds[k], carried, s.config.pair);
   if (best.ok() && best.fitness >= kConvincingFitness) return best;
-  const Pose3 d = carried.inverse() * own;
-  if (d.translation().norm() < 0.02 && Eigen::AngleAxisd(d.linear()).angle() < 0.01) return best;
+  if (near(carried, own, 0.02, 0.01)) return best;  // one guess, really
+  const auto& levels = s.config.pair.levels_m;
+  if (best.ok() && levels.size() > 1 &&
+      near(align_coarse(map, s.clouds[k], own, s.config.pair), best.T_target_source, levels[1], kSameBasinRad))
+    return best;
   RegistrationResult other = align_prepared(map, s.clouds[k], own, s.config.pair);
   if (other.ok() && (!best.ok() || other.fitness > best.fitness)) best = std::move(other);
   return best;
@@ -125,6 +154,7 @@ Status grow_map(Stage& s, const std::vector<Pose3>& initial, const formats::Prog
   done[anchor] = true;
   s.report.scans[anchor].registered = true;
   s.report.scans[anchor].to_map.converged = true;
+  add_to_map(s, anchor);
   while (true) {
     double best = -1.0;
     std::size_t parent = 0, next = n;
@@ -141,7 +171,7 @@ Status grow_map(Stage& s, const std::vector<Pose3>& initial, const formats::Prog
     }
     auto& out = s.report.scans[next];
     const auto map_start = std::chrono::steady_clock::now();
-    const PreparedCloud map = prepared_map(s, order);
+    const PreparedCloud map = prepared_map(s);
     const double map_s = seconds_since(map_start);
     out.to_map = align_to_map(s, map, next,
                               s.report.scans[parent].T_world_scanner * initial[parent].inverse() * initial[next]);
@@ -157,19 +187,39 @@ Status grow_map(Stage& s, const std::vector<Pose3>& initial, const formats::Prog
     out.T_world_scanner = out.to_map.T_target_source;
     out.registered = true;
     order.push_back(next);
+    add_to_map(s, next);
     if (progress) progress(0.2 + 0.5 * static_cast<double>(order.size()) / static_cast<double>(n));
   }
   return {};
 }
 
-/// Step 4: every overlapping registered pair aligned again, then one pose graph over all of them.
-void refine_globally(Stage& s) {
+/// The pairs of registered scans the pose graph gets, (i, j) with i < j: each scan with its
+/// config.graph_partners most overlapping others (all with graph_partners 0), of those overlapping
+/// at least min_overlap. Where every scan sees every other (one room), all pairs would be n² / 2
+/// alignments, each costing its source's points whatever the overlap; a scan's best few partners
+/// keep every loop closed for a fraction of that, and the rest add the least information.
+std::vector<std::pair<std::size_t, std::size_t>> graph_pairs(const Stage& s) {
   std::vector<std::size_t> reg = s.report.order;
   std::sort(reg.begin(), reg.end());
-  std::vector<std::pair<std::size_t, std::size_t>> candidates;
+  std::map<std::pair<std::size_t, std::size_t>, double> overlap;
   for (std::size_t a = 0; a < reg.size(); ++a)
     for (std::size_t b = a + 1; b < reg.size(); ++b)
-      if (pair_overlap(s, reg[a], reg[b]) >= s.config.min_overlap) candidates.emplace_back(reg[a], reg[b]);
+      if (const double o = pair_overlap(s, reg[a], reg[b]); o >= s.config.min_overlap) overlap[{reg[a], reg[b]}] = o;
+  const auto limit = s.config.graph_partners > 0 ? static_cast<std::size_t>(s.config.graph_partners) : reg.size();
+  std::set<std::pair<std::size_t, std::size_t>> chosen;
+  for (const auto k : reg) {
+    std::vector<std::pair<double, std::pair<std::size_t, std::size_t>>> partners;  // (-overlap, pair): best first
+    for (const auto& [pair, o] : overlap)
+      if (pair.first == k || pair.second == k) partners.push_back({-o, pair});
+    std::sort(partners.begin(), partners.end());
+    for (std::size_t p = 0; p < std::min(partners.size(), limit); ++p) chosen.insert(partners[p].second);
+  }
+  return {chosen.begin(), chosen.end()};
+}
+
+/// Step 4: the overlapping registered pairs (graph_pairs) aligned again, then one pose graph over them.
+void refine_globally(Stage& s) {
+  const auto candidates = graph_pairs(s);
   PairConfig fine = s.config.pair;
   if (fine.levels_m.size() > 1) fine.levels_m.erase(fine.levels_m.begin());  // poses are close now
   std::vector<PairOutcome> pairs(candidates.size());
@@ -211,7 +261,7 @@ void final_figures(Stage& s) {
     if (s.clouds[k].levels.empty())  // not refined (poses given): no levels were prepared
       others = merged_map(s, s.report.order, k);
     else
-      others.points = merged_level(s, s.report.order, finest_index(s.config), k).points;
+      others.points = merged_level(s, s.report.order, finest_index(s.config), k).points();
     if (others.empty()) return;
     const detail::NeighborGrid grid(others.points, inlier_m);
     const auto m = detail::measure_pair(grid, s.clouds[k].cloud, out.T_world_scanner, inlier_m, inlier_m);
@@ -243,6 +293,7 @@ Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, c
   spdlog::debug("registration: scans preprocessed in {:.2f} s, their levels prepared in {:.2f} s",
                 s.report.preprocess_seconds, seconds() - s.report.preprocess_seconds);
   std::vector<Pose3> initial;
+  s.coarse_grids.resize(scans.size());
   for (std::size_t k = 0; k < scans.size(); ++k) {
     s.report.scans.push_back({scans[k].id, scans[k].T_world_scanner, false, {}, {}, 0.0, 0.0});
     initial.push_back(scans[k].T_world_scanner);
@@ -252,6 +303,7 @@ Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, c
     }
     if (!config.refine) s.clouds[k].cloud = std::move(pre[k]).value();
     s.coarse[k] = formats::voxel_downsample(s.clouds[k].cloud, kOverlapVoxelM);
+    s.coarse_grids[k] = std::make_shared<const detail::NeighborGrid>(s.coarse[k].points, config.overlap_radius_m);
   }
   if (progress) progress(0.2);
   const double prepared_s = seconds();

@@ -116,7 +116,28 @@ LevelOutcome align_one_level(const detail::LevelCloud& t, const detail::LevelClo
   return {r.T_target_source, r.converged, r.iterations, r.information};
 }
 
+/// The levels of `config`, coarse to fine (the first `max_levels` of them), from the guess.
+LevelOutcome align_levels(const PreparedCloud& target, const PreparedCloud& source, const formats::Pose3& guess,
+                          const PairConfig& config, std::size_t max_levels) {
+  LevelOutcome out{guess, false, 0, std::nullopt};
+  for (std::size_t l = 0; l < config.levels_m.size() && l < max_levels; ++l) {
+    const auto t = level_of(target, config.levels_m[l], config), s = level_of(source, config.levels_m[l], config);
+    if (t->size() < kMinLevelPoints || s->size() < kMinLevelPoints) continue;  // level too coarse for these clouds
+    const auto aligned = align_one_level(*t, *s, out.T_target_source, config);
+    out.iterations += aligned.iterations;
+    out.converged = aligned.converged;
+    out.information = aligned.information;
+    if (aligned.T_target_source.matrix().allFinite()) out.T_target_source = aligned.T_target_source;
+  }
+  return out;
+}
+
 }  // namespace
+
+formats::Pose3 align_coarse(const PreparedCloud& target, const PreparedCloud& source, const formats::Pose3& guess,
+                            const PairConfig& config) {
+  return align_levels(target, source, guess, config, 1).T_target_source;
+}
 
 RegistrationResult align_prepared(const PreparedCloud& target, const PreparedCloud& source,
                                   const formats::Pose3& guess, const PairConfig& config) {
@@ -126,20 +147,11 @@ RegistrationResult align_prepared(const PreparedCloud& target, const PreparedClo
     result.failure = fmt::format("too few points (target {}, source {})", target.cloud.size(), source.cloud.size());
     return result;
   }
-  formats::Pose3 T = guess;
-  bool last_converged = false;
-  std::optional<detail::Matrix6d> information;
-  for (const double level : config.levels_m) {
-    const auto t = level_of(target, level, config), s = level_of(source, level, config);
-    if (t->size() < kMinLevelPoints || s->size() < kMinLevelPoints) continue;  // level too coarse for these clouds
-    const auto aligned = align_one_level(*t, *s, T, config);
-    result.iterations += aligned.iterations;
-    last_converged = aligned.converged;
-    information = aligned.information;
-    if (aligned.T_target_source.matrix().allFinite()) T = aligned.T_target_source;
-  }
+  const auto aligned = align_levels(target, source, guess, config, config.levels_m.size());
+  const formats::Pose3& T = aligned.T_target_source;
   result.T_target_source = T;
-  result.converged = last_converged;
+  result.converged = aligned.converged;
+  result.iterations = aligned.iterations;
   const double inlier_m = inlier_distance(config);
   const auto grid = target.figures && target.figures->max_radius_m() >= 2.0 * inlier_m - 1e-9
                         ? target.figures
@@ -151,7 +163,7 @@ RegistrationResult align_prepared(const PreparedCloud& target, const PreparedClo
   result.inliers = m.inliers;
   // The pose graph weighs an edge by what its cost constrains: GICP's own Hessian says that a
   // planar scene does not fix an in-plane shift; the point-to-point figure would claim it does.
-  result.information = information ? *information : m.information;
+  result.information = aligned.information ? *aligned.information : m.information;
   result.failure = judge(result, guess, config);
   if (result.failure.empty() && !result.converged) result.failure = "did not converge";
   return result;

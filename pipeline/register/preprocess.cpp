@@ -1,6 +1,8 @@
 // Scan preprocessing: finite points only, voxel grid (mean color), outliers out, normals in.
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "formats/cloud_ops.hpp"
 #include "pipeline/register/pcl_backend.hpp"
 #include "pipeline/register/registration.hpp"
@@ -39,7 +41,12 @@ Result<formats::ColorCloud> preprocess_scan(const formats::ColorCloud& cloud, co
                                             std::string_view id) {
   if (!cloud.valid()) return StageFailed(fmt::format("scan {}: attribute counts differ from the point count", id));
   if (cloud.empty()) return StageFailed(fmt::format("scan {}: empty scan (no points)", id));
-  formats::ColorCloud finite = finite_points(cloud);
+  // A scan without NaNs (and without normals, which the copy drops) is thinned as it is, not copied
+  // first: millions of points.
+  const bool as_is = !cloud.has_normals() &&
+                     std::all_of(cloud.points.begin(), cloud.points.end(), [](const auto& p) { return p.allFinite(); });
+  const formats::ColorCloud finite_copy = as_is ? formats::ColorCloud{} : finite_points(cloud);
+  const formats::ColorCloud& finite = as_is ? cloud : finite_copy;
   if (finite.size() < config.min_points)
     return StageFailed(fmt::format("scan {}: only {} finite points of {} (NaN/inf coordinates), need at least {}",
                                    id, finite.size(), cloud.size(), config.min_points));

@@ -7,8 +7,8 @@
 //   2. estimate the overlap of every pair at the initial poses and order the scans by a maximum
 //      spanning tree on it;
 //   3. align each scan to the growing map, coarse to fine (GICP | NDT | point-to-plane ICP);
-//   4. align every overlapping pair again and solve a pose graph over all pairs (Gauss-Newton on
-//      SE(3)), so that a loop of stations closes.
+//   4. align each scan again with its most overlapping others and solve a pose graph over those
+//      pairs (Gauss-Newton on SE(3)), so that a loop of stations closes.
 // Frames: T_world_scanner maps scanner coordinates to world; a pair result T_target_source maps
 // source coordinates into the target's frame. Units: metres, radians.
 #include <Eigen/Core>
@@ -80,7 +80,10 @@ struct RegistrationConfig {
   double overlap_radius_m = 0.5;     ///< [m] radius of the overlap estimate at the initial poses
   double min_overlap = 0.05;         ///< pairs overlapping less are not aligned (fraction of the smaller scan)
   double map_voxel_m = 0.05;         ///< [m] voxel edge of the growing map
-  bool global_refinement = true;     ///< pose graph over all overlapping pairs after the tree
+  bool global_refinement = true;     ///< pose graph over the overlapping pairs after the tree
+  /// The pose graph's pairs: each scan with this many of its most overlapping others (0 = every
+  /// overlapping pair; n scans that all see each other would be n² / 2 alignments).
+  int graph_partners = 3;
   int graph_iterations = 20;         ///< Gauss-Newton iterations of the pose graph
   bool allow_partial = false;        ///< a failed scan is left out instead of failing the run
   bool refine = true;                ///< false: keep the initial poses (e.g. from targets), only report
@@ -144,6 +147,11 @@ std::shared_ptr<const detail::NeighborGrid> figures_grid(const formats::ColorClo
 /// on the fly.
 RegistrationResult align_prepared(const PreparedCloud& target, const PreparedCloud& source,
                                   const formats::Pose3& T_target_source_guess, const PairConfig& config);
+
+/// Where the first (coarsest) level of `config` alone takes the guess: the pose only, neither measured nor
+/// judged (a cheap look at the basin a guess falls into).
+formats::Pose3 align_coarse(const PreparedCloud& target, const PreparedCloud& source,
+                            const formats::Pose3& T_target_source_guess, const PairConfig& config);
 
 /// Fraction of `source` points (moved by T_target_source) with a `target` point within radius_m.
 double estimate_overlap(const formats::ColorCloud& target, const formats::ColorCloud& source,
