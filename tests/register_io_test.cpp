@@ -148,6 +148,7 @@ TEST(RegisterCommand, WritesRegisteredScanSetAndFailsNamingTheLostScan) {
   EXPECT_EQ(reg->registration->scans.size(), 2U);
   EXPECT_LT(test::pose_error(test::station(4, 3.4, 1.2, 0.3), reg->scans[1].T_world_scanner).translation_m, 0.02);
   EXPECT_EQ(run("register '" + (dir / "scans.yaml").string() + "' -o x.yaml --method sift", dir), 1);
+  EXPECT_EQ(run("register '" + (dir / "scans.yaml").string() + "' -o x.yaml --graph-partners -1", dir), 1);
 }
 
 TEST(IngestCommand, RgbdFolderBecomesAScanSet) {

@@ -81,9 +81,10 @@ struct RegistrationConfig {
   double min_overlap = 0.05;         ///< pairs overlapping less are not aligned (fraction of the smaller scan)
   double map_voxel_m = 0.05;         ///< [m] voxel edge of the growing map
   bool global_refinement = true;     ///< pose graph over the overlapping pairs after the tree
-  /// The pose graph's pairs: each scan with this many of its most overlapping others (0 = every
-  /// overlapping pair; n scans that all see each other would be n² / 2 alignments).
-  int graph_partners = 3;
+  /// The pose graph's pairs: each scan with this many of its most overlapping others, or 0: every
+  /// overlapping pair (issue 4's global refinement, and every pair in the report). n scans that all
+  /// see each other are n² / 2 alignments; 3 halves that on the lab at the same accuracy.
+  int graph_partners = 0;
   int graph_iterations = 20;         ///< Gauss-Newton iterations of the pose graph
   bool allow_partial = false;        ///< a failed scan is left out instead of failing the run
   bool refine = true;                ///< false: keep the initial poses (e.g. from targets), only report
