@@ -77,7 +77,8 @@ Normal block_system(const LevelCloud& target, const LevelCloud& source, const fo
   for (std::size_t i = begin; i < end; ++i) {
     const Eigen::Vector3d p = source.points[i].cast<double>();
     const Eigen::Vector3d Tp = T * p;
-    const Eigen::Vector3f facing = (R * source.normals[i].cast<double>()).cast<float>();
+    Eigen::Vector3f facing;  // the source normal in the target frame, only when matches must face alike
+    if (params.match_facing) facing = (R * source.normals[i].cast<double>()).cast<float>();
     const auto hit = target.grid->nearest_within(Tp.cast<float>(), params.max_correspondence_m,
                                                  params.match_facing ? &facing : nullptr);
     if (!hit) continue;

@@ -64,11 +64,6 @@ detail::LevelMerger merged_level(const Stage& s, const std::vector<std::size_t>&
   return merger;
 }
 
-std::size_t finest_index(const RegistrationConfig& config) {
-  const auto& levels = config.pair.levels_m;
-  return static_cast<std::size_t>(std::min_element(levels.begin(), levels.end()) - levels.begin());
-}
-
 /// Scan k, registered, merged into every level of the growing map.
 void add_to_map(Stage& s, std::size_t k) {
   s.map.resize(s.config.pair.levels_m.size());
@@ -87,7 +82,7 @@ PreparedCloud prepared_map(const Stage& s) {
   for (std::size_t l = 0; l < s.map.size(); ++l)
     map.levels.push_back(std::make_shared<const detail::LevelCloud>(
         s.map[l].cloud(s.config.pair.correspondence_factor * s.config.pair.levels_m[l])));
-  map.cloud.points = map.levels[finest_index(s.config)]->points;
+  map.cloud.points = map.levels[finest_level_index(s.config.pair)]->points;
   map.figures = figures_grid(map.cloud, s.config.pair);
   return map;
 }
@@ -261,7 +256,7 @@ void final_figures(Stage& s) {
     if (s.clouds[k].levels.empty())  // not refined (poses given): no levels were prepared
       others = merged_map(s, s.report.order, k);
     else
-      others.points = merged_level(s, s.report.order, finest_index(s.config), k).points();
+      others.points = merged_level(s, s.report.order, finest_level_index(s.config.pair), k).points();
     if (others.empty()) return;
     const detail::NeighborGrid grid(others.points, inlier_m);
     const auto m = detail::measure_pair(grid, s.clouds[k].cloud, out.T_world_scanner, inlier_m, inlier_m);

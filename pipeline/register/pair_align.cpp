@@ -51,17 +51,18 @@ std::string judge(const RegistrationResult& r, const formats::Pose3& guess, cons
   return {};
 }
 
-}  // namespace
-
-namespace {
-
 double finest_level(const PairConfig& config) {
-  return config.levels_m.empty() ? 0.05 : *std::min_element(config.levels_m.begin(), config.levels_m.end());
+  return config.levels_m.empty() ? 0.05 : config.levels_m[finest_level_index(config)];
 }
 
 double inlier_distance(const PairConfig& config) { return config.inlier_factor * finest_level(config); }
 
 }  // namespace
+
+std::size_t finest_level_index(const PairConfig& config) {
+  const auto& levels = config.levels_m;
+  return static_cast<std::size_t>(std::min_element(levels.begin(), levels.end()) - levels.begin());  // 0 if empty
+}
 
 std::shared_ptr<const detail::NeighborGrid> figures_grid(const formats::ColorCloud& cloud, const PairConfig& config) {
   return std::make_shared<const detail::NeighborGrid>(cloud.points, 2.0 * inlier_distance(config));

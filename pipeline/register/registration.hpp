@@ -143,6 +143,8 @@ PreparedCloud prepare_cloud(formats::ColorCloud cloud, const PairConfig& config)
 
 /// The grid over `cloud` that align_prepared measures fitness and overlap on.
 std::shared_ptr<const detail::NeighborGrid> figures_grid(const formats::ColorCloud& cloud, const PairConfig& config);
+/// Index of the finest (smallest) of config.levels_m; 0 when there are none.
+std::size_t finest_level_index(const PairConfig& config);
 
 /// align_pair on prepared clouds. Levels of `config` the clouds were not prepared for are prepared
 /// on the fly.
