@@ -3,4 +3,4 @@ texgrid_bench(camera_update_bench camera_update_bench.cpp LIBS texgrid::camera_m
 # The paper's experiment table (issue 8): Fig. 3 particle counts x seeds, kidnapped robot, new hallway.
 texgrid_bench(camera_paper_bench camera_paper_bench.cpp LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid fmt::fmt)
 # The score landscape around the true lab poses (issue 8): bias of the minimum, model vs mesh renders.
-texgrid_bench(camera_landscape_bench camera_landscape_bench.cpp LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid opencv_imgproc opencv_imgcodecs fmt::fmt)
+texgrid_bench(camera_landscape_bench camera_landscape_bench.cpp LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid opencv_imgproc opencv_imgcodecs TBB::tbb fmt::fmt)

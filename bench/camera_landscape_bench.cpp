@@ -9,7 +9,14 @@
 // Run by hand: build-*/bench/camera_landscape_bench [--frames N] [--first K] [--step DEG] [--stations N]
 //   TEXGRID_LANDSCAPE_TRACK=SEEDS: run the filter (50 particles) per scene variant instead
 //   (TEXGRID_LANDSCAPE_ONLY=K: variant K only); TEXGRID_LANDSCAPE_DEPTH=1: surface offsets too;
-//   TEXGRID_LANDSCAPE_MESH=1: the two mesh variants; TEXGRID_LANDSCAPE_DUMP=DIR: per-frame images
+//   TEXGRID_LANDSCAPE_MESH=1: the two mesh variants (with TRACK: the filter on the world's mesh
+//   rendered instead of the map, =point or =area for one of them, ONLY=9 to skip the map variants;
+//   TEXGRID_LANDSCAPE_CLASSES=1: per variant, the missing pixels at the true poses;
+//   TEXGRID_LANDSCAPE_SKIRTS=1: concave edges closed (VoxelSceneInput::concave_skirts, off by default);
+//   TEXGRID_LANDSCAPE_FIRST_SEED=K: filter seeds K.. (default 1); TEXGRID_LANDSCAPE_WORLD_SEED=K: the
+//   simulated map, odometry and images drawn with seed K (default 1); TEXGRID_LANDSCAPE_HYBRID=1: per map variant also the mesh with the map's gaps inpainted, and
+//   the map's textured pixels with the mesh's in its gaps, and the map's colors on the mesh's
+//   geometry (=gaps, =map, =colors for one of them)); TEXGRID_LANDSCAPE_DUMP=DIR: per-frame images
 //   (camera | mesh | render | inpainted, 64x48 x5); TEXGRID_LANDSCAPE_VERBOSE=1: per-frame minima.
 // Then the scene variants d<lone depth>/<two-layer depth>[s: patchworks][v: vertical faces too].
 #include <fmt/format.h>
@@ -18,8 +25,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <unordered_map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <tbb/parallel_for.h>
 
 #include "render/camera.hpp"
 #include "tests/camera_sim.hpp"
@@ -102,7 +111,7 @@ double l2_of(const cv::Mat& bgr_small, const cv::Mat& camera_normalized) {
 double masked_l2(const render::VoxelView& view, const cv::Mat& camera_small) {
   const cv::Mat mask = view.classes == std::uint8_t(render::PixelClass::kTextured);
   const int n = cv::countNonZero(mask);
-  if (n < mask.total() / 2) return 1e9;
+  if (std::size_t(n) < mask.total() / 2) return 1e9;
   cv::Mat a, b;
   view.color.convertTo(a, CV_32FC3), camera_small.convertTo(b, CV_32FC3);
   cv::Scalar ma, sa, mb, sb;
@@ -120,6 +129,169 @@ double masked_l2(const render::VoxelView& view, const cv::Mat& camera_small) {
   return sum * double(mask.total()) / n;
 }
 
+/// The camera sensor model's score with the world's own mesh rendered instead of the voxel map
+/// (a perfect map): tells whether tracking is limited by the map or by the filter. Shaded as the
+/// simulator does; `area`: rendered at camera size and area-averaged like the camera image, else
+/// one ray per scoring pixel. No pixel is missing, so resampling is never delayed.
+class MeshCameraModel final : public localize::SensorModel {
+ public:
+  MeshCameraModel(const render::TriangleScene& mesh, const render::Lighting& lighting, const sim::RobotRun& run,
+                  localize::CameraScoreConfig score, bool area)
+      : mesh_(mesh), lighting_(lighting), run_(run), score_(score), area_(area) {}
+  void log_likelihood(const localize::Observation& z, std::span<const formats::Pose2> poses,
+                      std::span<double> out) const override {
+    const cv::Mat image = camera_image(z);
+    const auto camera = *z.log->camera;
+    const auto small = camera.resized(score_.width, score_.height);
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const formats::Pose3 T = formats::to_pose3(poses[i]) * camera.T_base_camera();
+      cv::Mat view;
+      if (area_) {
+        cv::resize(render::render_image(mesh_, lighting_, camera, T), view, cv::Size(score_.width, score_.height), 0, 0,
+                   cv::INTER_AREA);
+      } else {
+        view = render::render_image(mesh_, lighting_, small, T);
+      }
+      out[i] = -l2_of(view, image) / (2.0 * score_.sigma2);
+    }
+  }
+  bool accepts(const localize::Observation& z) const override { return !camera_image(z).empty(); }
+  double terms(const localize::Observation&) const override { return double(score_.width * score_.height * 3); }
+  std::optional<localize::BatchWeighing> weigh_all(const localize::Observation& z, std::span<const formats::Pose2> poses,
+                                                   std::span<double> out) const override {
+    tbb::parallel_for(std::size_t{0}, poses.size(),
+                      [&](std::size_t i) { log_likelihood(z, poses.subspan(i, 1), out.subspan(i, 1)); });
+    return localize::BatchWeighing{};
+  }
+
+ private:
+  cv::Mat camera_image(const localize::Observation& z) const {  // normalized, scoring size
+    const auto* frame = localize::nearest_camera_frame(z, 0.25);
+    if (frame == nullptr || z.log == nullptr || !z.log->camera) return {};
+    const std::size_t i = std::size_t(frame - z.log->images.data());
+    return i < run_.images.size() ? localize::scoring_image(run_.images[i], score_) : cv::Mat();
+  }
+  const render::TriangleScene& mesh_;
+  const render::Lighting& lighting_;
+  const sim::RobotRun& run_;
+  localize::CameraScoreConfig score_;
+  bool area_;
+};
+
+/// The voxel map's model with one part swapped for the world's mesh (which part of the map limits
+/// tracking): the map's pixel classes decide delays and zero weights as in the model, then
+/// `holes`: the mesh's render with the map's untextured pixels inpainted (the map's gaps only);
+/// else: the map's colors where textured, the mesh's elsewhere (the map's textured pixels only).
+class HybridModel final : public localize::SensorModel {
+ public:
+  enum class Mode { kMeshWithGaps, kMapWithMeshInGaps, kMapColorsOnMesh };
+  HybridModel(const localize::CameraSensorModel& map, const render::TriangleScene& mesh, const render::Lighting& lighting,
+              const sim::RobotRun& run, Mode mode, const render::VoxelSceneInput* voxels = nullptr)
+      : map_(map), mesh_(mesh), lighting_(lighting), run_(run), mode_(mode) {
+    if (voxels == nullptr) return;
+    res_ = voxels->resolution;
+    for (const auto& v : voxels->occupied)
+      if (v.has_color) colors_[pack(v.key)] = cv::Vec3b(v.rgb[2], v.rgb[1], v.rgb[0]);
+  }
+  void log_likelihood(const localize::Observation&, std::span<const formats::Pose2>, std::span<double>) const override {}
+  bool accepts(const localize::Observation& z) const override { return map_.accepts(z); }
+  double terms(const localize::Observation& z) const override { return map_.terms(z); }
+  std::optional<localize::BatchWeighing> weigh_all(const localize::Observation& z, std::span<const formats::Pose2> poses,
+                                                   std::span<double> out) const override {
+    const auto* frame = localize::nearest_camera_frame(z, 0.25);
+    const auto& cfg = map_.config().score;
+    const cv::Mat image = localize::scoring_image(run_.images[std::size_t(frame - z.log->images.data())], cfg);
+    const auto camera = *z.log->camera;
+    const auto pinhole = map_.scoring_camera(camera);
+    std::vector<render::VoxelView> views(poses.size());
+    std::vector<localize::ParticleScore> scores(poses.size());
+    tbb::parallel_for(std::size_t{0}, poses.size(), [&](std::size_t i) {
+      views[i] = map_.render_view(map_.camera_pose(poses[i], camera), pinhole);
+      scores[i] = localize::classify(views[i], cfg);
+    });
+    if (localize::delays_resampling(scores, cfg)) {
+      std::fill(out.begin(), out.end(), 0.0);
+      return localize::BatchWeighing{true, 0};
+    }
+    tbb::parallel_for(std::size_t{0}, poses.size(), [&](std::size_t i) {
+      if (scores[i].zero_weight) return void(out[i] = -std::numeric_limits<double>::infinity());
+      const cv::Mat mesh = render::render_image(mesh_, lighting_, camera.resized(cfg.width, cfg.height),
+                                                map_.camera_pose(poses[i], camera));
+      const cv::Mat gaps = views[i].classes != std::uint8_t(render::PixelClass::kTextured);
+      cv::Mat mixed = views[i].color.clone();
+      if (mode_ == Mode::kMeshWithGaps)
+        mixed = cv::countNonZero(gaps) > 0 ? localize::inpaint_navier_stokes(mesh, gaps, cfg.inpaint_radius_px) : mesh;
+      else mesh.copyTo(mixed, gaps);
+      if (mode_ == Mode::kMapColorsOnMesh) recolor(mixed, gaps, camera.resized(cfg.width, cfg.height), map_.camera_pose(poses[i], camera));
+      out[i] = -l2_of(mixed, image) / (2.0 * cfg.sigma2);
+    });
+    return localize::BatchWeighing{};
+  }
+
+ private:
+  const localize::CameraSensorModel& map_;
+  const render::TriangleScene& mesh_;
+  const render::Lighting& lighting_;
+  static std::int64_t pack(const render::VoxelIndex3& k) {
+    return (std::int64_t(k[0] + (1 << 20)) << 42) | (std::int64_t(k[1] + (1 << 20)) << 21) | std::int64_t(k[2] + (1 << 20));
+  }
+  /// Textured pixels take the color of the map voxel at the mesh's hit (true geometry, map colors).
+  void recolor(cv::Mat& image, const cv::Mat& gaps, const formats::CameraConfig& small, const formats::Pose3& T) const {
+    const auto rays = render::camera_rays(small, T);
+    const auto hits = mesh_.cast(rays, {.pass_transparent = true, .coherent = true});
+    for (int r = 0; r < image.rows; ++r)
+      for (int c = 0; c < image.cols; ++c) {
+        const auto& h = hits[std::size_t(r) * image.cols + c];
+        if (gaps.at<std::uint8_t>(r, c) != 0 || !h.valid()) continue;
+        const Eigen::Vector3d p = (h.position - 0.25f * float(res_) * h.normal).cast<double>();  // just behind the surface
+        const render::VoxelIndex3 k0{int(std::floor(p.x() / res_)), int(std::floor(p.y() / res_)), int(std::floor(p.z() / res_))};
+        double best = 1e9;
+        for (int dx = -1; dx <= 1; ++dx)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dz = -1; dz <= 1; ++dz) {
+              const render::VoxelIndex3 k{k0[0] + dx, k0[1] + dy, k0[2] + dz};
+              const auto it = colors_.find(pack(k));
+              if (it == colors_.end()) continue;
+              const Eigen::Vector3d centre((k[0] + 0.5) * res_, (k[1] + 0.5) * res_, (k[2] + 0.5) * res_);
+              const double d = (centre - p).squaredNorm();
+              if (d < best) best = d, image.at<cv::Vec3b>(r, c) = it->second;
+            }
+      }
+  }
+  const sim::RobotRun& run_;
+  Mode mode_;
+  double res_ = 0.05;
+  std::unordered_map<std::int64_t, cv::Vec3b> colors_;
+};
+
+/// Mean / max XY error of the best lineage (and of the weighted mean) over `seeds` runs, 50 particles.
+void track(const test::CameraSimWorld& w, const localize::SensorModel& m, int seeds, const std::string& name) {
+  double mean = 0, max = 0, delayed = 0, wmean = 0, wmax = 0;
+  const char* first_env = std::getenv("TEXGRID_LANDSCAPE_FIRST_SEED");  // validation seeds: not the tuned ones
+  const int first = first_env != nullptr ? std::atoi(first_env) : 1;
+  for (int seed = first; seed < first + seeds; ++seed) {
+    const auto r = test::run_filter(w, m, test::fixed_filter(50), std::uint64_t(seed));
+    const auto e = test::errors(r.best, w.run.log.groundtruth);
+    const auto em = test::errors(r.mean, w.run.log.groundtruth);
+    if (!e || !em) continue;
+    mean += e->mean_xy / seeds, max = std::max(max, e->max_xy);
+    wmean += em->mean_xy / seeds, wmax = std::max(wmax, em->max_xy);
+    if (std::getenv("TEXGRID_LANDSCAPE_VERBOSE")) {  // where along the run the error grows
+      fmt::print("  seed {} mean {:.3f} max {:.3f}; error per update [cm]:", seed, e->mean_xy, e->max_xy);
+      for (std::size_t i = 0; i < r.best.size(); ++i) {
+        const auto t = localize::pose_at(w.run.log.groundtruth, r.best[i].t, 0.05);
+        if (t) fmt::print(" {:.0f}", 100 * std::hypot(r.best[i].pose.translation().x() - t->x, r.best[i].pose.translation().y() - t->y));
+      }
+      fmt::print("\n");
+    }
+    for (std::size_t i = 1; i < r.steps.size(); ++i) delayed += r.steps[i].stats.resampling_delayed ? 1.0 / seeds : 0.0;
+  }
+  fmt::print("track {:>11}: {} seeds, 50 particles, camera vs truth: mean {:.3f} m, max {:.3f} m (weighted mean: {:.3f} / "
+             "{:.3f} m), {:.1f} of {} updates delayed\n",
+             name, seeds, mean, max, wmean, wmax, delayed, w.run.log.scans.size() - 1);
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -134,7 +306,9 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--first") == 0) first = std::size_t(std::atoi(argv[i + 1]));
   }
   const std::string world_file = std::string(TEXGRID_SAMPLE_DATA) + "/worlds/lab.yaml";
-  auto w = test::simulate_camera_world(world_file, {.angular_step_deg = step, .max_stations = stations, .max_frames = frames});
+  const char* world_seed = std::getenv("TEXGRID_LANDSCAPE_WORLD_SEED");  // scans, odometry and images of another draw
+  auto w = test::simulate_camera_world(world_file, {.angular_step_deg = step, .max_stations = stations, .max_frames = frames,
+                                                    .seed = world_seed != nullptr ? std::uint64_t(std::atoll(world_seed)) : 1});
   if (!w) return fmt::print(stderr, "{}\n", w.error().message), 1;
   if (std::getenv("TEXGRID_LANDSCAPE_DEPTH")) {  // the floor's and ceiling's voxel layers
     std::map<int, std::size_t> layers;
@@ -150,46 +324,65 @@ int main(int argc, char** argv) {
     double single, twofold;
     bool steps, vertical, one_sided;
   };
-  // Before the landscape study; one-sided faces only; the default; the sim lab's best (fails on SUN3D).
+  // Before the landscape study; one-sided faces only; the default (floor, ceiling and tops drawn
+  // inside their voxels); the simulated lab's best (patchworks and vertical faces too: worse on
+  // the 4-station map of camera_sim_test); vertical depths only; patchworks only.
   const Depths depths[] = {{0.0, 0.0, false, false, false}, {0.0, 0.0, false, false, true}, {0.5, 1.0, false, false, true},
-                           {0.5, 1.0, true, true, true}};
+                           {0.5, 1.0, true, true, true},     {0.5, 1.0, false, true, true},  {0.5, 1.0, true, false, true}};
   const auto scene_of = [&](const Depths& d) {
     auto in = localize::scene_input(w->grid);
     in.surface_depth_voxels = d.single, in.double_layer_depth_voxels = d.twofold;
     in.surface_steps = d.steps, in.vertical_depths = d.vertical, in.one_sided_faces = d.one_sided;
+    in.concave_skirts = std::getenv("TEXGRID_LANDSCAPE_SKIRTS") != nullptr;
     return render::VoxelScene::build(in).value();
   };
   const auto name_of = [](const Depths& d) {
     return fmt::format("d{:.1f}/{:.1f}{}{}{}", d.single, d.twofold, d.steps ? "s" : "", d.vertical ? "v" : "",
                        d.one_sided ? "" : " 2-sided");
   };
+  if (std::getenv("TEXGRID_LANDSCAPE_CLASSES")) {  // per variant: missing pixels at the true poses
+    const auto camera = *w->run.log.camera;
+    const auto pinhole = model.scoring_camera(camera);
+    for (const Depths& d : depths) {
+      const auto scene = scene_of(d);
+      double texture = 0, occupancy = 0;
+      int frames_n = 0, over_t1 = 0;
+      for (const auto& image : w->run.log.images) {
+        const auto truth = localize::pose_at(w->run.log.groundtruth, image.t, 0.05);
+        if (!truth) continue;
+        const auto s = localize::classify(render::render_voxels(scene, pinhole, model.camera_pose(*truth, camera), 30.0f),
+                                          model.config().score);
+        texture += s.missing_texture, occupancy += s.missing_occupancy, ++frames_n;
+        over_t1 += s.missing_texture > model.config().score.missing_texture_t1 ? 1 : 0;
+      }
+      fmt::print("{:>11}: {} skirts; at {} true poses: missing texture {:.2f}%, missing occupancy {:.2f}%, {} over t1\n",
+                 name_of(d), scene.stats().skirts, frames_n, 100 * texture / frames_n, 100 * occupancy / frames_n, over_t1);
+    }
+    return 0;
+  }
   if (const char* seeds_env = std::getenv("TEXGRID_LANDSCAPE_TRACK")) {  // the filter itself, 50 particles
     const int seeds = std::atoi(seeds_env);
     const char* only = std::getenv("TEXGRID_LANDSCAPE_ONLY");  // one variant: its index
+    localize::CameraModelConfig config;
+    if (const char* s2 = std::getenv("TEXGRID_LANDSCAPE_SIGMA2")) config.score.sigma2 = std::atof(s2);
+    if (const char* mesh_env = std::getenv("TEXGRID_LANDSCAPE_MESH")) {  // the world's mesh instead of the map
+      const std::string which = mesh_env;
+      if (which != "area") track(*w, MeshCameraModel(*mesh, world->lighting, w->run, config.score, false), seeds, "mesh-point");
+      if (which != "point") track(*w, MeshCameraModel(*mesh, world->lighting, w->run, config.score, true), seeds, "mesh-area");
+    }
     for (std::size_t k = 0; k < std::size(depths); ++k) {
       if (only != nullptr && std::size_t(std::atoi(only)) != k) continue;
-      const Depths& d = depths[k];
-      localize::CameraModelConfig config;
-      if (const char* s2 = std::getenv("TEXGRID_LANDSCAPE_SIGMA2")) config.score.sigma2 = std::atof(s2);
-      const localize::CameraSensorModel m(scene_of(d), test::in_memory_images(w->run, config));
-      double mean = 0, max = 0, delayed = 0;
-      for (int seed = 1; seed <= seeds; ++seed) {
-        const auto r = test::run_filter(*w, m, test::fixed_filter(50), std::uint64_t(seed));
-        const auto e = test::errors(r.best, w->run.log.groundtruth);
-        if (!e) continue;
-        mean += e->mean_xy / seeds, max = std::max(max, e->max_xy);
-        if (std::getenv("TEXGRID_LANDSCAPE_VERBOSE")) {  // where along the run the error grows
-          fmt::print("  seed {} error per update [cm]:", seed);
-          for (std::size_t i = 0; i < r.best.size(); ++i) {
-            const auto t = localize::pose_at(w->run.log.groundtruth, r.best[i].t, 0.05);
-            if (t) fmt::print(" {:.0f}", 100 * std::hypot(r.best[i].pose.translation().x() - t->x, r.best[i].pose.translation().y() - t->y));
-          }
-          fmt::print("\n");
-        }
-        for (std::size_t i = 1; i < r.steps.size(); ++i) delayed += r.steps[i].stats.resampling_delayed ? 1.0 / seeds : 0.0;
+      const localize::CameraSensorModel m(scene_of(depths[k]), test::in_memory_images(w->run, config));
+      track(*w, m, seeds, name_of(depths[k]));
+      if (std::getenv("TEXGRID_LANDSCAPE_HYBRID")) {  // which part of the map limits tracking
+        const std::string which = std::getenv("TEXGRID_LANDSCAPE_HYBRID");
+        const auto in = localize::scene_input(w->grid);
+        using Mode = HybridModel::Mode;
+        if (which == "1" || which == "gaps") track(*w, HybridModel(m, *mesh, world->lighting, w->run, Mode::kMeshWithGaps), seeds, "mesh+gaps");
+        if (which == "1" || which == "map") track(*w, HybridModel(m, *mesh, world->lighting, w->run, Mode::kMapWithMeshInGaps), seeds, "map+mesh");
+        if (which == "1" || which == "colors")
+          track(*w, HybridModel(m, *mesh, world->lighting, w->run, Mode::kMapColorsOnMesh, &in), seeds, "mapcol@mesh");
       }
-      fmt::print("track {:>11}: {} seeds, 50 particles, camera vs truth: mean {:.3f} m, max {:.3f} m, {:.1f} of {} updates delayed\n",
-                 name_of(d), seeds, mean, max, delayed, w->run.log.scans.size() - 1);
     }
     return 0;
   }

@@ -1,3 +1,3 @@
 # texgrid registration vs Open3D point-to-plane ICP (python3-open3d), same clouds, same initial poses.
-texgrid_bench(register_bench register_bench.cpp LIBS texgrid::register texgrid::sim nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)
+texgrid_bench(register_bench register_bench.cpp LIBS texgrid::register texgrid::sim nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog TBB::tbb)
 target_compile_definitions(register_bench PRIVATE TEXGRID_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -9,9 +9,12 @@
 // Open3D gets texgrid's preprocessed clouds (voxels, outliers) and only its ICP is timed (its
 // per-level voxels and normals included); texgrid is timed from the raw scans ("all") and without
 // its preprocessing ("align", the work Open3D's time covers: the per-level voxels and covariances
-// included; register_scans reports the preprocessing's wall time). The ratio is on "align".
+// included; register_scans reports the preprocessing's wall time). The ratio is on "align", of each
+// tool's median over alternating rounds.
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -170,6 +173,7 @@ std::vector<Case> room_cases() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (std::getenv("TEXGRID_VERBOSE")) spdlog::set_level(spdlog::level::debug);  // per-scan and per-pair timings
   const std::string preset = argc > 1 ? argv[1] : "full";
   if (preset != "full" && preset != "small") {
     fmt::print(stderr, "usage: register_bench [full|small]\n");
@@ -181,11 +185,34 @@ int main(int argc, char** argv) {
   std::vector<Case> cases = lab_cases(preset);
   for (auto& c : room_cases()) cases.push_back(std::move(c));
   cases.push_back(ring_case());
-  std::map<std::string, Run> ours;
-  for (const auto& c : cases) ours[c.name] = run_texgrid(c);
-  for (auto& c : cases)
-    if (c.reference.empty()) c.reference = ours["room_tutorial_guess"].poses;  // no ground truth for real scans
-  std::map<std::string, Run> theirs = run_open3d(cases, dir);
+  if (const char* only = std::getenv("TEXGRID_REGISTER_ONLY"))  // one case, e.g. lab_full, while tuning
+    std::erase_if(cases, [&](const Case& c) { return c.name != only && c.name != "room_tutorial_guess"; });
+  // Rounds of texgrid then Open3D, alternating, so that a slower spell of the machine falls on
+  // both; the table shows each case's median round (TEXGRID_REGISTER_ROUNDS, default 3).
+  const char* rounds_env = std::getenv("TEXGRID_REGISTER_ROUNDS");
+  const int rounds = std::max(1, rounds_env ? std::atoi(rounds_env) : 3);
+  std::map<std::string, std::vector<Run>> ours_runs, theirs_runs;
+  for (int r = 0; r < rounds; ++r) {
+    for (const auto& c : cases) ours_runs[c.name].push_back(run_texgrid(c));
+    for (auto& c : cases)
+      if (c.reference.empty()) c.reference = ours_runs["room_tutorial_guess"].front().poses;  // no ground truth
+    for (auto& [name, run] : run_open3d(cases, dir)) theirs_runs[name].push_back(std::move(run));
+  }
+  const auto median = [](std::vector<Run> runs, bool align_only) {
+    const auto key = [&](const Run& r) { return align_only ? r.seconds - r.preprocess_seconds : r.seconds; };
+    std::sort(runs.begin(), runs.end(), [&](const Run& a, const Run& b) { return key(a) < key(b); });
+    return runs[runs.size() / 2];
+  };
+  std::map<std::string, Run> ours, theirs;
+  for (const auto& c : cases) {
+    ours[c.name] = median(ours_runs[c.name], true);
+    theirs[c.name] = median(theirs_runs[c.name], false);
+    std::string each;
+    for (std::size_t r = 0; r < ours_runs[c.name].size(); ++r)
+      each += fmt::format(" {:.2f}/{:.2f}", ours_runs[c.name][r].seconds - ours_runs[c.name][r].preprocess_seconds,
+                          theirs_runs[c.name][r].seconds);
+    fmt::print("{:<24} rounds (texgrid align / open3d s):{}\n", c.name, each);
+  }
   fmt::print("{:<24} {:<8} {:>14} {:>14} {:>9} {:>9}\n", "case", "scan", "texgrid cm/deg", "open3d cm/deg",
              "fit tg", "fit o3d");
   for (const auto& c : cases) {

@@ -41,7 +41,7 @@ Status write_floor(const fs::path& dir, const formats::Grid2D& grid) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return BadInput(fmt::format("{}: cannot create the map folder: {}", dir.string(), ec.message()));
-  if (auto st = formats::write_map_server(dir / "floor.yaml", dir / "floor.pgm", grid); !st) return st;
+  if (auto st = formats::write_map_server(dir / formats::kFloorYaml, dir / "floor.pgm", grid); !st) return st;
   return localize::write_png(dir / "floor_color.png", localize::render_map(grid));
 }
 
@@ -50,16 +50,15 @@ int run_from_log(const FloorOptions& o) {
   if (!(o.log_map.resolution > 0.0)) return report(Error{ErrorCode::kUsage, "floor: --resolution must be > 0"});
   auto log = formats::read_robot_log(o.from_log);
   if (!log) return report(log.error());
-  const std::string written[] = {"floor.yaml", "floor.pgm", "floor_color.png"};
-  if (auto st = refuse_overwriting_inputs_in(o.out_dir, written, robot_log_files(o.from_log, *log)); !st)
-    return report(st);
+  const std::string written[] = {formats::kFloorYaml, "floor.pgm", "floor_color.png"};
+  if (auto st = refuse_overwriting_inputs_in(o.out_dir, written, log->files); !st) return report(st);
   auto grid = localize::map_from_log(*log, o.log_map);
   if (!grid) return report(grid.error());
   if (auto st = write_floor(o.out_dir, *grid); !st) return report(st);
   std::size_t occupied = 0, free = 0;
   for (const auto c : grid->cells) occupied += c == formats::Cell::kOccupied, free += c == formats::Cell::kFree;
   spdlog::info("floor: {} x {} cells at {} m from {} scans: {} occupied, {} free -> {}", grid->width, grid->height,
-               grid->resolution, o.log_map.max_scans > 0 ? std::min(o.log_map.max_scans, log->scans.size()) : log->scans.size(), occupied, free, (fs::path(o.out_dir) / "floor.yaml").string());
+               grid->resolution, o.log_map.max_scans > 0 ? std::min(o.log_map.max_scans, log->scans.size()) : log->scans.size(), occupied, free, (fs::path(o.out_dir) / formats::kFloorYaml).string());
   return 0;
 }
 
@@ -83,8 +82,9 @@ int run_from_map(const FloorOptions& o) {
   auto grid = pipeline::load_map(o.map_dir);
   if (!grid) return report(grid.error());
   // The floor stage adds its maps beside the 3D map's files (design.md), never over them.
-  const std::string floor_files[] = {"floor.yaml", "floor.pgm", "floor_prob.yaml", "floor_prob.pgm", "slice.yaml",
-                                     "slice.pgm", "floor_color.png", "floor_height.png", "floor_height.yaml"};
+  const std::string floor_files[] = {formats::kFloorYaml, "floor.pgm", "floor_prob.yaml", "floor_prob.pgm",
+                                     "slice.yaml", "slice.pgm", "floor_color.png", "floor_height.png",
+                                     "floor_height.yaml"};
   if (auto st = refuse_overwriting_inputs_in(o.map_dir, floor_files, map_dir_files(o.map_dir), "MAPDIR"); !st)
     return report(st);
   auto maps = pipeline::make_floor_maps(*grid, config);

@@ -69,7 +69,7 @@ Result<std::vector<Eigen::Vector2d>> read_laser(const Options& o, std::optional<
                                                 std::vector<fs::path>& inputs) {
   auto log = formats::read_robot_log(o.laser_log);
   if (!log) return log.error();
-  for (const auto& f : robot_log_files(o.laser_log, *log)) inputs.push_back(f);
+  inputs.insert(inputs.end(), log->files.begin(), log->files.end());
   if (o.index < 0 || o.index >= static_cast<int>(log->scans.size()))
     return Error{ErrorCode::kUsage, fmt::format("--index {}: {} has {} laser scans", o.index, o.laser_log,
                                                 log->scans.size())};

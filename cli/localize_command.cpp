@@ -60,8 +60,8 @@ Result<localize::OdometryNoiseConfig> parse_noise(const std::string& text) {
 }
 
 Result<formats::Grid2D> read_map(const fs::path& map) {
-  const fs::path yaml = fs::is_directory(map) ? map / "floor.yaml" : map;
-  if (!fs::exists(yaml)) return BadInput(fmt::format("{}: no floor map (floor.yaml) here", map.string()));
+  const fs::path yaml = formats::floor_yaml(map);
+  if (!fs::exists(yaml)) return BadInput(fmt::format("{}: no floor map ({}) here", map.string(), formats::kFloorYaml));
   auto grid = formats::read_map_server(yaml);
   if (grid && localize::count_free_cells(*grid) == 0) return BadInput(fmt::format("{}: the map has no free cell", yaml.string()));
   return grid;
@@ -189,7 +189,7 @@ int run_localize(LocalizeOptions o, const GlobalOptions& global) {
   auto log = formats::read_robot_log(o.log);
   if (!log) return report(log.error());
   if (log->scans.empty()) return report(BadInput(fmt::format("{}: the log has no laser scans", o.log)));
-  auto inputs = robot_log_files(o.log, *log);
+  auto inputs = log->files;
   for (const auto& files : {floor_map_files(o.map_dir), map_dir_files(o.map_dir)})  // laser | camera sensor
     inputs.insert(inputs.end(), files.begin(), files.end());
   if (auto st = refuse_overwriting_inputs_in(o.out_dir, kWritten, inputs); !st) return report(st);

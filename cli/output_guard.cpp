@@ -2,9 +2,8 @@
 
 #include <fmt/format.h>
 #include <fnmatch.h>
-#include <yaml-cpp/yaml.h>
 
-#include "formats/robot_log.hpp"
+#include "formats/grid2d.hpp"
 #include "formats/scan_set.hpp"
 #include "pipeline/grid/map_dir.hpp"
 #include "pipeline/runner/pipeline_spec.hpp"
@@ -93,25 +92,9 @@ std::vector<fs::path> map_dir_files(const fs::path& mapdir) {
 }
 
 std::vector<fs::path> floor_map_files(const fs::path& yaml_or_dir) {
-  std::error_code ec;
-  const fs::path yaml = fs::is_directory(yaml_or_dir, ec) ? yaml_or_dir / "floor.yaml" : yaml_or_dir;
+  const fs::path yaml = formats::floor_yaml(yaml_or_dir);
   std::vector<fs::path> files = {yaml};
-  try {
-    const YAML::Node image = YAML::LoadFile(yaml.string())["image"];
-    if (image && image.IsScalar()) files.push_back(yaml.parent_path() / image.as<std::string>());
-  } catch (const YAML::Exception&) {
-    // unreadable: the map reader reports it
-  }
-  return files;
-}
-
-std::vector<fs::path> robot_log_files(const fs::path& given, const formats::RobotLog& log) {
-  std::error_code ec;
-  if (!fs::is_directory(given, ec)) return {given};
-  std::vector<fs::path> files;
-  for (const char* name : {"log.clf", "log.clf.gz", "camera.yaml", "images.csv", "groundtruth.tum"})
-    files.push_back(given / name);
-  for (const auto& frame : log.images) files.push_back(frame.file.is_absolute() ? frame.file : given / frame.file);
+  if (auto image = formats::map_server_image(yaml)) files.push_back(*image);  // unreadable: the map reader reports it
   return files;
 }
 

@@ -11,7 +11,6 @@
 #include "formats/status.hpp"
 
 namespace texgrid::formats {
-struct RobotLog;
 struct ScanSet;
 }  // namespace texgrid::formats
 namespace texgrid::pipeline {
@@ -37,14 +36,12 @@ Status refuse_overwriting_inputs_in(const std::filesystem::path& out_dir, std::s
                                     std::span<const std::filesystem::path> inputs, std::string_view flag = "-o");
 
 // The files the readers of each artefact read, as inputs for the checks above. Files that do not
-// exist may be listed: they never conflict.
+// exist may be listed: they never conflict. A robot log lists its own: formats::RobotLog::files.
 
 /// MAPDIR/map.yaml and every file it names (grid files, voxels.ply).
 std::vector<std::filesystem::path> map_dir_files(const std::filesystem::path& mapdir);
 /// A map_server YAML (or a folder's floor.yaml) and the image it names.
 std::vector<std::filesystem::path> floor_map_files(const std::filesystem::path& yaml_or_dir);
-/// What read_robot_log(`given`) read: the log file itself, or the log folder's files and images.
-std::vector<std::filesystem::path> robot_log_files(const std::filesystem::path& given, const formats::RobotLog& log);
 /// scans.yaml and every scan file it lists.
 std::vector<std::filesystem::path> scan_set_files(const std::filesystem::path& yaml, const formats::ScanSet& set);
 /// A pipeline file and what its stages read from outside WORKDIR: the world, scans.yaml and its

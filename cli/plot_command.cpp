@@ -86,8 +86,7 @@ Command add_plot_command(CLI::App& app, const GlobalOptions& /*global*/) {
             for (const auto& [flag, out] : {std::pair{"-o", &opts->out}, std::pair{"--errors", &opts->errors}})
               if (auto st = refuse_overwriting_inputs(*out, inputs, flag); !st) return report(st);
             if (!opts->out.empty()) {
-              const fs::path yaml = fs::is_directory(opts->map) ? fs::path(opts->map) / "floor.yaml" : fs::path(opts->map);
-              auto map = formats::read_map_server(yaml);
+              auto map = formats::read_map_server(formats::floor_yaml(opts->map));
               if (!map) return report(map.error());
               std::vector<localize::PlotPath> drawn;
               if (truth) drawn.push_back({"ground truth", &*truth, color_for("truth", 0)});

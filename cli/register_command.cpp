@@ -23,6 +23,7 @@ struct RegisterOptions {
   bool targets_only = false, allow_partial = false;
   double voxel_m = 0.05;
   int graph_partners = 0;
+  std::size_t source_points = pipeline::PairConfig{}.max_source_points;
 };
 
 Result<std::vector<pipeline::ScanInput>> read_scans(const formats::ScanSet& set, bool quiet) {
@@ -110,6 +111,7 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
   config.pair.levels_m = {8.0 * o.voxel_m, 2.0 * o.voxel_m, o.voxel_m};  // 0.4 -> 0.1 -> 0.05 m by default
   config.allow_partial = o.allow_partial;
   config.graph_partners = o.graph_partners;
+  config.pair.max_source_points = o.source_points;
   config.refine = !o.targets_only;
   ProgressBar bar(fmt::format("registering {} scans ({})", inputs->size(), o.method), global.quiet);
   auto result = pipeline::register_scans(*inputs, config, [&](double f) { bar.update(f); });
@@ -143,6 +145,10 @@ Command add_register_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--voxel", o->voxel_m, "Finest voxel edge [m]; levels 8x, 2x, 1x (default 0.05)")->check(CLI::PositiveNumber);
   sub->add_option("--graph-partners", o->graph_partners,
                   "Global refinement over each scan's N most overlapping partners (default 0: every overlapping pair)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--source-points", o->source_points,
+                  "GICP/ICP align with at most about N evenly spread points of each source level (0: all)")
+      ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   return {sub, [o, &global] { return run_register(*o, global); }};
 }

@@ -42,13 +42,24 @@ Status read_negate(const YAML::Node& root, const std::string& where, bool& negat
   return yaml::read_field(root, "negate", negate, where, /*optional=*/true);
 }
 
+/// The `image` field, resolved against the YAML's folder (an absolute path stays as it is).
+Result<fs::path> image_of(const YAML::Node& root, const fs::path& yaml_path) {
+  std::string image;
+  if (auto st = yaml::read_field(root, "image", image, yaml_path.string()); !st) return st.error();
+  const fs::path image_path(image);
+  const fs::path dir = yaml_path.has_parent_path() ? yaml_path.parent_path() : fs::path(".");
+  return image_path.is_absolute() ? image_path : dir / image_path;
+}
+
 Result<MapYaml> parse_map_yaml(const YAML::Node& root, const fs::path& yaml_path) {
   const std::string where = yaml_path.string();
   if (!root.IsMap()) return BadInput(fmt::format("{}: expected a map_server mapping (image, resolution, origin, ...)", where));
+  auto image = image_of(root, yaml_path);
+  if (!image) return image.error();
   MapYaml m;
-  std::string image, mode = "trinary";
-  Status st = yaml::read_field(root, "image", image, where);
-  if (st) st = yaml::read_field(root, "resolution", m.resolution, where);
+  m.image = *image;
+  std::string mode = "trinary";
+  Status st = yaml::read_field(root, "resolution", m.resolution, where);
   if (st) st = yaml::read_numbers(root, "origin", m.origin, where);
   if (st) st = read_negate(root, where, m.negate);
   if (st) st = yaml::read_field(root, "occupied_thresh", m.occupied_thresh, where);
@@ -65,9 +76,6 @@ Result<MapYaml> parse_map_yaml(const YAML::Node& root, const fs::path& yaml_path
   else if (mode == "scale") m.mode = Mode::kScale;
   else if (mode == "raw") m.mode = Mode::kRaw;
   else return BadInput(fmt::format("{}: field 'mode' must be trinary, scale or raw, got '{}'", where, mode));
-  const fs::path image_path(image);
-  const fs::path dir = yaml_path.has_parent_path() ? yaml_path.parent_path() : fs::path(".");
-  m.image = image_path.is_absolute() ? image_path : dir / image_path;
   return m;
 }
 
@@ -134,6 +142,17 @@ GrayImage to_image(const Grid2D& grid, bool scale) {
 }
 
 }  // namespace
+
+fs::path floor_yaml(const fs::path& yaml_or_dir) {
+  std::error_code ec;
+  return fs::is_directory(yaml_or_dir, ec) ? yaml_or_dir / kFloorYaml : yaml_or_dir;
+}
+
+Result<fs::path> map_server_image(const fs::path& yaml_path) {
+  auto root = yaml::load_file(yaml_path);
+  if (!root) return root.error();
+  return image_of(*root, yaml_path);
+}
 
 Result<Grid2D> read_map_server(const fs::path& yaml_path) {
   auto root = yaml::load_file(yaml_path);

@@ -40,8 +40,16 @@ struct MapServerOptions {
   bool scale_mode = false;  ///< write `mode: scale` from occupancy_probability instead of trinary
 };
 
+/// The floor map of a map folder (design.md MAPDIR/floor.yaml).
+inline constexpr const char* kFloorYaml = "floor.yaml";
+/// `yaml_or_dir` itself, or the folder's kFloorYaml when it is a folder.
+std::filesystem::path floor_yaml(const std::filesystem::path& yaml_or_dir);
+
 /// Reads map_server YAML + the PGM (or PNG) it names, trinary/scale/raw modes, negate honoured.
 Result<Grid2D> read_map_server(const std::filesystem::path& yaml_path);
+/// The image file a map_server YAML names, resolved as read_map_server resolves it (against the
+/// YAML's folder); kBadInput when the YAML cannot be read or has no `image`.
+Result<std::filesystem::path> map_server_image(const std::filesystem::path& yaml_path);
 /// Writes `yaml_path` and the PGM beside it (`image` = file name of pgm_path), atomically.
 Status write_map_server(const std::filesystem::path& yaml_path, const std::filesystem::path& pgm_path,
                         const Grid2D& grid, const MapServerOptions& options = {});

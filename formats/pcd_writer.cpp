@@ -13,6 +13,9 @@ std::uint32_t pack_rgba(const Rgb& c) {
   return 0xFF000000u | std::uint32_t(c.r) << 16 | std::uint32_t(c.g) << 8 | std::uint32_t(c.b);
 }
 
+/// The `rgba` column: one packed 32-bit number, as PCL writes it.
+void append_rgba(std::string& s, const Rgb& c) { append_uint(s, pack_rgba(c)); }
+
 std::string pcd_header_text(const ColorCloud& c, PcdEncoding encoding) {
   std::string fields = "x y z", sizes = "4 4 4", types = "F F F", counts = "1 1 1";
   const auto add = [&](const char* name, char type) {
@@ -45,28 +48,14 @@ Status write_binary_body(std::ostream& out, const ColorCloud& c, const ProgressF
       progress);
 }
 
-Status write_ascii_body(std::ostream& out, const ColorCloud& c, const ProgressFn& progress) {
-  return write_text_lines(
-      out, c.size(),
-      [&](std::size_t i, std::string& s) {
-        append_floats(s, c.points[i]);
-        if (c.has_normals()) append_floats(s, c.normals[i]);
-        if (c.has_colors()) append_uint(s, pack_rgba(c.colors[i]));
-        if (c.has_intensity()) append_float(s, c.intensity[i]);
-      },
-      progress);
-}
-
 }  // namespace
 
 Status write_pcd(std::ostream& out, const ColorCloud& cloud, const PcdWriteOptions& options, const ProgressFn& progress) {
-  if (!cloud.valid()) return BadInput("write_pcd: cloud attributes do not match its point count");
   if (options.encoding == PcdEncoding::kBinaryCompressed)
     return BadInput("write_pcd: binary_compressed output is not supported; use binary or ascii");
-  const std::string header = pcd_header_text(cloud, options.encoding);
-  if (!out.write(header.data(), static_cast<std::streamsize>(header.size())))
-    return BadInput("write_pcd: write failed (disk full or stream error)");
-  if (options.encoding == PcdEncoding::kAscii) return write_ascii_body(out, cloud, progress);
+  if (auto st = write_preamble(out, cloud, pcd_header_text(cloud, options.encoding), "write_pcd"); !st) return st;
+  if (options.encoding == PcdEncoding::kAscii)
+    return write_ascii_points(out, cloud, append_rgba, progress);
   return write_binary_body(out, cloud, progress);
 }
 

@@ -9,6 +9,11 @@
 namespace texgrid::formats {
 namespace {
 
+/// The `red green blue` columns.
+void append_rgb(std::string& s, const Rgb& c) {
+  for (std::uint8_t ch : {c.r, c.g, c.b}) append_uint(s, ch);
+}
+
 std::string ply_header_text(const ColorCloud& cloud, PlyEncoding encoding) {
   std::string h = fmt::format("ply\nformat {} 1.0\ncomment written by texgrid\nelement vertex {}\n",
                               ply_encoding_name(encoding), cloud.size());
@@ -37,27 +42,11 @@ Status write_binary_body(std::ostream& out, const ColorCloud& c, bool swap, cons
       progress);
 }
 
-Status write_ascii_body(std::ostream& out, const ColorCloud& c, const ProgressFn& progress) {
-  return write_text_lines(
-      out, c.size(),
-      [&](std::size_t i, std::string& s) {
-        append_floats(s, c.points[i]);
-        if (c.has_normals()) append_floats(s, c.normals[i]);
-        if (c.has_colors())
-          for (std::uint8_t ch : {c.colors[i].r, c.colors[i].g, c.colors[i].b}) append_uint(s, ch);
-        if (c.has_intensity()) append_float(s, c.intensity[i]);
-      },
-      progress);
-}
-
 }  // namespace
 
 Status write_ply(std::ostream& out, const ColorCloud& cloud, const PlyWriteOptions& options, const ProgressFn& progress) {
-  if (!cloud.valid()) return BadInput("write_ply: cloud attributes do not match its point count");
-  const std::string header = ply_header_text(cloud, options.encoding);
-  if (!out.write(header.data(), static_cast<std::streamsize>(header.size())))
-    return BadInput("write_ply: write failed (disk full or stream error)");
-  if (options.encoding == PlyEncoding::kAscii) return write_ascii_body(out, cloud, progress);
+  if (auto st = write_preamble(out, cloud, ply_header_text(cloud, options.encoding), "write_ply"); !st) return st;
+  if (options.encoding == PlyEncoding::kAscii) return write_ascii_points(out, cloud, append_rgb, progress);
   return write_binary_body(out, cloud, needs_swap(options.encoding == PlyEncoding::kBinaryBigEndian), progress);
 }
 

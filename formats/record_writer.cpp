@@ -4,6 +4,8 @@
 #include <charconv>
 #include <vector>
 
+#include <fmt/format.h>
+
 namespace texgrid::formats {
 namespace {
 constexpr std::size_t kBlock = 1 << 16;
@@ -44,6 +46,26 @@ Status write_text_lines(std::ostream& out, std::size_t n, const std::function<vo
     if (progress) progress(double(done) / double(n));
   }
   return {};
+}
+
+Status write_preamble(std::ostream& out, const ColorCloud& cloud, const std::string& header, std::string_view writer) {
+  if (!cloud.valid()) return BadInput(fmt::format("{}: cloud attributes do not match its point count", writer));
+  if (!out.write(header.data(), static_cast<std::streamsize>(header.size())))
+    return BadInput(fmt::format("{}: write failed (disk full or stream error)", writer));
+  return {};
+}
+
+Status write_ascii_points(std::ostream& out, const ColorCloud& c, void (*append_color)(std::string&, const Rgb&),
+                          const ProgressFn& progress) {
+  return write_text_lines(
+      out, c.size(),
+      [&](std::size_t i, std::string& s) {
+        append_floats(s, c.points[i]);
+        if (c.has_normals()) append_floats(s, c.normals[i]);
+        if (c.has_colors()) append_color(s, c.colors[i]);
+        if (c.has_intensity()) append_float(s, c.intensity[i]);
+      },
+      progress);
 }
 
 void append_float(std::string& s, float v) {

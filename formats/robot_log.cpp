@@ -16,7 +16,8 @@ namespace fs = std::filesystem;
 namespace {
 
 /// images.csv: optional header `timestamp,file`, then `t,path` per line; every image must exist.
-Status read_images_csv(const fs::path& csv, const fs::path& dir, std::vector<CameraFrame>& images) {
+/// Appends the frames to log.images and the images, resolved against log.dir, to log.files.
+Status read_images_csv(const fs::path& csv, RobotLog& log) {
   std::ifstream in(csv);
   if (!in) return BadInput(fmt::format("{}: cannot open", csv.string()));
   std::string line;
@@ -37,10 +38,11 @@ Status read_images_csv(const fs::path& csv, const fs::path& dir, std::vector<Cam
     if (file.empty()) return BadInput(fmt::format("{}: line {}: empty image file name", csv.string(), line_no));
     frame.file = file;
     std::error_code ec;
-    const fs::path resolved = frame.file.is_absolute() ? frame.file : dir / frame.file;
+    const fs::path resolved = frame.file.is_absolute() ? frame.file : log.dir / frame.file;
     if (!fs::is_regular_file(resolved, ec))
       return BadInput(fmt::format("{}: line {}: image '{}' not found ({})", csv.string(), line_no, file, resolved.string()));
-    images.push_back(std::move(frame));
+    log.images.push_back(std::move(frame));
+    log.files.push_back(resolved);
   }
   return {};
 }
@@ -52,13 +54,16 @@ Result<RobotLog> read_log_dir(const fs::path& dir) {
   auto log = read_carmen_file(clf);
   if (!log) return log.error();
   log->dir = dir;
+  log->files = {clf};
   if (fs::is_regular_file(dir / "camera.yaml", ec)) {
     auto camera = read_camera_config(dir / "camera.yaml");
     if (!camera) return camera.error();
     log->camera = *camera;
+    log->files.push_back(dir / "camera.yaml");
   }
   if (fs::is_regular_file(dir / "images.csv", ec)) {
-    if (auto st = read_images_csv(dir / "images.csv", dir, log->images); !st) return st.error();
+    log->files.push_back(dir / "images.csv");
+    if (auto st = read_images_csv(dir / "images.csv", *log); !st) return st.error();
     const bool sorted = std::is_sorted(log->odometry.begin(), log->odometry.end(),
                                        [](const auto& a, const auto& b) { return a.t < b.t; });
     if (!sorted && !log->images.empty())
@@ -70,6 +75,7 @@ Result<RobotLog> read_log_dir(const fs::path& dir) {
     auto gt = read_tum(dir / "groundtruth.tum");
     if (!gt) return gt.error();
     log->groundtruth = std::move(gt).value();
+    log->files.push_back(dir / "groundtruth.tum");
   }
   return log;
 }
@@ -127,6 +133,7 @@ Result<RobotLog> read_robot_log(const fs::path& dir_or_log_file) {
   auto log = read_carmen_file(dir_or_log_file);
   if (!log) return log.error();
   log->dir = dir_or_log_file.has_parent_path() ? dir_or_log_file.parent_path() : fs::path(".");
+  log->files = {dir_or_log_file};
   return log;
 }
 

@@ -45,6 +45,9 @@ struct RobotLog {
   std::optional<CameraConfig> camera;
   Trajectory groundtruth;          ///< empty when unknown
   std::filesystem::path dir;       ///< folder the log was read from
+  /// What read_robot_log read (the CARMEN log; camera.yaml, images.csv, groundtruth.tum where a
+  /// log folder has them) and every image images.csv lists, resolved; empty for a log made in memory.
+  std::vector<std::filesystem::path> files;
 };
 
 Result<RobotLog> read_robot_log(const std::filesystem::path& dir_or_log_file);

@@ -43,9 +43,11 @@ std::uint8_t surface_label(const VoxelIndex3& k, int axis, int dir, bool steps, 
 /// A side face (towards +-axis, dir) of voxel k on a two-layer patchwork (surface_label) that
 /// joins k's back-drawn face to the neighbouring front-drawn face on the same plane: nothing to
 /// draw (drawn, it would stand as a one-voxel fin on the surface, hiding what lies behind).
+/// Horizontal faces are never dropped: at a floor-wall edge the floor voxel in the corner also
+/// reads as one layer of the wall's patchwork, and dropping its top opened a hole in the floor.
 template <typename Occupied>
 bool joins_layers(const VoxelIndex3& k, int axis, int dir, bool steps, bool vertical, const Occupied& occupied) {
-  if (!steps) return false;
+  if (!steps || axis == 2) return false;
   const VoxelIndex3 n = step(k, axis, dir);
   for (int b = 0; b < 3; ++b) {
     if (b == axis) continue;
@@ -58,6 +60,28 @@ bool joins_layers(const VoxelIndex3& k, int axis, int dir, bool steps, bool vert
     }
   }
   return false;
+}
+
+/// One strip that closes a concave edge (voxel_scene.cpp's skirts): faces drawn inside their voxels
+/// (VoxelSceneInput's depths) leave a crack where two of them meet at a concave edge (a wall on a
+/// floor: the wall's face moved into the wall, the floor's down into the floor), and rays through
+/// it read as missing occupancy. Face F of voxel k towards +-axis (dir) is extended along `lat`
+/// (towards `side`) by the depth the other face G, of the voxel e' in front of F's lateral
+/// neighbour, is drawn at; both strips of an edge lie in the diagonal voxel k + side * lat.
+struct Skirt {
+  int lat = 0, side = 0;  ///< the direction F is extended in
+};
+
+/// The concave edges of voxel k's exposed face towards +-axis (dir): each lateral direction whose
+/// voxel in front of the face (e') and beside k (d) are both occupied.
+template <typename Occupied, typename Emit>
+void concave_edges(const VoxelIndex3& k, int axis, int dir, const Occupied& occupied, Emit&& emit) {
+  const VoxelIndex3 e = step(k, axis, dir);
+  for (int lat = 0; lat < 3; ++lat) {
+    if (lat == axis) continue;
+    for (const int side : {+1, -1})
+      if (occupied(step(e, lat, side)) && occupied(step(k, lat, side))) emit(Skirt{lat, side});
+  }
 }
 
 }  // namespace texgrid::render::voxel_faces

@@ -19,6 +19,8 @@ constexpr std::uint32_t kBoundaryMaterial = 1;
 constexpr std::uint32_t kBackSurfaceMaterial = 2;   ///< double_layer_depth_voxels deep
 constexpr std::uint32_t kFrontSurfaceMaterial = 3;  ///< 1 - double_layer_depth_voxels deep
 constexpr std::uint32_t kFaceMaterial = 4;          ///< on the voxel's face (vertical faces without vertical_depths)
+constexpr std::uint32_t kSkirtMaterial = 5;         ///< a strip closing a concave edge; its voxel: skirt_owner_
+constexpr std::size_t kMaterials = 6;
 
 std::uint32_t material_of(std::uint8_t label) {
   switch (label) {
@@ -31,14 +33,27 @@ std::uint32_t material_of(std::uint8_t label) {
 }
 
 /// How deep into its voxel a face of each material is drawn [voxels], indexed by material.
-std::array<double, 5> material_depths(const VoxelSceneInput& input) {
-  std::array<double, 5> depth{};
+std::array<double, kMaterials> material_depths(const VoxelSceneInput& input) {
+  std::array<double, kMaterials> depth{};
   depth[kSurfaceMaterial] = input.surface_depth_voxels;
   depth[kBoundaryMaterial] = 0.0;
   depth[kBackSurfaceMaterial] = input.double_layer_depth_voxels;
   depth[kFrontSurfaceMaterial] = 1.0 - input.double_layer_depth_voxels;
   depth[kFaceMaterial] = 0.0;
   return depth;
+}
+
+/// A quad in the plane axis = `plane`, spanning [lo, hi] on the other two axes (index ua, va:
+/// (axis + 1) % 3, (axis + 2) % 3), counter-clockwise seen from the side `dir` points to.
+void add_axis_quad(TriangleMesh& mesh, int axis, int dir, float plane, Eigen::Vector2f lo, Eigen::Vector2f hi,
+                   std::uint32_t material) {
+  const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
+  std::array<Eigen::Vector3f, 4> p;
+  const std::array<std::pair<float, float>, 4> corners{{{lo[0], lo[1]}, {hi[0], lo[1]}, {hi[0], hi[1]}, {lo[0], hi[1]}}};
+  for (int c = 0; c < 4; ++c) p[c][axis] = plane, p[c][ua] = corners[c].first, p[c][va] = corners[c].second;
+  if (dir < 0) std::swap(p[1], p[3]);
+  const Eigen::Vector2f z = Eigen::Vector2f::Zero();
+  mesh.add_quad(p, {z, z, z, z}, material);
 }
 
 struct Box {
@@ -194,7 +209,7 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
       if (k[a] < box.origin[a] || k[a] >= box.origin[a] + box.dims[a]) return false;
     return states[at(k)] == std::uint8_t(VoxelState::kOccupied);
   };
-  const std::array<double, 5> depth_voxels = material_depths(input);
+  const std::array<double, kMaterials> depth_voxels = material_depths(input);
   TriangleMesh mesh;
   VoxelSceneStats stats;
   const float res = float(input.resolution);
@@ -229,34 +244,63 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
         const float face = float(box.origin[axis] + s + (dir > 0 ? 1 : 0)) * res;
         merge_slice(mask, nu, nv, [&](std::uint8_t label, int u, int v, int w, int h) {
           const float plane = face - float(dir * depth_voxels[material_of(label)]) * res;
-          const float u0 = float(box.origin[ua] + u) * res, u1 = float(box.origin[ua] + u + w) * res;
-          const float v0 = float(box.origin[va] + v) * res, v1 = float(box.origin[va] + v + h) * res;
-          std::array<Eigen::Vector3f, 4> p;
-          const std::array<std::pair<float, float>, 4> corners{{{u0, v0}, {u1, v0}, {u1, v1}, {u0, v1}}};
-          for (int c = 0; c < 4; ++c) {
-            p[c][axis] = plane, p[c][ua] = corners[c].first, p[c][va] = corners[c].second;
-          }
-          if (dir < 0) std::swap(p[1], p[3]);  // counter-clockwise seen from outside
-          const Eigen::Vector2f z = Eigen::Vector2f::Zero();
-          mesh.add_quad(p, {z, z, z, z}, material_of(label));
+          add_axis_quad(mesh, axis, dir, plane, {float(box.origin[ua] + u) * res, float(box.origin[va] + v) * res},
+                        {float(box.origin[ua] + u + w) * res, float(box.origin[va] + v + h) * res}, material_of(label));
           ++stats.quads;
         });
       }
     }
   }
-  std::vector<Material> materials(5);
+  // 3) Skirts: the cracks that faces drawn inside their voxels leave at concave edges, closed.
+  const std::uint32_t first_skirt = std::uint32_t(mesh.triangles.size());
+  std::vector<std::uint32_t> skirt_owner;
+  const auto drawn_depth = [&](const VoxelIndex3& k, int axis, int dir) -> std::optional<double> {
+    if (!occupied(k) || occupied(step(k, axis, dir))) return std::nullopt;
+    if (joins_layers(k, axis, dir, input.surface_steps, input.vertical_depths, occupied)) return std::nullopt;
+    return depth_voxels[material_of(surface_label(k, axis, dir, input.surface_steps, input.vertical_depths, occupied))];
+  };
+  for (std::size_t i = 0; input.concave_skirts && i < input.occupied.size(); ++i) {
+    const VoxelIndex3& k = input.occupied[i].key;
+    for (int axis = 0; axis < 3; ++axis)
+      for (const int dir : {+1, -1}) {
+        const auto depth_f = drawn_depth(k, axis, dir);
+        if (!depth_f) continue;
+        concave_edges(k, axis, dir, occupied, [&](const Skirt& sk) {
+          const VoxelIndex3 g = step(step(k, axis, dir), sk.lat, sk.side);  // G: its face towards -side
+          const auto depth_g = drawn_depth(g, sk.lat, -sk.side);
+          if (!depth_g || *depth_g <= 0.0) return;
+          const float plane = (float(k[axis] + (dir > 0 ? 1 : 0)) - float(dir * *depth_f)) * res;
+          const float edge = float(g[sk.lat] + (sk.side > 0 ? 0 : 1)) * res;  // F's edge: G's undisplaced face
+          const float reach = edge + float(sk.side * *depth_g) * res;
+          const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
+          Eigen::Vector2f from, to;  // on (ua, va): the lateral axis spans edge..reach, the third the voxel
+          for (int j = 0; j < 2; ++j) {
+            const int a = j == 0 ? ua : va;
+            from[j] = a == sk.lat ? std::min(edge, reach) : float(k[a]) * res;
+            to[j] = a == sk.lat ? std::max(edge, reach) : float(k[a] + 1) * res;
+          }
+          add_axis_quad(mesh, axis, dir, plane, from, to, kSkirtMaterial);
+          skirt_owner.push_back(std::uint32_t(i));
+          ++stats.skirts;
+        });
+      }
+  }
+  std::vector<Material> materials(kMaterials);
+  materials[kSkirtMaterial].name = "voxel surface, concave-edge skirt";
   materials[kSurfaceMaterial].name = "voxel surface";
   materials[kBoundaryMaterial].name = "free/unknown boundary";
   materials[kBackSurfaceMaterial].name = "voxel surface, outer of two layers";
   materials[kFrontSurfaceMaterial].name = "voxel surface, inner of two layers";
   materials[kFaceMaterial].name = "voxel face";
-  for (const std::uint32_t m : {kSurfaceMaterial, kBackSurfaceMaterial, kFrontSurfaceMaterial, kFaceMaterial})
+  for (const std::uint32_t m : {kSurfaceMaterial, kBackSurfaceMaterial, kFrontSurfaceMaterial, kFaceMaterial, kSkirtMaterial})
     materials[m].one_sided = input.one_sided_faces;  // VoxelSceneInput
   auto triangles = TriangleScene::build(std::move(mesh), std::move(materials));
   if (!triangles) return triangles.error();
   VoxelScene scene(std::move(*triangles));
   scene.resolution_ = input.resolution;
   scene.depth_voxels_ = depth_voxels;
+  scene.first_skirt_triangle_ = first_skirt;
+  scene.skirt_owner_ = std::move(skirt_owner);
   scene.origin_ = box.origin, scene.dims_ = box.dims;
   scene.states_ = std::move(states);
   scene.occupied_index_ = std::move(occupied_index);
@@ -284,19 +328,24 @@ PixelSample VoxelScene::sample(const Hit& hit, const Eigen::Vector3f& ray_direct
   // The hit lies on a face's plane, drawn `depth` voxels into the voxel: (0.5 - depth) voxels
   // against the normal (which faces the ray's origin) is the voxel's centre, and the face seen is
   // the one whose outward normal is n.
-  const double depth = depth_voxels_[hit.material];
   int axis = 0;
   for (int a = 1; a < 3; ++a)
     if (std::abs(hit.normal[a]) > std::abs(hit.normal[axis])) axis = a;
   const bool positive = hit.normal[axis] > 0.0f;
-  Eigen::Vector3d p = hit.position.cast<double>();
-  p[axis] -= (positive ? 1.0 : -1.0) * (0.5 - depth) * resolution_;
-  const VoxelIndex3 key{std::int32_t(std::floor(p.x() / resolution_)), std::int32_t(std::floor(p.y() / resolution_)),
-                        std::int32_t(std::floor(p.z() / resolution_))};
   out.cls = PixelClass::kMissingTexture;
-  const auto i = dense_index(key);
-  if (!i || occupied_index_[*i] < 0) return out;  // float round-off at a rectangle's edge
-  const std::size_t v = std::size_t(occupied_index_[*i]);
+  std::size_t v = 0;
+  if (hit.material == kSkirtMaterial) {  // a skirt lies in the voxel beside its own: it names it
+    v = skirt_owner_[(hit.triangle - first_skirt_triangle_) / 2];
+  } else {
+    const double depth = depth_voxels_[hit.material];
+    Eigen::Vector3d p = hit.position.cast<double>();
+    p[axis] -= (positive ? 1.0 : -1.0) * (0.5 - depth) * resolution_;
+    const VoxelIndex3 key{std::int32_t(std::floor(p.x() / resolution_)), std::int32_t(std::floor(p.y() / resolution_)),
+                          std::int32_t(std::floor(p.z() / resolution_))};
+    const auto i = dense_index(key);
+    if (!i || occupied_index_[*i] < 0) return out;  // float round-off at a rectangle's edge
+    v = std::size_t(occupied_index_[*i]);
+  }
   const SceneVoxel& voxel = voxels_[v];
   if (!voxel.has_color) return out;
   bool observed = (voxel.face_mask & face_bit(axis, positive)) != 0;

@@ -60,11 +60,16 @@ struct VoxelSceneInput {
   /// them dropped. bench/camera_landscape_bench measures the variants.
   double surface_depth_voxels = 0.5;
   double double_layer_depth_voxels = 1.0;
-  /// Off by default. With vertical_depths the simulated lab's surfaces come within 1.1-1.4 cm and
-  /// the score's minimum nearer the truth (bench/camera_landscape_bench), yet tracking was no
-  /// better (mean 0.19 m against 0.17 m, 8 seeds), and on the real SUN3D frames (4 cm voxels,
-  /// noisy slanted surfaces) faces moved one by one leave cracks at concave edges that read as
-  /// missing occupancy: frame 116 scored best 0.2 m off its true pose (tests/camera_real_test.cpp).
+  /// Off by default. With both the simulated lab's surfaces come within 0.9 (floor) and 1.2 cm
+  /// (walls) of the truth instead of 2.3 and 4.1 cm, and tracking the whole lab loop with 50
+  /// particles improves in the mean (bench/camera_landscape_bench TEXGRID_LANDSCAPE_TRACK=8,
+  /// variant 3; best lineage / weighted mean, mean error 0.148 / 0.096 m against 0.186 / 0.121 m,
+  /// filter seeds 1-8; 0.147 / 0.103 against 0.170 / 0.125 m on seeds 9-16; 0.160 / 0.100 against
+  /// 0.170 / 0.114 m on another simulated world draw), not in the max (best lineage 0.46-0.54 m
+  /// against 0.48-0.52 m), with more updates delayed (15-19 against 10-12 of 95). But on the sparser 4-station map of
+  /// tests/camera_sim_test.cpp it is worse (mean 0.221 m, max 0.544 m against 0.173 / 0.426 m),
+  /// so it is not the default. (The SUN3D real-data test passes either way.) vertical_depths
+  /// without surface_steps is worse still: noisy walls read as missing texture (29 of 95 delayed).
   bool surface_steps = false;
   bool vertical_depths = false;  ///< the depths for vertical faces too (else floor, ceiling and tops only)
   /// Rays pass through a surface face met from behind. Faces drawn inside their voxels no longer
@@ -72,6 +77,13 @@ struct VoxelSceneInput {
   /// layer boundary); and on the voxels' own faces, rays that slipped into a voxel (the camera in
   /// one, a crack between merged rectangles) read as missing texture. false: two-sided.
   bool one_sided_faces = true;
+  /// Strips that close the cracks faces drawn inside their voxels leave at concave edges (a wall
+  /// on a floor; voxel_faces::concave_edges). Off by default: they turn crack pixels (missing
+  /// occupancy, inpainted) into the wall's face, which at noisy walls was never observed (missing
+  /// texture), so more updates are delayed (13.5 against 9.1 of 95) and tracking was no better
+  /// (best lineage 0.172 / 0.162 m against 0.153 / 0.159 m, seeds 1-8 / 9-16; weighted mean
+  /// 0.097 / 0.088 against 0.099 / 0.098 m).
+  bool concave_skirts = false;
   /// 0 / 0 / false / false / false: the voxels' own faces, as before issue 8's landscape study.
 };
 inline constexpr int kMaxFreeDilation = 16;
@@ -96,6 +108,7 @@ struct VoxelSceneStats {
   std::size_t quads = 0;           ///< after merging
   std::size_t riser_faces = 0;     ///< unobserved exposed side faces of voxels on a horizontal surface (sample())
   std::size_t joined_faces = 0;    ///< exposed faces not drawn: they joined two layers of one surface
+  std::size_t skirts = 0;          ///< strips closing concave edges between faces drawn inside their voxels
 };
 
 class VoxelScene {
@@ -123,7 +136,9 @@ class VoxelScene {
 
   TriangleScene scene_;
   double resolution_ = 0.05;
-  std::array<double, 5> depth_voxels_{};    ///< per material: how deep its faces are drawn [voxels]
+  std::array<double, 6> depth_voxels_{};    ///< per material: how deep its faces are drawn [voxels]
+  std::uint32_t first_skirt_triangle_ = 0;  ///< skirts (concave-edge strips) are the mesh's last triangles
+  std::vector<std::uint32_t> skirt_owner_;  ///< per skirt quad: index into voxels_ of the face it extends
   VoxelIndex3 origin_{}, dims_{};           ///< dense state box (key of its first voxel, size)
   std::vector<std::uint8_t> states_;        ///< VoxelState per box voxel, x fastest
   std::vector<std::int32_t> occupied_index_;///< per box voxel: index into voxels_, -1 when none

@@ -8,18 +8,13 @@
 
 #include "formats/atomic_file.hpp"
 #include "formats/cloud_io.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
+using texgrid::testing::TempDir;
 using namespace texgrid;
 
 namespace {
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("texgrid_atomic_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -49,7 +44,7 @@ formats::ColorCloud cloud_of(std::size_t n) {
 }  // namespace
 
 TEST(AtomicFile, WritesAndReplaces) {
-  const auto dir = fresh_dir("replace");
+  const TempDir dir("atomic_replace");
   ASSERT_TRUE(write_text(dir / "a.txt", "one").ok());
   ASSERT_TRUE(write_text(dir / "a.txt", "two").ok());
   EXPECT_EQ(slurp(dir / "a.txt"), "two");
@@ -57,7 +52,7 @@ TEST(AtomicFile, WritesAndReplaces) {
 }
 
 TEST(AtomicFile, WriterFailingAfterNBytesKeepsOldFile) {
-  const auto dir = fresh_dir("inject");
+  const TempDir dir("atomic_inject");
   ASSERT_TRUE(write_text(dir / "a.txt", "old content").ok());
   // An injected failure after 5 bytes, as a full disk would give mid-write.
   auto st = formats::write_file_atomic(dir / "a.txt", [](std::ostream& out) {
@@ -80,7 +75,7 @@ TEST(AtomicFile, WriterFailingAfterNBytesKeepsOldFile) {
 }
 
 TEST(AtomicFile, PathIsADirectoryOrFolderMissing) {
-  const auto dir = fresh_dir("dir");
+  const TempDir dir("atomic_dir");
   fs::create_directories(dir / "sub");
   auto st = write_text(dir / "sub", "x");
   ASSERT_FALSE(st.ok());
@@ -91,7 +86,7 @@ TEST(AtomicFile, PathIsADirectoryOrFolderMissing) {
 }
 
 TEST(AtomicFile, PathWritersKeepTheExtensionAndCleanUp) {
-  const auto dir = fresh_dir("path");
+  const TempDir dir("atomic_path");
   fs::path seen;
   ASSERT_TRUE(formats::write_path_atomic(dir / "img.png", [&](const fs::path& temp) {
                 seen = temp;
@@ -112,7 +107,7 @@ TEST(AtomicFile, PathWritersKeepTheExtensionAndCleanUp) {
 
 // A real full disk: a 64 KiB tmpfs (needs root and mount; skipped where that is not allowed).
 TEST(AtomicFile, FullDiskIsAClearErrorAndKeepsOldFile) {
-  const auto dir = fresh_dir("tmpfs");
+  const TempDir dir("atomic_tmpfs");
   const std::string mount = "mount -t tmpfs -o size=64k tmpfs " + dir.string() + " 2>/dev/null";
   if (::geteuid() != 0 || std::system(mount.c_str()) != 0) GTEST_SKIP() << "cannot mount a tmpfs here";
   const auto small = cloud_of(100);

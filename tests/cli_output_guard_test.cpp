@@ -5,7 +5,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "formats/robot_log.hpp"
 #include "poses_fixtures.hpp"
 
 namespace texgrid::cli {
@@ -109,12 +108,8 @@ TEST_F(OutputGuardTest, ListsTheFilesEachReaderReads) {
   testing::write_text(dir_ / "map" / "floor.yaml", "image: floor_grid.pgm\nresolution: 0.05\n");
   EXPECT_THAT(floor_map_files(dir_ / "map"),
               ::testing::ElementsAre(dir_ / "map" / "floor.yaml", dir_ / "map" / "floor_grid.pgm"));
+  EXPECT_THAT(floor_map_files(dir_ / "none.yaml"), ::testing::ElementsAre(dir_ / "none.yaml"));
   EXPECT_THAT(map_dir_files(dir_ / "map"), ::testing::Contains(dir_ / "map" / "map.yaml"));
-  formats::RobotLog log;
-  log.images.push_back({0.0, "images/frame_0000.png", {}});
-  EXPECT_THAT(robot_log_files(dir_ / "log", log),
-              ::testing::IsSupersetOf({dir_ / "log" / "log.clf", dir_ / "log" / "images" / "frame_0000.png"}));
-  EXPECT_THAT(robot_log_files(dir_ / "log" / "log.clf", log), ::testing::ElementsAre(dir_ / "log" / "log.clf"));
 }
 
 }  // namespace

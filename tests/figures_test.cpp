@@ -12,8 +12,10 @@
 #include "formats/trajectory.hpp"
 #include "localize/core/charts.hpp"
 #include "localize/core/disagreement.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
+using texgrid::testing::TempDir;
 using namespace texgrid;
 using namespace texgrid::localize;
 
@@ -23,13 +25,6 @@ formats::Trajectory line_path(double y, int n, double t0 = 0.0) {
   formats::Trajectory t;
   for (int i = 0; i < n; ++i) t.push_back({t0 + i, formats::to_pose3(formats::Pose2{0.1 * (t0 + i), y, 0.0})});
   return t;
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("texgrid_figures_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
 }
 
 int run(const std::string& args) { return std::system((std::string(TEXGRID_BINARY) + " " + args + " 2>/dev/null").c_str()); }
@@ -103,7 +98,7 @@ TEST(Disagreement, Fig3StatisticsOverEveryPairOfRuns) {
 }
 
 TEST(FiguresCli, DisagreementReadsLocalizeFoldersAndDrawsFig3) {
-  const auto dir = temp_dir("cli");
+  const TempDir dir("figures_cli");
   write_run(dir / "camera_p12_s1", "camera", 12, 1, 0.0);
   write_run(dir / "camera_p12_s2", "camera", 12, 2, 0.2);
   write_run(dir / "laser_p12_s1", "laser", 12, 1, 0.1);
@@ -120,11 +115,10 @@ TEST(FiguresCli, DisagreementReadsLocalizeFoldersAndDrawsFig3) {
   // a folder that is not a localize output, and a sweep with no reference runs
   EXPECT_EQ(WEXITSTATUS(run("disagreement " + dir.string() + " -o " + (dir / "x.png").string())), 2);
   EXPECT_EQ(WEXITSTATUS(run("disagreement " + (dir / "camera_p12_s1").string())), 3);
-  fs::remove_all(dir);
 }
 
 TEST(FiguresCli, PlotDrawsEveryPathAndRejectsBadArguments) {
-  const auto dir = temp_dir("plot");
+  const TempDir dir("figures_plot");
   ASSERT_TRUE(formats::write_tum(dir / "truth.tum", line_path(0.0, 5)).ok());
   ASSERT_TRUE(formats::write_tum(dir / "laser.tum", line_path(0.1, 5)).ok());
   ASSERT_TRUE(formats::write_tum(dir / "camera.tum", line_path(0.3, 5)).ok());
@@ -137,5 +131,4 @@ TEST(FiguresCli, PlotDrawsEveryPathAndRejectsBadArguments) {
   EXPECT_EQ(WEXITSTATUS(run("plot" + paths + " -o " + (dir / "x.png").string())), 1) << "-o needs --map";
   EXPECT_EQ(WEXITSTATUS(run("plot --path a=" + (dir / "missing.tum").string() + " --errors " + (dir / "x.png").string())), 2);
   EXPECT_FALSE(fs::exists(dir / "x.png"));
-  fs::remove_all(dir);
 }

@@ -12,18 +12,13 @@
 #include "floor_mesh_room.hpp"
 #include "pipeline/floor/floor_io.hpp"
 #include "pipeline/floor/floor_map.hpp"
+#include "temp_dir.hpp"
 
 namespace texgrid {
 namespace {
 namespace fs = std::filesystem;
+using texgrid::testing::TempDir;
 using test::BoxRoom;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("texgrid_floor_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 /// A PGM as map_server's loader sees it (binary P5, maxval 255); row 0 = top of the image.
 struct Pgm {
@@ -84,7 +79,7 @@ TEST(FloorPlane, IgnoresSparseClutterBelowTheFloor) {
 TEST(FloorMap, MapServerFilesMatchTheTrueFloorPlan) {
   const auto maps = pipeline::make_floor_maps(room());
   ASSERT_TRUE(maps) << maps.error().message;
-  const fs::path dir = temp_dir("plan");
+  const TempDir dir("floor_test_plan");
   const auto written = pipeline::write_floor_maps(dir, *maps);
   ASSERT_TRUE(written) << written.error().message;
 
@@ -156,7 +151,7 @@ TEST(FloorMap, SliceAtTableHeightShowsTheTop) {
   const auto& s = *maps->slice;
   EXPECT_EQ(s.at(BoxRoom::kTableX0 + 8 + 1, BoxRoom::kTableY0 + 6 + 1), formats::Cell::kOccupied);
   EXPECT_EQ(s.at(BoxRoom::kCrateX0 + 2 + 1, BoxRoom::kCrateY0 + 2 + 1), formats::Cell::kFree);  // crate is lower
-  const fs::path dir = temp_dir("slice");
+  const TempDir dir("floor_test_slice");
   ASSERT_TRUE(pipeline::write_floor_maps(dir, *maps));
   const auto back = formats::read_map_server(dir / "slice.yaml");
   ASSERT_TRUE(back) << back.error().message;
@@ -168,7 +163,7 @@ TEST(FloorMap, ProbabilityMapIsMapServerScaleMode) {
   raw.spill_sigmas = -1.0, raw.close_gap_m = 0.0, raw.fill_free_gap_m = 0.0;
   const auto maps = pipeline::make_floor_maps(room(), raw);
   ASSERT_TRUE(maps);
-  const fs::path dir = temp_dir("prob");
+  const TempDir dir("floor_test_prob");
   ASSERT_TRUE(pipeline::write_floor_maps(dir, *maps));
   EXPECT_EQ(YAML::LoadFile((dir / "floor_prob.yaml").string())["mode"].as<std::string>(), "scale");
   const auto prob = formats::read_map_server(dir / "floor_prob.yaml");
@@ -183,7 +178,7 @@ TEST(FloorMap, ProbabilityMapIsMapServerScaleMode) {
 TEST(FloorMap, ColorAndHeightViews) {
   const auto maps = pipeline::make_floor_maps(room());
   ASSERT_TRUE(maps);
-  const fs::path dir = temp_dir("views");
+  const TempDir dir("floor_test_views");
   ASSERT_TRUE(pipeline::write_floor_maps(dir, *maps));
   const cv::Mat color = cv::imread((dir / "floor_color.png").string(), cv::IMREAD_COLOR);
   ASSERT_FALSE(color.empty());

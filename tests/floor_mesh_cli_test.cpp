@@ -14,18 +14,13 @@
 #include "formats/grid2d.hpp"
 #include "pipeline/grid/map_dir.hpp"
 #include "pipeline/grid/textured_grid.hpp"
+#include "temp_dir.hpp"
 
 namespace texgrid {
 namespace {
 namespace fs = std::filesystem;
+using texgrid::testing::TempDir;
 using test::ScannedRoom;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("texgrid_floor_cli_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 /// Runs the texgrid binary with `args`; returns its exit code (logs go to DIR/log.txt).
 int texgrid(const std::string& args, const fs::path& log) {
@@ -34,7 +29,8 @@ int texgrid(const std::string& args, const fs::path& log) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-fs::path build_map(pipeline::Backend backend, const std::string& name, std::size_t points_per_scan) {
+/// MAPDIR of the scanned room in a temp folder, removed when the returned TempDir goes.
+TempDir build_map(pipeline::Backend backend, const std::string& name, std::size_t points_per_scan) {
   const ScannedRoom room;
   pipeline::GridConfig config;
   config.resolution = 0.05;
@@ -45,7 +41,7 @@ fs::path build_map(pipeline::Backend backend, const std::string& name, std::size
     T_world_sensor.translation() = station;
     grid->insert_scan(room.scan(station, points_per_scan, 0.002, seed++), T_world_sensor);
   }
-  const fs::path dir = temp_dir(name);
+  TempDir dir("floor_cli_" + name);
   const auto st = pipeline::write_map(dir, *grid, grid->freeze(), {});
   EXPECT_TRUE(st) << st.error().message;
   return dir;
@@ -71,7 +67,7 @@ Iou floor_iou(const formats::Grid2D& map, const ScannedRoom& room) {
 }
 
 TEST(FloorMeshCli, OpenVdbMapGivesTheTrueFloorPlanAndMeshes) {
-  const fs::path dir = build_map(pipeline::Backend::kOpenVdb, "openvdb", 150000);
+  const TempDir dir = build_map(pipeline::Backend::kOpenVdb, "openvdb", 150000);
   const fs::path log = dir / "log.txt";
   ASSERT_EQ(texgrid("floor " + dir.string() + " --slice-z 0.2", log), 0) << log;
   const auto map = formats::read_map_server(dir / "floor.yaml");
@@ -112,7 +108,7 @@ TEST(FloorMeshCli, OpenVdbMapGivesTheTrueFloorPlanAndMeshes) {
 }
 
 TEST(FloorMeshCli, OctomapMapWorksTheSameWay) {
-  const fs::path dir = build_map(pipeline::Backend::kOctomap, "octomap", 60000);
+  const TempDir dir = build_map(pipeline::Backend::kOctomap, "octomap", 60000);
   const fs::path log = dir / "log.txt";
   ASSERT_EQ(texgrid("floor " + dir.string() + " --resolution 0.1", log), 0) << log;
   const auto map = formats::read_map_server(dir / "floor.yaml");
@@ -125,7 +121,7 @@ TEST(FloorMeshCli, OctomapMapWorksTheSameWay) {
 }
 
 TEST(FloorMeshCli, BadArgumentsAndInputs) {
-  const fs::path dir = temp_dir("bad");
+  const TempDir dir("floor_cli_bad");
   const fs::path log = dir / "log.txt";
   EXPECT_EQ(texgrid("mesh " + (dir / "missing").string() + " -o " + (dir / "x.ply").string(), log), 2);
   EXPECT_EQ(texgrid("floor " + (dir / "missing").string(), log), 2);

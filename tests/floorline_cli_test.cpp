@@ -8,10 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include "floorline_test_images.hpp"
 #include "formats/robot_log.hpp"
+#include "temp_dir.hpp"
 
 namespace texgrid {
 namespace {
@@ -27,9 +27,6 @@ int run(const std::string& args) {
 class FloorlineCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("texgrid_floorline_cli_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     camera_.pitch_deg = 10.0;
     camera_.height_m = 0.3;
     camera_.x_m = 0.1;
@@ -50,10 +47,9 @@ class FloorlineCli : public ::testing::Test {
     log.camera = camera_;
     ASSERT_TRUE(formats::write_robot_log(dir_ / "log", log).ok());
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   static constexpr double kWallX = 2.2;
-  fs::path dir_;
+  testing::TempDir dir_{"floorline_cli"};
   formats::CameraConfig camera_;
 };
 

@@ -118,6 +118,19 @@ TEST(Grid2D, NegateAsciiPgmAndSubfolderImage) {
   EXPECT_EQ(g->at(1, 0), Cell::kOccupied);  // white, negated -> black
 }
 
+TEST(Grid2D, NamesTheImageItReadsAndAFoldersFloorYaml) {
+  testing::TempDir dir;
+  testing::write_text(dir / "m.yaml", map_yaml("maps/m.pgm"));
+  testing::write_text(dir / "abs.yaml", map_yaml((dir / "elsewhere.pgm").string()));
+  testing::write_text(dir / "no_image.yaml", "resolution: 0.1\n");
+  EXPECT_EQ(*map_server_image(dir / "m.yaml"), dir / "maps/m.pgm");
+  EXPECT_EQ(*map_server_image(dir / "abs.yaml"), dir / "elsewhere.pgm");
+  EXPECT_FALSE(map_server_image(dir / "no_image.yaml"));
+  EXPECT_FALSE(map_server_image(dir / "missing.yaml"));
+  EXPECT_EQ(floor_yaml(dir.path()), dir / kFloorYaml);
+  EXPECT_EQ(floor_yaml(dir / "m.yaml"), dir / "m.yaml");
+}
+
 TEST(Grid2D, SixteenBitPgmIsRescaled) {
   testing::TempDir dir;
   std::string pgm = "P5\n2 1\n65535\n";

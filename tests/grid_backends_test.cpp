@@ -2,8 +2,6 @@
 // backends agreeing, determinism, lossless .vdb / .ot round trips, bad files.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <cstdlib>
 #include <fstream>
 
@@ -11,6 +9,7 @@
 #include "pipeline/grid/octomap/octomap_grid.hpp"
 #include "pipeline/grid/openvdb/openvdb_grid.hpp"
 #include "pipeline/grid/textured_grid.hpp"
+#include "temp_dir.hpp"
 #include "tests/grid_scenes.hpp"
 
 namespace texgrid::pipeline {
@@ -29,13 +28,6 @@ FrozenGrid build_room(Backend backend, const GridConfig& config, std::size_t poi
     grid->insert_scan(testing::scan_room(BoxRoom{}, s, points_per_scan, 0.006, seed++), at(s));
   }
   return grid->freeze();
-}
-
-std::filesystem::path temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("texgrid_grid_test_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
 }
 
 /// A vertical wall of points in the plane x = 2.025 (centre of voxel column 40), |y| < 1, 0 < z < 2.
@@ -144,7 +136,7 @@ TEST(GridBackends, DeterministicAcrossThreadsAndDedupeStrategies) {
 
 TEST(GridFiles, RoundTripsAreLossless) {
   for (Backend backend : kBackends) {
-    const auto dir = temp_dir(to_string(backend));
+    const testing::TempDir dir("grid_test_" + to_string(backend));
     auto grid = make_textured_grid(backend, GridConfig{});
     std::uint64_t seed = 3;
     for (const Eigen::Vector3d& s : kStations) grid->insert_scan(testing::scan_room(BoxRoom{}, s, 20000, 0.006, seed++), at(s));
@@ -154,13 +146,12 @@ TEST(GridFiles, RoundTripsAreLossless) {
     auto after = load_grid_file(backend, dir / grid->file_names().front(), GridConfig{});
     ASSERT_TRUE(after.ok()) << after.error().message;
     EXPECT_TRUE(*after == before) << to_string(backend);
-    std::filesystem::remove_all(dir);
   }
 }
 
 TEST(GridFiles, StockOctomapToolsReadGridOtAndBt) {
   if (std::system("command -v convert_octree > /dev/null 2>&1") != 0) GTEST_SKIP() << "octomap-tools not installed";
-  const auto dir = temp_dir("stock");
+  const testing::TempDir dir("grid_test_stock");
   auto grid = make_textured_grid(Backend::kOctomap, GridConfig{});
   grid->insert_scan(testing::scan_room(BoxRoom{}, kStations[0], 20000, 0.006, 5), at(kStations[0]));
   ASSERT_TRUE(grid->save(dir).ok());
@@ -175,11 +166,10 @@ TEST(GridFiles, StockOctomapToolsReadGridOtAndBt) {
                           (dir / "textured_copy.ot").string() + " > /dev/null 2>&1";
   std::system(cmd.c_str());
   EXPECT_FALSE(std::filesystem::exists(dir / "textured_copy.ot") && std::filesystem::file_size(dir / "textured_copy.ot") > 1000);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(GridFiles, BadFilesAreErrorsNamingTheFile) {
-  const auto dir = temp_dir("bad");
+  const testing::TempDir dir("grid_test_bad");
   for (Backend backend : kBackends) {
     auto missing = load_grid_file(backend, dir / "nothing_here", GridConfig{});
     ASSERT_FALSE(missing.ok());
@@ -203,7 +193,6 @@ TEST(GridFiles, BadFilesAreErrorsNamingTheFile) {
   auto bad_backend = load_map(dir);
   ASSERT_FALSE(bad_backend.ok());
   EXPECT_NE(bad_backend.error().message.find("leveldb"), std::string::npos);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

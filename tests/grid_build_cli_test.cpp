@@ -1,7 +1,6 @@
 // `texgrid build` end to end on scans made in the test: MAPDIR contents, both backends loading
 // to the same map, exit codes for bad input (issue 5).
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cstdlib>
@@ -12,6 +11,7 @@
 #include "formats/cloud_io.hpp"
 #include "formats/scan_set.hpp"
 #include "pipeline/grid/map_dir.hpp"
+#include "temp_dir.hpp"
 #include "tests/grid_scenes.hpp"
 
 namespace texgrid::pipeline {
@@ -20,8 +20,6 @@ namespace {
 class BuildCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("texgrid_build_cli_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_ / "scans");
     formats::ScanSet set;
     set.base_dir = dir_;
@@ -34,7 +32,6 @@ class BuildCommand : public ::testing::Test {
     }
     ASSERT_TRUE(formats::write_scan_set(dir_ / "scans.yaml", set).ok());
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
 
   int build(const std::string& args, bool quiet = true) const {
     const std::string cmd = std::string(TEXGRID_BINARY) + (quiet ? " -q" : "") + " build " + args + " > " +
@@ -42,7 +39,7 @@ class BuildCommand : public ::testing::Test {
     const int status = std::system(cmd.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
-  std::filesystem::path dir_;
+  testing::TempDir dir_{"build_cli"};
 };
 
 TEST_F(BuildCommand, BothBackendsWriteMapsThatLoadToTheSameGrid) {

@@ -3,8 +3,6 @@
 // file, never a crash, a hang or a stack overflow.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <fstream>
 #include <memory>
 #include <string>
@@ -13,6 +11,7 @@
 #include "pipeline/grid/octomap/ot_file_check.hpp"
 #include "pipeline/grid/openvdb/openvdb_grid.hpp"
 #include "pipeline/grid/textured_grid.hpp"
+#include "temp_dir.hpp"
 
 namespace texgrid::pipeline {
 namespace {
@@ -21,12 +20,6 @@ constexpr std::size_t kNodeBytes = 22;  // float log-odds, 3 x uint32 color sum,
 
 class GridFileGuard : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("texgrid_guard_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
   std::filesystem::path write(const std::string& name, const std::string& bytes) const {
     std::ofstream(dir_ / name, std::ios::binary) << bytes;
     return dir_ / name;
@@ -56,7 +49,7 @@ class GridFileGuard : public ::testing::Test {
     EXPECT_NE(loaded.error().message.find(file.filename().string()), std::string::npos) << loaded.error().message;
   }
 
-  std::filesystem::path dir_;
+  testing::TempDir dir_{"guard_test"};
 };
 
 TEST_F(GridFileGuard, SavedOctomapFileLoadsAndPassesTheCheck) {

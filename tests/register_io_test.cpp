@@ -13,18 +13,13 @@
 #include "formats/scan_set.hpp"
 #include "formats/targets.hpp"
 #include "pipeline/register/rgbd_ingest.hpp"
+#include "temp_dir.hpp"
 #include "tests/register_fixtures.hpp"
 
 namespace texgrid {
 namespace {
 namespace fs = std::filesystem;
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("texgrid_register_io_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using texgrid::testing::TempDir;
 
 void write_text(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 
@@ -41,7 +36,7 @@ void write_frame_folder(const fs::path& dir, bool with_pose) {
 }
 
 TEST(RgbdFrames, FolderReadAndBackProjected) {
-  const fs::path dir = fresh_dir("rgbd");
+  const TempDir dir("register_io_rgbd");
   write_frame_folder(dir, true);
   auto folder = formats::list_rgbd_folder(dir);
   ASSERT_TRUE(folder.ok()) << folder.error().message;
@@ -65,7 +60,7 @@ TEST(RgbdFrames, FolderReadAndBackProjected) {
 }
 
 TEST(RgbdFrames, BadFoldersFailNamingTheFile) {
-  const fs::path dir = fresh_dir("rgbd_bad");
+  const TempDir dir("register_io_rgbd_bad");
   auto missing = formats::list_rgbd_folder(dir);
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().message.find("camera-intrinsics.txt"), std::string::npos);
@@ -84,7 +79,7 @@ TEST(RgbdFrames, BadFoldersFailNamingTheFile) {
 }
 
 TEST(Targets, FileReadAndErrorsNamed) {
-  const fs::path dir = fresh_dir("targets");
+  const TempDir dir("register_io_targets");
   write_text(dir / "t.yaml", "scans:\n  a: {T1: [1, 2, 3], T2: [0, 0, 1]}\n  b: {T1: [4, 5, 6]}\n");
   auto t = formats::read_targets(dir / "t.yaml");
   ASSERT_TRUE(t.ok()) << t.error().message;
@@ -129,7 +124,7 @@ void write_scan_set(const fs::path& dir, bool with_lost_scan) {
 }
 
 TEST(RegisterCommand, WritesRegisteredScanSetAndFailsNamingTheLostScan) {
-  const fs::path dir = fresh_dir("cli");
+  const TempDir dir("register_io_cli");
   write_scan_set(dir, true);
   EXPECT_EQ(run("register '" + (dir / "scans.yaml").string() + "' -o '" + (dir / "scans.yaml").string() + "'", dir), 2);
   EXPECT_EQ(run("register '" + (dir / "scans.yaml").string() + "' -o '" + (dir / "reg.yaml").string() + "' --voxel 0.1", dir), 3);
@@ -152,7 +147,7 @@ TEST(RegisterCommand, WritesRegisteredScanSetAndFailsNamingTheLostScan) {
 }
 
 TEST(IngestCommand, RgbdFolderBecomesAScanSet) {
-  const fs::path dir = fresh_dir("ingest");
+  const TempDir dir("register_io_ingest");
   write_frame_folder(dir, true);
   ASSERT_EQ(run("-q ingest rgbd '" + dir.string() + "' -o '" + (dir / "set/scans.yaml").string() + "'", dir), 0)
       << slurp(dir / "err.txt");

@@ -44,13 +44,25 @@ Pose3 perturbed(const Pose3& truth, double dx, double dy, double dyaw) {
   return truth * station(dx, dy, 0.0, dyaw);
 }
 
+struct ViewPair {
+  formats::ColorCloud target, source;
+  Pose3 truth;  ///< T_target_source
+};
+
+/// Two preprocessed views of the room from stations 0.9 m and 20 degrees apart.
+const ViewPair& overlapping_pair() {
+  static const ViewPair pair = [] {
+    const Pose3 A = station(3.0, 3.0, 1.2, 0.3), B = station(3.8, 3.4, 1.3, 0.65);
+    return ViewPair{preprocessed(test::view_from(room(), A, 8.0, 0.002, 1)),
+                    preprocessed(test::view_from(room(), B, 8.0, 0.002, 2)), A.inverse() * B};
+  }();
+  return pair;
+}
+
 class PairTest : public ::testing::TestWithParam<RegistrationMethod> {};
 
 TEST_P(PairTest, RecoversRotationAndTranslationFromHalfMetreTenDegreeError) {
-  const Pose3 A = station(3.0, 3.0, 1.2, 0.3), B = station(3.8, 3.4, 1.3, 0.65);
-  const auto a = preprocessed(test::view_from(room(), A, 8.0, 0.002, 1));
-  const auto b = preprocessed(test::view_from(room(), B, 8.0, 0.002, 2));
-  const Pose3 truth = A.inverse() * B;
+  const auto& [a, b, truth] = overlapping_pair();
   pipeline::PairConfig config = fast_config().pair;
   config.method = GetParam();
   for (const double sign : {1.0, -1.0}) {
@@ -84,6 +96,25 @@ TEST(Register, PartialOverlapPairIsRecovered) {
   EXPECT_LT(e.translation_m, 0.02);
   EXPECT_LT(e.rotation_rad, 0.3 * kDeg);
   EXPECT_NEAR(r.overlap, overlap, 0.15);
+}
+
+TEST(Register, ThinnedSourceRecoversThePairAndEstimatesItsFigures) {
+  const auto& [a, b, truth] = overlapping_pair();
+  pipeline::PairConfig all = fast_config().pair;
+  all.max_source_points = 0;
+  pipeline::PairConfig thinned = all;
+  thinned.max_source_points = b.size() / 8;  // every 8th point of the finest level, more of the coarser
+  ASSERT_GT(thinned.max_source_points, 100U);
+  const Pose3 guess = perturbed(truth, 0.4, -0.3, 8.0 * kDeg);
+  const auto full = pipeline::align_pair(a, b, guess, all);
+  const auto thin = pipeline::align_pair(a, b, guess, thinned);
+  ASSERT_TRUE(full.ok() && thin.ok()) << full.failure << thin.failure;
+  EXPECT_LT(pose_error(truth, thin.T_target_source).translation_m, 0.02);
+  EXPECT_LT(pose_error(truth, thin.T_target_source).rotation_rad, 0.3 * kDeg);
+  // The figures come from the sample: estimates of the whole cloud's, counting fewer inliers.
+  EXPECT_NEAR(thin.fitness, full.fitness, 0.03);
+  EXPECT_NEAR(thin.overlap, full.overlap, 0.03);
+  EXPECT_LT(thin.inliers, full.inliers / 4);
 }
 
 TEST(PoseGraph, ExactEdgesRecoverALoopFromPerturbedPoses) {

@@ -8,6 +8,7 @@
 
 #include "pipeline/grid/map_dir.hpp"
 #include "pipeline/grid/textured_grid.hpp"
+#include "temp_dir.hpp"
 
 namespace texgrid {
 namespace {
@@ -48,9 +49,7 @@ fs::path build_room_map(const fs::path& dir) {
 }
 
 TEST(RenderCli, RendersAViewAndAComparison) {
-  const fs::path dir = fs::temp_directory_path() / "texgrid_render_cli_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::TempDir dir("render_cli_test");
   const fs::path map = build_room_map(dir);
   const std::string view = (dir / "view.png").string();
   ASSERT_EQ(texgrid("render " + map.string() + " --pose 1.5,1.5,0.3 --size 160x120 -o " + view), 0);
@@ -68,7 +67,6 @@ TEST(RenderCli, RendersAViewAndAComparison) {
   EXPECT_EQ(texgrid("render " + map.string() + " --pose 1,1,0 --size 0x5 -o " + view), 1);
   EXPECT_EQ(texgrid("render " + (dir / "missing").string() + " --pose 1,1,0 -o " + view), 2);
   EXPECT_EQ(texgrid("render " + map.string() + " --pose 1,1,0 --compare " + (dir / "none.png").string() + " -o " + view), 2);
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 // report.html: self-contained (images and three.js inlined), and it really renders: headless
 // Chromium loads it, every image decodes and the 3D view reports success.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -10,15 +9,16 @@
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/runner/report.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
+using texgrid::testing::TempDir;
 using namespace texgrid::pipeline;
 
 namespace {
 
-fs::path fake_run() {
-  const fs::path dir = fs::temp_directory_path() / ("texgrid_report_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+TempDir fake_run() {
+  TempDir dir("report");
   for (const char* sub : {"floor-openvdb", "localize-laser/plots", "mesh-openvdb", "sweep"}) fs::create_directories(dir / sub);
   cv::Mat img(60, 80, CV_8UC3, cv::Scalar(40, 160, 220));
   cv::circle(img, {40, 30}, 12, cv::Scalar(0, 0, 255), -1);
@@ -55,7 +55,7 @@ std::string run_capture(const std::string& command) {
 }  // namespace
 
 TEST(Report, IsSelfContained) {
-  const auto dir = fake_run();
+  const TempDir dir = fake_run();
   const auto assets = load_report_assets(TEXGRID_VENDOR_DIR);
   const std::string html = render_report({run_of(dir)}, assets);
   EXPECT_NE(html.find("<h2>lab</h2>"), std::string::npos);
@@ -67,14 +67,16 @@ TEST(Report, IsSelfContained) {
   // nothing is fetched: no external script or image sources
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
   EXPECT_EQ(html.find("<script src="), std::string::npos);
-  if (!assets.three_js.empty()) EXPECT_NE(html.find("id=viewer"), std::string::npos);
+  if (!assets.three_js.empty()) {
+    EXPECT_NE(html.find("id=viewer"), std::string::npos);
+  }
 }
 
 TEST(Report, RendersInHeadlessChromium) {
   if (!fs::exists("/usr/bin/chromium")) GTEST_SKIP() << "chromium not installed (scripts/install_deps.sh installs it)";
   const auto assets = load_report_assets(TEXGRID_VENDOR_DIR);
   if (assets.three_js.empty()) GTEST_SKIP() << "three.js not vendored into this build";
-  const auto dir = fake_run();
+  const TempDir dir = fake_run();
   ASSERT_TRUE(write_report(dir / "report.html", {run_of(dir)}, assets).ok());
   const std::string profile = (dir / "chromium-profile").string();
   const std::string dom = run_capture(

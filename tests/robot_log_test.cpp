@@ -130,6 +130,7 @@ TEST(Carmen, ReadsGzipAndPlainFilesAndLongLines) {
   EXPECT_EQ(gz->scans[1].ranges.size(), 8000u);
   EXPECT_EQ(gz->scans[1].ranges, plain->scans[1].ranges);
   EXPECT_EQ(plain->dir, dir.path());
+  EXPECT_THAT(plain->files, ::testing::ElementsAre(dir / "run.log"));
 }
 
 TEST(Carmen, TruncatedGzipAndMissingFileAreErrors) {
@@ -205,6 +206,8 @@ TEST(RobotLog, DirectoryRoundTrip) {
   EXPECT_EQ(read->camera->width, log.camera->width);
   ASSERT_EQ(read->groundtruth.size(), 1u);
   EXPECT_EQ(read->dir, dir / "run");
+  EXPECT_THAT(read->files, ::testing::ElementsAre(dir / "run/log.clf", dir / "run/camera.yaml", dir / "run/images.csv",
+                                                  dir / "run/images/000000.png", dir / "run/groundtruth.tum"));
 }
 
 TEST(RobotLog, BadImagesCsvAndMissingLog) {

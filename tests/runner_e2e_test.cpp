@@ -10,20 +10,20 @@
 #include <fstream>
 #include <thread>
 
+#include "temp_dir.hpp"
+
 namespace fs = std::filesystem;
+using texgrid::testing::TempDir;
 
 namespace {
-
-const fs::path kDir = fs::temp_directory_path() / ("texgrid_runner_e2e_" + std::to_string(::getpid()));
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
-fs::path write_pipeline() {
-  fs::create_directories(kDir);
-  const fs::path p = kDir / "pipeline.yaml";
+fs::path write_pipeline(const fs::path& dir) {
+  const fs::path p = dir / "pipeline.yaml";
   std::ofstream(p) << "name: e2e\n"
                    << "simulate: {world: " << TEXGRID_SAMPLE_DATA << "/worlds/lab.yaml, preset: small, seed: 3}\n"
                    << "register: false\n"
@@ -69,8 +69,9 @@ void run_and_kill(const fs::path& pipeline, const fs::path& work) {
 }  // namespace
 
 TEST(RunnerEndToEnd, KilledRunReRunsToTheSameResult) {
-  const fs::path pipeline = write_pipeline();
-  const fs::path whole = kDir / "whole", killed = kDir / "killed";
+  const TempDir dir("runner_e2e");
+  const fs::path pipeline = write_pipeline(dir);
+  const fs::path whole = dir / "whole", killed = dir / "killed";
   ASSERT_EQ(run_texgrid({"run", pipeline.string(), "-o", whole.string(), "--quiet"}), 0);
 
   run_and_kill(pipeline, killed);
@@ -89,5 +90,4 @@ TEST(RunnerEndToEnd, KilledRunReRunsToTheSameResult) {
 
   ASSERT_EQ(run_texgrid({"run", pipeline.string(), "-o", killed.string(), "--quiet"}, &table), 0);
   EXPECT_EQ(table.find(" ran "), std::string::npos) << "an unchanged pipeline must skip every stage\n" << table;
-  fs::remove_all(kDir);
 }

@@ -8,19 +8,15 @@
 #include "pipeline/runner/content_hash.hpp"
 #include "pipeline/runner/pipeline_spec.hpp"
 #include "pipeline/runner/stage_executor.hpp"
+#include "pipeline/runner/stage_summary.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
+using texgrid::testing::TempDir;
 using namespace texgrid;
 using namespace texgrid::pipeline;
 
 namespace {
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("texgrid_runner_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
@@ -48,7 +44,7 @@ std::vector<StagePlan> two_stages(const fs::path& input, const fs::path& work) {
 }  // namespace
 
 TEST(Runner, RunsThenSkipsUnchangedStages) {
-  const auto dir = temp_dir("skip");
+  const TempDir dir("runner_skip");
   write(dir / "in.txt", "hello");
   FakeTexgrid fake;
   auto runner = [&](const auto& a, const auto& o) { return fake(a, o); };
@@ -66,7 +62,7 @@ TEST(Runner, RunsThenSkipsUnchangedStages) {
 }
 
 TEST(Runner, ChangedInputReRunsDownstream) {
-  const auto dir = temp_dir("change");
+  const TempDir dir("runner_change");
   write(dir / "in.txt", "v1");
   FakeTexgrid fake;
   auto runner = [&](const auto& a, const auto& o) { return fake(a, o); };
@@ -80,7 +76,7 @@ TEST(Runner, ChangedInputReRunsDownstream) {
 }
 
 TEST(Runner, ForceAndFromReRunOnPurpose) {
-  const auto dir = temp_dir("force");
+  const TempDir dir("runner_force");
   write(dir / "in.txt", "x");
   FakeTexgrid fake;
   auto runner = [&](const auto& a, const auto& o) { return fake(a, o); };
@@ -97,7 +93,7 @@ TEST(Runner, ForceAndFromReRunOnPurpose) {
 }
 
 TEST(Runner, FailedStageLeavesOldResultAndNoPartial) {
-  const auto dir = temp_dir("fail");
+  const TempDir dir("runner_fail");
   write(dir / "in.txt", "ok");
   FakeTexgrid fake;
   auto runner = [&](const auto& a, const auto& o) { return fake(a, o); };
@@ -113,7 +109,7 @@ TEST(Runner, FailedStageLeavesOldResultAndNoPartial) {
 }
 
 TEST(Runner, StalePartialFromKilledRunIsCleared) {
-  const auto dir = temp_dir("stale");
+  const TempDir dir("runner_stale");
   write(dir / "in.txt", "ok");
   fs::create_directories(dir / "work" / ".first.partial");
   write(dir / "work" / ".first.partial" / "junk", "half-written");
@@ -125,7 +121,7 @@ TEST(Runner, StalePartialFromKilledRunIsCleared) {
 }
 
 TEST(ContentHash, FolderHashIgnoresRecordAndHiddenFiles) {
-  const auto dir = temp_dir("hash");
+  const TempDir dir("runner_hash");
   write(dir / "a", "1");
   const auto h1 = hash_path(dir, {kStageRecord});
   write(dir / kStageRecord, "{\"t\": 1}");
@@ -135,6 +131,14 @@ TEST(ContentHash, FolderHashIgnoresRecordAndHiddenFiles) {
   write(dir / "a", "2");
   EXPECT_NE(*h1, *hash_path(dir, {kStageRecord}));
   EXPECT_FALSE(hash_path(dir / "missing").ok());
+}
+
+TEST(StageSummary, UpdateTimesBelowAMillisecondKeepTheirDigits) {
+  const auto line = [](double ms) {
+    return summary_line("localize", {{"sensor", "laser"}, {"updates", 40}, {"mean_update_ms", ms}});
+  };
+  EXPECT_EQ(line(0.0423), "laser 40 updates, 42.3 µs per update");
+  EXPECT_EQ(line(35.27), "laser 40 updates, 35.3 ms per update");
 }
 
 TEST(PipelineSpec, SamplePipelinesParse) {
@@ -153,7 +157,7 @@ TEST(PipelineSpec, SamplePipelinesParse) {
 }
 
 TEST(PipelineSpec, ErrorsNameFileLineAndField) {
-  const auto dir = temp_dir("spec");
+  const TempDir dir("runner_spec");
   write(dir / "p.yaml", "name: x\ninputs:\n  scans: s.yaml\nlocalize:\n  - {sensor: sonar}\n");
   auto spec = read_pipeline_spec(dir / "p.yaml");
   ASSERT_FALSE(spec.ok());
@@ -169,7 +173,7 @@ TEST(PipelineSpec, ErrorsNameFileLineAndField) {
 }
 
 TEST(PipelineSpec, SweepPlansEverySeedAndCountThenTheDisagreement) {
-  const auto dir = temp_dir("sweep");
+  const TempDir dir("runner_sweep");
   write(dir / "p.yaml",
         "name: x\ninputs: {scans: s.yaml, robot: robot}\nlocalize:\n  - {sensor: laser}\n  - {sensor: camera}\n"
         "sweep: {sensors: [camera], reference: laser, particles: [12, 50], seeds: 3}\n");
@@ -194,7 +198,7 @@ TEST(PipelineSpec, SweepPlansEverySeedAndCountThenTheDisagreement) {
 }
 
 TEST(PipelineSpec, BadSweepNamesTheLine) {
-  const auto dir = temp_dir("bad_sweep");
+  const TempDir dir("runner_bad_sweep");
   write(dir / "p.yaml", "name: x\ninputs: {scans: s.yaml}\nsweep:\n  sensors: [laser]\n  reference: laser\n");
   auto spec = read_pipeline_spec(dir / "p.yaml");
   ASSERT_FALSE(spec.ok());

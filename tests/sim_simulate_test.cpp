@@ -11,17 +11,13 @@
 #include "formats/scan_set.hpp"
 #include "sim/simulate.hpp"
 #include "sim_fixtures.hpp"
+#include "temp_dir.hpp"
 
 namespace texgrid::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("texgrid_sim_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
+using texgrid::testing::TempDir;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -50,7 +46,7 @@ SimConfig tiny_config(std::uint64_t seed) {
 TEST(Simulate, WritesTheDesignArtefactsAndTheyReadBack) {
   World world = testing::box_room();
   world.stations.push_back({Eigen::Vector2d(3.5, 2.0), 1.5, -30.0});
-  const fs::path dir = fresh_dir("artefacts");
+  const TempDir dir("sim_test_artefacts");
   SimConfig config = tiny_config(1);
   config.max_stations = 2;
   auto summary = simulate_world(world, config, dir);
@@ -87,12 +83,11 @@ TEST(Simulate, WritesTheDesignArtefactsAndTheyReadBack) {
   EXPECT_TRUE(fs::exists(dir / "robot" / log->images[3].file) || fs::exists(log->images[3].file));
   EXPECT_GT(fs::file_size(dir / "world.glb"), 1000u);
   EXPECT_EQ(slurp(dir / "world.glb").substr(0, 4), "glTF");
-  fs::remove_all(dir);
 }
 
 TEST(Simulate, SameSeedGivesIdenticalFiles) {
   const World world = testing::box_room();
-  const fs::path a = fresh_dir("seed_a"), b = fresh_dir("seed_b"), c = fresh_dir("seed_c");
+  const TempDir a("sim_test_seed_a"), b("sim_test_seed_b"), c("sim_test_seed_c");
   ASSERT_TRUE(simulate_world(world, tiny_config(11), a).ok());
   ASSERT_TRUE(simulate_world(world, tiny_config(11), b).ok());
   ASSERT_TRUE(simulate_world(world, tiny_config(12), c).ok());
@@ -103,7 +98,6 @@ TEST(Simulate, SameSeedGivesIdenticalFiles) {
   EXPECT_NE(ta.at("scans/scan_00.ply"), tc.at("scans/scan_00.ply"));
   EXPECT_NE(ta.at("robot/log.clf"), tc.at("robot/log.clf"));
   EXPECT_EQ(ta.at("scans.yaml"), tc.at("scans.yaml")) << "one station: the reference pose is exact";
-  for (const auto& d : {a, b, c}) fs::remove_all(d);
 }
 
 TEST(Simulate, UnknownPresetIsAUsageError) {
@@ -118,7 +112,7 @@ int run(const std::string& command) {
 }
 
 TEST(SimulateCli, SmallPresetOnTheLab) {
-  const fs::path dir = fresh_dir("cli_lab");
+  const TempDir dir("sim_test_cli_lab");
   const std::string cmd = std::string(TEXGRID_BINARY) + " simulate " + TEXGRID_SAMPLE_DATA +
                           "/worlds/lab.yaml -o " + dir.string() + " --seed 3 -q";
   ASSERT_EQ(run(cmd), 0) << cmd;
@@ -129,12 +123,10 @@ TEST(SimulateCli, SmallPresetOnTheLab) {
   ASSERT_TRUE(log.ok()) << log.error().message;
   EXPECT_EQ(log->images.size(), 12u);
   EXPECT_TRUE(fs::exists(dir / "world.glb"));
-  fs::remove_all(dir);
 }
 
 TEST(SimulateCli, BadWorldFileNamesFileLineAndField) {
-  const fs::path dir = fresh_dir("cli_bad");
-  fs::create_directories(dir);
+  const TempDir dir("sim_test_cli_bad");
   std::string yaml = testing::kBoxRoomYaml;
   yaml.replace(yaml.find("height: 2.5\n    thickness"), 11, "height: tall");
   { std::ofstream(dir / "bad_world.yaml") << yaml; }
@@ -146,7 +138,6 @@ TEST(SimulateCli, BadWorldFileNamesFileLineAndField) {
   EXPECT_EQ(run(std::string(TEXGRID_BINARY) + " simulate " + (dir / "bad_world.yaml").string() +
                 " -o x --preset huge 2>/dev/null"),
             1);
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -15,10 +15,12 @@
 #include "floor_mesh_room.hpp"
 #include "pipeline/mesh/mesh_io.hpp"
 #include "pipeline/mesh/voxel_mesher.hpp"
+#include "temp_dir.hpp"
 
 namespace texgrid {
 namespace {
 namespace fs = std::filesystem;
+using texgrid::testing::TempDir;
 using pipeline::ColoredMesh;
 using test::BoxRoom;
 
@@ -159,13 +161,6 @@ TEST(VoxelMesh, EmptySetGivesEmptyMeshes) {
   EXPECT_TRUE(pipeline::mesh_smooth(empty).mesh.triangles.empty());
 }
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("texgrid_mesh_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 /// Reads `path` with assimp and checks faces, bounds and (unless STL) colors against `mesh`.
 void expect_reads_back(const fs::path& path, const ColoredMesh& mesh, bool colors) {
   Assimp::Importer importer;
@@ -198,7 +193,7 @@ void expect_reads_back(const fs::path& path, const ColoredMesh& mesh, bool color
 }
 
 TEST(MeshIo, EveryFormatReadsBackThroughAssimp) {
-  const fs::path dir = temp_dir("formats");
+  const TempDir dir("mesh_test_formats");
   const auto blocks = pipeline::mesh_blocks(room_voxels()).mesh;
   for (const std::string ext : {".ply", ".obj", ".glb", ".stl"}) {
     const fs::path path = dir / ("room" + ext);
@@ -219,7 +214,7 @@ TEST(MeshIo, EveryFormatReadsBackThroughAssimp) {
 }
 
 TEST(MeshIo, SmoothMeshReadsBackAsPly) {
-  const fs::path dir = temp_dir("smooth");
+  const TempDir dir("mesh_test_smooth");
   const auto smooth = pipeline::mesh_smooth(room_voxels()).mesh;
   ASSERT_TRUE(pipeline::write_mesh(dir / "room.ply", smooth));
   expect_reads_back(dir / "room.ply", smooth, true);
@@ -227,7 +222,7 @@ TEST(MeshIo, SmoothMeshReadsBackAsPly) {
 
 TEST(MeshIo, BadPathsAreErrors) {
   const auto mesh = pipeline::mesh_blocks(room_voxels()).mesh;
-  const fs::path dir = temp_dir("bad");
+  const TempDir dir("mesh_test_bad");
   const auto ext = pipeline::write_mesh(dir / "room.fbx", mesh);
   ASSERT_FALSE(ext);
   EXPECT_EQ(ext.error().code, ErrorCode::kBadInput);

@@ -153,17 +153,23 @@ void NeighborGrid::k_nearest_within(const Eigen::Vector3f& q, std::size_t k, dou
                                     std::vector<Hit>& out) const {
   out.clear();
   if (!q.allFinite() || k == 0) return;
-  const auto r2 = static_cast<float>(radius_m * radius_m);
-  visit_near(q, r2, [&](std::uint32_t i, float d2) {
-    if (d2 <= r2) out.push_back({i, d2});
-  });
-  const auto closer = [](const Hit& a, const Hit& b) {
+  // The k best so far, nearest first (ties: the earlier point); once there are k, the k-th's
+  // distance bounds the search and prunes the cells beyond it.
+  const auto before = [](const Hit& a, const Hit& b) {
     return a.squared_distance_m2 < b.squared_distance_m2 ||
            (a.squared_distance_m2 == b.squared_distance_m2 && a.index < b.index);
   };
-  const std::size_t n = std::min(k, out.size());
-  std::partial_sort(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n), out.end(), closer);
-  out.resize(n);
+  float bound2 = static_cast<float>(radius_m * radius_m);
+  visit_near(q, bound2, [&](std::uint32_t i, float d2) {
+    if (d2 > bound2) return;
+    const Hit hit{i, d2};
+    if (out.size() == k) {
+      if (!before(hit, out.back())) return;
+      out.pop_back();
+    }
+    out.insert(std::upper_bound(out.begin(), out.end(), hit, before), hit);
+    if (out.size() == k) bound2 = out.back().squared_distance_m2;
+  });
   for (auto& h : out) h.index = index_[h.index];
 }
 
@@ -187,9 +193,9 @@ struct PairSums {
 constexpr std::size_t kBlock = 4096;
 
 PairSums block_sums(const NeighborGrid& target, const formats::ColorCloud& source, const Eigen::Isometry3f& T,
-                    double inlier_m, double query_m, std::size_t begin, std::size_t end) {
+                    double inlier_m, double query_m, std::size_t begin, std::size_t end, std::size_t stride) {
   PairSums s;
-  for (std::size_t i = begin; i < end; ++i) {
+  for (std::size_t i = begin; i < end; i += stride) {
     const auto& p = source.points[i];
     const auto hit = target.nearest_within(T * p, query_m);
     if (!hit) continue;
@@ -210,20 +216,23 @@ PairSums block_sums(const NeighborGrid& target, const formats::ColorCloud& sourc
 }  // namespace
 
 PairMetrics measure_pair(const NeighborGrid& target, const formats::ColorCloud& source,
-                         const formats::Pose3& T_target_source, double inlier_m, double overlap_m) {
+                         const formats::Pose3& T_target_source, double inlier_m, double overlap_m, std::size_t stride) {
   PairMetrics m;
   if (source.empty()) return m;
+  stride = std::max<std::size_t>(stride, 1);
   const Eigen::Isometry3f T = T_target_source.cast<float>();
   const double query_m = std::max(inlier_m, overlap_m);
-  std::vector<PairSums> parts((source.size() + kBlock - 1) / kBlock);
+  const std::size_t span = kBlock * stride;  // source indices per block
+  std::vector<PairSums> parts((source.size() + span - 1) / span);
   tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t b) {
-    parts[b] = block_sums(target, source, T, inlier_m, query_m, b * kBlock, std::min(source.size(), (b + 1) * kBlock));
+    parts[b] = block_sums(target, source, T, inlier_m, query_m, b * span, std::min(source.size(), (b + 1) * span),
+                          stride);
   });
   PairSums sums;
   for (const auto& part : parts) sums.add(part);  // in block order: deterministic
   m.inliers = sums.inliers;
   m.information = sums.information;
-  const auto n = static_cast<double>(source.size());
+  const auto n = static_cast<double>((source.size() + stride - 1) / stride);  // points measured
   m.fitness = static_cast<double>(m.inliers) / n;
   m.overlap = static_cast<double>(sums.near) / n;
   m.rmse_m = m.inliers > 0 ? std::sqrt(sums.sum_sq / static_cast<double>(m.inliers)) : 0.0;

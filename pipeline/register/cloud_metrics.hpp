@@ -81,8 +81,10 @@ struct PairMetrics {
   Matrix6d information = Matrix6d::Zero();  ///< of T_target_source, right perturbation [rho, phi]
 };
 
-/// Measures `source` moved by T_target_source against the grid of the target's points.
+/// Measures `source` moved by T_target_source against the grid of the target's points; every
+/// stride-th source point only (an even sample: the fractions are estimates of the whole cloud's).
 PairMetrics measure_pair(const NeighborGrid& target, const formats::ColorCloud& source,
-                         const formats::Pose3& T_target_source, double inlier_m, double overlap_m);
+                         const formats::Pose3& T_target_source, double inlier_m, double overlap_m,
+                         std::size_t stride = 1);
 
 }  // namespace texgrid::pipeline::detail

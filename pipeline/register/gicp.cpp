@@ -74,7 +74,8 @@ Normal block_system(const LevelCloud& target, const LevelCloud& source, const fo
                     const GaussNewtonParams& params, std::size_t begin, std::size_t end) {
   Normal n;
   const Eigen::Matrix3d R = T.linear();
-  for (std::size_t i = begin; i < end; ++i) {
+  const std::size_t stride = std::max<std::size_t>(params.source_stride, 1);
+  for (std::size_t i = begin; i < end; i += stride) {
     const Eigen::Vector3d p = source.points[i].cast<double>();
     const Eigen::Vector3d Tp = T * p;
     Eigen::Vector3f facing;  // the source normal in the target frame, only when matches must face alike
@@ -109,10 +110,11 @@ Normal block_system(const LevelCloud& target, const LevelCloud& source, const fo
 
 Normal linear_system(const LevelCloud& target, const LevelCloud& source, const formats::Pose3& T,
                      const GaussNewtonParams& params) {
-  const std::size_t blocks = (source.size() + kBlock - 1) / kBlock;
+  const std::size_t span = kBlock * std::max<std::size_t>(params.source_stride, 1);  // source indices per block
+  const std::size_t blocks = (source.size() + span - 1) / span;
   std::vector<Normal> parts(blocks);
   tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t k) {
-    parts[k] = block_system(target, source, T, params, k * kBlock, std::min(source.size(), (k + 1) * kBlock));
+    parts[k] = block_system(target, source, T, params, k * span, std::min(source.size(), (k + 1) * span));
   });
   Normal total;
   for (const auto& p : parts) total.add(p);  // in block order: deterministic
@@ -144,7 +146,8 @@ LevelCloud make_level(const formats::ColorCloud& cloud, double voxel_m, double s
         const Eigen::Vector3d d = level.points[h.index].cast<double>() - mean;
         C.noalias() += d * d.transpose();
       }
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);  // eigenvalues ascending
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(C);  // closed form for 3x3, eigenvalues ascending
       const Eigen::Matrix3d U = eig.eigenvectors();
       const Eigen::Vector3d values(kPlaneEps, 1.0, 1.0);
       level.covariances[i] = (U * values.asDiagonal() * U.transpose()).cast<float>();
@@ -168,18 +171,23 @@ std::uint64_t facing_bucket(const Eigen::Vector3f& n) {
   return static_cast<std::uint64_t>(2 * axis + (n[axis] < 0.0F ? 1 : 0));
 }
 
+/// No voxel_key: its top bit is always clear.
+constexpr std::uint64_t kNoKey = ~std::uint64_t{0};
+
+/// The voxel and facing of p packed in 63 bits, or kNoKey beyond +-5e5 voxels per axis (26 km at
+/// 5 cm), where the 20 bits per axis would wrap and merge far-apart points.
 std::uint64_t voxel_key(const Eigen::Vector3f& p, double voxel_m, std::uint64_t bucket) {
-  constexpr std::int64_t kOffset = 1 << 19;  // +-5e5 voxels per axis
-  const auto u = [&](float v) {
-    return static_cast<std::uint64_t>((static_cast<std::int64_t>(std::floor(v / voxel_m)) + kOffset) & 0xFFFFF);
-  };
-  return (u(p.x()) << 43) | (u(p.y()) << 23) | (u(p.z()) << 3) | bucket;
+  constexpr std::int64_t kOffset = 1 << 19;
+  std::uint64_t key = bucket;
+  for (int a = 0; a < 3; ++a) {
+    const double v = std::floor(p[a] / voxel_m) + static_cast<double>(kOffset);
+    if (!(v >= 0.0 && v < static_cast<double>(2 * kOffset))) return kNoKey;  // NaN included
+    key |= static_cast<std::uint64_t>(v) << (43 - 20 * a);
+  }
+  return key;
 }
 
 }  // namespace
-
-/// No voxel_key: its top bit is always clear.
-constexpr std::uint64_t kNoKey = ~std::uint64_t{0};
 
 bool LevelMerger::keep(std::uint64_t key) {
   const auto insert = [this](std::uint64_t k) {
@@ -215,8 +223,8 @@ void LevelMerger::add(const LevelCloud& part, const formats::Pose3& T) {
   for (std::size_t i = 0; i < part.size(); ++i) {
     const Eigen::Vector3f p = Tf * part.points[i];
     const Eigen::Vector3f n = R * part.normals[i];
-    if (merged_.voxel_m > 0.0 && !keep(voxel_key(p, merged_.voxel_m, facing_bucket(n))))
-      continue;  // this voxel and facing already has a point: the earlier part's is kept
+    const std::uint64_t key = merged_.voxel_m > 0.0 ? voxel_key(p, merged_.voxel_m, facing_bucket(n)) : kNoKey;
+    if (key != kNoKey && !keep(key)) continue;  // this voxel and facing already has a point: the earlier part's is kept
     merged_.points.push_back(p);
     merged_.normals.push_back(n);
     merged_.covariances.push_back(R * part.covariances[i] * R.transpose());

@@ -62,6 +62,9 @@ struct GaussNewtonParams {
   double max_correspondence_m = 0.3;  ///< [m] at most the target grid's search_m
   bool match_facing = true;           ///< a source point only matches target points facing its way
   int max_iterations = 40;
+  /// Every source_stride-th source point takes part (1: all): an evenly thinned source has the
+  /// same optimum, and the cost of a pass falls with it.
+  std::size_t source_stride = 1;
   double translation_eps_m = 1e-5;    ///< [m] converged when a step moves less than this ...
   double rotation_eps_rad = 1e-5;     ///< [rad] ... and turns less than this
 };

@@ -223,8 +223,9 @@ void refine_globally(Stage& s) {
     const Pose3 guess = s.report.scans[i].T_world_scanner.inverse() * s.report.scans[j].T_world_scanner;
     const auto pair_start = std::chrono::steady_clock::now();
     pairs[k] = {j, i, align_prepared(s.clouds[i], s.clouds[j], guess, fine), false};
-    spdlog::debug("pair {} -> {}: {} iterations, fitness {:.3f}, {:.2f} s", s.inputs[j].id, s.inputs[i].id,
-                  pairs[k].result.iterations, pairs[k].result.fitness, seconds_since(pair_start));
+    spdlog::debug("pair {} -> {}: {} iterations, fitness {:.3f}, overlap {:.3f}, {:.2f} s", s.inputs[j].id,
+                  s.inputs[i].id, pairs[k].result.iterations, pairs[k].result.fitness, pairs[k].result.overlap,
+                  seconds_since(pair_start));
   });
   std::vector<PoseGraphEdge> edges;
   for (auto& p : pairs) {
@@ -259,7 +260,9 @@ void final_figures(Stage& s) {
       others.points = merged_level(s, s.report.order, finest_level_index(s.config.pair), k).points();
     if (others.empty()) return;
     const detail::NeighborGrid grid(others.points, inlier_m);
-    const auto m = detail::measure_pair(grid, s.clouds[k].cloud, out.T_world_scanner, inlier_m, inlier_m);
+    const auto& cloud = s.clouds[k].cloud;
+    const auto m = detail::measure_pair(grid, cloud, out.T_world_scanner, inlier_m, inlier_m,
+                                        source_stride(cloud.size(), s.config.pair));
     out.final_fitness = m.fitness;
     out.final_rmse_m = m.rmse_m;
   });

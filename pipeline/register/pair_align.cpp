@@ -59,6 +59,11 @@ double inlier_distance(const PairConfig& config) { return config.inlier_factor *
 
 }  // namespace
 
+std::size_t source_stride(std::size_t n, const PairConfig& config) {
+  const std::size_t cap = config.max_source_points;
+  return cap > 0 && n > cap ? (n + cap - 1) / cap : 1;
+}
+
 std::size_t finest_level_index(const PairConfig& config) {
   const auto& levels = config.levels_m;
   return static_cast<std::size_t>(std::min_element(levels.begin(), levels.end()) - levels.begin());  // 0 if empty
@@ -113,6 +118,7 @@ LevelOutcome align_one_level(const detail::LevelCloud& t, const detail::LevelClo
   params.max_correspondence_m = max_corr;
   params.match_facing = config.match_facing;
   params.max_iterations = config.max_iterations;
+  params.source_stride = source_stride(s.size(), config);
   const auto r = detail::align_gauss_newton(t, s, T, params);
   return {r.T_target_source, r.converged, r.iterations, r.information};
 }
@@ -157,7 +163,8 @@ RegistrationResult align_prepared(const PreparedCloud& target, const PreparedClo
   const auto grid = target.figures && target.figures->max_radius_m() >= 2.0 * inlier_m - 1e-9
                         ? target.figures
                         : figures_grid(target.cloud, config);
-  const auto m = detail::measure_pair(*grid, source.cloud, T, inlier_m, 2.0 * inlier_m);
+  const auto m = detail::measure_pair(*grid, source.cloud, T, inlier_m, 2.0 * inlier_m,
+                                      source_stride(source.cloud.size(), config));
   result.fitness = m.fitness;
   result.rmse_m = m.rmse_m;
   result.overlap = m.overlap;

@@ -50,6 +50,11 @@ struct PairConfig {
   std::vector<double> levels_m = {0.4, 0.1, 0.05};  ///< [m] voxel edge per level, coarse to fine
   double correspondence_factor = 3.0;  ///< max correspondence distance = factor × level voxel
   int max_iterations = 40;             ///< per level
+  /// GICP / ICP: a level's source of more points than this is evenly strided down to about this
+  /// many (0: all points; NDT always uses all), and so is the sample the figures are measured on.
+  /// A 5 cm room scan has 200k+ points; 50k evenly spread fix its pose as well (the simulated lab's
+  /// errors did not change), and each pass over them costs a quarter.
+  std::size_t max_source_points = 50000;
   double inlier_factor = 2.0;          ///< fitness / RMSE inlier distance = factor × finest voxel
   double min_fitness = 0.3;            ///< below this fraction of inliers the pair failed
   double max_correction_m = 2.0;       ///< [m] a larger change from the initial guess = diverged
@@ -65,10 +70,12 @@ struct RegistrationResult {
   formats::Pose3 T_target_source = formats::Pose3::Identity();
   bool converged = false;
   int iterations = 0;     ///< summed over levels
-  double fitness = 0.0;   ///< fraction of source points with a target point within the inlier distance
+  /// Fraction of source points with a target point within the inlier distance; like rmse_m and
+  /// overlap measured on the source's even sample of at most PairConfig::max_source_points.
+  double fitness = 0.0;
   double rmse_m = 0.0;    ///< [m] RMSE of those inliers
   double overlap = 0.0;   ///< fraction of source points near the target at the final pose (2 × inlier distance)
-  std::size_t inliers = 0;
+  std::size_t inliers = 0;  ///< among the points measured
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  ///< of T_target_source [rho, phi]
   std::string failure;    ///< empty on success; otherwise why the pair failed ("diverged", "fitness 0.12 < 0.3")
   bool ok() const { return failure.empty(); }
@@ -86,6 +93,7 @@ struct RegistrationConfig {
   /// see each other are n² / 2 alignments; 3 halves that on the lab at the same accuracy.
   int graph_partners = 0;
   int graph_iterations = 20;         ///< Gauss-Newton iterations of the pose graph
+
   bool allow_partial = false;        ///< a failed scan is left out instead of failing the run
   bool refine = true;                ///< false: keep the initial poses (e.g. from targets), only report
 };
@@ -102,7 +110,7 @@ struct ScanOutcome {
   bool registered = false;   ///< false: left out (allow_partial), see `failure`
   std::string failure;
   RegistrationResult to_map;  ///< the alignment to the growing map (anchor: identity, converged)
-  double final_fitness = 0.0; ///< against all other registered scans at the final poses
+  double final_fitness = 0.0; ///< against all other registered scans at the final poses (the even sample, as pairs)
   double final_rmse_m = 0.0;
 };
 
@@ -143,6 +151,8 @@ PreparedCloud prepare_cloud(formats::ColorCloud cloud, const PairConfig& config)
 
 /// The grid over `cloud` that align_prepared measures fitness and overlap on.
 std::shared_ptr<const detail::NeighborGrid> figures_grid(const formats::ColorCloud& cloud, const PairConfig& config);
+/// Every how-manieth of n source points an alignment or a measure takes (PairConfig::max_source_points).
+std::size_t source_stride(std::size_t n, const PairConfig& config);
 /// Index of the finest (smallest) of config.levels_m; 0 when there are none.
 std::size_t finest_level_index(const PairConfig& config);
 

@@ -10,6 +10,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// "35.3 ms", or "42.3 µs" below a millisecond (a laser update takes tens of µs).
+std::string duration_text(double ms) {
+  return 0.0 <= ms && ms < 1.0 ? fmt::format("{:.1f} µs", ms * 1e3) : fmt::format("{:.1f} ms", ms);
+}
+
 nlohmann::json read_json(const fs::path& path) {
   std::ifstream in(path);
   if (!in) return nlohmann::json::object();
@@ -112,7 +117,8 @@ std::string summary_line(const std::string& kind, const nlohmann::json& s) {
                        num("voxels.occupied"), num("voxels.free"));
   if (kind == "floor" && s.contains("resolution")) return fmt::format("map_server {} map at {} m", s.value("mode", ""), num("resolution"));
   if (kind == "localize" && s.contains("updates"))
-    return fmt::format("{} {} updates, {:.1f} ms per update", s.value("sensor", ""), s.value("updates", 0), num("mean_update_ms"));
+    return fmt::format("{} {} updates, {} per update", s.value("sensor", ""), s.value("updates", 0),
+                       duration_text(num("mean_update_ms")));
   if (kind == "mesh") {
     std::string line;
     for (const auto& [k, v] : s.items()) line += fmt::format("{}{} ({:.1f} MB)", line.empty() ? "" : ", ", k, v.get<double>() / 1e6);
