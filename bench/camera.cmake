@@ -2,5 +2,7 @@
 texgrid_bench(camera_update_bench camera_update_bench.cpp LIBS texgrid::camera_model TBB::tbb fmt::fmt)
 # The paper's experiment table (issue 8): Fig. 3 particle counts x seeds, kidnapped robot, new hallway.
 texgrid_bench(camera_paper_bench camera_paper_bench.cpp LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid fmt::fmt)
-# The score landscape around the true lab poses (issue 8): bias of the minimum, model vs mesh renders.
-texgrid_bench(camera_landscape_bench camera_landscape_bench.cpp LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid opencv_imgproc opencv_imgcodecs TBB::tbb fmt::fmt)
+# The score landscape around the true lab poses (issue 8): bias of the minimum, model vs mesh renders;
+# the scene variants and mixed scenes (camera_scene_variants), the filter on each (camera_track).
+texgrid_bench(camera_landscape_bench camera_landscape_bench.cpp camera_landscape.cpp camera_scene_variants.cpp camera_track.cpp
+  LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid opencv_imgproc opencv_imgcodecs TBB::tbb fmt::fmt)

@@ -62,26 +62,4 @@ bool joins_layers(const VoxelIndex3& k, int axis, int dir, bool steps, bool vert
   return false;
 }
 
-/// One strip that closes a concave edge (voxel_scene.cpp's skirts): faces drawn inside their voxels
-/// (VoxelSceneInput's depths) leave a crack where two of them meet at a concave edge (a wall on a
-/// floor: the wall's face moved into the wall, the floor's down into the floor), and rays through
-/// it read as missing occupancy. Face F of voxel k towards +-axis (dir) is extended along `lat`
-/// (towards `side`) by the depth the other face G, of the voxel e' in front of F's lateral
-/// neighbour, is drawn at; both strips of an edge lie in the diagonal voxel k + side * lat.
-struct Skirt {
-  int lat = 0, side = 0;  ///< the direction F is extended in
-};
-
-/// The concave edges of voxel k's exposed face towards +-axis (dir): each lateral direction whose
-/// voxel in front of the face (e') and beside k (d) are both occupied.
-template <typename Occupied, typename Emit>
-void concave_edges(const VoxelIndex3& k, int axis, int dir, const Occupied& occupied, Emit&& emit) {
-  const VoxelIndex3 e = step(k, axis, dir);
-  for (int lat = 0; lat < 3; ++lat) {
-    if (lat == axis) continue;
-    for (const int side : {+1, -1})
-      if (occupied(step(e, lat, side)) && occupied(step(k, lat, side))) emit(Skirt{lat, side});
-  }
-}
-
 }  // namespace texgrid::render::voxel_faces

@@ -19,8 +19,7 @@ constexpr std::uint32_t kBoundaryMaterial = 1;
 constexpr std::uint32_t kBackSurfaceMaterial = 2;   ///< double_layer_depth_voxels deep
 constexpr std::uint32_t kFrontSurfaceMaterial = 3;  ///< 1 - double_layer_depth_voxels deep
 constexpr std::uint32_t kFaceMaterial = 4;          ///< on the voxel's face (vertical faces without vertical_depths)
-constexpr std::uint32_t kSkirtMaterial = 5;         ///< a strip closing a concave edge; its voxel: skirt_owner_
-constexpr std::size_t kMaterials = 6;
+constexpr std::size_t kMaterials = 5;
 
 std::uint32_t material_of(std::uint8_t label) {
   switch (label) {
@@ -251,56 +250,19 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
       }
     }
   }
-  // 3) Skirts: the cracks that faces drawn inside their voxels leave at concave edges, closed.
-  const std::uint32_t first_skirt = std::uint32_t(mesh.triangles.size());
-  std::vector<std::uint32_t> skirt_owner;
-  const auto drawn_depth = [&](const VoxelIndex3& k, int axis, int dir) -> std::optional<double> {
-    if (!occupied(k) || occupied(step(k, axis, dir))) return std::nullopt;
-    if (joins_layers(k, axis, dir, input.surface_steps, input.vertical_depths, occupied)) return std::nullopt;
-    return depth_voxels[material_of(surface_label(k, axis, dir, input.surface_steps, input.vertical_depths, occupied))];
-  };
-  for (std::size_t i = 0; input.concave_skirts && i < input.occupied.size(); ++i) {
-    const VoxelIndex3& k = input.occupied[i].key;
-    for (int axis = 0; axis < 3; ++axis)
-      for (const int dir : {+1, -1}) {
-        const auto depth_f = drawn_depth(k, axis, dir);
-        if (!depth_f) continue;
-        concave_edges(k, axis, dir, occupied, [&](const Skirt& sk) {
-          const VoxelIndex3 g = step(step(k, axis, dir), sk.lat, sk.side);  // G: its face towards -side
-          const auto depth_g = drawn_depth(g, sk.lat, -sk.side);
-          if (!depth_g || *depth_g <= 0.0) return;
-          const float plane = (float(k[axis] + (dir > 0 ? 1 : 0)) - float(dir * *depth_f)) * res;
-          const float edge = float(g[sk.lat] + (sk.side > 0 ? 0 : 1)) * res;  // F's edge: G's undisplaced face
-          const float reach = edge + float(sk.side * *depth_g) * res;
-          const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
-          Eigen::Vector2f from, to;  // on (ua, va): the lateral axis spans edge..reach, the third the voxel
-          for (int j = 0; j < 2; ++j) {
-            const int a = j == 0 ? ua : va;
-            from[j] = a == sk.lat ? std::min(edge, reach) : float(k[a]) * res;
-            to[j] = a == sk.lat ? std::max(edge, reach) : float(k[a] + 1) * res;
-          }
-          add_axis_quad(mesh, axis, dir, plane, from, to, kSkirtMaterial);
-          skirt_owner.push_back(std::uint32_t(i));
-          ++stats.skirts;
-        });
-      }
-  }
   std::vector<Material> materials(kMaterials);
-  materials[kSkirtMaterial].name = "voxel surface, concave-edge skirt";
   materials[kSurfaceMaterial].name = "voxel surface";
   materials[kBoundaryMaterial].name = "free/unknown boundary";
   materials[kBackSurfaceMaterial].name = "voxel surface, outer of two layers";
   materials[kFrontSurfaceMaterial].name = "voxel surface, inner of two layers";
   materials[kFaceMaterial].name = "voxel face";
-  for (const std::uint32_t m : {kSurfaceMaterial, kBackSurfaceMaterial, kFrontSurfaceMaterial, kFaceMaterial, kSkirtMaterial})
+  for (const std::uint32_t m : {kSurfaceMaterial, kBackSurfaceMaterial, kFrontSurfaceMaterial, kFaceMaterial})
     materials[m].one_sided = input.one_sided_faces;  // VoxelSceneInput
   auto triangles = TriangleScene::build(std::move(mesh), std::move(materials));
   if (!triangles) return triangles.error();
   VoxelScene scene(std::move(*triangles));
   scene.resolution_ = input.resolution;
   scene.depth_voxels_ = depth_voxels;
-  scene.first_skirt_triangle_ = first_skirt;
-  scene.skirt_owner_ = std::move(skirt_owner);
   scene.origin_ = box.origin, scene.dims_ = box.dims;
   scene.states_ = std::move(states);
   scene.occupied_index_ = std::move(occupied_index);
@@ -333,19 +295,14 @@ PixelSample VoxelScene::sample(const Hit& hit, const Eigen::Vector3f& ray_direct
     if (std::abs(hit.normal[a]) > std::abs(hit.normal[axis])) axis = a;
   const bool positive = hit.normal[axis] > 0.0f;
   out.cls = PixelClass::kMissingTexture;
-  std::size_t v = 0;
-  if (hit.material == kSkirtMaterial) {  // a skirt lies in the voxel beside its own: it names it
-    v = skirt_owner_[(hit.triangle - first_skirt_triangle_) / 2];
-  } else {
-    const double depth = depth_voxels_[hit.material];
-    Eigen::Vector3d p = hit.position.cast<double>();
-    p[axis] -= (positive ? 1.0 : -1.0) * (0.5 - depth) * resolution_;
-    const VoxelIndex3 key{std::int32_t(std::floor(p.x() / resolution_)), std::int32_t(std::floor(p.y() / resolution_)),
-                          std::int32_t(std::floor(p.z() / resolution_))};
-    const auto i = dense_index(key);
-    if (!i || occupied_index_[*i] < 0) return out;  // float round-off at a rectangle's edge
-    v = std::size_t(occupied_index_[*i]);
-  }
+  const double depth = depth_voxels_[hit.material];
+  Eigen::Vector3d p = hit.position.cast<double>();
+  p[axis] -= (positive ? 1.0 : -1.0) * (0.5 - depth) * resolution_;
+  const VoxelIndex3 key{std::int32_t(std::floor(p.x() / resolution_)), std::int32_t(std::floor(p.y() / resolution_)),
+                        std::int32_t(std::floor(p.z() / resolution_))};
+  const auto i = dense_index(key);
+  if (!i || occupied_index_[*i] < 0) return out;  // float round-off at a rectangle's edge
+  const std::size_t v = std::size_t(occupied_index_[*i]);
   const SceneVoxel& voxel = voxels_[v];
   if (!voxel.has_color) return out;
   bool observed = (voxel.face_mask & face_bit(axis, positive)) != 0;

@@ -77,13 +77,6 @@ struct VoxelSceneInput {
   /// layer boundary); and on the voxels' own faces, rays that slipped into a voxel (the camera in
   /// one, a crack between merged rectangles) read as missing texture. false: two-sided.
   bool one_sided_faces = true;
-  /// Strips that close the cracks faces drawn inside their voxels leave at concave edges (a wall
-  /// on a floor; voxel_faces::concave_edges). Off by default: they turn crack pixels (missing
-  /// occupancy, inpainted) into the wall's face, which at noisy walls was never observed (missing
-  /// texture), so more updates are delayed (13.5 against 9.1 of 95) and tracking was no better
-  /// (best lineage 0.172 / 0.162 m against 0.153 / 0.159 m, seeds 1-8 / 9-16; weighted mean
-  /// 0.097 / 0.088 against 0.099 / 0.098 m).
-  bool concave_skirts = false;
   /// 0 / 0 / false / false / false: the voxels' own faces, as before issue 8's landscape study.
 };
 inline constexpr int kMaxFreeDilation = 16;
@@ -108,7 +101,6 @@ struct VoxelSceneStats {
   std::size_t quads = 0;           ///< after merging
   std::size_t riser_faces = 0;     ///< unobserved exposed side faces of voxels on a horizontal surface (sample())
   std::size_t joined_faces = 0;    ///< exposed faces not drawn: they joined two layers of one surface
-  std::size_t skirts = 0;          ///< strips closing concave edges between faces drawn inside their voxels
 };
 
 class VoxelScene {
@@ -136,9 +128,7 @@ class VoxelScene {
 
   TriangleScene scene_;
   double resolution_ = 0.05;
-  std::array<double, 6> depth_voxels_{};    ///< per material: how deep its faces are drawn [voxels]
-  std::uint32_t first_skirt_triangle_ = 0;  ///< skirts (concave-edge strips) are the mesh's last triangles
-  std::vector<std::uint32_t> skirt_owner_;  ///< per skirt quad: index into voxels_ of the face it extends
+  std::array<double, 5> depth_voxels_{};    ///< per material: how deep its faces are drawn [voxels]
   VoxelIndex3 origin_{}, dims_{};           ///< dense state box (key of its first voxel, size)
   std::vector<std::uint8_t> states_;        ///< VoxelState per box voxel, x fastest
   std::vector<std::int32_t> occupied_index_;///< per box voxel: index into voxels_, -1 when none

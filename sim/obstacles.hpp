@@ -23,7 +23,8 @@ std::vector<Footprint> obstacle_footprints(const World& world);
 /// Distance from `p` to the rectangle (0 inside) [m].
 double distance_to(const Footprint& footprint, const Eigen::Vector2d& p);
 
-/// The first obstacle closer than `radius_m` to the segment a-b (sampled every 1 cm), if any.
+/// The obstacle closer than `radius_m` to the segment a-b that the segment reaches first going from a,
+/// if any (exact distances: any length of segment costs the same).
 std::optional<Footprint> first_collision(const std::vector<Footprint>& obstacles, const Eigen::Vector2d& a,
                                          const Eigen::Vector2d& b, double radius_m);
 

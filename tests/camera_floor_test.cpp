@@ -88,11 +88,11 @@ TEST(CameraFloor, UnscannedFloorStaysMissingTexture) {
   EXPECT_GT(view.missing_texture, view.pixels() / 4);
 }
 
-TEST(CameraFloor, ConcaveEdgesOfFacesDrawnInsideTheirVoxelsHaveNoCracks) {
+TEST(CameraFloor, CracksAtConcaveEdgesReadAsMissingOccupancyNotMissingTexture) {
   // The synthetic room, every face observed: its floor drawn half a voxel down into its voxels
   // (and with vertical_depths the walls half a voxel into theirs) leaves a strip at each floor-wall
-  // edge that no face covers. Without skirts the rays through it reach the wall's hidden inside
-  // (missing occupancy); with them (VoxelSceneInput::concave_skirts) they hit a textured face.
+  // edge that no face covers. The rays through it reach the wall's hidden inside: missing
+  // occupancy (inpainted), never missing texture (which would delay resampling).
   formats::CameraConfig camera;
   const render::Pinhole pinhole = render::Pinhole::from_camera(camera);
   // 19 cm high, 0.5 m from the -x wall, looking at it and 15 degrees down: the floor-wall edge
@@ -100,20 +100,11 @@ TEST(CameraFloor, ConcaveEdgesOfFacesDrawnInsideTheirVoxelsHaveNoCracks) {
   const Eigen::Vector3d forward(-std::cos(0.26), 0.0, -std::sin(0.26));
   const formats::Pose3 T = test::look({0.5, 1.0, 0.19}, forward, {0.0, 1.0, 0.0});
   for (const bool vertical : {false, true}) {
-    for (const bool skirts : {false, true}) {
-      auto input = test::camera_room();
-      input.surface_steps = false, input.vertical_depths = vertical, input.concave_skirts = skirts;
-      const auto scene = render::VoxelScene::build(input).value();
-      EXPECT_EQ(scene.stats().skirts > 0, skirts) << "vertical_depths " << vertical;
-      const auto view = render::render_voxels(scene, pinhole, T);
-      EXPECT_EQ(view.missing_texture, 0u) << "vertical_depths " << vertical << ", skirts " << skirts;
-      if (skirts) {
-        EXPECT_EQ(view.textured, view.pixels()) << "vertical_depths " << vertical << ": missing occupancy "
-                                                << view.missing_occupancy;
-      } else {
-        EXPECT_GT(view.missing_occupancy, 0u) << "vertical_depths " << vertical << ": the crack shows";
-      }
-    }
+    auto input = test::camera_room();
+    input.surface_steps = false, input.vertical_depths = vertical;
+    const auto view = render::render_voxels(render::VoxelScene::build(input).value(), pinhole, T);
+    EXPECT_EQ(view.missing_texture, 0u) << "vertical_depths " << vertical;
+    EXPECT_GT(view.missing_occupancy, 0u) << "vertical_depths " << vertical << ": the crack shows";
   }
 }
 
@@ -122,12 +113,7 @@ TEST(CameraFloor, PatchworkFloorKeepsItsTopBesideAWallWithVerticalDepths) {
   // surface_steps and vertical_depths the upper floor voxel in the corner at the wall (x = 1)
   // also reads as a layer of the wall's patchwork; its top must stay drawn (it was dropped as a
   // "joining" face, a hole in the floor along every wall).
-  auto input = test::camera_room();
-  for (auto& v : input.occupied)
-    if (v.key[2] == 0 && v.key[0] > 0 && v.key[0] < 39 && v.key[1] > 0 && v.key[1] < 39 && (v.key[0] / 2) % 2 == 1) v.key[2] = -1;
-  for (int y = 1; y < 39; ++y)
-    for (int x = 1; x < 39; ++x)
-      if ((x / 2) % 2 == 1) input.free.push_back({x, y, 0});
+  auto input = test::camera_room_patchwork_floor();
   input.surface_steps = input.vertical_depths = true;
   const auto scene = render::VoxelScene::build(input).value();
   const render::Pinhole pinhole{8, 8, 8.0, 8.0, 4.0, 4.0};

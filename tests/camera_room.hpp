@@ -2,6 +2,7 @@
 // A synthetic textured voxel room for the camera tests: a 2 x 2 x 1 m box (5 cm voxels, keys
 // [0, 40) x [0, 40) x [0, 20)) with random per-voxel colors, a table slab whose top was observed
 // and whose underside never was, and a window-sized hole in the +x wall that opens onto unknown space.
+// camera_room_patchwork_floor(): the same room with its floor split into two voxel layers.
 #include <Eigen/Geometry>
 #include <random>
 
@@ -40,6 +41,19 @@ inline render::VoxelSceneInput camera_room() {
       }
     }
   }
+  return in;
+}
+
+/// The room with a floor of two layers, as range noise splits a floor that lies on the voxel
+/// boundary z = 0: the inner floor columns x = 2, 3, 6, 7, ... one voxel lower (z = -1), the
+/// voxels they left at z = 0 free.
+inline render::VoxelSceneInput camera_room_patchwork_floor() {
+  render::VoxelSceneInput in = camera_room();
+  for (auto& v : in.occupied)
+    if (v.key[2] == 0 && v.key[0] > 0 && v.key[0] < 39 && v.key[1] > 0 && v.key[1] < 39 && (v.key[0] / 2) % 2 == 1) v.key[2] = -1;
+  for (int y = 1; y < 39; ++y)
+    for (int x = 1; x < 39; ++x)
+      if ((x / 2) % 2 == 1) in.free.push_back({x, y, 0});
   return in;
 }
 

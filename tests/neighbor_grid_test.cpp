@@ -1,5 +1,6 @@
 // NeighborGrid (registration's voxel-hash search) against brute force, in both of its layouts:
-// dense cells over a room-sized box and hashed cells over a sparse, wide one; LevelMerger's voxels.
+// dense cells over a room-sized box and hashed cells over a sparse, wide one; excluded index
+// ranges; LevelMerger's voxels.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -75,6 +76,26 @@ TEST(NeighborGrid, FacingSkipsPointsWhoseNormalIsOpposite) {
   ASSERT_TRUE(any && faced);
   EXPECT_EQ(any->index, 0U);
   EXPECT_EQ(faced->index, 1U);
+}
+
+TEST(NeighborGrid, ExcludedRangeIsNeverFound) {
+  // A grid of two "scans" (indices [0, 1500) and [1500, 3000)): a query excluding one finds the
+  // nearest point of the other, as brute force over the other alone, and never one of its own.
+  const auto points = random_points(3000, 2.0F, 1, 11);
+  const NeighborGrid grid(points, 0.15);
+  const pipeline::detail::IndexRange first{0, 1500};
+  std::size_t found = 0;
+  for (const auto& q : random_points(400, 2.0F, 1, 12)) {
+    const std::vector<Eigen::Vector3f> second(points.begin() + 1500, points.end());
+    const auto brute = brute_k_nearest(second, q, 1, 0.15);
+    const auto hit = grid.nearest_within(q, 0.15, nullptr, first);
+    ASSERT_EQ(hit.has_value(), !brute.empty());
+    if (!hit) continue;
+    EXPECT_GE(hit->index, 1500U);
+    EXPECT_FLOAT_EQ(hit->squared_distance_m2, (second[brute[0]] - q).squaredNorm());
+    ++found;
+  }
+  EXPECT_GT(found, 100U);
 }
 
 TEST(LevelMerger, KeepsOnePointPerVoxelAndFacingAndNeverMergesFarApartPoints) {

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <random>
 #include <string>
 
 #include "sim/obstacles.hpp"
@@ -97,6 +99,41 @@ TEST(Obstacles, DoorwaysAreOpenWindowsAreNot) {
   EXPECT_FALSE(first_collision(obstacles, {2.5, 1.0}, {2.5, -1.0}, 0.17).has_value()) << "through the doorway";
   EXPECT_TRUE(first_collision(obstacles, {5.0, 2.0}, {7.0, 2.0}, 0.17).has_value()) << "under the window";
   EXPECT_TRUE(first_collision(obstacles, {1.0, 1.0}, {1.0, -1.0}, 0.17).has_value()) << "through the solid wall";
+}
+
+TEST(Obstacles, FirstCollisionIsExactAndFirstAlongTheSegment) {
+  const std::vector<Footprint> boxes = {{{4.0, 0.0}, {0.5, 0.25}, 0.3, "far"},
+                                        {{2.0, 0.0}, {0.2, 0.6}, -0.7, "near"},
+                                        {{3.0, 2.0}, {0.3, 0.3}, 0.0, "beside"}};
+  // Against the distance of points every 0.1 mm along random segments.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 6.0);
+  int hits = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::Vector2d a(u(rng), u(rng) * 0.5), b(u(rng), u(rng) * 0.5);
+    const double r = 0.05 + 0.3 * (trial % 4);
+    const int steps = std::max(1, int(std::ceil((b - a).norm() / 1e-4)));
+    std::optional<std::string> sampled;
+    for (int i = 0; i <= steps && !sampled; ++i)
+      for (const Footprint& f : boxes)
+        if (distance_to(f, a + (b - a) * (double(i) / steps)) < r) {
+          sampled = f.what;
+          break;
+        }
+    const auto exact = first_collision(boxes, a, b, r);
+    ASSERT_EQ(exact.has_value(), sampled.has_value()) << "trial " << trial;
+    if (exact) {
+      EXPECT_EQ(exact->what, *sampled) << "trial " << trial;
+    }
+    hits += exact.has_value();
+  }
+  EXPECT_GT(hits, 50);
+  EXPECT_LT(hits, 280);
+  // A waypoint 100 km away costs no more than one 1 m away (it was sampled every 1 cm).
+  const auto far = first_collision(boxes, {0.0, 0.0}, {1e5, 0.0}, 0.17);
+  ASSERT_TRUE(far.has_value());
+  EXPECT_EQ(far->what, "near");
+  EXPECT_FALSE(first_collision(boxes, {0.0, 10.0}, {1e5, 10.0}, 0.17).has_value());
 }
 
 }  // namespace

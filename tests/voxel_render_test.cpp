@@ -128,12 +128,7 @@ TEST(VoxelScene, FacesAreDrawnWhereTheSurfaceLikelyIs) {
 TEST(VoxelScene, TwoLayerPatchworkIsOneSurfaceOnTheirBoundary) {
   // A floor on the boundary z = 0 whose range noise put some columns into the layer below: with
   // surface_steps both layers' tops are drawn at z = 0 and the risers between them are dropped.
-  auto in = test::camera_room();
-  for (auto& v : in.occupied)
-    if (v.key[2] == 0 && v.key[0] > 0 && v.key[0] < 39 && v.key[1] > 0 && v.key[1] < 39 && (v.key[0] / 2) % 2 == 1) v.key[2] = -1;
-  for (int y = 1; y < 39; ++y)
-    for (int x = 1; x < 39; ++x)
-      if ((x / 2) % 2 == 1) in.free.push_back({x, y, 0});
+  auto in = test::camera_room_patchwork_floor();
   in.surface_steps = true;
   const auto scene = VoxelScene::build(in).value();
   EXPECT_GT(scene.stats().joined_faces, 0u);

@@ -129,7 +129,7 @@ void NeighborGrid::visit_near(const Eigen::Vector3f& q, const float& bound2, Vis
 }
 
 std::optional<NeighborGrid::Hit> NeighborGrid::nearest_within(const Eigen::Vector3f& q, double radius_m,
-                                                              const Eigen::Vector3f* facing) const {
+                                                              const Eigen::Vector3f* facing, IndexRange excluded) const {
   if (!q.allFinite()) return std::nullopt;
   float bound2 = static_cast<float>(radius_m * radius_m);
   std::optional<Hit> best;
@@ -140,7 +140,11 @@ std::optional<NeighborGrid::Hit> NeighborGrid::nearest_within(const Eigen::Vecto
   };
   if (facing && !normals_.empty()) {
     visit_near(q, bound2, [&](std::uint32_t i, float d2) {
-      if (d2 <= bound2 && normals_[i].dot(*facing) >= 0.0F) take(i, d2);  // the normal read only when near
+      if (d2 <= bound2 && normals_[i].dot(*facing) >= 0.0F && !excluded.holds(index_[i])) take(i, d2);
+    });
+  } else if (excluded.begin != excluded.end) {
+    visit_near(q, bound2, [&](std::uint32_t i, float d2) {
+      if (d2 <= bound2 && !excluded.holds(index_[i])) take(i, d2);
     });
   } else {
     visit_near(q, bound2, take);
@@ -193,11 +197,12 @@ struct PairSums {
 constexpr std::size_t kBlock = 4096;
 
 PairSums block_sums(const NeighborGrid& target, const formats::ColorCloud& source, const Eigen::Isometry3f& T,
-                    double inlier_m, double query_m, std::size_t begin, std::size_t end, std::size_t stride) {
+                    double inlier_m, double query_m, std::size_t begin, std::size_t end, std::size_t stride,
+                    IndexRange excluded) {
   PairSums s;
   for (std::size_t i = begin; i < end; i += stride) {
     const auto& p = source.points[i];
-    const auto hit = target.nearest_within(T * p, query_m);
+    const auto hit = target.nearest_within(T * p, query_m, nullptr, excluded);
     if (!hit) continue;
     ++s.near;
     if (hit->squared_distance_m2 > inlier_m * inlier_m) continue;
@@ -216,7 +221,8 @@ PairSums block_sums(const NeighborGrid& target, const formats::ColorCloud& sourc
 }  // namespace
 
 PairMetrics measure_pair(const NeighborGrid& target, const formats::ColorCloud& source,
-                         const formats::Pose3& T_target_source, double inlier_m, double overlap_m, std::size_t stride) {
+                         const formats::Pose3& T_target_source, double inlier_m, double overlap_m, std::size_t stride,
+                         IndexRange excluded) {
   PairMetrics m;
   if (source.empty()) return m;
   stride = std::max<std::size_t>(stride, 1);
@@ -226,7 +232,7 @@ PairMetrics measure_pair(const NeighborGrid& target, const formats::ColorCloud& 
   std::vector<PairSums> parts((source.size() + span - 1) / span);
   tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t b) {
     parts[b] = block_sums(target, source, T, inlier_m, query_m, b * span, std::min(source.size(), (b + 1) * span),
-                          stride);
+                          stride, excluded);
   });
   PairSums sums;
   for (const auto& part : parts) sums.add(part);  // in block order: deterministic

@@ -13,6 +13,13 @@
 
 namespace texgrid::pipeline::detail {
 
+/// Input indices [begin, end) of a grid's points, e.g. those a query must not find (one scan's
+/// own points in a grid of all scans).
+struct IndexRange {
+  std::uint32_t begin = 0, end = 0;
+  bool holds(std::uint32_t i) const { return i - begin < end - begin; }  // unsigned: one compare
+};
+
 /// Points bucketed in cubic cells (a voxel hash, KISS-ICP style) for searches up to max_radius_m:
 /// the cells are max_radius_m wide; a query looks at its own cell first, then at those of the 26
 /// around it that are nearer than the best point found so far (usually none: a correspondence a
@@ -36,7 +43,7 @@ class NeighborGrid {
   /// normals given), only points whose normal is not opposite to it (dot >= 0) count: the two faces
   /// of a thin wall, each seen from its own side, are then never matched to each other.
   std::optional<Hit> nearest_within(const Eigen::Vector3f& query, double radius_m,
-                                    const Eigen::Vector3f* facing = nullptr) const;
+                                    const Eigen::Vector3f* facing = nullptr, IndexRange excluded = {}) const;
   /// The (up to) k nearest points within radius_m (<= max_radius_m), nearest first, into `out`.
   void k_nearest_within(const Eigen::Vector3f& query, std::size_t k, double radius_m, std::vector<Hit>& out) const;
   double max_radius_m() const { return cell_m_; }
@@ -81,10 +88,11 @@ struct PairMetrics {
   Matrix6d information = Matrix6d::Zero();  ///< of T_target_source, right perturbation [rho, phi]
 };
 
-/// Measures `source` moved by T_target_source against the grid of the target's points; every
-/// stride-th source point only (an even sample: the fractions are estimates of the whole cloud's).
+/// Measures `source` moved by T_target_source against the grid of the target's points (but the
+/// `excluded` ones); every stride-th source point only (an even sample: the fractions are
+/// estimates of the whole cloud's).
 PairMetrics measure_pair(const NeighborGrid& target, const formats::ColorCloud& source,
                          const formats::Pose3& T_target_source, double inlier_m, double overlap_m,
-                         std::size_t stride = 1);
+                         std::size_t stride = 1, IndexRange excluded = {});
 
 }  // namespace texgrid::pipeline::detail

@@ -30,6 +30,9 @@ constexpr double kOverlapVoxelM = 0.2;  ///< [m] clouds are thinned to this for 
 constexpr double kConvincingFitness = 0.95;
 /// [rad] Two poses of a scan this close in rotation (and within the next level's voxel) share a basin.
 constexpr double kSameBasinRad = 0.02;
+/// [rad] A pair whose finest-level alignment turns it this far was not where the map put it (the
+/// lab's pairs turn <= 0.04 deg; the MRPT Kinect views' up to 7 deg): it is aligned coarse to fine.
+constexpr double kFinestPairRad = 0.005;
 
 struct Stage {
   const std::vector<ScanInput>& inputs;
@@ -45,23 +48,13 @@ struct Stage {
 };
 
 /// Merged world-frame cloud of the registered scans in `members`, voxel-thinned.
-ColorCloud merged_map(const Stage& s, const std::vector<std::size_t>& members, std::size_t skip = SIZE_MAX) {
+ColorCloud merged_map(const Stage& s, const std::vector<std::size_t>& members) {
   ColorCloud map;
   for (const auto k : members) {
-    if (k == skip) continue;
     const ColorCloud w = formats::transformed(s.clouds[k].cloud, s.report.scans[k].T_world_scanner);
     map.points.insert(map.points.end(), w.points.begin(), w.points.end());
   }
   return formats::voxel_downsample(map, s.config.map_voxel_m);
-}
-
-/// Level `level` of the members (but `skip`) merged into the world frame (see prepared_map).
-detail::LevelMerger merged_level(const Stage& s, const std::vector<std::size_t>& members, std::size_t level,
-                                 std::size_t skip = SIZE_MAX) {
-  detail::LevelMerger merger;
-  for (const auto k : members)
-    if (k != skip) merger.add(*s.clouds[k].levels[level], s.report.scans[k].T_world_scanner);
-  return merger;
 }
 
 /// Scan k, registered, merged into every level of the growing map.
@@ -212,17 +205,35 @@ std::vector<std::pair<std::size_t, std::size_t>> graph_pairs(const Stage& s) {
   return {chosen.begin(), chosen.end()};
 }
 
+/// Step 4's alignment of the pair (i target, j source) from the current poses. The map stage
+/// converged every scan at the finest level against scans that include the pair's other, so the
+/// pair starts within that level's reach and is aligned there alone, unless that moves it by half
+/// the level's voxel or kFinestPairRad (a loosely constrained pair, e.g. a planar scene, whose
+/// optimum lies elsewhere): then it is aligned again from the second coarsest level down.
+RegistrationResult realign_pair(const Stage& s, std::size_t i, std::size_t j) {
+  const Pose3 guess = s.report.scans[i].T_world_scanner.inverse() * s.report.scans[j].T_world_scanner;
+  PairConfig finest = s.config.pair, fine = s.config.pair;
+  if (!finest.levels_m.empty()) finest.levels_m = {finest.levels_m[finest_level_index(finest)]};
+  if (fine.levels_m.size() > 1) fine.levels_m.erase(fine.levels_m.begin());
+  RegistrationResult r = align_prepared(s.clouds[i], s.clouds[j], guess, finest);
+  const Pose3 moved = guess.inverse() * r.T_target_source;
+  spdlog::debug("pair {} -> {} at the finest level: moved {:.4f} m / {:.3f} deg", s.inputs[j].id, s.inputs[i].id,
+                moved.translation().norm(), Eigen::AngleAxisd(moved.linear()).angle() * 180.0 / M_PI);
+  const double voxel_m = finest.levels_m.empty() ? 0.0 : finest.levels_m.front();
+  if (fine.levels_m.size() > finest.levels_m.size() &&
+      (!r.ok() || !near(guess, r.T_target_source, 0.5 * voxel_m, kFinestPairRad)))
+    r = align_prepared(s.clouds[i], s.clouds[j], guess, fine);
+  return r;
+}
+
 /// Step 4: the overlapping registered pairs (graph_pairs) aligned again, then one pose graph over them.
 void refine_globally(Stage& s) {
   const auto candidates = graph_pairs(s);
-  PairConfig fine = s.config.pair;
-  if (fine.levels_m.size() > 1) fine.levels_m.erase(fine.levels_m.begin());  // poses are close now
   std::vector<PairOutcome> pairs(candidates.size());
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
     const auto [i, j] = candidates[k];
-    const Pose3 guess = s.report.scans[i].T_world_scanner.inverse() * s.report.scans[j].T_world_scanner;
     const auto pair_start = std::chrono::steady_clock::now();
-    pairs[k] = {j, i, align_prepared(s.clouds[i], s.clouds[j], guess, fine), false};
+    pairs[k] = {j, i, realign_pair(s, i, j), false};
     spdlog::debug("pair {} -> {}: {} iterations, fitness {:.3f}, overlap {:.3f}, {:.2f} s", s.inputs[j].id,
                   s.inputs[i].id, pairs[k].result.iterations, pairs[k].result.fitness, pairs[k].result.overlap,
                   seconds_since(pair_start));
@@ -247,22 +258,31 @@ void refine_globally(Stage& s) {
   for (std::size_t k = 0; k < poses.size(); ++k) s.report.scans[k].T_world_scanner = graph.poses[k];
 }
 
-/// Step 5: each registered scan against all the others at the final poses.
+/// Step 5: each registered scan against all the others at the final poses, in one grid of every
+/// scan's finest level (or, poses given, its cloud thinned to the map's voxel) in the world frame;
+/// a scan's queries exclude its own points.
 void final_figures(Stage& s) {
   const double inlier_m = s.config.pair.inlier_factor * s.config.map_voxel_m;
+  std::vector<Eigen::Vector3f> world;
+  std::vector<detail::IndexRange> own(s.inputs.size());
+  for (const auto k : s.report.order) {
+    const Eigen::Isometry3f T = s.report.scans[k].T_world_scanner.cast<float>();
+    const auto& levels = s.clouds[k].levels;
+    const ColorCloud thinned =
+        levels.empty() ? formats::voxel_downsample(s.clouds[k].cloud, s.config.map_voxel_m) : ColorCloud{};
+    const auto& points = levels.empty() ? thinned.points : levels[finest_level_index(s.config.pair)]->points;
+    own[k].begin = static_cast<std::uint32_t>(world.size());
+    for (const auto& p : points) world.push_back(T * p);
+    own[k].end = static_cast<std::uint32_t>(world.size());
+  }
+  if (s.report.order.size() < 2) return;  // nothing to measure against
+  const detail::NeighborGrid grid(world, inlier_m);
   tbb::parallel_for(std::size_t{0}, s.report.order.size(), [&](std::size_t o) {
     const auto k = s.report.order[o];
     auto& out = s.report.scans[k];
-    ColorCloud others;
-    if (s.clouds[k].levels.empty())  // not refined (poses given): no levels were prepared
-      others = merged_map(s, s.report.order, k);
-    else
-      others.points = merged_level(s, s.report.order, finest_level_index(s.config.pair), k).points();
-    if (others.empty()) return;
-    const detail::NeighborGrid grid(others.points, inlier_m);
     const auto& cloud = s.clouds[k].cloud;
     const auto m = detail::measure_pair(grid, cloud, out.T_world_scanner, inlier_m, inlier_m,
-                                        source_stride(cloud.size(), s.config.pair));
+                                        source_stride(cloud.size(), s.config.pair), own[k]);
     out.final_fitness = m.fitness;
     out.final_rmse_m = m.rmse_m;
   });

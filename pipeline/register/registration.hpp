@@ -7,8 +7,10 @@
 //   2. estimate the overlap of every pair at the initial poses and order the scans by a maximum
 //      spanning tree on it;
 //   3. align each scan to the growing map, coarse to fine (GICP | NDT | point-to-plane ICP);
-//   4. align each scan again with its most overlapping others and solve a pose graph over those
-//      pairs (Gauss-Newton on SE(3)), so that a loop of stations closes.
+//   4. align each overlapping pair again (at the finest level, where the map left it; coarse to
+//      fine when it moves far there) and solve a pose graph over those pairs (Gauss-Newton on
+//      SE(3)), so that a loop of stations closes;
+//   5. measure each scan against all the others at the final poses (one grid of every scan).
 // Frames: T_world_scanner maps scanner coordinates to world; a pair result T_target_source maps
 // source coordinates into the target's frame. Units: metres, radians.
 #include <Eigen/Core>
