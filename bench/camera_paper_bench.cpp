@@ -10,8 +10,14 @@
 // (TEXGRID_SIGMA2_ONLY=1: the lab's sigma^2 from data only; TEXGRID_HALLWAY_ONLY=1: the hallway
 // rows only; TEXGRID_VOXEL_FACES=1: the map drawn on the voxels' own faces, two-sided, as before;
 // TEXGRID_GLOBAL_CANDIDATES=K: the kidnapped runs start from 1,000 x K uniform poses, resampled to
-// 1,000 at the first update)
+// 1,000 at the first update (default: the camera model's 40; 1 = the paper's 1,000 uniform poses); TEXGRID_KIDNAPPED_ONLY=N: only the hallway's kidnapped run, for seeds
+// 7, 1, 2, ... (N of them), with its convergence update per seed; TEXGRID_KIDNAPPED_DIAG=1: each
+// kidnapped run taken apart per update (bench/camera_kidnapped.hpp) and the l^2 at the truth
+// against yaw and position offsets; TEXGRID_GLOBAL_NEFF=f: the kidnapped runs resample only when
+// N_eff < f N (default 1: every update, as the paper); TEXGRID_GLOBAL_EXPONENT=b: the kidnapped runs
+// weigh with p^b, i.e. sigma^2 / b; TEXGRID_KIDNAPPED_TRACK=1: those runs start from the known pose)
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -19,7 +25,10 @@
 #include <map>
 #include <optional>
 #include <random>
+#include <string>
+#include <vector>
 
+#include "bench/camera_kidnapped.hpp"
 #include "tests/camera_sim.hpp"
 
 namespace {
@@ -77,9 +86,17 @@ std::optional<std::size_t> kidnapped(const Filters& f, std::uint64_t seed, std::
   w.floor = f.world.floor;
   w.run.log = f.world.run.log;
   if (w.run.log.scans.size() > 40) w.run.log.scans.resize(40);
-  auto config = test::fixed_filter(1000, true);
+  // TEXGRID_KIDNAPPED_TRACK: the same run from the known start (the ceiling a global run can reach).
+  auto config = test::fixed_filter(1000, std::getenv("TEXGRID_KIDNAPPED_TRACK") == nullptr);
   if (const char* c = std::getenv("TEXGRID_GLOBAL_CANDIDATES")) config.global_candidates = std::size_t(std::atoi(c));
-  const auto r = test::run_filter(w, *f.camera, config, seed);
+  if (const char* c = std::getenv("TEXGRID_GLOBAL_NEFF")) config.filter.resample_neff_fraction = std::atof(c);
+  const char* exponent = std::getenv("TEXGRID_GLOBAL_EXPONENT");
+  const bench::RecordingSensor sensor(*f.camera, exponent != nullptr ? std::atof(exponent) : 1.0);
+  const auto r = test::run_filter(w, sensor, config, seed);
+  if (std::getenv("TEXGRID_KIDNAPPED_DIAG") != nullptr) {
+    bench::print_kidnapped_diagnosis(*f.camera, w.run.log, sensor, r);
+    bench::print_offset_sensitivity(*f.camera, w.run.log, sensor, {1, 10, 20, 30});
+  }
   updates = r.steps.size() - 1;
   // Per update: weight within 0.5 m of the truth / delayed (d) / zero-weight particles.
   fmt::print("  kidnapped per update: weight within 0.5 m of the truth / delayed / zero-weight particles:");
@@ -87,6 +104,17 @@ std::optional<std::size_t> kidnapped(const Filters& f, std::uint64_t seed, std::
     fmt::print(" {:.2f}/{}/{}", r.steps[i].weight_near_truth.value_or(0.0), r.steps[i].stats.resampling_delayed ? "d" : "-",
                r.steps[i].stats.zero_weight);
   fmt::print("\n");
+  if (r.convergence_step && !r.stays_converged)
+    fmt::print("  reached {} within {} m at update {} but fell below it later\n", config.converged_weight,
+               config.converged_radius, *r.convergence_step);
+  // The paper's "single particle cluster": the weight within 1 m of the truth (from the record).
+  const auto share = bench::likelihood_share_near_truth(w.run.log, sensor, 1.0);
+  std::optional<std::size_t> cluster;
+  for (std::size_t k = 0; k < share.size(); ++k) {
+    if (share[k] < config.converged_weight) cluster.reset();
+    else if (!cluster) cluster = k + 1;
+  }
+  fmt::print("  {} of the weight within 1 m of the truth from update {} on\n", config.converged_weight, fmt_step(cluster));
   return r.stays_converged ? r.convergence_step : std::nullopt;
 }
 
@@ -94,7 +122,7 @@ std::optional<std::size_t> kidnapped(const Filters& f, std::uint64_t seed, std::
 /// 3 deg: a tracking cloud). log w = -l^2 / 2 sigma^2, so sigma^2 = sd(l^2) / 2 gives the cloud a
 /// log-weight spread of 1: informative (a pose 1 sd worse weighs e^-1 as much) without collapsing
 /// the set onto one particle. Prints the median over frames of sd(l^2) and of l^2 at the truth.
-void sigma2_from_data(const Filters& lab) {
+void sigma2_from_data(const Filters& lab, const char* name = "lab") {
   const auto& log = lab.world.run.log;
   const auto& model = *lab.camera;
   const auto camera = model.camera_for(localize::Observation{0.0, nullptr, nullptr, &log});
@@ -127,9 +155,9 @@ void sigma2_from_data(const Filters& lab) {
     std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
     return v[v.size() / 2];
   };
-  fmt::print("sigma^2 from data: {} lab frames, median sd(l^2) over a 0.1 m / 3 deg cloud {:.0f}, median l^2 at the "
+  fmt::print("sigma^2 from data: {} {} frames, median sd(l^2) over a 0.1 m / 3 deg cloud {:.0f}, median l^2 at the "
              "truth {:.0f} (of 9216 values; unrelated images ~18432) -> sigma^2 = sd / 2 = {:.0f} (default {})\n",
-             sds.size(), median(sds), median(at_truth), median(sds) / 2.0, model.config().score.sigma2);
+             sds.size(), name, median(sds), median(at_truth), median(sds) / 2.0, model.config().score.sigma2);
 }
 
 void lab_table(const Filters& lab, int seeds) {
@@ -184,6 +212,21 @@ void hallway_rows(const Filters& f, const char* name, const char* paper_kidnappe
              name, d->mean_xy, d->max_xy, t->mean_xy, t->max_xy, delayed(cam), cam.steps.size() - 1, paper_tracking);
 }
 
+/// TEXGRID_KIDNAPPED_ONLY: the hallway's kidnapped run alone, for seeds 7, 1, 2, ...
+void kidnapped_seeds(double step, int seeds) {
+  const auto hallway = prepare("hallway.yaml", step);
+  if (std::getenv("TEXGRID_KIDNAPPED_DIAG") != nullptr) sigma2_from_data(*hallway, "hallway");
+  std::vector<std::string> steps;
+  for (int k = 0; k < seeds; ++k) {
+    const std::uint64_t seed = k == 0 ? 7 : std::uint64_t(k);
+    std::size_t updates = 0;
+    const auto at = kidnapped(*hallway, seed, updates);
+    fmt::print("hallway kidnapped, 1000 particles, seed {}: converged at update {} of {}\n", seed, fmt_step(at), updates);
+    steps.push_back(fmt::format("{}:{}", seed, fmt_step(at)));
+  }
+  fmt::print("hallway kidnapped convergence update per seed: {}\n", fmt::join(steps, " "));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -194,6 +237,11 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--seeds") == 0) seeds = std::max(1, std::atoi(argv[i + 1]));
   }
   const auto t0 = Clock::now();
+  if (const char* k = std::getenv("TEXGRID_KIDNAPPED_ONLY")) {
+    kidnapped_seeds(step, std::max(1, std::atoi(k)));
+    fmt::print("\ntotal {:.0f} s\n", std::chrono::duration<double>(Clock::now() - t0).count());
+    return 0;
+  }
   fmt::print("camera paper benchmark: scanner step {} deg, sigma^2 {}, t1 {}, t2 {}\n", step,
              localize::CameraScoreConfig{}.sigma2, localize::CameraScoreConfig{}.missing_texture_t1,
              localize::CameraScoreConfig{}.delayed_t2);

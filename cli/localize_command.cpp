@@ -238,7 +238,7 @@ Command add_localize_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_flag("--no-plots", o->no_plots, "Write trajectories and summary.json only, no PNGs");
   sub->add_flag("--global", o->config.global, "Unknown start: particles uniform over the free space");
   sub->add_option("--global-candidates", o->global_candidates,
-                  "Global: uniform draws per particle weighed by the first update (default: laser 40, camera 1)");
+                  "Global: uniform draws per particle weighed by the first update (default: 40 for the laser and the camera)");
   sub->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   sub->add_option("--odom-noise", o->odom_noise, "auto | none | T,R,D: odometry degradation (auto: logs without ground truth)")->capture_default_str();
   sub->add_option("--beams", o->laser.beams, "Beams used per scan")->capture_default_str();

@@ -1,6 +1,7 @@
 // The camera sensor model of section V-B on a synthetic textured room: normalization invariance,
 // the true pose scoring best, zero weight past 50% missing occupancy, delayed resampling through
-// the particle filter, images read from a robot log, bad inputs.
+// the particle filter, global localization's first-update candidates, images read from a robot log,
+// bad inputs.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -165,6 +166,27 @@ TEST(CameraModel, DelayedResamplingReachesTheParticleFilter) {
   EXPECT_FALSE(stats2.resampling_delayed);
   EXPECT_TRUE(stats2.resampled);
   std::filesystem::remove_all(under.dir);
+}
+
+TEST(CameraModel, GlobalLocalizationWeighsItsCandidatesAtTheFirstUpdate) {
+  CameraModelConfig config;
+  EXPECT_EQ(CameraSensorModel(room_scene(), config).global_candidates(), 40u);  // as the laser models
+  config.global_candidates = 3;
+  const CameraSensorModel model(room_scene(), config);
+  formats::Grid2D floor;  // a free 0.4 m square around (1, 1)
+  floor.width = floor.height = 8, floor.origin = {0.8, 0.8};
+  floor.cells.assign(64, formats::Cell::kFree);
+  const FreeSpace free_space(floor);
+  ParticleFilterConfig filter_config;
+  filter_config.kld.enabled = false, filter_config.recovery.enabled = false;
+  ParticleFilter filter(filter_config, &free_space, 5);
+  filter.init_uniform(10, model.global_candidates());
+  CameraLog level(0.0);
+  const auto stats = filter.update({}, OdometryMotionModel{}, model, Observation{1.0, nullptr, nullptr, &level.log});
+  EXPECT_EQ(stats.particles_weighted, 30u);
+  EXPECT_TRUE(stats.resampled);
+  EXPECT_EQ(stats.particles_after, 10u);
+  std::filesystem::remove_all(level.dir);
 }
 
 TEST(CameraModel, ObservationsWithoutAReadableImageAreNotAccepted) {

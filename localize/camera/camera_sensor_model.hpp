@@ -24,6 +24,13 @@ struct CameraModelConfig {
   std::optional<render::Pinhole> intrinsics;    ///< full-size intrinsics; default: from the camera config
   float max_range_m = 30.0f;                    ///< [m] rays end here (missing occupancy beyond)
   double max_image_dt_s = 0.25;                 ///< [s] an observation uses the log's nearest frame within this
+  /// Global localization: uniform draws per particle that the first update weighs, resampled to
+  /// the particle count (SensorModel::global_candidates; the laser models' 40). A view matches
+  /// only within ~3 deg of yaw and ~0.25 m across a corridor (~1 m along it): in the simulated
+  /// hallway (~190 m^2 of free space) 1,000 uniform poses put ~0.1 particles there on average (in
+  /// camera_paper_bench's kidnapped run, seed 7, none came within 0.5 m and 15 deg of the truth
+  /// for 19 updates); 40,000 put 9 there. Costs one 40x update.
+  std::size_t global_candidates = 40;
   /// Where a frame's image comes from (simulated runs held in memory); default: frame.file read
   /// from the log's folder.
   std::function<cv::Mat(const formats::CameraFrame&, const formats::RobotLog*)> images;
@@ -50,6 +57,7 @@ class CameraSensorModel final : public SensorModel {
                       std::span<double> out) const override;
   bool accepts(const Observation& z) const override;
   double terms(const Observation& z) const override;
+  std::size_t global_candidates() const override { return config_.global_candidates; }
   std::optional<BatchWeighing> weigh_all(const Observation& z, std::span<const formats::Pose2> poses,
                                          std::span<double> out) const override;
 

@@ -19,7 +19,7 @@ struct LocalizerConfig {
   std::size_t particles = 2000;            ///< initial particle count (KLD adapts it within [min, max])
   bool global = false;                     ///< kidnapped robot: start uniform over the free space
   /// Global: uniform draws per particle weighed by the first update; empty: the sensor model's
-  /// SensorModel::global_candidates() (40 for the laser models, 1 for the camera's).
+  /// SensorModel::global_candidates() (40 for the laser models and the camera's).
   std::optional<std::size_t> global_candidates;
   formats::Pose2 initial_sigma{0.2, 0.2, 0.1};  ///< [m, m, rad] tracking: spread of the initial set
   double update_min_translation = 0.2;     ///< [m] filter updates after this travel (ROS amcl update_min_d)

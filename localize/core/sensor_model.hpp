@@ -52,7 +52,8 @@ class SensorModel {
   /// term so that they do not swing with the observation size.
   virtual double terms(const Observation& /*z*/) const { return 1.0; }
   /// Global localization: uniform draws per particle worth weighing at the first update (see
-  /// ParticleFilter::init_uniform). Cheap models (the laser's) ask for many; 1 for costly ones.
+  /// ParticleFilter::init_uniform). Models whose views match only near the true pose ask for many
+  /// (the laser's and the camera's: 40); the default is 1.
   virtual std::size_t global_candidates() const { return 1; }
   /// Weighs all particles at once (out as in log_likelihood). Models whose decision depends on the
   /// whole set (the camera model's delayed resampling) override this; the default returns nullopt
