@@ -14,6 +14,7 @@
 #include "localize/core/motion_model.hpp"
 #include "localize/core/particle_filter.hpp"
 #include "tests/camera_room.hpp"
+#include "tests/temp_dir.hpp"
 
 namespace texgrid::localize {
 namespace {
@@ -129,18 +130,18 @@ TEST(CameraModel, MoreThanHalfMissingOccupancyIsZeroWeight) {
   EXPECT_TRUE(std::isfinite(out[1]));  // inpainted and scored
 }
 
-/// A robot log in a temporary folder with one camera frame (looking up under the table or not).
+/// A robot log with one camera frame (looking up under the table or not) in a folder of its own:
+/// ctest runs these tests in parallel processes, so a shared folder would be removed under another.
 struct CameraLog {
-  std::filesystem::path dir = std::filesystem::temp_directory_path() / "texgrid_camera_model_test";
+  testing::TempDir dir{"camera_model"};
   formats::RobotLog log;
   explicit CameraLog(double pitch_deg) {
-    std::filesystem::create_directories(dir);
     cv::imwrite((dir / "frame.png").string(), random_image(320, 240, 5));
     formats::CameraConfig camera;
     camera.height_m = 0.2, camera.pitch_deg = pitch_deg;
     log.camera = camera;
     log.images.push_back({1.0, "frame.png", {}});
-    log.dir = dir;
+    log.dir = dir.path();
   }
 };
 
@@ -165,7 +166,6 @@ TEST(CameraModel, DelayedResamplingReachesTheParticleFilter) {
   const auto stats2 = filter.update({}, motion, model2, Observation{1.0, nullptr, nullptr, &level.log});
   EXPECT_FALSE(stats2.resampling_delayed);
   EXPECT_TRUE(stats2.resampled);
-  std::filesystem::remove_all(under.dir);
 }
 
 TEST(CameraModel, GlobalLocalizationWeighsItsCandidatesAtTheFirstUpdate) {
@@ -186,7 +186,6 @@ TEST(CameraModel, GlobalLocalizationWeighsItsCandidatesAtTheFirstUpdate) {
   EXPECT_EQ(stats.particles_weighted, 30u);
   EXPECT_TRUE(stats.resampled);
   EXPECT_EQ(stats.particles_after, 10u);
-  std::filesystem::remove_all(level.dir);
 }
 
 TEST(CameraModel, ObservationsWithoutAReadableImageAreNotAccepted) {
@@ -196,7 +195,6 @@ TEST(CameraModel, ObservationsWithoutAReadableImageAreNotAccepted) {
   std::filesystem::remove(log.dir / "frame.png");
   EXPECT_FALSE(model.accepts(Observation{1.0, nullptr, nullptr, &log.log}));
   EXPECT_FALSE(model.accepts(Observation{1.0, nullptr, nullptr, nullptr}));
-  std::filesystem::remove_all(log.dir);
 }
 
 TEST(CameraCompare, TriptychHasThreePanels) {
