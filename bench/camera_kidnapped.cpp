@@ -14,7 +14,8 @@ namespace {
 constexpr double kNearM = 0.5, kNearYaw = 15.0 * M_PI / 180.0, kFarM = 1.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double l2_of(const localize::CameraSensorModel& model, double log_lik) {
+/// l^2 back from a log-likelihood -l^2 / (2 sigma^2) (infinite for a zero-weight pose).
+double l2_from_log_likelihood(const localize::CameraSensorModel& model, double log_lik) {
   return std::isfinite(log_lik) ? -2.0 * model.config().score.sigma2 * log_lik : kInf;
 }
 
@@ -22,7 +23,7 @@ double l2_of(const localize::CameraSensorModel& model, double log_lik) {
 double l2_at(const localize::CameraSensorModel& model, const formats::RobotLog& log, double t, const formats::Pose2& p) {
   double out = 0.0;
   model.log_likelihood(localize::Observation{t, nullptr, nullptr, &log}, std::span(&p, 1), std::span(&out, 1));
-  return l2_of(model, out);
+  return l2_from_log_likelihood(model, out);
 }
 
 double yaw_error(const formats::Pose2& a, const formats::Pose2& b) { return std::abs(formats::wrap_angle(a.yaw - b.yaw)); }
@@ -63,7 +64,7 @@ void print_kidnapped_diagnosis(const localize::CameraSensorModel& model, const f
     formats::Pose2 far_pose;
     for (std::size_t i = 0; i < w[k].poses.size(); ++i) {
       const auto& p = w[k].poses[i];
-      const double d = std::hypot(p.x - truth->x, p.y - truth->y), l2 = l2_of(model, w[k].log_lik[i]);
+      const double d = std::hypot(p.x - truth->x, p.y - truth->y), l2 = l2_from_log_likelihood(model, w[k].log_lik[i]);
       better += l2 < l2_truth ? 1 : 0;
       const double lik = std::isfinite(w[k].log_lik[i]) ? std::exp(recorded.exponent() * (w[k].log_lik[i] - max_ll)) : 0.0;
       sum += lik, within_1m += d <= 1.0 ? lik : 0.0;

@@ -129,7 +129,7 @@ TEST(Obstacles, FirstCollisionIsExactAndFirstAlongTheSegment) {
   }
   EXPECT_GT(hits, 50);
   EXPECT_LT(hits, 280);
-  // A waypoint 100 km away costs no more than one 1 m away (it was sampled every 1 cm).
+  // A waypoint 100 km away (CI's fuzz input: sampled every 1 cm, this took > 10 s) is found exactly.
   const auto far = first_collision(boxes, {0.0, 0.0}, {1e5, 0.0}, 0.17);
   ASSERT_TRUE(far.has_value());
   EXPECT_EQ(far->what, "near");

@@ -4,6 +4,7 @@
 add_library(texgrid_register
   cloud_metrics.cpp
   gicp.cpp
+  global_refinement.cpp
   multi_scan.cpp
   pair_align.cpp
   pcl_align.cpp

@@ -1,28 +1,42 @@
-// register_scans: preprocess, order by overlap, align to the growing map, close loops with a pose graph.
+// register_scans: preprocess, order by overlap, align to the growing map (steps 1-3), then the
+// pose graph and the final figures (global_refinement.cpp).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
-#include <map>
-#include <set>
 
 #include "formats/cloud_ops.hpp"
 #include "pipeline/register/cloud_metrics.hpp"
 #include "pipeline/register/gicp.hpp"
-#include "pipeline/register/pose_graph.hpp"
+#include "pipeline/register/multi_scan_stage.hpp"
 #include "pipeline/register/registration.hpp"
 
 namespace texgrid::pipeline {
-namespace {
-
-using formats::ColorCloud;
-using formats::Pose3;
+namespace multi_scan {
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
+
+double pair_overlap(const Stage& s, std::size_t i, std::size_t j) {
+  const formats::Pose3 T_i_j = s.report.scans[i].T_world_scanner.inverse() * s.report.scans[j].T_world_scanner;
+  const double r = s.config.overlap_radius_m;
+  const auto directed = [&](std::size_t target, std::size_t source, const formats::Pose3& T_target_source) {
+    return detail::measure_pair(*s.coarse_grids[target], s.coarse[source], T_target_source, r, r).overlap;
+  };
+  return std::max(directed(i, j, T_i_j), directed(j, i, T_i_j.inverse()));
+}
+
+}  // namespace multi_scan
+
+namespace {
+
+using namespace multi_scan;
+
+using formats::ColorCloud;
+using formats::Pose3;
 
 constexpr double kOverlapVoxelM = 0.2;  ///< [m] clouds are thinned to this for overlap estimates
 /// A scan fitting the map this well (fraction of its points within the inlier distance) from its
@@ -30,22 +44,6 @@ constexpr double kOverlapVoxelM = 0.2;  ///< [m] clouds are thinned to this for 
 constexpr double kConvincingFitness = 0.95;
 /// [rad] Two poses of a scan this close in rotation (and within the next level's voxel) share a basin.
 constexpr double kSameBasinRad = 0.02;
-/// [rad] A pair whose finest-level alignment turns it this far was not where the map put it (the
-/// lab's pairs turn <= 0.04 deg; the MRPT Kinect views' up to 7 deg): it is aligned coarse to fine.
-constexpr double kFinestPairRad = 0.005;
-
-struct Stage {
-  const std::vector<ScanInput>& inputs;
-  const RegistrationConfig& config;
-  std::vector<PreparedCloud> clouds;  ///< preprocessed and prepared for every level once, scanner frame
-  std::vector<ColorCloud> coarse;  ///< thinned for overlap estimates, scanner frame
-  RegistrationReport report;
-  /// Over `coarse`, for searches up to overlap_radius_m: built once, asked by every pair.
-  std::vector<std::shared_ptr<const detail::NeighborGrid>> coarse_grids = {};
-  /// Per level: the registered scans merged in the order they were added (grow_map), so that the
-  /// growing map merges each scan once. Their poses stay as they are until refine_globally.
-  std::vector<detail::LevelMerger> map = {};
-};
 
 /// Merged world-frame cloud of the registered scans in `members`, voxel-thinned.
 ColorCloud merged_map(const Stage& s, const std::vector<std::size_t>& members) {
@@ -80,15 +78,6 @@ PreparedCloud prepared_map(const Stage& s) {
   return map;
 }
 
-/// Symmetric overlap of i and j at the current poses: the larger of the two directed fractions.
-double pair_overlap(const Stage& s, std::size_t i, std::size_t j) {
-  const Pose3 T_i_j = s.report.scans[i].T_world_scanner.inverse() * s.report.scans[j].T_world_scanner;
-  const double r = s.config.overlap_radius_m;
-  const auto directed = [&](std::size_t target, std::size_t source, const Pose3& T_target_source) {
-    return detail::measure_pair(*s.coarse_grids[target], s.coarse[source], T_target_source, r, r).overlap;
-  };
-  return std::max(directed(i, j, T_i_j), directed(j, i, T_i_j.inverse()));
-}
 
 Status fail_scan(Stage& s, std::size_t k, const std::string& why) {
   auto& out = s.report.scans[k];
@@ -179,113 +168,6 @@ Status grow_map(Stage& s, const std::vector<Pose3>& initial, const formats::Prog
     if (progress) progress(0.2 + 0.5 * static_cast<double>(order.size()) / static_cast<double>(n));
   }
   return {};
-}
-
-/// The pairs of registered scans the pose graph gets, (i, j) with i < j: each scan with its
-/// config.graph_partners most overlapping others (all with graph_partners 0), of those overlapping
-/// at least min_overlap. Where every scan sees every other (one room), all pairs would be n² / 2
-/// alignments, each costing its source's points whatever the overlap; a scan's best few partners
-/// keep every loop closed for a fraction of that, and the rest add the least information.
-std::vector<std::pair<std::size_t, std::size_t>> graph_pairs(const Stage& s) {
-  std::vector<std::size_t> reg = s.report.order;
-  std::sort(reg.begin(), reg.end());
-  std::map<std::pair<std::size_t, std::size_t>, double> overlap;
-  for (std::size_t a = 0; a < reg.size(); ++a)
-    for (std::size_t b = a + 1; b < reg.size(); ++b)
-      if (const double o = pair_overlap(s, reg[a], reg[b]); o >= s.config.min_overlap) overlap[{reg[a], reg[b]}] = o;
-  const auto limit = s.config.graph_partners > 0 ? static_cast<std::size_t>(s.config.graph_partners) : reg.size();
-  std::set<std::pair<std::size_t, std::size_t>> chosen;
-  for (const auto k : reg) {
-    std::vector<std::pair<double, std::pair<std::size_t, std::size_t>>> partners;  // (-overlap, pair): best first
-    for (const auto& [pair, o] : overlap)
-      if (pair.first == k || pair.second == k) partners.push_back({-o, pair});
-    std::sort(partners.begin(), partners.end());
-    for (std::size_t p = 0; p < std::min(partners.size(), limit); ++p) chosen.insert(partners[p].second);
-  }
-  return {chosen.begin(), chosen.end()};
-}
-
-/// Step 4's alignment of the pair (i target, j source) from the current poses. The map stage
-/// converged every scan at the finest level against scans that include the pair's other, so the
-/// pair starts within that level's reach and is aligned there alone, unless that moves it by half
-/// the level's voxel or kFinestPairRad (a loosely constrained pair, e.g. a planar scene, whose
-/// optimum lies elsewhere): then it is aligned again from the second coarsest level down.
-RegistrationResult realign_pair(const Stage& s, std::size_t i, std::size_t j) {
-  const Pose3 guess = s.report.scans[i].T_world_scanner.inverse() * s.report.scans[j].T_world_scanner;
-  PairConfig finest = s.config.pair, fine = s.config.pair;
-  if (!finest.levels_m.empty()) finest.levels_m = {finest.levels_m[finest_level_index(finest)]};
-  if (fine.levels_m.size() > 1) fine.levels_m.erase(fine.levels_m.begin());
-  RegistrationResult r = align_prepared(s.clouds[i], s.clouds[j], guess, finest);
-  const Pose3 moved = guess.inverse() * r.T_target_source;
-  spdlog::debug("pair {} -> {} at the finest level: moved {:.4f} m / {:.3f} deg", s.inputs[j].id, s.inputs[i].id,
-                moved.translation().norm(), Eigen::AngleAxisd(moved.linear()).angle() * 180.0 / M_PI);
-  const double voxel_m = finest.levels_m.empty() ? 0.0 : finest.levels_m.front();
-  if (fine.levels_m.size() > finest.levels_m.size() &&
-      (!r.ok() || !near(guess, r.T_target_source, 0.5 * voxel_m, kFinestPairRad)))
-    r = align_prepared(s.clouds[i], s.clouds[j], guess, fine);
-  return r;
-}
-
-/// Step 4: the overlapping registered pairs (graph_pairs) aligned again, then one pose graph over them.
-void refine_globally(Stage& s) {
-  const auto candidates = graph_pairs(s);
-  std::vector<PairOutcome> pairs(candidates.size());
-  tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
-    const auto [i, j] = candidates[k];
-    const auto pair_start = std::chrono::steady_clock::now();
-    pairs[k] = {j, i, realign_pair(s, i, j), false};
-    spdlog::debug("pair {} -> {}: {} iterations, fitness {:.3f}, overlap {:.3f}, {:.2f} s", s.inputs[j].id,
-                  s.inputs[i].id, pairs[k].result.iterations, pairs[k].result.fitness, pairs[k].result.overlap,
-                  seconds_since(pair_start));
-  });
-  std::vector<PoseGraphEdge> edges;
-  for (auto& p : pairs) {
-    if (!p.result.ok()) continue;
-    p.used_in_graph = true;
-    edges.push_back({p.target, p.source, p.result.T_target_source, p.result.information});
-  }
-  s.report.pairs = std::move(pairs);
-  if (edges.empty() || !s.config.global_refinement) return;
-  std::vector<Pose3> poses;
-  std::vector<bool> fixed;
-  for (std::size_t k = 0; k < s.inputs.size(); ++k) {
-    poses.push_back(s.report.scans[k].T_world_scanner);
-    fixed.push_back(!s.report.scans[k].registered || k == s.report.order.front());
-  }
-  const auto graph = optimize_pose_graph(poses, edges, fixed, s.config.graph_iterations);
-  spdlog::info("pose graph: {} edges, cost {:.4g} -> {:.4g} in {} iterations", edges.size(), graph.initial_cost,
-               graph.final_cost, graph.iterations);
-  for (std::size_t k = 0; k < poses.size(); ++k) s.report.scans[k].T_world_scanner = graph.poses[k];
-}
-
-/// Step 5: each registered scan against all the others at the final poses, in one grid of every
-/// scan's finest level (or, poses given, its cloud thinned to the map's voxel) in the world frame;
-/// a scan's queries exclude its own points.
-void final_figures(Stage& s) {
-  const double inlier_m = s.config.pair.inlier_factor * s.config.map_voxel_m;
-  std::vector<Eigen::Vector3f> world;
-  std::vector<detail::IndexRange> own(s.inputs.size());
-  for (const auto k : s.report.order) {
-    const Eigen::Isometry3f T = s.report.scans[k].T_world_scanner.cast<float>();
-    const auto& levels = s.clouds[k].levels;
-    const ColorCloud thinned =
-        levels.empty() ? formats::voxel_downsample(s.clouds[k].cloud, s.config.map_voxel_m) : ColorCloud{};
-    const auto& points = levels.empty() ? thinned.points : levels[finest_level_index(s.config.pair)]->points;
-    own[k].begin = static_cast<std::uint32_t>(world.size());
-    for (const auto& p : points) world.push_back(T * p);
-    own[k].end = static_cast<std::uint32_t>(world.size());
-  }
-  if (s.report.order.size() < 2) return;  // nothing to measure against
-  const detail::NeighborGrid grid(world, inlier_m);
-  tbb::parallel_for(std::size_t{0}, s.report.order.size(), [&](std::size_t o) {
-    const auto k = s.report.order[o];
-    auto& out = s.report.scans[k];
-    const auto& cloud = s.clouds[k].cloud;
-    const auto m = detail::measure_pair(grid, cloud, out.T_world_scanner, inlier_m, inlier_m,
-                                        source_stride(cloud.size(), s.config.pair), own[k]);
-    out.final_fitness = m.fitness;
-    out.final_rmse_m = m.rmse_m;
-  });
 }
 
 }  // namespace
