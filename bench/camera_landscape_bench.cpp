@@ -11,8 +11,9 @@
 // Then the scene variants d<lone depth>/<two-layer depth>[s: patchworks][v: vertical faces too]
 // (camera_scene_variants.hpp).
 // Run by hand: build-*/bench/camera_landscape_bench [--frames N] [--first K] [--step DEG] [--stations N]
-//   (robot frames simulated, default 40; frames before K not scored, default 0; the scanner's
-//   step, default 0.6 deg; map stations, default 0: all of the lab's 9). Switches:
+//   [--world FILE] (robot frames simulated, default 40, 0: the whole loop; frames before K not
+//   scored, default 0; the scanner's step, default 0.6 deg; map stations, default 0: all of the
+//   lab's 9; the world in sample_data/worlds/, default lab.yaml). Switches:
 //   TEXGRID_LANDSCAPE_WORLD_SEED=K: the simulated map, odometry and images drawn with seed K (default 1);
 //   TEXGRID_LANDSCAPE_MESH=1: the two mesh variants; TEXGRID_LANDSCAPE_DEPTH=1: the floor's and
 //   ceiling's voxel layers, and surface offsets too; TEXGRID_LANDSCAPE_BANDS=1: per frame, l^2 by
@@ -23,7 +24,8 @@
 //   TEXGRID_LANDSCAPE_TRACK=SEEDS: instead, the filter (50 particles, SEEDS runs) per scene
 //   variant (camera_track.cpp); with it TEXGRID_LANDSCAPE_ONLY=K: map variant K only (9: none);
 //   TEXGRID_LANDSCAPE_FIRST_SEED=K: filter seeds K.. (default 1); TEXGRID_LANDSCAPE_SIGMA2=S: the
-//   score's sigma^2; TEXGRID_LANDSCAPE_MESH=1: the filter on the world's mesh rendered instead of
+//   score's sigma^2; TEXGRID_LANDSCAPE_GAPS=mask: the score over textured pixels only (GapScoring);
+//   TEXGRID_LANDSCAPE_MESH=1: the filter on the world's mesh rendered instead of
 //   the map too (=point or =area for one of them); TEXGRID_LANDSCAPE_HYBRID=1: per map variant
 //   also the mesh with the map's gaps inpainted, and the map's textured pixels with the mesh's in
 //   its gaps, and the map's colors on the mesh's geometry (=gaps, =map, =colors for one of them).
@@ -50,6 +52,7 @@ struct Switches {
   double step = 0.6;                        ///< [deg]
   std::size_t stations = 0;                 ///< 0: all of the lab's 9
   std::uint64_t world_seed = 1;
+  std::string world = "lab.yaml";           ///< in sample_data/worlds/
   bool classes = false;
   std::optional<bench::TrackOptions> track;  ///< the filter instead of the landscape
   bench::LandscapeOptions landscape;
@@ -69,6 +72,7 @@ bench::TrackOptions track_options(const char* seeds, bool verbose) {
   t.verbose = verbose;
   if (const char* only = std::getenv("TEXGRID_LANDSCAPE_ONLY")) t.only = std::size_t(std::atoi(only));
   if (const char* sigma2 = std::getenv("TEXGRID_LANDSCAPE_SIGMA2")) t.sigma2 = std::atof(sigma2);
+  t.masked_gaps = env_string("TEXGRID_LANDSCAPE_GAPS") == "mask";
   t.mesh = env_string("TEXGRID_LANDSCAPE_MESH");
   t.hybrid = env_string("TEXGRID_LANDSCAPE_HYBRID");
   return t;
@@ -80,6 +84,7 @@ Switches read_switches(int argc, char** argv) {
     if (std::strcmp(argv[i], "--frames") == 0) s.frames = std::atoi(argv[i + 1]);
     if (std::strcmp(argv[i], "--step") == 0) s.step = std::atof(argv[i + 1]);
     if (std::strcmp(argv[i], "--stations") == 0) s.stations = std::size_t(std::atoi(argv[i + 1]));
+    if (std::strcmp(argv[i], "--world") == 0) s.world = argv[i + 1];
     if (std::strcmp(argv[i], "--first") == 0) s.landscape.first_frame = std::size_t(std::atoi(argv[i + 1]));
   }
   if (const char* seed = std::getenv("TEXGRID_LANDSCAPE_WORLD_SEED")) s.world_seed = std::uint64_t(std::atoll(seed));
@@ -128,7 +133,7 @@ void print_classes(const test::CameraSimWorld& w, const localize::CameraSensorMo
 
 int main(int argc, char** argv) {
   const Switches s = read_switches(argc, argv);
-  const std::string world_file = std::string(TEXGRID_SAMPLE_DATA) + "/worlds/lab.yaml";
+  const std::string world_file = std::string(TEXGRID_SAMPLE_DATA) + "/worlds/" + s.world;
   auto w = test::simulate_camera_world(world_file, {.angular_step_deg = s.step, .max_stations = s.stations,
                                                     .max_frames = s.frames, .seed = s.world_seed});
   if (!w) return fmt::print(stderr, "{}\n", w.error().message), 1;

@@ -15,7 +15,8 @@
 // kidnapped run taken apart per update (bench/camera_kidnapped.hpp) and the l^2 at the truth
 // against yaw and position offsets; TEXGRID_GLOBAL_NEFF=f: the kidnapped runs resample only when
 // N_eff < f N (default 1: every update, as the paper); TEXGRID_GLOBAL_EXPONENT=b: the kidnapped runs
-// weigh with p^b, i.e. sigma^2 / b; TEXGRID_KIDNAPPED_TRACK=1: those runs start from the known pose)
+// weigh with p^b, i.e. sigma^2 / b; TEXGRID_KIDNAPPED_TRACK=1: those runs start from the known pose;
+// TEXGRID_CAMERA_GAPS=mask: the camera scores its textured pixels only, GapScoring::kMask)
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -58,7 +59,10 @@ std::unique_ptr<Filters> prepare(const std::string& map_world, double step, cons
   auto in = localize::scene_input(f->world.grid);
   if (std::getenv("TEXGRID_VOXEL_FACES") != nullptr)  // the voxels' own faces, two-sided (before the landscape study)
     in.surface_depth_voxels = in.double_layer_depth_voxels = 0.0, in.one_sided_faces = false;
-  f->camera.emplace(render::VoxelScene::build(in).value(), test::in_memory_images(f->world.run));
+  localize::CameraModelConfig config;
+  if (const char* gaps = std::getenv("TEXGRID_CAMERA_GAPS"); gaps != nullptr && std::strcmp(gaps, "mask") == 0)
+    config.score.gaps = localize::GapScoring::kMask;
+  f->camera.emplace(render::VoxelScene::build(in).value(), test::in_memory_images(f->world.run, config));
   f->laser.emplace(f->world.floor);
   fmt::print("{}{}: {} occupied voxels, {} robot frames, {} riser faces; prepared in {:.0f} s\n", map_world,
              run_world.empty() ? "" : " (robot in " + run_world + ")", f->world.grid.occupied().size(),

@@ -64,6 +64,7 @@ void track_scenes(const test::CameraSimWorld& w, const render::TriangleScene& me
                   const TrackOptions& options) {
   localize::CameraModelConfig config;
   if (options.sigma2) config.score.sigma2 = *options.sigma2;
+  if (options.masked_gaps) config.score.gaps = localize::GapScoring::kMask;
   if (options.mesh) {  // the world's mesh instead of the map
     const std::string& which = *options.mesh;
     if (which != "area") track(w, MeshCameraModel(mesh, lighting, w.run, config.score, false), options, "mesh-point");

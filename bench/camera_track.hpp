@@ -18,6 +18,7 @@ struct TrackOptions {
   bool verbose = false;               ///< per run, the error after every update
   std::optional<std::size_t> only;    ///< the map variant of this index only (scene_variants())
   std::optional<double> sigma2;       ///< the score's sigma^2, else CameraScoreConfig's
+  bool masked_gaps = false;           ///< GapScoring::kMask instead of the paper's inpainting
   std::optional<std::string> mesh;    ///< the world's mesh too: "point" or "area" one of them, else both
   std::optional<std::string> hybrid;  ///< per map variant the mixed scenes: "gaps", "map" or "colors"; "1": all
 };

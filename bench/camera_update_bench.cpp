@@ -120,5 +120,21 @@ int main(int argc, char** argv) {
   }
   fmt::print("ratio = measured updates/s / goal; Mrays/s from the render phase alone (wall clock); "
              "2-core est = 2 / CPU seconds per update (an idle 2-core machine, perfect scaling).\n");
+  // The same updates scored over the textured pixels only (--camera-gaps mask): no inpainting.
+  localize::CameraModelConfig masked_config = config;
+  masked_config.score.gaps = localize::GapScoring::kMask;
+  const localize::CameraSensorModel masked(render::VoxelScene::build(bench_room()).value(), masked_config);
+  for (const std::size_t n : {std::size_t(100), std::size_t(1000)}) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> ux(0.4, 5.6), uy(0.4, 4.6), uyaw(-M_PI, M_PI);
+    std::vector<formats::Pose3> poses(n);
+    for (auto& p : poses) p = masked.camera_pose({ux(rng), uy(rng), uyaw(rng)}, camera);
+    std::vector<double> out(n);
+    const auto start = Clock::now();
+    for (int r = 0; r < repeats; ++r) masked.weigh_camera_poses(z, pinhole, poses, out);
+    const double per_update = seconds_since(start) / repeats, goal = n == 100 ? 30.0 : 3.0;
+    fmt::print("masked gaps, {:>4} particles: {:.1f} ms per update, {:.1f} updates/s, ratio {:.2f}\n", n,
+               1e3 * per_update, 1.0 / per_update, (1.0 / per_update) / goal);
+  }
   return 0;
 }

@@ -82,12 +82,11 @@ struct Packing {
 /// shift in pack reaches 64), the cloud is empty or too large for 32-bit indices.
 std::optional<Packing> packing_of(const ColorCloud& cloud, double voxel_m) {
   if (cloud.empty() || cloud.size() > std::numeric_limits<std::uint32_t>::max()) return std::nullopt;
-  Packing p{voxel_key(cloud.points.front(), voxel_m), {0, 0, 0}, 0};
-  VoxelKey hi = p.lo;
-  for (const auto& point : cloud.points) {
-    const VoxelKey k = voxel_key(point, voxel_m);
-    for (std::size_t a = 0; a < 3; ++a) p.lo[a] = std::min(p.lo[a], k[a]), hi[a] = std::max(hi[a], k[a]);
-  }
+  // floor(x / voxel) never decreases with x: the corners' keys bound every point's key.
+  Eigen::Vector3f min = cloud.points.front(), max = min;
+  for (const auto& point : cloud.points) min = min.cwiseMin(point), max = max.cwiseMax(point);
+  Packing p{voxel_key(min, voxel_m), {0, 0, 0}, 0};
+  const VoxelKey hi = voxel_key(max, voxel_m);
   for (std::size_t a = 0; a < 3; ++a) {
     p.bits[a] = 64 - std::countl_zero(static_cast<std::uint64_t>(hi[a]) - static_cast<std::uint64_t>(p.lo[a]));
     p.total += p.bits[a];

@@ -1,7 +1,7 @@
 // The camera sensor model of section V-B on a synthetic textured room: normalization invariance,
-// the true pose scoring best, zero weight past 50% missing occupancy, delayed resampling through
-// the particle filter, global localization's first-update candidates, images read from a robot log,
-// bad inputs.
+// the masked score (GapScoring::kMask), the true pose scoring best, zero weight past 50% missing
+// occupancy, delayed resampling through the particle filter, global localization's first-update
+// candidates, images read from a robot log, bad inputs.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -76,6 +76,51 @@ TEST(ImageScore, NormalizationIsInvariantToGainAndOffset) {
   EXPECT_THROW(squared_l2(n, normalize_channels(random_image(32, 24, 3))), std::invalid_argument);
 }
 
+/// GapScoring::kMask: the whole-image l^2 under a full mask, blind to what lies outside the mask,
+/// normalized over the masked pixels alone, scaled to the whole image.
+TEST(ImageScore, MaskedL2ComparesTheMaskedPixelsOnly) {
+  const cv::Mat a = random_image(64, 48, 1), b = random_image(64, 48, 2);
+  const cv::Mat all(48, 64, CV_8UC1, cv::Scalar(255));
+  const double whole = squared_l2(normalize_channels(a), normalize_channels(b));
+  EXPECT_NEAR(masked_squared_l2(a, normalize_channels(b), all), whole, 1e-6 * whole);
+  // The render's right half is a gap (black, as the renderer leaves it): outside the mask it
+  // cannot matter, and a camera image equal to the render there scores 0 up to rounding.
+  cv::Mat mask(48, 64, CV_8UC1, cv::Scalar(0)), render = a.clone();
+  mask.colRange(0, 32).setTo(255);
+  render.colRange(32, 64).setTo(cv::Scalar(0, 0, 0));
+  cv::Mat camera = a.clone();
+  camera.colRange(32, 64).setTo(cv::Scalar(250, 10, 128));
+  EXPECT_LT(masked_squared_l2(render, normalize_channels(camera), mask), 1e-3);
+  // Gain and offset on the masked half only (the camera normalized over all of itself) change nothing.
+  cv::Mat brighter = camera.clone();
+  camera.colRange(0, 32).convertTo(brighter.colRange(0, 32), CV_8UC3, 1.25, -30.0);
+  EXPECT_LT(masked_squared_l2(render, normalize_channels(brighter), mask), 1e-4 * 2.0 * 64 * 48 * 3);  // 8-bit rounding
+  // Unrelated images: about 2 per value of the whole image, whatever share is masked.
+  EXPECT_NEAR(masked_squared_l2(render, normalize_channels(b), mask), 2.0 * 64 * 48 * 3, 0.15 * 64 * 48 * 3);
+  const cv::Mat none(48, 64, CV_8UC1, cv::Scalar(0));
+  EXPECT_DOUBLE_EQ(masked_squared_l2(a, normalize_channels(b), none), 6.0 * 64 * 48);  // nothing to compare
+  EXPECT_THROW(masked_squared_l2(a, normalize_channels(b), cv::Mat(24, 32, CV_8UC1)), std::invalid_argument);
+}
+
+/// A render with a hole, scored against itself (the hole black in the "camera image"): masked, the
+/// hole is left out and the l^2 is 0; inpainted, the filled hole differs from the black.
+TEST(ImageScore, MaskedGapsAreLeftOutInpaintedGapsCompared) {
+  const render::VoxelScene scene = room_scene();
+  const render::Pinhole cam{64, 48, 60.0, 60.0, 32.0, 24.0};
+  const auto view = render::render_voxels(scene, cam, look({0.5, 1.0, 0.3}, {1, 0, 0}, {0, -1, 0}));
+  const cv::Mat z = normalize_channels(view.color);
+  CameraScoreConfig config;
+  ParticleScore inpainted_score = classify(view, config);
+  ASSERT_GT(inpainted_score.missing_occupancy, 0.0);
+  ASSERT_FALSE(inpainted_score.zero_weight);
+  ParticleScore masked_score = inpainted_score;
+  score(inpainted_score, view, z, config);
+  config.gaps = GapScoring::kMask;
+  score(masked_score, view, z, config);
+  EXPECT_LT(masked_score.l2_squared, 1e-3);
+  EXPECT_GT(inpainted_score.l2_squared, 100.0);
+}
+
 TEST(ImageScore, DelayedResamplingNeedsMoreThanT2ParticlesOverT1) {
   CameraScoreConfig config;  // t1 2.5 %, t2 half
   std::vector<ParticleScore> scores(10);
@@ -87,8 +132,11 @@ TEST(ImageScore, DelayedResamplingNeedsMoreThanT2ParticlesOverT1) {
   EXPECT_FALSE(delays_resampling(scores, config));
 }
 
-TEST(CameraModel, TruePoseScoresBestAmongPerturbedPoses) {
+/// The true pose against 0.1 m, 5 cm and 0.08 rad perturbations, the camera image a sharper render
+/// with other gain and offset.
+void expect_true_pose_scores_best(GapScoring gaps) {
   CameraModelConfig config;
+  config.score.gaps = gaps;
   const CameraSensorModel model(room_scene(), config);
   const render::Pinhole full{320, 240, 300.0, 300.0, 160.0, 120.0};
   const auto truth = look({0.5, 0.6, 0.6}, {1, 0.3, -0.15}, {0.3, -1, 0});
@@ -107,12 +155,16 @@ TEST(CameraModel, TruePoseScoresBestAmongPerturbedPoses) {
     poses.back().linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * truth.linear();
   }
   std::vector<double> out(poses.size());
-  const auto w = model.weigh_camera_poses(z, full.scaled(64, 48),
-                                          poses, out);
+  const auto w = model.weigh_camera_poses(z, full.scaled(64, 48), poses, out);
   EXPECT_FALSE(w.batch.skip_resampling);
   EXPECT_EQ(w.batch.zero_weight, 0u);
-  for (std::size_t i = 1; i < poses.size(); ++i) EXPECT_LT(out[i], out[0]) << "perturbation " << i;
+  for (std::size_t i = 1; i < poses.size(); ++i) EXPECT_LT(out[i], out[0]) << "perturbation " << i << ", gaps " << int(gaps);
   EXPECT_TRUE(std::isfinite(out[0]));
+}
+
+TEST(CameraModel, TruePoseScoresBestAmongPerturbedPoses) {
+  expect_true_pose_scores_best(GapScoring::kInpaint);
+  expect_true_pose_scores_best(GapScoring::kMask);
 }
 
 TEST(CameraModel, MoreThanHalfMissingOccupancyIsZeroWeight) {

@@ -23,13 +23,14 @@ const fs::path kSun3d = fs::path(TEXGRID_SHARED_DATA) / "real" / "sun3d_mit76_st
 struct Candidate {
   formats::Pose3 T_world_camera;
   double offset_m = 0.0, angle_deg = 0.0;  ///< from the true pose
+  int axis = -1;                           ///< the camera axis moved along (2: the optical axis); -1: turned
 };
 
 std::vector<Candidate> perturbed(const formats::Pose3& truth) {
   std::vector<Candidate> out{{truth, 0.0, 0.0}};
   for (int axis = 0; axis < 3; ++axis) {
     for (const double d : {-0.2, -0.1, 0.1, 0.2}) {
-      Candidate c{truth, std::abs(d), 0.0};
+      Candidate c{truth, std::abs(d), 0.0, axis};
       c.T_world_camera.translation() += truth.linear().col(axis) * d;  // along the camera's own axes
       out.push_back(c);
     }
@@ -94,6 +95,23 @@ TEST(CameraReal, Sun3dFrame116ScoresBestNearItsTruePose) {
   EXPECT_LE(candidates[best].offset_m, 0.1) << "best candidate " << best << " l2 " << w.scores[best].l2_squared
                                             << " vs truth " << w.scores[0].l2_squared;
   EXPECT_LE(candidates[best].angle_deg, 3.0) << "best candidate " << best;
+  // Masked gaps (GapScoring::kMask): the ~30 % of the view the three frames mapped decide alone.
+  // Measured: the truth beats every candidate but the two moved 0.1 / 0.2 m along the optical
+  // axis (l^2 6,432 against 4,756 / 4,685: that part of the view alone fixes its depth poorly);
+  // inpainted, 8 of the 20 beat it, the best of them within 0.1 m.
+  CameraScoreConfig masked = config.score;
+  masked.gaps = GapScoring::kMask;
+  const cv::Mat z = scoring_image(image, masked);
+  std::vector<double> masked_out(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const auto view = model.render_view(poses[i], camera);
+    ParticleScore s = classify(view, masked);
+    score(s, view, z, masked);
+    masked_out[i] = log_weight(s, masked);
+  }
+  for (std::size_t i = 1; i < poses.size(); ++i) {
+    if (candidates[i].axis != 2) EXPECT_GT(masked_out[0], masked_out[i]) << "masked: candidate " << i;
+  }
   if (const char* dir = std::getenv("TEXGRID_CAMERA_DEBUG_DIR")) {  // Fig. 7 of the truth, for people
     const auto view = model.render_view(poses[0], camera);
     cv::imwrite((fs::path(dir) / "sun3d_116_compare.png").string(), comparison_triptych(image, view, config.score));

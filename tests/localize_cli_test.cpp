@@ -73,7 +73,7 @@ TEST_F(LocalizeCli, FloorLocalizeEval) {
 
 TEST_F(LocalizeCli, BadInputs) {
   const auto run = (dir_ / "run").string();
-  // Missing map, missing log, malformed log line, unknown model / sensor, missing -o.
+  // Missing map, missing log, malformed log line, unknown model / sensor / camera gap scoring, missing -o.
   EXPECT_EQ(texgrid("localize " + (dir_ / "nomap").string() + " " + run + " -o " + (dir_ / "o1").string()), 2);
   ASSERT_EQ(texgrid("floor --from-log " + run + " -o " + (dir_ / "map2").string()), 0);
   const auto map = (dir_ / "map2").string();
@@ -86,6 +86,7 @@ TEST_F(LocalizeCli, BadInputs) {
   EXPECT_EQ(texgrid("floor --from-log " + (dir_ / "bad.clf").string() + " -o " + (dir_ / "o4").string()), 2);
   EXPECT_EQ(texgrid("localize " + map + " " + run + " --model nope -o " + (dir_ / "o5").string()), 1);
   EXPECT_EQ(texgrid("localize " + map + " " + run + " --sensor sonar -o " + (dir_ / "o6").string()), 1);
+  EXPECT_EQ(texgrid("localize " + map + " " + run + " --sensor camera --camera-gaps blur -o " + (dir_ / "o6").string()), 1);
   EXPECT_EQ(texgrid("localize " + map + " " + run), 1);
   EXPECT_EQ(texgrid("localize " + map + " " + run + " --odom-noise 1,2 -o " + (dir_ / "o7").string()), 1);
   EXPECT_EQ(texgrid("floor --from-log " + run), 1);

@@ -1,10 +1,17 @@
 // `texgrid render` end to end: a map built from a synthetic colored scan of a box room, rendered
-// from a pose, with --compare (three panels), and its usage / input errors (exit codes 1 and 2).
+// from a pose, with --compare (three panels), and its usage / input errors (exit codes 1 and 2);
+// `texgrid localize --sensor camera` on renders of that room.
 #include <gtest/gtest.h>
+
+#include <fmt/format.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+
+#include "formats/robot_log.hpp"
 
 #include "pipeline/grid/map_dir.hpp"
 #include "pipeline/grid/textured_grid.hpp"
@@ -67,6 +74,48 @@ TEST(RenderCli, RendersAViewAndAComparison) {
   EXPECT_EQ(texgrid("render " + map.string() + " --pose 1,1,0 --size 0x5 -o " + view), 1);
   EXPECT_EQ(texgrid("render " + (dir / "missing").string() + " --pose 1,1,0 -o " + view), 2);
   EXPECT_EQ(texgrid("render " + map.string() + " --pose 1,1,0 --compare " + (dir / "none.png").string() + " -o " + view), 2);
+}
+
+/// `texgrid localize --sensor camera` end to end on the room: camera images rendered by
+/// `texgrid render` along a short drive, both gap scorings, the sensor model's parameters in
+/// summary.json.
+TEST(CameraLocalizeCli, TracksARenderedDriveWithEitherGapScoring) {
+  const testing::TempDir dir("camera_localize_cli_test");
+  const fs::path map = build_room_map(dir);
+  ASSERT_EQ(texgrid("floor " + map.string()), 0);
+  const fs::path log_dir = dir / "log";
+  fs::create_directories(log_dir);
+  formats::RobotLog log;
+  log.camera = formats::CameraConfig{};
+  for (int k = 0; k < 6; ++k) {
+    const formats::Pose2 pose{1.0 + 0.1 * k, 1.4, 0.3};
+    const double t = double(k);
+    const std::string image = "frame" + std::to_string(k) + ".png";
+    ASSERT_EQ(texgrid(fmt::format("render {} --pose {},{},{} --size 320x240 -o {}", map.string(), pose.x, pose.y, pose.yaw,
+                                  (log_dir / image).string())),
+              0);
+    log.odometry.push_back({t, pose, 0.1, 0.0});
+    formats::LaserScan scan;
+    scan.t = t, scan.start_angle = -1.0, scan.angular_resolution = 0.5, scan.max_range = 5.0;
+    scan.ranges.assign(5, 1.0f);
+    scan.robot_pose = scan.laser_pose = pose;
+    log.scans.push_back(scan);
+    log.images.push_back({t, image, pose});
+    log.groundtruth.push_back({t, formats::to_pose3(pose)});
+  }
+  ASSERT_TRUE(formats::write_robot_log(log_dir, log).ok());
+  for (const std::string gaps : {"inpaint", "mask"}) {
+    const fs::path out = dir / ("out_" + gaps);
+    ASSERT_EQ(texgrid("localize " + map.string() + " " + log_dir.string() + " --sensor camera --camera-gaps " + gaps +
+                      " --particles 50 --odom-noise none --no-plots --seed 3 -o " + out.string()),
+              0)
+        << gaps;
+    std::ifstream in(out / "summary.json");
+    const auto summary = nlohmann::json::parse(in);
+    EXPECT_EQ(summary["camera"]["gaps"], gaps);
+    EXPECT_EQ(summary["camera"]["t1"], 0.025);
+    EXPECT_LE(summary["errors"]["mean"]["max_xy_m"].get<double>(), 0.3) << gaps;
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 #include <algorithm>
+#include <array>
 #include <stdexcept>
 
 namespace texgrid::localize {
@@ -36,6 +37,44 @@ double squared_l2(const cv::Mat& a, const cv::Mat& b) {
     throw std::invalid_argument("squared_l2: expected two CV_32FC3 images of one size");
   const double n = cv::norm(a, b, cv::NORM_L2);
   return n * n;
+}
+
+double masked_squared_l2(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
+  if (a.size() != b.size() || a.size() != mask.size() || (a.type() != CV_8UC3 && a.type() != CV_32FC3) ||
+      b.type() != CV_32FC3 || mask.type() != CV_8UC1)
+    throw std::invalid_argument("masked_squared_l2: expected CV_8UC3 or CV_32FC3, CV_32FC3 and a CV_8UC1 mask of one size");
+  cv::Mat af;
+  a.convertTo(af, CV_32FC3);
+  // Per channel, sums over the mask; then sum (na - nb)^2 = n_a + n_b - 2 n rho in closed form,
+  // where n_x is n for a channel that varies (0 for a constant one: it normalizes to 0).
+  std::array<double, 3> sa{}, sb{}, saa{}, sbb{}, sab{};
+  double n = 0.0;
+  for (int r = 0; r < af.rows; ++r) {
+    const auto* pa = af.ptr<cv::Vec3f>(r);
+    const auto* pb = b.ptr<cv::Vec3f>(r);
+    const auto* m = mask.ptr<std::uint8_t>(r);
+    for (int c = 0; c < af.cols; ++c) {
+      if (m[c] == 0) continue;
+      n += 1.0;
+      for (int ch = 0; ch < 3; ++ch) {
+        const double x = pa[c][ch], y = pb[c][ch];
+        sa[ch] += x, sb[ch] += y, saa[ch] += x * x, sbb[ch] += y * y, sab[ch] += x * y;
+      }
+    }
+  }
+  const double pixels = double(af.rows) * double(af.cols);
+  if (n < 2.0) return 6.0 * pixels;
+  double l2 = 0.0;
+  for (int ch = 0; ch < 3; ++ch) {
+    const double var_a = saa[ch] / n - (sa[ch] / n) * (sa[ch] / n), var_b = sbb[ch] / n - (sb[ch] / n) * (sb[ch] / n);
+    const bool varies_a = var_a > 1e-9, varies_b = var_b > 1e-9;
+    l2 += (varies_a ? n : 0.0) + (varies_b ? n : 0.0);
+    if (varies_a && varies_b) {
+      const double cov = sab[ch] / n - (sa[ch] / n) * (sb[ch] / n);
+      l2 -= 2.0 * n * std::clamp(cov / std::sqrt(var_a * var_b), -1.0, 1.0);
+    }
+  }
+  return std::max(l2, 0.0) * pixels / n;
 }
 
 cv::Mat scoring_image(const cv::Mat& camera_bgr, const CameraScoreConfig& config) {
@@ -115,7 +154,10 @@ ParticleScore classify(const render::VoxelView& view, const CameraScoreConfig& c
 void score(ParticleScore& s, const render::VoxelView& view, const cv::Mat& camera_normalized,
            const CameraScoreConfig& config) {
   if (s.zero_weight) return;
-  s.l2_squared = squared_l2(normalize_channels(inpainted(view, config)), camera_normalized);
+  if (config.gaps == GapScoring::kMask)
+    s.l2_squared = masked_squared_l2(view.color, camera_normalized, view.classes == std::uint8_t(render::PixelClass::kTextured));
+  else
+    s.l2_squared = squared_l2(normalize_channels(inpainted(view, config)), camera_normalized);
   s.scored = true;
 }
 

@@ -11,6 +11,12 @@
 
 namespace texgrid::localize {
 
+/// What the score does with the pixels a render has no color for (missing occupancy or texture).
+enum class GapScoring {
+  kInpaint,  ///< the paper: Navier–Stokes inpainting, then every pixel compared
+  kMask,     ///< compared over the textured pixels only, both images normalized there, l^2 scaled to all pixels
+};
+
 /// The four parameters of section V-B plus the scoring image size.
 struct CameraScoreConfig {
   int width = 64, height = 48;          ///< [px] scoring resolution (render and downsampled camera image)
@@ -26,6 +32,12 @@ struct CameraScoreConfig {
   double delayed_t2 = 0.5;              ///< t2: fraction of the particles over t1 that delays resampling
   double max_missing_occupancy = 0.5;   ///< more than this fraction missing occupancy: probability zero
   double inpaint_radius_px = 3.0;       ///< [px] OpenCV Navier–Stokes inpainting radius
+  /// The paper inpaints. An inpainted gap (a window, an unmapped ceiling or doorway) is colored
+  /// from its surroundings, unlike what the camera sees there, and it moves with the pose, so
+  /// nearby poses differ by where their gaps fall rather than by their views: on the simulated lab
+  /// (bench/camera_landscape_bench, 50 particles, 2 x 8 seeds) masking takes the weighted mean's
+  /// max error from 0.51-0.58 m to 0.35-0.38 m.
+  GapScoring gaps = GapScoring::kInpaint;
 };
 
 /// One particle's render compared with the camera image.
@@ -41,6 +53,12 @@ struct ParticleScore {
 cv::Mat normalize_channels(const cv::Mat& bgr);
 /// Sum over pixels and channels of (a - b)^2 of two CV_32FC3 images of one size.
 double squared_l2(const cv::Mat& a, const cv::Mat& b);
+/// ||normalize(a) - normalize(b)||^2 over the nonzero pixels of `mask` only, each image normalized
+/// per channel over those pixels, times pixels / masked pixels (comparable with squared_l2 of
+/// whole images). `a` CV_8UC3 or CV_32FC3, `b` CV_32FC3 (normalization is affine-invariant, so a
+/// normalized camera image serves), `mask` CV_8UC1, all of one size. Fewer than two masked pixels:
+/// the l^2 of unrelated images (2 per value).
+double masked_squared_l2(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask);
 /// The camera image at scoring size (cv::INTER_AREA), normalized.
 cv::Mat scoring_image(const cv::Mat& camera_bgr, const CameraScoreConfig& config);
 /// OpenCV's Navier–Stokes inpainting of the nonzero pixels of `mask` in a CV_8UC3 image, also
@@ -51,7 +69,8 @@ cv::Mat inpainted(const render::VoxelView& view, const CameraScoreConfig& config
 
 /// Pixel fractions of a render, before any inpainting or scoring.
 ParticleScore classify(const render::VoxelView& view, const CameraScoreConfig& config);
-/// Fills in l2_squared (inpaints, normalizes, compares) unless the particle has zero weight.
+/// Fills in l2_squared (inpaints, normalizes, compares; or masks, config.gaps) unless the particle
+/// has zero weight.
 void score(ParticleScore& s, const render::VoxelView& view, const cv::Mat& camera_normalized,
            const CameraScoreConfig& config);
 /// log p = -l^2 / (2 sigma^2), -inf for zero weight.
