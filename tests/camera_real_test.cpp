@@ -110,7 +110,8 @@ TEST(CameraReal, Sun3dFrame116ScoresBestNearItsTruePose) {
     masked_out[i] = log_weight(s, masked);
   }
   for (std::size_t i = 1; i < poses.size(); ++i) {
-    if (candidates[i].axis != 2) EXPECT_GT(masked_out[0], masked_out[i]) << "masked: candidate " << i;
+    if (candidates[i].axis == 2) continue;  // moved along the optical axis
+    EXPECT_GT(masked_out[0], masked_out[i]) << "masked: candidate " << i;
   }
   if (const char* dir = std::getenv("TEXGRID_CAMERA_DEBUG_DIR")) {  // Fig. 7 of the truth, for people
     const auto view = model.render_view(poses[0], camera);
