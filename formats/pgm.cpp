@@ -48,8 +48,17 @@ Result<long long> header_number(std::istream& in, const std::string& source, con
   return v;
 }
 
+/// Where the stream stands, also once the header has run into the end of the file.
+long long byte_offset(std::istream& in) {
+  if (!in.eof()) return static_cast<long long>(in.tellg());
+  in.clear();
+  in.seekg(0, std::ios::end);
+  return static_cast<long long>(in.tellg());
+}
+
 /// Bytes left in a seekable stream, or -1 when unknown.
 long long remaining_bytes(std::istream& in) {
+  if (in.eof()) return 0;  // the header ran to the end of the file (tellg would answer -1: "unknown")
   const auto here = in.tellg();
   if (here < 0) return -1;
   in.seekg(0, std::ios::end);
@@ -112,7 +121,7 @@ Result<GrayImage> read_pgm(std::istream& in, const std::string& source) {
   const long long left = remaining_bytes(in);
   if (left >= 0 && left < needed)
     return BadInput(fmt::format("{}: truncated PGM: {} x {} needs at least {} bytes of pixels from byte {}, the file has {}",
-                                source, *width, *height, needed, static_cast<long long>(in.tellg()), left));
+                                source, *width, *height, needed, byte_offset(in), left));
   GrayImage image;
   image.width = static_cast<int>(*width);
   image.height = static_cast<int>(*height);

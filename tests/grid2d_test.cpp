@@ -215,6 +215,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(BadCase{map_yaml("m.pgm"), "", "m.pgm: cannot open"},
                       BadCase{map_yaml("m.pgm"), "P5\n2 2\n255\n\x01\x02", "truncated PGM: 2 x 2 needs at least 4 bytes"},
                       BadCase{map_yaml("m.pgm"), "P5\n30000 30000\n65535\n\x01\x02", "needs at least 1800000000 bytes"},
+                      // found by fuzzing: a header ending at the end of the file left the size unchecked
+                      BadCase{map_yaml("m.pgm"), "P5\n# P5x?2\n22157657 44\n2555", "needs at least 1949873816 bytes"},
+                      BadCase{map_yaml("m.pgm"), "P5\n2 2\n255", "needs at least 4 bytes of pixels from byte 10, the file has 0"},
                       BadCase{map_yaml("m.pgm"), "P2\n3 1\n255\n1    2", "truncated PGM: expected 3 samples, found 2"},
                       BadCase{map_yaml("m.pgm"), "P6\n2 1\n255\n", "not a PGM (magic 'P6'"},
                       BadCase{map_yaml("m.pgm"), "P5\n1000000 1000000\n255\n", "too large"},

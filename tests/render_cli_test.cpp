@@ -12,7 +12,6 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "formats/robot_log.hpp"
-
 #include "pipeline/grid/map_dir.hpp"
 #include "pipeline/grid/textured_grid.hpp"
 #include "temp_dir.hpp"
@@ -107,14 +106,21 @@ TEST(CameraLocalizeCli, TracksARenderedDriveWithEitherGapScoring) {
   for (const std::string gaps : {"inpaint", "mask"}) {
     const fs::path out = dir / ("out_" + gaps);
     ASSERT_EQ(texgrid("localize " + map.string() + " " + log_dir.string() + " --sensor camera --camera-gaps " + gaps +
-                      " --particles 50 --odom-noise none --no-plots --seed 3 -o " + out.string()),
+                      " --particles 50 --odom-noise none --update-min-d 0.05 --no-plots --seed 3 -o " + out.string()),
               0)
         << gaps;
     std::ifstream in(out / "summary.json");
     const auto summary = nlohmann::json::parse(in);
     EXPECT_EQ(summary["camera"]["gaps"], gaps);
     EXPECT_EQ(summary["camera"]["t1"], 0.025);
-    EXPECT_LE(summary["errors"]["mean"]["max_xy_m"].get<double>(), 0.3) << gaps;
+    // Every frame scored (an update each 0.1 m of the 0.5 m drive), nothing zeroed or delayed, and the
+    // weights told the particles apart; the estimate stays near the drive (measured 0.16 m max
+    // inpainted, 0.10 m masked: the box room's plain walls say little about 0.2 m of initial spread).
+    EXPECT_EQ(summary["updates"], 5) << gaps;
+    EXPECT_EQ(summary["delayed_resamplings"], 0) << gaps;
+    for (const auto& z : summary["zero_weight_particles"]) EXPECT_EQ(z, 0) << gaps;
+    for (const auto& n : summary["n_eff"]) EXPECT_LT(n.get<double>(), 49.95) << gaps;
+    EXPECT_LE(summary["errors"]["mean"]["max_xy_m"].get<double>(), 0.25) << gaps;
   }
 }
 

@@ -3,13 +3,13 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/photo.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <vector>
-#include <algorithm>
-#include <array>
 #include <stdexcept>
+#include <vector>
 
 namespace texgrid::localize {
 
@@ -39,52 +39,32 @@ double squared_l2(const cv::Mat& a, const cv::Mat& b) {
   return n * n;
 }
 
-double masked_squared_l2(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
-  if (a.size() != b.size() || a.size() != mask.size() || (a.type() != CV_8UC3 && a.type() != CV_32FC3) ||
-      b.type() != CV_32FC3 || mask.type() != CV_8UC1)
-    throw std::invalid_argument("masked_squared_l2: expected CV_8UC3 or CV_32FC3, CV_32FC3 and a CV_8UC1 mask of one size");
-  cv::Mat af;
-  a.convertTo(af, CV_32FC3);
-  // Per channel, sums over the mask; then sum (na - nb)^2 = n_a + n_b - 2 n rho in closed form,
-  // where n_x is n for a channel that varies (0 for a constant one: it normalizes to 0).
+namespace {
+
+/// Per-channel sums over the mask's pixels, read in the render's own pixel type (no float copy).
+struct MaskedSums {
   std::array<double, 3> sa{}, sb{}, saa{}, sbb{}, sab{};
   double n = 0.0;
-  for (int r = 0; r < af.rows; ++r) {
-    const auto* pa = af.ptr<cv::Vec3f>(r);
+};
+
+template <typename Pixel>
+MaskedSums masked_sums(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
+  MaskedSums s;
+  for (int r = 0; r < a.rows; ++r) {
+    const auto* pa = a.ptr<Pixel>(r);
     const auto* pb = b.ptr<cv::Vec3f>(r);
     const auto* m = mask.ptr<std::uint8_t>(r);
-    for (int c = 0; c < af.cols; ++c) {
+    for (int c = 0; c < a.cols; ++c) {
       if (m[c] == 0) continue;
-      n += 1.0;
+      s.n += 1.0;
       for (int ch = 0; ch < 3; ++ch) {
         const double x = pa[c][ch], y = pb[c][ch];
-        sa[ch] += x, sb[ch] += y, saa[ch] += x * x, sbb[ch] += y * y, sab[ch] += x * y;
+        s.sa[ch] += x, s.sb[ch] += y, s.saa[ch] += x * x, s.sbb[ch] += y * y, s.sab[ch] += x * y;
       }
     }
   }
-  const double pixels = double(af.rows) * double(af.cols);
-  if (n < 2.0) return 6.0 * pixels;
-  double l2 = 0.0;
-  for (int ch = 0; ch < 3; ++ch) {
-    const double var_a = saa[ch] / n - (sa[ch] / n) * (sa[ch] / n), var_b = sbb[ch] / n - (sb[ch] / n) * (sb[ch] / n);
-    const bool varies_a = var_a > 1e-9, varies_b = var_b > 1e-9;
-    l2 += (varies_a ? n : 0.0) + (varies_b ? n : 0.0);
-    if (varies_a && varies_b) {
-      const double cov = sab[ch] / n - (sa[ch] / n) * (sb[ch] / n);
-      l2 -= 2.0 * n * std::clamp(cov / std::sqrt(var_a * var_b), -1.0, 1.0);
-    }
-  }
-  return std::max(l2, 0.0) * pixels / n;
+  return s;
 }
-
-cv::Mat scoring_image(const cv::Mat& camera_bgr, const CameraScoreConfig& config) {
-  if (camera_bgr.empty() || camera_bgr.type() != CV_8UC3) throw std::invalid_argument("scoring_image: expected CV_8UC3");
-  cv::Mat small;
-  cv::resize(camera_bgr, small, cv::Size(config.width, config.height), 0, 0, cv::INTER_AREA);
-  return normalize_channels(small);
-}
-
-namespace {
 
 /// A one-pixel rim around `bgr`: each rim pixel is the nearest known pixel inward along its row or
 /// column; where that whole line is masked, the nearest such value along the rim itself.
@@ -121,6 +101,37 @@ cv::Mat known_rim(const cv::Mat& bgr, const cv::Mat& mask) {
 }
 
 }  // namespace
+
+double masked_squared_l2(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
+  if (a.size() != b.size() || a.size() != mask.size() || (a.type() != CV_8UC3 && a.type() != CV_32FC3) ||
+      b.type() != CV_32FC3 || mask.type() != CV_8UC1)
+    throw std::invalid_argument("masked_squared_l2: expected CV_8UC3 or CV_32FC3, CV_32FC3 and a CV_8UC1 mask of one size");
+  // Per channel, sums over the mask; then sum (na - nb)^2 = n_a + n_b - 2 n rho in closed form,
+  // where n_x is n for a channel that varies (0 for a constant one: it normalizes to 0).
+  const MaskedSums s = a.type() == CV_8UC3 ? masked_sums<cv::Vec3b>(a, b, mask) : masked_sums<cv::Vec3f>(a, b, mask);
+  const double n = s.n;
+  const double pixels = double(a.rows) * double(a.cols);
+  if (n < 2.0) return 6.0 * pixels;
+  double l2 = 0.0;
+  for (int ch = 0; ch < 3; ++ch) {
+    const double mean_a = s.sa[ch] / n, mean_b = s.sb[ch] / n;
+    const double var_a = s.saa[ch] / n - mean_a * mean_a, var_b = s.sbb[ch] / n - mean_b * mean_b;
+    const bool varies_a = var_a > 1e-9, varies_b = var_b > 1e-9;
+    l2 += (varies_a ? n : 0.0) + (varies_b ? n : 0.0);
+    if (varies_a && varies_b) {
+      const double cov = s.sab[ch] / n - mean_a * mean_b;
+      l2 -= 2.0 * n * std::clamp(cov / std::sqrt(var_a * var_b), -1.0, 1.0);
+    }
+  }
+  return std::max(l2, 0.0) * pixels / n;
+}
+
+cv::Mat scoring_image(const cv::Mat& camera_bgr, const CameraScoreConfig& config) {
+  if (camera_bgr.empty() || camera_bgr.type() != CV_8UC3) throw std::invalid_argument("scoring_image: expected CV_8UC3");
+  cv::Mat small;
+  cv::resize(camera_bgr, small, cv::Size(config.width, config.height), 0, 0, cv::INTER_AREA);
+  return normalize_channels(small);
+}
 
 cv::Mat inpaint_navier_stokes(const cv::Mat& bgr, const cv::Mat& mask, double radius_px) {
   // OpenCV's INPAINT_NS reads the masked pixels' own values for holes that touch the image's
