@@ -134,6 +134,15 @@ ColorCloud crop(const ColorCloud& cloud, const Eigen::Vector3f& min, const Eigen
 
 ColorCloud voxel_downsample(const ColorCloud& cloud, double voxel_m) {
   if (!(voxel_m > 0.0)) throw std::invalid_argument("voxel_downsample: voxel_m must be positive");
+  // A NaN or a coordinate beyond 2^62 voxels has no voxel key (the integer cast would be undefined).
+  const double limit = 0x1p62 * voxel_m;
+  const auto keyable = [limit](const Eigen::Vector3f& p) { return (p.cast<double>().array().abs() < limit).all(); };
+  if (!std::all_of(cloud.points.begin(), cloud.points.end(), keyable)) {
+    ColorCloud kept;
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+      if (keyable(cloud.points[i])) append_point(cloud, i, kept);
+    return voxel_downsample(kept, voxel_m);
+  }
   // Points of one voxel are averaged in input order, so the result is bit-for-bit repeatable.
   if (const auto packing = packing_of(cloud, voxel_m))
     return packing->total <= 32 ? radix_downsample<std::uint32_t>(cloud, voxel_m, *packing)

@@ -10,7 +10,7 @@ ColorCloud crop(const ColorCloud& cloud, const Eigen::Vector3f& min, const Eigen
 
 /// One point per occupied voxel of edge `voxel_m`: the mean position, mean color, mean intensity and
 /// renormalized mean normal of the points that fell into it. Output order is deterministic
-/// (sorted by voxel key).
+/// (sorted by voxel key). Points without a voxel (NaN, infinite or beyond 2^62 voxels) are left out.
 ColorCloud voxel_downsample(const ColorCloud& cloud, double voxel_m);
 
 /// Applies T (e.g. T_world_scanner) to points and normals.

@@ -8,7 +8,9 @@
 # a CI run that keeps only the log.
 #   bash scripts/fuzz.sh            # CI: a fixed number of runs per target (about 25 s each on the
 #                                   # 2-core CI machine) from the seed corpus alone, seed 1: the
-#                                   # same inputs on every machine, so a clean run here is a clean CI
+#                                   # same inputs on a rerun here (another machine's directory order
+#                                   # can change libFuzzer's path, so a clean run here is a likely
+#                                   # clean CI, not a certain one)
 #   bash scripts/fuzz.sh 600        # explore: 10 minutes per target, keeping what earlier runs found
 #   bash scripts/fuzz.sh 60 ply pcd # only these targets
 # The mutation sequence is seeded (TEXGRID_FUZZ_SEED, default 1); set another seed to explore.

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -39,6 +40,19 @@ TEST(CloudOps, VoxelDownsampleAveragesPositionColorIntensityAndNormal) {
   EXPECT_EQ(out.intensity[1], 2.f);
   EXPECT_TRUE(out.normals[1].isApprox(Eigen::Vector3f(1, 1, 0).normalized()));
   EXPECT_EQ(out.points[2], c.points[2]);
+}
+
+TEST(CloudOps, VoxelDownsampleLeavesOutPointsWithoutAVoxel) {
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  ColorCloud c;
+  c.points = {{0.1f, 0.1f, 0.1f}, {nan, 0.f, 0.f}, {0.3f, 0.3f, 0.3f}, {0.f, inf, 0.f}, {0.f, 0.f, 1e30f}, {2.5f, 0.f, 0.f}};
+  c.colors = {{10, 10, 10}, {99, 99, 99}, {30, 30, 30}, {99, 99, 99}, {99, 99, 99}, {5, 6, 7}};
+  const ColorCloud out = voxel_downsample(c, 1.0);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_TRUE(out.points[0].isApprox(Eigen::Vector3f(0.2f, 0.2f, 0.2f)));
+  EXPECT_EQ(out.colors[0], (Rgb{20, 20, 20}));
+  EXPECT_EQ(out.colors[1], (Rgb{5, 6, 7}));
+  EXPECT_TRUE(voxel_downsample(ColorCloud{{{nan, nan, nan}}, {}, {}, {}}, 0.1).empty());
 }
 
 TEST(CloudOps, VoxelDownsampleIsDeterministicAndIndependentOfInputOrder) {
