@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <random>
 #include <thread>
+#include <vector>
 
 #include "localize/camera/camera_sensor_model.hpp"
 
@@ -51,6 +52,19 @@ render::VoxelSceneInput bench_room() {
   return in;
 }
 
+/// n camera poses drawn uniformly inside the bench room (seed 5: every run weighs the same poses).
+std::vector<formats::Pose3> room_poses(const localize::CameraSensorModel& model, const formats::CameraConfig& camera,
+                                       std::size_t n) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(0.4, 5.6), uy(0.4, 4.6), uyaw(-M_PI, M_PI);
+  std::vector<formats::Pose3> poses(n);
+  for (auto& p : poses) p = model.camera_pose({ux(rng), uy(rng), uyaw(rng)}, camera);
+  return poses;
+}
+
+/// The goal: 30 updates per second with 100 particles, 3 with 1,000.
+double goal_updates_per_s(std::size_t particles) { return particles <= 100 ? 30.0 : 3.0; }
+
 struct Timing {
   double render = 0, inpaint = 0, score = 0, update = 0;
   double update_cpu = 0;  ///< process CPU seconds (all threads): meaningful on a loaded machine
@@ -80,10 +94,7 @@ int main(int argc, char** argv) {
              "update ms", "updates/s", "goal /s", "ratio", "Mrays/s", "render", "inpaint", "score", "cpu ms/upd",
              "2-core est/s");
   for (const std::size_t n : {std::size_t(100), std::size_t(1000)}) {
-    std::mt19937_64 rng(5);
-    std::uniform_real_distribution<double> ux(0.4, 5.6), uy(0.4, 4.6), uyaw(-M_PI, M_PI);
-    std::vector<formats::Pose3> poses(n);
-    for (auto& p : poses) p = model.camera_pose({ux(rng), uy(rng), uyaw(rng)}, camera);
+    const auto poses = room_poses(model, camera, n);
     Timing t;
     std::vector<double> out(n);
     std::size_t delayed = 0;
@@ -110,7 +121,7 @@ int main(int argc, char** argv) {
       t.score += seconds_since(start);
     }
     const double per_update = t.update / repeats, parts = t.render + t.inpaint + t.score;
-    const double goal = n == 100 ? 30.0 : 3.0;
+    const double goal = goal_updates_per_s(n);
     const double rays = double(n) * pinhole.width * pinhole.height;
     const double cpu = t.update_cpu / repeats;
     fmt::print("{:>9} | {:>10.1f} | {:>10.1f} | {:>9.0f} | {:>5.2f} | {:>7.2f} | {:>6.0f}% | {:>6.0f}% | {:>6.0f}% | {:>10.1f} | {:>12.1f}{}\n",
@@ -125,14 +136,11 @@ int main(int argc, char** argv) {
   masked_config.score.gaps = localize::GapScoring::kMask;
   const localize::CameraSensorModel masked(render::VoxelScene::build(bench_room()).value(), masked_config);
   for (const std::size_t n : {std::size_t(100), std::size_t(1000)}) {
-    std::mt19937_64 rng(5);
-    std::uniform_real_distribution<double> ux(0.4, 5.6), uy(0.4, 4.6), uyaw(-M_PI, M_PI);
-    std::vector<formats::Pose3> poses(n);
-    for (auto& p : poses) p = masked.camera_pose({ux(rng), uy(rng), uyaw(rng)}, camera);
+    const auto poses = room_poses(masked, camera, n);
     std::vector<double> out(n);
     const auto start = Clock::now();
     for (int r = 0; r < repeats; ++r) masked.weigh_camera_poses(z, pinhole, poses, out);
-    const double per_update = seconds_since(start) / repeats, goal = n == 100 ? 30.0 : 3.0;
+    const double per_update = seconds_since(start) / repeats, goal = goal_updates_per_s(n);
     fmt::print("masked gaps, {:>4} particles: {:.1f} ms per update, {:.1f} updates/s, ratio {:.2f}\n", n,
                1e3 * per_update, 1.0 / per_update, (1.0 / per_update) / goal);
   }

@@ -39,7 +39,7 @@ struct LocalizeOptions {
   bool no_kld = false, no_recovery = false;
   bool no_plots = false;  ///< trajectories and summary only (sweeps of many runs)
   std::size_t global_candidates = 0;  ///< --global-candidates; 0: the sensor model's
-  std::string camera_gaps;  ///< --camera-gaps inpaint | mask; empty: CameraScoreConfig's default
+  std::string camera_gaps;  ///< --camera-gaps inpaint | mask, applied to camera.score.gaps after parsing
   localize::LocalizerConfig config;
   localize::LaserModelConfig laser;
   localize::CameraModelConfig camera;
@@ -68,20 +68,12 @@ Result<formats::Grid2D> read_map(const fs::path& map) {
   return grid;
 }
 
-/// The camera model's configuration with the command line's --camera-gaps applied.
-localize::CameraModelConfig camera_config(const LocalizeOptions& o) {
-  localize::CameraModelConfig camera = o.camera;
-  if (o.camera_gaps == "inpaint") camera.score.gaps = localize::GapScoring::kInpaint;
-  if (o.camera_gaps == "mask") camera.score.gaps = localize::GapScoring::kMask;
-  return camera;
-}
-
 Result<std::unique_ptr<localize::SensorModel>> make_sensor(const LocalizeOptions& o, const formats::Grid2D& map) {
   if (o.sensor == "floorline") return std::unique_ptr<localize::SensorModel>(new localize::FloorlineSensorModel(map, o.floorline));
   if (o.sensor == "camera") {  // the 3D textured grid of MAPDIR, rendered (issue 8)
     auto scene = localize::load_voxel_scene(o.map_dir);
     if (!scene) return scene.error();
-    return std::unique_ptr<localize::SensorModel>(new localize::CameraSensorModel(std::move(scene).value(), camera_config(o)));
+    return std::unique_ptr<localize::SensorModel>(new localize::CameraSensorModel(std::move(scene).value(), o.camera));
   }
   if (o.sensor != "laser") {
     return Error{ErrorCode::kUsage, fmt::format("localize: --sensor {} is not available in this build (laser is)", o.sensor)};
@@ -142,10 +134,10 @@ nlohmann::json summary_json(const LocalizeOptions& o, const localize::Localizati
                       {"stays_converged", r.stays_converged}, {"resampling_delayed", delayed},
                       {"delayed_resamplings", delayed_count}, {"zero_weight_particles", zero_weight}};
   if (o.sensor == "camera") {  // the sensor model's parameters (section V-B)
-    const auto score = camera_config(o).score;
+    const auto& score = o.camera.score;
     j["camera"] = {{"sigma2", score.sigma2}, {"t1", score.missing_texture_t1}, {"t2", score.delayed_t2},
                    {"max_missing_occupancy", score.max_missing_occupancy},
-                   {"gaps", score.gaps == localize::GapScoring::kMask ? "mask" : "inpaint"}};
+                   {"gaps", localize::gap_scoring_name(score.gaps)}};
   }
   j["errors"] = {{"best", errors_json(r.best, log.groundtruth)}, {"mean", errors_json(r.mean, log.groundtruth)},
                  {"dead_reckoning", errors_json(r.dead_reckoning, log.groundtruth)}};
@@ -263,7 +255,7 @@ Command add_localize_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--max-scans", o->config.max_scans, "Use only the first N scans; 0: all");
   sub->add_option("--sigma2", o->camera.score.sigma2, "Camera: sigma^2 of exp(-l^2 / 2 sigma^2)")->capture_default_str();
   sub->add_option("--camera-gaps", o->camera_gaps,
-                  "Camera: pixels the map cannot color are inpainted (the paper) or masked out of the score")
+                  "Camera: pixels the map cannot color are inpainted (the paper; default) or masked out of the score")
       ->check(CLI::IsMember({"inpaint", "mask"}));
   sub->add_option("--floorline-scale", o->floorline.likelihood_scale,
                   "Floorline: factor on the summed log-likelihood (beams are not independent)")->capture_default_str();
@@ -274,6 +266,8 @@ Command add_localize_command(CLI::App& app, const GlobalOptions& global) {
             if (sub->count("--particles") > 0 && sub->count("--max-particles") == 0) {
               o->config.filter.kld.max_particles = o->config.particles;
             }
+            if (o->camera_gaps == localize::gap_scoring_name(localize::GapScoring::kMask))
+              o->camera.score.gaps = localize::GapScoring::kMask;
             return run_localize(*o, global);
           }};
 }

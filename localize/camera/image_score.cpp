@@ -102,6 +102,8 @@ cv::Mat known_rim(const cv::Mat& bgr, const cv::Mat& mask) {
 
 }  // namespace
 
+const char* gap_scoring_name(GapScoring gaps) { return gaps == GapScoring::kMask ? "mask" : "inpaint"; }
+
 double masked_squared_l2(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
   if (a.size() != b.size() || a.size() != mask.size() || (a.type() != CV_8UC3 && a.type() != CV_32FC3) ||
       b.type() != CV_32FC3 || mask.type() != CV_8UC1)

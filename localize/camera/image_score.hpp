@@ -16,6 +16,8 @@ enum class GapScoring {
   kInpaint,  ///< the paper: Navier–Stokes inpainting, then every pixel compared
   kMask,     ///< compared over the textured pixels only, both images normalized there, l^2 scaled to all pixels
 };
+/// "inpaint" | "mask": the spelling of the command line (--camera-gaps) and of summary.json.
+const char* gap_scoring_name(GapScoring gaps);
 
 /// The four parameters of section V-B plus the scoring image size.
 struct CameraScoreConfig {
