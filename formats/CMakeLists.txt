@@ -47,3 +47,25 @@ target_link_libraries(texgrid_formats
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp ZLIB::ZLIB pugixml::pugixml opencv_core opencv_imgcodecs spdlog::spdlog fmt::fmt)
 texgrid_warnings(texgrid_formats)
+
+# ROS bags (rosbag2 sqlite3 / MCAP folders, ROS 1 bags): containers, wire formats, message decoders.
+find_package(SQLite3 REQUIRED)
+find_package(BZip2 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+add_library(texgrid_rosbag
+  rosbag/wire.cpp
+  rosbag/messages.cpp
+  rosbag/decompress.cpp
+  rosbag/buffered_bag.cpp
+  rosbag/sqlite_bag.cpp
+  rosbag/mcap_bag.cpp
+  rosbag/ros1_bag.cpp
+  rosbag/rosbag2_folder.cpp
+)
+add_library(texgrid::rosbag ALIAS texgrid_rosbag)
+target_link_libraries(texgrid_rosbag
+  PUBLIC texgrid_formats
+  PRIVATE SQLite::SQLite3 BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB yaml-cpp fmt::fmt)
+texgrid_warnings(texgrid_rosbag)

@@ -12,6 +12,8 @@ PACKAGES=(
   libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev libyaml-cpp-dev
   # the E57 XML section
   libpugixml-dev
+  # ROS bags: rosbag2 sqlite3 storage, MCAP chunks (zstd, lz4), ROS 1 bag chunks (bz2, lz4)
+  libsqlite3-dev libzstd-dev liblz4-dev libbz2-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # real clients used by the tests to read what texgrid writes; the report test's browser
