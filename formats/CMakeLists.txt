@@ -63,9 +63,15 @@ add_library(texgrid_rosbag
   rosbag/mcap_bag.cpp
   rosbag/ros1_bag.cpp
   rosbag/rosbag2_folder.cpp
+  # bags as robot runs: transform tree, scans, odometry, camera frames
+  rosbag/tf_tree.cpp
+  rosbag/scan_conversion.cpp
+  rosbag/bag_log.cpp
+  rosbag/bag_image.cpp
 )
 add_library(texgrid::rosbag ALIAS texgrid_rosbag)
 target_link_libraries(texgrid_rosbag
   PUBLIC texgrid_formats
-  PRIVATE SQLite::SQLite3 BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB yaml-cpp fmt::fmt)
+  PRIVATE SQLite::SQLite3 BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB yaml-cpp fmt::fmt
+          opencv_core opencv_imgproc opencv_imgcodecs)
 texgrid_warnings(texgrid_rosbag)
