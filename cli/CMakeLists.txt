@@ -10,6 +10,8 @@ add_executable(texgrid
   floor_command.cpp
   floorline_command.cpp
   info_command.cpp
+  bag_input.cpp
+  ingest_rosbag.cpp
   ingest_command.cpp
   ingest_scans.cpp
   scanner_info.cpp
@@ -26,7 +28,7 @@ add_executable(texgrid
 )
 target_compile_definitions(texgrid PRIVATE TEXGRID_VERSION="${PROJECT_VERSION}"
   TEXGRID_SAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/sample_data" TEXGRID_VENDOR_DIR="${TEXGRID_VENDOR_DIR}")
-target_link_libraries(texgrid PRIVATE texgrid::formats CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(texgrid PRIVATE texgrid::formats texgrid::rosbag CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json)
 texgrid_warnings(texgrid)
 target_link_libraries(texgrid PRIVATE texgrid::runner)
 target_link_libraries(texgrid PRIVATE texgrid::floorline opencv_imgcodecs)

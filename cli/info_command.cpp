@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <iostream>
 
+#include "cli/bag_input.hpp"
 #include "cli/command.hpp"
 #include "cli/progress.hpp"
 #include "cli/scanner_info.hpp"
@@ -14,15 +15,16 @@ namespace texgrid::cli {
 
 Command add_info_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand("info", "Format, point count, fields, color, bounds and centroid of a cloud "
-                                         "(E57: scans, poses, images; LAS: header, offset, CRS)");
+                                         "(E57: scans, poses, images; LAS: header, offset, CRS); ROS bags: topics, counts, duration, frames");
   struct Options {
     std::string file;
     bool json = false;
   };
   auto opts = std::make_shared<Options>();
-  sub->add_option("FILE", opts->file, "Point cloud (.ply .pcd .xyz .txt .pts .csv .e57 .las .ptx)")->required();
+  sub->add_option("FILE", opts->file, "Point cloud (.ply .pcd .xyz .txt .pts .csv .e57 .las .ptx), or a ROS bag (rosbag2 folder, .db3, .mcap, .bag)")->required();
   sub->add_flag("--json", opts->json, "Print one JSON object on stdout");
   return {sub, [opts, &global] {
+            if (is_bag_path(opts->file)) return run_bag_info(opts->file, opts->json);
             ProgressBar bar("reading " + opts->file, global.quiet || opts->json);
             auto read = formats::read_cloud(opts->file, [&](double f) { bar.update(f); });
             bar.finish();

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "cli/bag_input.hpp"
 #include "cli/command.hpp"
 #include "cli/ingest_scans.hpp"
 #include "cli/output_guard.hpp"
@@ -72,7 +73,7 @@ int run_ingest_rgbd(const IngestOptions& o, const GlobalOptions& global) {
 }  // namespace
 
 Command add_ingest_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("ingest", "Turn sensor recordings into a scan set");
+  auto* sub = app.add_subcommand("ingest", "Turn sensor recordings into a scan set (or a ROS bag into a robot log)");
   sub->require_subcommand(1);
   auto* rgbd = sub->add_subcommand("rgbd", "Folder of color + 16-bit depth frames (SUN3D layout) -> scans.yaml");
   auto o = std::make_shared<IngestOptions>();
@@ -92,7 +93,13 @@ Command add_ingest_command(CLI::App& app, const GlobalOptions& global) {
     command->add_option("-o,--output", scanner->out, "scans.yaml to write (clouds go to scans/ beside it)")->required();
     command->add_option("--voxel", scanner->voxel_m, "Voxel downsampling of each cloud [m] (default: none)")->check(CLI::PositiveNumber);
   }
-  return {sub, [o, scanner, e57, ptx, &global] {
+  auto bag = std::make_shared<IngestRosbagOptions>();
+  CLI::App* rosbag = sub->add_subcommand("rosbag", "ROS bag (rosbag2 folder, .db3, .mcap, ROS 1 .bag) -> robot log folder");
+  rosbag->add_option("BAG", bag->bag, "rosbag2 folder (metadata.yaml) or .db3 / .mcap / .bag file")->required();
+  rosbag->add_option("-o,--output", bag->out_dir, "Robot log folder to write (log.clf, images/, images.csv, groundtruth.tum)")->required();
+  add_bag_options(rosbag, bag->config, /*with_image=*/true);
+  return {sub, [o, scanner, bag, e57, ptx, rosbag, &global] {
+            if (rosbag->parsed()) return run_ingest_rosbag(*bag, global);
             if (e57->parsed()) return run_ingest_e57(*scanner, global);
             if (ptx->parsed()) return run_ingest_ptx(*scanner, global);
             return run_ingest_rgbd(*o, global);

@@ -11,12 +11,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/bag_input.hpp"
 #include "cli/command.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
 #include "formats/atomic_file.hpp"
 #include "formats/grid2d.hpp"
 #include "formats/robot_log.hpp"
+#include "formats/rosbag/log_bag.hpp"
+#include "formats/rosbag/rosbag2_writer.hpp"
 #include "localize/core/eval.hpp"
 #include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
@@ -44,6 +47,8 @@ struct LocalizeOptions {
   localize::LaserModelConfig laser;
   localize::CameraModelConfig camera;
   localize::FloorlineModelConfig floorline;
+  formats::rosbag::BagLogConfig bag;  ///< how a ROS bag given as LOGDIR is read
+  std::string bag_out;                ///< --bag-out: the estimate as a rosbag2 folder; "" none
 };
 
 Result<localize::OdometryNoiseConfig> parse_noise(const std::string& text) {
@@ -188,18 +193,51 @@ Status write_outputs(const LocalizeOptions& o, const formats::Grid2D& map, const
   return o.no_plots ? Status{} : write_plots(out / "plots", map, r, log);
 }
 
+/// LOGDIR as a robot log folder or CARMEN file, or a ROS bag read with the --scan/--odom/... options.
+Result<formats::RobotLog> read_log(const LocalizeOptions& o) {
+  if (!is_bag_path(o.log)) return formats::read_robot_log(o.log);
+  std::vector<fs::path> files;
+  auto run = read_bag_run(o.log, o.bag, &files);
+  if (!run) return run.error();
+  formats::RobotLog log = std::move(run->log);
+  log.dir = o.log;
+  log.files = std::move(files);
+  return log;
+}
+
+/// --bag-out: /amcl_pose (mean and particle covariance) per step, /particlecloud at the kept snapshots.
+Status write_estimate(const fs::path& dir, const localize::LocalizationResult& r) {
+  std::vector<formats::rosbag::EstimateStep> steps;
+  for (std::size_t i = 0; i < r.steps.size(); ++i) {
+    formats::rosbag::EstimateStep e;
+    e.t = r.steps[i].t;
+    e.pose = r.steps[i].mean;
+    std::copy(r.steps[i].covariance.begin(), r.steps[i].covariance.end(), e.covariance);
+    for (const auto& s : r.snapshots)
+      if (s.step == i) e.particles = s.poses;
+    steps.push_back(std::move(e));
+  }
+  return formats::rosbag::write_estimate_bag(dir, steps);
+}
+
 int run_localize(LocalizeOptions o, const GlobalOptions& global) {
   const auto noise = parse_noise(o.odom_noise);
   if (!noise) return report(noise.error());
   auto map = read_map(o.map_dir);
   if (!map) return report(map.error());
-  auto log = formats::read_robot_log(o.log);
+  auto log = read_log(o);
   if (!log) return report(log.error());
   if (log->scans.empty()) return report(BadInput(fmt::format("{}: the log has no laser scans", o.log)));
   auto inputs = log->files;
   for (const auto& files : {floor_map_files(o.map_dir), map_dir_files(o.map_dir)})  // laser | camera sensor
     inputs.insert(inputs.end(), files.begin(), files.end());
   if (auto st = refuse_overwriting_inputs_in(o.out_dir, kWritten, inputs); !st) return report(st);
+  if (!o.bag_out.empty()) {
+    const fs::path bag_out = fs::absolute(o.bag_out);
+    const std::string whole[] = {bag_out.filename().string() + "/"};
+    if (auto st = refuse_overwriting_inputs_in(bag_out.parent_path(), whole, inputs, "--bag-out"); !st) return report(st);
+    if (auto st = formats::rosbag::Rosbag2Writer::check_destination(bag_out); !st) return report(st);
+  }
   if (o.config.max_scans > 0 && log->scans.size() > o.config.max_scans) log->scans.resize(o.config.max_scans);
   if (log->groundtruth.empty() && localize::ensure_increasing_timestamps(*log)) {
     spdlog::warn("{}: scan timestamps repeat; restamped at 10 Hz to associate poses by time", o.log);
@@ -218,6 +256,9 @@ int run_localize(LocalizeOptions o, const GlobalOptions& global) {
                                                  [&](double f) { bar.update(f); });
   bar.finish();
   if (auto st = write_outputs(o, *map, result, *log, degraded); !st) return report(st);
+  if (!o.bag_out.empty()) {
+    if (auto st = write_estimate(o.bag_out, result); !st) return report(st);
+  }
   if (const auto* camera = dynamic_cast<const localize::CameraSensorModel*>(sensor->get()); camera && !o.no_plots) {
     if (auto st = localize::write_camera_comparisons(fs::path(o.out_dir) / "plots", *camera, *log, result); !st) return report(st);
   }
@@ -231,8 +272,8 @@ int run_localize(LocalizeOptions o, const GlobalOptions& global) {
 Command add_localize_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand("localize", "Monte Carlo localization of a robot log in a floor map");
   auto o = std::make_shared<LocalizeOptions>();
-  sub->add_option("MAPDIR", o->map_dir, "Map folder with floor.yaml (or the yaml itself)")->required();
-  sub->add_option("LOGDIR", o->log, "Robot log folder, or a CARMEN .clf/.log(.gz) file")->required();
+  sub->add_option("MAPDIR", o->map_dir, "Map folder with floor.yaml, or any ROS map_server YAML (PGM or PNG image)")->required();
+  sub->add_option("LOGDIR", o->log, "Robot log folder, a CARMEN .clf/.log(.gz) file, or a ROS bag (rosbag2 folder, .db3, .mcap, .bag)")->required();
   sub->add_option("-o,--output", o->out_dir, "Output folder")->required();
   sub->add_option("--sensor", o->sensor, "laser | camera | floorline")->capture_default_str();
   sub->add_option("--model", o->model, "Laser model: likelihood | beam | propagation")->capture_default_str();
@@ -261,6 +302,10 @@ Command add_localize_command(CLI::App& app, const GlobalOptions& global) {
                   "Floorline: factor on the summed log-likelihood (beams are not independent)")->capture_default_str();
   sub->add_option("--floorline-z-rand", o->floorline.z_rand, "Floorline: weight of a random reading")->capture_default_str();
   sub->add_option("--threads", o->config.filter.threads, "Weighting threads; 0: all");
+  add_bag_options(sub, o->bag, /*with_image=*/false);
+  sub->add_option("--bag-out", o->bag_out,
+                  "Also write the estimate as a rosbag2 folder: /amcl_pose (PoseWithCovarianceStamped) per update, "
+                  "/particlecloud (PoseArray) at the plotted steps");
   return {sub, [o, sub, &global] {
             // --particles alone fixes the largest set too (KLD may still shrink it).
             if (sub->count("--particles") > 0 && sub->count("--max-particles") == 0) {

@@ -1,5 +1,5 @@
-// texgrid simulate WORLD.yaml -o DIR [--seed N] [--preset small|demo|full]: synthetic scans, a robot run
-// and a world mesh with ground truth (sim/).
+// texgrid simulate WORLD.yaml -o DIR [--seed N] [--preset small|demo|full] [--bag]: synthetic scans, a
+// robot run (also as a rosbag2 folder with --bag) and a world mesh with ground truth (sim/).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -9,6 +9,8 @@
 #include "cli/command.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
+#include "formats/robot_log.hpp"
+#include "formats/rosbag/log_bag.hpp"
 #include "sim/simulate.hpp"
 #include "sim/world_yaml.hpp"
 
@@ -17,7 +19,7 @@ namespace texgrid::cli {
 /// Every name sim::simulate_world writes under DIR.
 const std::string kWritten[] = {"scans/scan_*.ply",     "scans.yaml",          "scans_groundtruth.yaml",
                                 "robot/log.clf",        "robot/images.csv",    "robot/camera.yaml",
-                                "robot/groundtruth.tum", "robot/images/*.png", "world.glb"};
+                                "robot/groundtruth.tum", "robot/images/*.png", "world.glb", "robot_bag/"};
 
 Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand("simulate", "Colored terrestrial scans, a robot run (laser, camera, odometry) "
@@ -27,6 +29,7 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
     std::string out;
     std::uint64_t seed = 1;
     std::string preset = "small";
+    bool bag = false;  ///< also DIR/robot_bag: the robot run as a rosbag2 folder
   };
   auto opts = std::make_shared<Options>();
   sub->add_option("WORLD", opts->world, "World file (sample_data/worlds/*.yaml)")->required();
@@ -35,6 +38,8 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--preset", opts->preset, "small (seconds, for tests), demo (whole loop, coarse scans) or full (paper scale)")
       ->check(CLI::IsMember({"small", "demo", "full"}))
       ->capture_default_str();
+  sub->add_flag("--bag", opts->bag,
+                "Also write the robot run as a rosbag2 folder DIR/robot_bag (/scan, /odom, /tf, /tf_static, /ground_truth)");
   return {sub, [opts, &global] {
             const auto start = std::chrono::steady_clock::now();
             auto world = sim::load_world(opts->world);
@@ -48,6 +53,12 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
             auto summary = sim::simulate_world(*world, *config, opts->out, [&](double f) { bar.update(f); });
             bar.finish();
             if (!summary) return report(summary.error());
+            if (opts->bag) {  // the run as written, so the bag and the log folder hold the same numbers
+              const std::filesystem::path out(opts->out);
+              auto log = formats::read_robot_log(out / "robot");
+              if (!log) return report(log.error());
+              if (auto st = formats::rosbag::write_robot_log_bag(out / "robot_bag", *log); !st) return report(st);
+            }
             const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             const std::size_t points =
                 std::accumulate(summary->scan_points.begin(), summary->scan_points.end(), std::size_t{0});

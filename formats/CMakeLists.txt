@@ -68,6 +68,8 @@ add_library(texgrid_rosbag
   rosbag/scan_conversion.cpp
   rosbag/bag_log.cpp
   rosbag/bag_image.cpp
+  rosbag/rosbag2_writer.cpp  # robot runs and estimates out again
+  rosbag/log_bag.cpp
 )
 add_library(texgrid::rosbag ALIAS texgrid_rosbag)
 target_link_libraries(texgrid_rosbag

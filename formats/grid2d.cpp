@@ -3,10 +3,13 @@
 //   occ = (255 - gray) / 255 (after negate); occ > occupied_thresh -> occupied, occ < free_thresh -> free,
 //   else unknown. Written trinary: occupied 0, free 254, unknown 205 (what map_saver writes).
 // Image row 0 is the top (max y); Grid2D row 0 is the bottom, so rows flip on read and write.
+// An origin yaw rotates the image about its lower-left corner; the reader resamples it axis-aligned.
 #include "formats/grid2d.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
+
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -70,8 +73,6 @@ Result<MapYaml> parse_map_yaml(const YAML::Node& root, const fs::path& yaml_path
   if (!(0.0 <= m.free_thresh && m.free_thresh < m.occupied_thresh && m.occupied_thresh <= 1.0))
     return BadInput(fmt::format("{}: thresholds must satisfy 0 <= free_thresh ({}) < occupied_thresh ({}) <= 1", where,
                                 m.free_thresh, m.occupied_thresh));
-  if (std::abs(m.origin[2]) > 1e-6)
-    return BadInput(fmt::format("{}: origin yaw {} is not supported (texgrid maps are axis-aligned: use 0)", where, m.origin[2]));
   if (mode == "trinary") m.mode = Mode::kTrinary;
   else if (mode == "scale") m.mode = Mode::kScale;
   else if (mode == "raw") m.mode = Mode::kRaw;
@@ -115,6 +116,39 @@ Grid2D to_grid(const MapYaml& m, const GrayImage& image) {
     }
   }
   return grid;
+}
+
+/// map_server's origin yaw turns the image about its lower-left corner. Grid2D is axis-aligned, so
+/// the rotated map is resampled (nearest cell) onto the axis-aligned grid that covers it; cells outside
+/// the image are unknown.
+Grid2D rotate_grid(const Grid2D& in, double yaw) {
+  const Eigen::Rotation2Dd R(yaw);
+  const double w = in.width * in.resolution, h = in.height * in.resolution;
+  Eigen::Vector2d lo = in.origin, hi = in.origin;
+  for (const Eigen::Vector2d& corner : {Eigen::Vector2d(w, 0), Eigen::Vector2d(0, h), Eigen::Vector2d(w, h)}) {
+    const Eigen::Vector2d p = in.origin + R * corner;
+    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  }
+  Grid2D out;
+  out.resolution = in.resolution;
+  out.origin = lo;
+  out.width = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / in.resolution - 1e-9)));
+  out.height = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / in.resolution - 1e-9)));
+  out.cells.assign(static_cast<std::size_t>(out.width) * out.height, Cell::kUnknown);
+  if (!in.occupancy_probability.empty()) out.occupancy_probability.assign(out.cells.size(), 0.5f);
+  const Eigen::Rotation2Dd R_inv = R.inverse();
+  for (int iy = 0; iy < out.height; ++iy) {
+    for (int ix = 0; ix < out.width; ++ix) {
+      const Eigen::Vector2d local = R_inv * (out.cell_center(ix, iy) - in.origin);
+      const int sx = static_cast<int>(std::floor(local.x() / in.resolution));
+      const int sy = static_cast<int>(std::floor(local.y() / in.resolution));
+      if (!in.in_bounds(sx, sy)) continue;
+      const std::size_t c = static_cast<std::size_t>(iy) * out.width + ix, src = static_cast<std::size_t>(sy) * in.width + sx;
+      out.cells[c] = in.cells[src];
+      if (!out.occupancy_probability.empty()) out.occupancy_probability[c] = in.occupancy_probability[src];
+    }
+  }
+  return out;
 }
 
 GrayImage to_image(const Grid2D& grid, bool scale) {
@@ -161,7 +195,8 @@ Result<Grid2D> read_map_server(const fs::path& yaml_path) {
   if (!m) return m.error();
   auto image = read_gray_image(m->image);
   if (!image) return BadInput(fmt::format("{}: image: {}", yaml_path.string(), image.error().message));
-  return to_grid(*m, *image);
+  Grid2D grid = to_grid(*m, *image);
+  return std::abs(m->origin[2]) > 1e-9 ? rotate_grid(grid, m->origin[2]) : grid;
 }
 
 Status write_map_server(const fs::path& yaml_path, const fs::path& pgm_path, const Grid2D& grid,

@@ -176,6 +176,36 @@ TEST(Grid2D, RawModeReadsPercentages) {
   EXPECT_FLOAT_EQ(g->occupancy_probability[2], 0.5f);
 }
 
+// An origin yaw turns the image about its lower-left corner (map_server's origin is the pose of that
+// pixel): a quarter turn maps the image's +x (columns) onto world +y.
+TEST(Grid2D, OriginYawRotatesTheMapAboutItsLowerLeftCorner) {
+  testing::TempDir dir;
+  // 4 x 2 image, row 0 on top: the bottom-right pixel (column 3, bottom row) is occupied, the rest free.
+  const std::string pgm = std::string("P5\n4 2\n255\n") + std::string(4, '\xfe') + "\xfe\xfe\xfe" + '\x00';
+  testing::write_text(dir / "m.pgm", pgm);
+  testing::write_text(dir / "m.yaml", "image: m.pgm\nresolution: 1.0\norigin: [10.0, 20.0, 1.5707963267948966]\n"
+                                      "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  auto g = read_map_server(dir / "m.yaml");
+  ASSERT_TRUE(g) << g.error().message;
+  // Rotated: 2 wide (x from 8 to 10) and 4 tall (y from 20 to 24).
+  EXPECT_EQ(g->width, 2);
+  EXPECT_EQ(g->height, 4);
+  EXPECT_NEAR(g->origin.x(), 8.0, 1e-9);
+  EXPECT_NEAR(g->origin.y(), 20.0, 1e-9);
+  // The occupied pixel's centre, local (3.5, 0.5), lands at world (10 - 0.5, 20 + 3.5).
+  const Eigen::Vector2i c = g->world_to_cell(Eigen::Vector2d(9.5, 23.5));
+  EXPECT_EQ(g->at(c.x(), c.y()), Cell::kOccupied);
+  int occupied = 0;
+  for (Cell cell : g->cells) occupied += cell == Cell::kOccupied;
+  EXPECT_EQ(occupied, 1);
+  // Unrotated, the same pixel sits at (13.5, 20.5): the yaw is not ignored.
+  testing::write_text(dir / "flat.yaml", "image: m.pgm\nresolution: 1.0\norigin: [10.0, 20.0, 0.0]\n"
+                                         "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  auto flat = read_map_server(dir / "flat.yaml");
+  ASSERT_TRUE(flat);
+  EXPECT_EQ(flat->at(3, 0), Cell::kOccupied);
+}
+
 TEST(Grid2D, ScaleModeRoundTripKeepsProbability) {
   testing::TempDir dir;
   Grid2D g = sample_grid();
@@ -236,8 +266,6 @@ INSTANTIATE_TEST_SUITE_P(
                               "free_thresh (0.5) < occupied_thresh (0.1)"},
                       BadCase{"image: m.pgm\nresolution: 1\norigin: [0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n", kPgm,
                               "'origin' must be a list of 3 numbers"},
-                      BadCase{"image: m.pgm\nresolution: 1\norigin: [0, 0, 0.5]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
-                              kPgm, "origin yaw 0.5"},
                       BadCase{"image: m.pgm\nresolution: [1\n", kPgm, "line 3, column"}));
 
 TEST(Grid2D, WriterRefusesInconsistentGrid) {

@@ -84,8 +84,10 @@ Result<std::vector<std::uint8_t>> compress(std::span<const std::uint8_t> in, con
     if (ZSTD_isError(n)) return BadInput(fmt::format("zstd: {}", ZSTD_getErrorName(n)));
     out.resize(n);
   } else if (compression == "lz4") {
-    out.resize(LZ4F_compressFrameBound(in.size(), nullptr));
-    const std::size_t n = LZ4F_compressFrame(out.data(), out.size(), in.data(), in.size(), nullptr);
+    LZ4F_preferences_t prefs{};
+    prefs.frameInfo.contentChecksumFlag = LZ4F_contentChecksumEnabled;  // damage is then detected on read
+    out.resize(LZ4F_compressFrameBound(in.size(), &prefs));
+    const std::size_t n = LZ4F_compressFrame(out.data(), out.size(), in.data(), in.size(), &prefs);
     if (LZ4F_isError(n)) return BadInput(fmt::format("lz4: {}", LZ4F_getErrorName(n)));
     out.resize(n);
   } else if (compression == "bz2") {

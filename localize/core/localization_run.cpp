@@ -1,6 +1,7 @@
 #include "localize/core/localization_run.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -46,9 +47,23 @@ std::vector<std::size_t> snapshot_steps(std::size_t expected_steps, std::size_t 
   return steps;
 }
 
+/// Weighted (x, y, yaw) covariance of the particles about `mean`, yaw deviations wrapped.
+std::array<double, 9> particle_covariance(const ParticleFilter& filter, const formats::Pose2& mean) {
+  std::array<double, 9> c{};
+  const auto& poses = filter.poses();
+  const auto weights = filter.weights();
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const double d[3] = {poses[i].x - mean.x, poses[i].y - mean.y, formats::wrap_angle(poses[i].yaw - mean.yaw)};
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(r * 3 + k)] += weights[i] * d[r] * d[k];
+  }
+  return c;
+}
+
 void record(LocalizationResult& result, const ParticleFilter& filter, const LocalizerConfig& config,
             const formats::RobotLog& log, StepRecord step, const std::vector<std::size_t>& snapshots) {
   step.mean = filter.mean();
+  step.covariance = particle_covariance(filter, step.mean);
   step.weight_near_mean = filter.weight_within(step.mean, config.converged_radius);
   if (const auto truth = pose_at(log.groundtruth, step.t, 0.05)) {
     step.weight_near_truth = filter.weight_within(*truth, config.converged_radius);

@@ -1,6 +1,7 @@
 #pragma once
 // A localization run over a robot log: the particle filter fed with each scan's odometry and
 // observation, with AMCL-style update gating, and the trajectories the run reports.
+#include <array>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -35,6 +36,7 @@ struct StepRecord {
   double t = 0.0;                ///< [s]
   formats::Pose2 odometry;       ///< the log's odometry at t (dead reckoning)
   formats::Pose2 mean;           ///< weighted mean of the particles after the update
+  std::array<double, 9> covariance{};  ///< (x, y, yaw) covariance of the particles about `mean`, row-major
   UpdateStats stats;
   double update_ms = 0.0;        ///< wall time of the update
   double weight_near_mean = 0.0; ///< fraction of the weight within converged_radius of the mean
