@@ -221,6 +221,9 @@ Status write_estimate(const fs::path& dir, const localize::LocalizationResult& r
 }
 
 int run_localize(LocalizeOptions o, const GlobalOptions& global) {
+  // A bag's odometry is the robot's own (not a corrected pose, as in CARMEN "corrected" logs): auto
+  // leaves it as recorded.
+  if (o.odom_noise == "auto" && is_bag_path(o.log)) o.odom_noise = "none";
   const auto noise = parse_noise(o.odom_noise);
   if (!noise) return report(noise.error());
   auto map = read_map(o.map_dir);
@@ -288,7 +291,7 @@ Command add_localize_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--global-candidates", o->global_candidates,
                   "Global: uniform draws per particle weighed by the first update (default: 40 for the laser and the camera)");
   sub->add_option("--seed", o->seed, "Random seed")->capture_default_str();
-  sub->add_option("--odom-noise", o->odom_noise, "auto | none | T,R,D: odometry degradation (auto: logs without ground truth)")->capture_default_str();
+  sub->add_option("--odom-noise", o->odom_noise, "auto | none | T,R,D: odometry degradation (auto: CARMEN logs without ground truth; never bags)")->capture_default_str();
   sub->add_option("--beams", o->laser.beams, "Beams used per scan")->capture_default_str();
   sub->add_option("--max-range", o->laser.max_range, "Readings at or beyond are no return [m]; 0: the log's");
   sub->add_option("--update-min-d", o->config.update_min_translation, "Update after this travel [m]")->capture_default_str();

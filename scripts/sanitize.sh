@@ -17,6 +17,8 @@ suites=(
   atomic_file_test ply_test pcd_test xyz_test cloud_ops_test cloud_io_test trajectory_test
   e57_test las_test ptx_test scanner_formats_real_test
   scan_set_test camera_config_test grid2d_test robot_log_test
+  # formats/rosbag: wire formats, the three containers, transform tree and scans, the real bags
+  rosbag_wire_test rosbag_containers_test rosbag_tf_scan_test rosbag_real_test
   # pipeline/grid: both backends, file round trips, the loaders' guards
   grid_test grid_backends_test grid_file_guard_test
   # localization and floor-boundary cores, the pipeline runner's config and stage logic
@@ -24,7 +26,8 @@ suites=(
   floorline_sensor_model_test runner_test
 )
 # every reader's fuzz corpus (the world reader needs texgrid::sim and Embree: fuzzed, not replayed here)
-replays=(ply pcd xyz tum kitti carmen scan_set camera_yaml map_yaml map_pgm grid_vdb grid_ot e57 las ptx)
+replays=(ply pcd xyz tum kitti carmen scan_set camera_yaml map_yaml map_pgm grid_vdb grid_ot e57 las ptx
+  mcap ros1_bag rosbag2_sqlite ros_messages)
 if [ $# -gt 0 ]; then
   suites=() replays=()
   for name in "$@"; do

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cstdio>
 #include <random>
 
 #include "formats/rosbag/bag_log.hpp"
@@ -282,6 +283,8 @@ TEST(RealBagWall, StaysStraightWhileTurningInPlaceOnlyWithTheMount) {
   EXPECT_GT(mounted.points, 3000u);
   EXPECT_LT(mounted.rms, 0.02) << mounted.points << " points";
   EXPECT_LT(mounted.rms, 0.7 * no_offset.rms) << "without the offset: " << no_offset.rms;
+  std::printf("[ measured ] wall %.2f m, %zu points: RMS %.1f mm with the mount, %.1f mm without its offset (%zu points)\n",
+              mounted.length, mounted.points, 1e3 * mounted.rms, 1e3 * no_offset.rms, no_offset.points);
 }
 
 // drive_square, scans 15..32: a 0.8 m straight drive of the ROS 2 run along a 1.7 m wall.
@@ -296,6 +299,8 @@ TEST(RealBagWall, StaysStraightOverAShortDrive) {
   EXPECT_GT(fit.length, 1.0);
   EXPECT_GT(fit.points, 1000u);
   EXPECT_LT(fit.rms, 0.03);
+  std::printf("[ measured ] wall %.2f m, %zu points over %.2f m of driving: RMS %.1f mm\n", fit.length, fit.points, driven,
+              1e3 * fit.rms);
 }
 
 }  // namespace
