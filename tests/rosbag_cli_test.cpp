@@ -126,6 +126,37 @@ TEST_F(RosbagCli, BagLocalizesExactlyAsTheLogFolder) {
   EXPECT_GE((*estimate)->find_topic("/particlecloud")->count, 2u);
 }
 
+// `texgrid simulate --bag`: the robot run of a sample world as written by the simulator, localized from
+// its log folder and from its bag, in a floor map made from the log. Positions come out bit for bit
+// the same; stamps differ below a nanosecond (the bag stores integer nanoseconds).
+TEST_F(RosbagCli, SimulateBagLocalizesAsItsLogFolder) {
+  const std::string world = std::string(TEXGRID_SAMPLE_DATA) + "/worlds/lab.yaml";
+  ASSERT_EQ(texgrid("simulate " + world + " --bag -o " + path("sim")), 0);
+  auto bag = formats::rosbag::open_bag(path("sim") + "/robot_bag");
+  ASSERT_TRUE(bag) << bag.error().message;
+  auto log = formats::read_robot_log(path("sim") + "/robot");
+  ASSERT_TRUE(log);
+  EXPECT_EQ((*bag)->find_topic("/scan")->count, log->scans.size());
+  EXPECT_EQ((*bag)->find_topic("/odom")->count, log->odometry.size());
+  EXPECT_EQ((*bag)->find_topic("/ground_truth")->count, log->groundtruth.size());
+  ASSERT_EQ(texgrid("floor --from-log " + path("sim") + "/robot -o " + path("sim_map")), 0);
+  const std::string common = " --particles 300 --seed 3 --no-plots";
+  ASSERT_EQ(texgrid("localize " + path("sim_map") + " " + path("sim") + "/robot" + common + " -o " + path("sim_a")), 0);
+  ASSERT_EQ(texgrid("localize " + path("sim_map") + " " + path("sim") + "/robot_bag --reference /ground_truth" + common +
+                    " -o " + path("sim_b")),
+            0);
+  auto a = formats::read_tum(path("sim_a") + "/trajectory_best.tum");
+  auto b = formats::read_tum(path("sim_b") + "/trajectory_best.tum");
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->size(), b->size());
+  ASSERT_GE(a->size(), 10u);
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    EXPECT_NEAR((*a)[i].t, (*b)[i].t, 1e-9);
+    EXPECT_DOUBLE_EQ((*a)[i].pose.translation().x(), (*b)[i].pose.translation().x()) << i;
+    EXPECT_DOUBLE_EQ((*a)[i].pose.translation().y(), (*b)[i].pose.translation().y()) << i;
+  }
+}
+
 TEST_F(RosbagCli, DamagedBagsAreExit2AndWriteNothing) {
   // A truncated ROS 1 bag and a rosbag2 folder whose database is cut in half.
   const std::string bag = testing::read_text(path("run_bag") + "/run_bag_0.db3");
