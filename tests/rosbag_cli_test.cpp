@@ -157,6 +157,25 @@ TEST_F(RosbagCli, SimulateBagLocalizesAsItsLogFolder) {
   }
 }
 
+// Real bags end to end: the floor map drawn from one Neato run (ingested, its scans at their odometry
+// poses), the other run of the same session (same odometry frame) localized in it from its bag. The
+// estimate stays within centimetres of that run's odometry, the only reference there is.
+TEST_F(RosbagCli, RealBagTracksInTheMapOfAnotherRun) {
+  const fs::path bags = fs::path(TEXGRID_SHARED_DATA) / "real/ros_bags/neato_ros1";
+  if (!fs::exists(bags / "left_side.bag")) GTEST_SKIP() << bags << " absent";
+  ASSERT_EQ(texgrid("ingest rosbag " + (bags / "left_side.bag").string() + " -o " + path("left")), 0);
+  ASSERT_EQ(texgrid("floor --from-log " + path("left") + " -o " + path("left_map")), 0);
+  ASSERT_EQ(texgrid("localize " + path("left_map") + " " + (bags / "right_side.bag").string() +
+                    " --particles 500 --seed 1 --no-plots -o " + path("right")),
+            0);
+  std::ifstream in(path("right") + "/summary.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_FALSE(j["odometry_degraded"].get<bool>());  // a bag's odometry is used as recorded
+  EXPECT_GE(j["updates"].get<int>(), 20);
+  EXPECT_LT(j["errors"]["best"]["mean_xy_m"].get<double>(), 0.12);
+  EXPECT_LT(j["errors"]["best"]["max_xy_m"].get<double>(), 0.25);
+}
+
 TEST_F(RosbagCli, DamagedBagsAreExit2AndWriteNothing) {
   // A truncated ROS 1 bag and a rosbag2 folder whose database is cut in half.
   const std::string bag = testing::read_text(path("run_bag") + "/run_bag_0.db3");
