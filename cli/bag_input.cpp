@@ -28,7 +28,11 @@ void add_bag_options(CLI::App* command, rb::BagLogConfig& config, bool with_imag
   command->add_option("--odom-frame", config.odom_frame, "Odometry frame of --odom tf")->capture_default_str();
   command->add_option("--reference", config.reference_topic, "PoseStamped / PoseWithCovarianceStamped topic of reference poses");
   command->add_flag("--receive-time", config.receive_time, "Stamp messages by bag receive time, not header.stamp");
-  if (with_image) command->add_option("--image", config.image_topic, "Image or CompressedImage topic to write as camera frames");
+  if (with_image) {
+    command->add_option("--image", config.image_topic, "Image or CompressedImage topic to write as camera frames");
+    command->add_option("--camera-info", config.camera_info_topic,
+                        "CameraInfo topic for camera.yaml (default: the image topic's sibling camera_info)");
+  }
 }
 
 Result<rb::BagLog> read_bag_run(const fs::path& path, const rb::BagLogConfig& config, std::vector<fs::path>* files) {

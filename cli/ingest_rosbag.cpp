@@ -30,6 +30,11 @@ int run_ingest_rosbag(const IngestRosbagOptions& o, const GlobalOptions& global)
     }
     bar.finish();
   }
+  if (!o.config.image_topic.empty() && !log.camera)
+    spdlog::warn("{}: no CameraInfo for {}: no camera.yaml written (name one with --camera-info)", o.bag, o.config.image_topic);
+  if (log.camera)
+    spdlog::info("camera.yaml from {}: {} x {}, hfov {:.1f} deg, {:.3f} m up, pitch {:.1f} deg", run->camera_info_source,
+                 log.camera->width, log.camera->height, log.camera->hfov_deg, log.camera->height_m, log.camera->pitch_deg);
   if (auto st = formats::write_robot_log(o.out_dir, log); !st) return report(st);
   spdlog::info("wrote {}: {} scans, {} odometry readings, {} camera frames{}", o.out_dir, log.scans.size(), log.odometry.size(),
                log.images.size(), log.groundtruth.empty() ? "" : fmt::format(", {} reference poses", log.groundtruth.size()));

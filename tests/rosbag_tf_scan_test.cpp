@@ -9,6 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "formats/rosbag/bag_log.hpp"
+#include "formats/rosbag/messages.hpp"
+#include "formats/rosbag/rosbag2_writer.hpp"
 #include "formats/rosbag/scan_conversion.hpp"
 #include "formats/rosbag/tf_tree.hpp"
 #include "poses_fixtures.hpp"
@@ -174,6 +176,77 @@ TEST(BagImage, RawEncodingsAndCompressedFramesBecomePngs) {
   compressed.data.resize(10);
   EXPECT_FALSE(write_bag_image(compressed, dir / "x.png"));
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
+// A bag with a camera: Image frames get the odometry at their stamps, and camera.yaml comes from the
+// sibling CameraInfo (size, hfov from fx) and the optical frame's mount on /tf_static.
+TEST(BagCamera, FramesAndCameraYamlFromCameraInfoAndTheMount) {
+  testing::TempDir dir;
+  CameraConfig truth;
+  truth.width = 4, truth.height = 2, truth.hfov_deg = 60.0, truth.pitch_deg = 10.0;
+  truth.x_m = 0.05, truth.y_m = -0.02, truth.height_m = 0.3;
+  {
+    auto w = Rosbag2Writer::create(dir / "bag");
+    ASSERT_TRUE(w);
+    auto& b = **w;
+    const int odom = *b.add_topic("/odom", "nav_msgs/msg/Odometry"), scan = *b.add_topic("/scan", "sensor_msgs/msg/LaserScan");
+    const int tf = *b.add_topic("/tf_static", "tf2_msgs/msg/TFMessage");
+    const int image = *b.add_topic("/camera/image_raw", "sensor_msgs/msg/Image");
+    const int info = *b.add_topic("/camera/camera_info", "sensor_msgs/msg/CameraInfo");
+    const Pose3 T = truth.T_base_camera();
+    const Eigen::Quaterniond q(T.linear());
+    TransformStampedMsg mount;
+    mount.header.frame_id = "base_link";
+    mount.child_frame_id = "camera_optical";
+    mount.translation = {T.translation().x(), T.translation().y(), T.translation().z()};
+    mount.rotation = {q.x(), q.y(), q.z(), q.w()};
+    const std::vector<TransformStampedMsg> transforms = {mount};
+    ASSERT_TRUE(b.write(tf, 0, encode_tf_message(transforms, Wire::kCdr)));
+    for (int i = 0; i <= 10; ++i) {
+      OdometryMsg o;
+      o.header = {i * 100000000LL, "odom"};
+      o.child_frame_id = "base_link";
+      o.pose.position.x = 0.1 * i;
+      ASSERT_TRUE(b.write(odom, o.header.stamp_ns, encode_odometry(o, Wire::kCdr)));
+    }
+    LaserScanMsg s;
+    s.header = {500000000, "base_link"};
+    s.range_max = 4.0f, s.angle_increment = 0.1f, s.ranges = {1.0f, 2.0f};
+    ASSERT_TRUE(b.write(scan, s.header.stamp_ns, encode_laser_scan(s, Wire::kCdr)));
+    CameraInfoMsg ci;
+    ci.header = {0, "camera_optical"};
+    ci.width = 4, ci.height = 2;
+    ci.k = {truth.fx(), 0, 2, 0, truth.fx(), 1, 0, 0, 1};
+    ASSERT_TRUE(b.write(info, 0, encode_camera_info(ci, Wire::kCdr)));
+    ImageMsg im;
+    im.header = {250000000, "camera_optical"};
+    im.width = 4, im.height = 2, im.encoding = "mono8", im.step = 4;
+    im.data = {0, 50, 100, 150, 200, 250, 255, 5};
+    ASSERT_TRUE(b.write(image, im.header.stamp_ns, encode_image(im, Wire::kCdr)));
+    ASSERT_TRUE(b.close());
+  }
+  auto bag = open_bag(dir / "bag");
+  ASSERT_TRUE(bag) << bag.error().message;
+  BagLogConfig config;
+  config.image_topic = "/camera/image_raw";
+  auto run = read_bag_log(**bag, config);
+  ASSERT_TRUE(run) << run.error().message;
+  ASSERT_EQ(run->images.size(), 1u);
+  EXPECT_NEAR(run->images[0].robot_pose.x, 0.25, 1e-12);  // odometry interpolated at the frame's stamp
+  EXPECT_EQ(run->camera_info_source, "/camera/camera_info");
+  ASSERT_TRUE(run->log.camera);
+  const CameraConfig& c = *run->log.camera;
+  EXPECT_EQ(c.width, 4);
+  EXPECT_NEAR(c.hfov_deg, 60.0, 1e-9);
+  EXPECT_NEAR(c.pitch_deg, 10.0, 1e-9);
+  EXPECT_NEAR(c.height_m, 0.3, 1e-12);
+  EXPECT_NEAR(c.x_m, 0.05, 1e-12);
+  EXPECT_NEAR(c.y_m, -0.02, 1e-12);
+  ASSERT_TRUE(write_bag_image(run->images[0], dir / "f.png"));
+  EXPECT_EQ(cv::imread((dir / "f.png").string(), cv::IMREAD_UNCHANGED).at<std::uint8_t>(1, 1), 250);
+  // A topic of another type is refused, naming it.
+  config.image_topic = "/odom";
+  EXPECT_THAT(read_bag_log(**bag, config).error().message, HasSubstr("--image /odom"));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "formats/rosbag/messages.hpp"
 #include "formats/rosbag/scan_conversion.hpp"
@@ -188,7 +189,49 @@ Status read_images(const Bag& bag, const BagTopic& topic, const BagLogConfig& co
   });
 }
 
+/// The CameraInfo beside an image topic: /cam/image_raw[/compressed] -> /cam/camera_info.
+const BagTopic* camera_info_of(const Bag& bag, const std::string& image_topic) {
+  std::string ns = image_topic;
+  for (int up = 0; up < 2 && !ns.empty(); ++up) {
+    ns = ns.substr(0, ns.rfind('/'));
+    const BagTopic* t = bag.find_topic(ns + "/camera_info");
+    if (t && canonical_type(t->type) == "sensor_msgs/CameraInfo") return t;
+  }
+  return nullptr;
+}
+
+Status read_camera_info(const Bag& bag, const BagTopic& topic, const TfTree& tree, BagLog& out) {
+  std::optional<CameraInfoMsg> first;
+  auto st = bag.read({topic.name}, [&](const BagMessage& m) -> Status {
+    if (first) return {};
+    auto info = decode_camera_info(m.data, m.topic->wire);
+    if (!info) return message_error(m, info.error());
+    first = std::move(info).value();
+    return {};
+  });
+  if (!st) return st;
+  if (!first || first->width == 0 || first->height == 0 || !(first->k[0] > 0.0)) return {};
+  Pose3 T_base_optical = CameraConfig{}.T_base_camera();
+  if (auto T = tree.lookup(out.base_frame, first->header.frame_id, first->header.stamp_ns); T) T_base_optical = *T;
+  out.log.camera = camera_config(*first, T_base_optical);
+  out.camera_info_source = topic.name;
+  return {};
+}
+
 }  // namespace
+
+CameraConfig camera_config(const CameraInfoMsg& info, const Pose3& T_base_optical) {
+  CameraConfig c;
+  c.width = static_cast<int>(info.width);
+  c.height = static_cast<int>(info.height);
+  c.hfov_deg = 2.0 * std::atan(0.5 * double(info.width) / info.k[0]) * 180.0 / M_PI;
+  const Eigen::Vector3d forward = T_base_optical.linear().col(2);  // the optical axis in the base frame
+  c.pitch_deg = std::asin(std::clamp(-forward.z(), -1.0, 1.0)) * 180.0 / M_PI;
+  c.x_m = T_base_optical.translation().x();
+  c.y_m = T_base_optical.translation().y();
+  c.height_m = T_base_optical.translation().z();
+  return c;
+}
 
 Result<TfTree> read_tf_tree(const Bag& bag, const TfTreeConfig& config) {
   TfTree tree(config);
@@ -255,6 +298,13 @@ Result<BagLog> read_bag_log(const Bag& bag, const BagLogConfig& config) {
     const BagTopic* images = bag.find_topic(config.image_topic);
     if (!images) return BadInput(fmt::format("{}: --image {}: no such topic", where, config.image_topic));
     if (auto st = read_images(bag, *images, config, out); !st) return st.error();
+    const BagTopic* info = config.camera_info_topic.empty() ? camera_info_of(bag, images->name)
+                                                            : bag.find_topic(config.camera_info_topic);
+    if (!config.camera_info_topic.empty() && (!info || canonical_type(info->type) != "sensor_msgs/CameraInfo"))
+      return BadInput(fmt::format("{}: --camera-info {}: no CameraInfo topic of that name", where, config.camera_info_topic));
+    if (info) {
+      if (auto st = read_camera_info(bag, *info, *tree, out); !st) return st.error();
+    }
   }
   return out;
 }

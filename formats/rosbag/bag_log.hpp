@@ -9,6 +9,7 @@
 
 #include "formats/robot_log.hpp"
 #include "formats/rosbag/bag.hpp"
+#include "formats/rosbag/messages.hpp"
 #include "formats/rosbag/tf_tree.hpp"
 
 namespace texgrid::formats::rosbag {
@@ -19,6 +20,7 @@ struct BagLogConfig {
   std::string base_frame;       ///< "": the odometry's child_frame_id; from tf: base_footprint, else base_link
   std::string odom_frame = "odom";  ///< parent frame of the odometry read from tf
   std::string image_topic;      ///< "": no camera frames
+  std::string camera_info_topic;  ///< "": the image topic's sibling camera_info, when the bag has it
   std::string reference_topic;  ///< "": none; a PoseStamped or PoseWithCovarianceStamped topic
   bool receive_time = false;    ///< stamp messages by their bag receive time instead of header.stamp
   TfTreeConfig tf;              ///< how far odometry and transforms are extrapolated
@@ -39,6 +41,7 @@ struct BagImage {
 struct BagLog {
   RobotLog log;                   ///< scans, odometry, reference (groundtruth) in seconds since the epoch
   std::vector<BagImage> images;   ///< camera frames, when an image topic was asked for
+  std::string camera_info_source;  ///< the CameraInfo topic log.camera came from; "" none
   std::string scan_topic, odom_source, base_frame, laser_frame;
   Pose2 laser_mount;              ///< the laser in the base frame, floor-projected
   bool laser_upside_down = false;
@@ -47,6 +50,10 @@ struct BagLog {
   std::size_t beams = 0, no_return_beams = 0;
   double mean_stamp_delay_s = 0.0;  ///< scans: receive time minus header stamp, averaged
 };
+
+/// texgrid's camera.yaml from a CameraInfo (size; hfov from fx: square pixels, centred principal point
+/// assumed) and the optical frame's pose in the base frame (height, forward/left offset, pitch).
+CameraConfig camera_config(const CameraInfoMsg& info, const Pose3& T_base_optical);
 
 /// Reads what `config` asks for from `bag`. Bad topics or types, damaged messages and missing
 /// transforms are kBadInput naming the bag, the topic and the message.

@@ -194,4 +194,31 @@ std::vector<std::uint8_t> encode_pose_array(const PoseArrayMsg& m, Wire wire) {
   return out.bytes();
 }
 
+std::vector<std::uint8_t> encode_image(const ImageMsg& m, Wire wire) {
+  WireWriter out(wire);
+  write_header(out, m.header, wire);
+  out.u32(m.height), out.u32(m.width);
+  out.string(m.encoding);
+  out.u8(m.is_bigendian);
+  out.u32(m.step);
+  out.sequence_length(m.data.size());
+  for (std::uint8_t b : m.data) out.u8(b);
+  return out.bytes();
+}
+
+std::vector<std::uint8_t> encode_camera_info(const CameraInfoMsg& m, Wire wire) {
+  WireWriter out(wire);
+  write_header(out, m.header, wire);
+  out.u32(m.height), out.u32(m.width);
+  out.string(m.distortion_model);
+  out.sequence_length(m.d.size());
+  out.f64_array(m.d.data(), m.d.size());
+  out.f64_array(m.k.data(), 9);
+  out.f64_array(m.r.data(), 9);
+  out.f64_array(m.p.data(), 12);
+  for (int i = 0; i < 6; ++i) out.u32(0);  // binning x, y; roi x, y, height, width
+  out.u8(0);                               // roi.do_rectify
+  return out.bytes();
+}
+
 }  // namespace texgrid::formats::rosbag

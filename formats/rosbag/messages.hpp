@@ -102,6 +102,8 @@ std::vector<std::uint8_t> encode_odometry(const OdometryMsg& m, Wire wire);
 std::vector<std::uint8_t> encode_tf_message(const std::vector<TransformStampedMsg>& m, Wire wire);
 std::vector<std::uint8_t> encode_pose_stamped(const PoseStampedMsg& m, Wire wire, bool with_covariance);
 std::vector<std::uint8_t> encode_pose_array(const PoseArrayMsg& m, Wire wire);
+std::vector<std::uint8_t> encode_image(const ImageMsg& m, Wire wire);
+std::vector<std::uint8_t> encode_camera_info(const CameraInfoMsg& m, Wire wire);
 
 /// ROS 2 type names ("sensor_msgs/msg/LaserScan") and ROS 1 ones ("sensor_msgs/LaserScan") alike.
 std::string canonical_type(const std::string& type);
