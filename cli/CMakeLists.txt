@@ -14,6 +14,8 @@ add_executable(texgrid
   ingest_scans.cpp
   scanner_info.cpp
   localize_command.cpp
+  localize_options.cpp
+  localize_outputs.cpp
   mesh_command.cpp
   output_guard.cpp
   plot_command.cpp

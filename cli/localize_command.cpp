@@ -1,64 +1,31 @@
 // texgrid localize MAPDIR LOGDIR --sensor laser [--model ...] -o OUTDIR: Monte Carlo localization
 // of a robot log in a floor map. Writes trajectory_best.tum, trajectory_mean.tum, summary.json and
-// plots/*.png. Real CARMEN "corrected" logs have the corrected pose as odometry: without ground
-// truth the log's poses become the reference and the odometry is degraded (--odom-noise).
+// plots/*.png. The log's odometry is used as recorded (--odom-noise degrades it, as an experiment);
+// errors are reported only against an explicit reference (--reference, the log folder's
+// groundtruth.tum, or --reference-from-log); the run's own quality is reported always.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
-#include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "cli/command.hpp"
+#include "cli/localize_options.hpp"
+#include "cli/localize_outputs.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
-#include "formats/atomic_file.hpp"
 #include "formats/grid2d.hpp"
 #include "formats/robot_log.hpp"
+#include "localize/camera/camera_compare.hpp"
 #include "localize/core/eval.hpp"
 #include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
-#include "localize/core/odometry_noise.hpp"
-#include "localize/core/plots.hpp"
-#include "localize/camera/camera_compare.hpp"
-#include "localize/camera/camera_sensor_model.hpp"
-#include "localize/floorline/floorline_sensor_model.hpp"
+#include "localize/core/run_quality.hpp"
 
 namespace texgrid::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct LocalizeOptions {
-  std::string map_dir, log, out_dir;
-  std::string sensor = "laser", model = "likelihood", motion = "eliazar-parr";
-  std::string odom_noise = "auto";  ///< auto | none | T,R,D (translation, rotation, drift sigmas)
-  std::uint64_t seed = 1;
-  bool no_kld = false, no_recovery = false;
-  bool no_plots = false;  ///< trajectories and summary only (sweeps of many runs)
-  std::size_t global_candidates = 0;  ///< --global-candidates; 0: the sensor model's
-  std::string camera_gaps;  ///< --camera-gaps inpaint | mask, applied to camera.score.gaps after parsing
-  localize::LocalizerConfig config;
-  localize::LaserModelConfig laser;
-  localize::CameraModelConfig camera;
-  localize::FloorlineModelConfig floorline;
-};
-
-Result<localize::OdometryNoiseConfig> parse_noise(const std::string& text) {
-  localize::OdometryNoiseConfig n;
-  if (text == "auto") return n;
-  if (text == "none") return localize::OdometryNoiseConfig{0, 0, 0, 0, 0};
-  double t = 0, r = 0, d = 0;
-  char c1 = 0, c2 = 0;
-  std::istringstream in(text);
-  if (!(in >> t >> c1 >> r >> c2 >> d) || c1 != ',' || c2 != ',' || t < 0 || r < 0 || d < 0) {
-    return Error{ErrorCode::kUsage, fmt::format("--odom-noise: expected auto, none or T,R,D, got '{}'", text)};
-  }
-  n.translation_sigma = t, n.rotation_sigma = r, n.drift_sigma = d;
-  return n;
-}
 
 Result<formats::Grid2D> read_map(const fs::path& map) {
   const fs::path yaml = formats::floor_yaml(map);
@@ -70,7 +37,7 @@ Result<formats::Grid2D> read_map(const fs::path& map) {
 
 Result<std::unique_ptr<localize::SensorModel>> make_sensor(const LocalizeOptions& o, const formats::Grid2D& map) {
   if (o.sensor == "floorline") return std::unique_ptr<localize::SensorModel>(new localize::FloorlineSensorModel(map, o.floorline));
-  if (o.sensor == "camera") {  // the 3D textured grid of MAPDIR, rendered (issue 8)
+  if (o.sensor == "camera") {  // the 3D textured grid of MAPDIR, rendered
     auto scene = localize::load_voxel_scene(o.map_dir);
     if (!scene) return scene.error();
     return std::unique_ptr<localize::SensorModel>(new localize::CameraSensorModel(std::move(scene).value(), o.camera));
@@ -89,107 +56,28 @@ std::unique_ptr<localize::MotionModel> make_motion(const std::string& name) {
   return std::make_unique<localize::EliazarParrMotionModel>();
 }
 
-/// The reference is the ground truth, else (a corrected log) the log's own poses before the odometry
-/// is degraded. Returns whether the odometry was degraded.
-bool prepare_log(formats::RobotLog& log, const LocalizeOptions& o, const localize::OdometryNoiseConfig& noise) {
-  const bool degrade = noise.enabled() && (o.odom_noise != "auto" || log.groundtruth.empty());
-  if (log.groundtruth.empty()) {
+/// Puts the chosen reference into log.groundtruth (read_robot_log filled it from groundtruth.tum,
+/// if the folder has one): --reference's file, else the log's own poses with --reference-from-log.
+Result<ReferenceSource> choose_reference(formats::RobotLog& log, const LocalizeOptions& o) {
+  ReferenceSource source;
+  if (!o.reference.empty()) {
+    auto reference = formats::read_tum(o.reference);
+    if (!reference) return reference.error();
+    if (reference->empty()) return BadInput(fmt::format("{}: --reference has no poses", o.reference));
+    log.groundtruth = std::move(reference).value();
+    source = {"file", o.reference};
+  } else if (o.reference_from_log) {
+    log.groundtruth.clear();
     for (const auto& s : log.scans) log.groundtruth.push_back({s.t, formats::to_pose3(s.robot_pose)});
+    source = {"log", o.log};
+  } else if (!log.groundtruth.empty()) {
+    source = {"groundtruth", fs::path(o.log) / "groundtruth.tum"};
   }
-  if (degrade) localize::degrade_scan_odometry(log, noise, o.seed ^ 0x9E3779B97F4A7C15ull);
-  return degrade;
+  return source;
 }
 
-nlohmann::json errors_json(const formats::Trajectory& est, const formats::Trajectory& ref) {
-  const auto e = localize::compare_trajectories(est, ref);
-  if (!e) return nullptr;
-  return {{"matched", e->matched}, {"mean_xy_m", e->mean_xy}, {"max_xy_m", e->max_xy}, {"ate_rmse_m", e->ate_rmse},
-          {"final_xy_m", e->final_xy}, {"mean_heading_deg", e->mean_heading_deg}};
-}
-
-nlohmann::json summary_json(const LocalizeOptions& o, const localize::LocalizationResult& r, const formats::RobotLog& log,
-                            bool degraded) {
-  nlohmann::json particles = nlohmann::json::array(), n_eff = nlohmann::json::array(), ms = nlohmann::json::array();
-  nlohmann::json delayed = nlohmann::json::array(), zero_weight = nlohmann::json::array();
-  std::size_t delayed_count = 0;
-  double total_ms = 0.0;
-  for (std::size_t i = 1; i < r.steps.size(); ++i) {
-    particles.push_back(r.steps[i].stats.particles_weighted);
-    n_eff.push_back(r.steps[i].stats.n_eff);
-    ms.push_back(r.steps[i].update_ms);
-    delayed.push_back(r.steps[i].stats.resampling_delayed);
-    zero_weight.push_back(r.steps[i].stats.zero_weight);
-    delayed_count += r.steps[i].stats.resampling_delayed ? 1 : 0;
-    total_ms += r.steps[i].update_ms;
-  }
-  const std::size_t updates = r.steps.size() - 1;
-  nlohmann::json j = {{"map", o.map_dir}, {"log", o.log}, {"sensor", o.sensor}, {"model", o.model},
-                      {"motion", o.motion}, {"seed", o.seed}, {"global", o.config.global},
-                      {"particles_requested", o.config.particles},
-                      {"steps", r.steps.size()}, {"updates", updates}, {"scans_used", r.scans_used},
-                      {"scans_skipped", r.scans_skipped}, {"odometry_degraded", degraded},
-                      {"particles", particles}, {"n_eff", n_eff}, {"update_ms", ms},
-                      {"mean_update_ms", updates > 0 ? total_ms / double(updates) : 0.0},
-                      {"convergence_step", r.convergence_step ? nlohmann::json(*r.convergence_step) : nlohmann::json(nullptr)},
-                      {"stays_converged", r.stays_converged}, {"resampling_delayed", delayed},
-                      {"delayed_resamplings", delayed_count}, {"zero_weight_particles", zero_weight}};
-  if (o.sensor == "camera") {  // the sensor model's parameters (section V-B)
-    const auto& score = o.camera.score;
-    j["camera"] = {{"sigma2", score.sigma2}, {"t1", score.missing_texture_t1}, {"t2", score.delayed_t2},
-                   {"max_missing_occupancy", score.max_missing_occupancy},
-                   {"gaps", localize::gap_scoring_name(score.gaps)}};
-  }
-  j["errors"] = {{"best", errors_json(r.best, log.groundtruth)}, {"mean", errors_json(r.mean, log.groundtruth)},
-                 {"dead_reckoning", errors_json(r.dead_reckoning, log.groundtruth)}};
-  return j;
-}
-
-Status write_plots(const fs::path& dir, const formats::Grid2D& map, const localize::LocalizationResult& r,
-                   const formats::RobotLog& log) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) return BadInput(fmt::format("{}: cannot create: {}", dir.string(), ec.message()));
-  const std::vector<localize::PlotPath> paths = {{"ground truth / reference", &log.groundtruth, {0, 160, 0}},
-                                                 {"dead reckoning", &r.dead_reckoning, {0, 140, 255}},
-                                                 {"estimate (best lineage)", &r.best, {255, 60, 0}}};
-  if (auto st = localize::write_png(dir / "trajectories.png", localize::plot_trajectories(map, paths)); !st) return st;
-  for (const auto& s : r.snapshots) {
-    const double t = r.steps[s.step].t;
-    const auto truth = localize::pose_at(log.groundtruth, t, 0.05);
-    const auto image = localize::plot_particles(map, s.poses, s.weights, truth ? &*truth : nullptr,
-                                                fmt::format("step {} ({} particles)", s.step, s.poses.size()));
-    if (auto st = localize::write_png(dir / fmt::format("particles_step_{:04d}.png", s.step), image); !st) return st;
-  }
-  return {};
-}
-
-/// Every name write_outputs, write_plots and the camera comparisons write under OUTDIR.
-const std::string kWritten[] = {"trajectory_best.tum", "trajectory_mean.tum", "dead_reckoning.tum", "reference.tum",
-                                "summary.json", "plots/trajectories.png", "plots/particles_step_*.png",
-                                "plots/compare_*.png"};
-
-Status write_outputs(const LocalizeOptions& o, const formats::Grid2D& map, const localize::LocalizationResult& r,
-                     const formats::RobotLog& log, bool degraded) {
-  const fs::path out(o.out_dir);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) return BadInput(fmt::format("{}: cannot create the output folder: {}", out.string(), ec.message()));
-  for (const auto& [name, trajectory] : {std::pair{"trajectory_best.tum", &r.best}, std::pair{"trajectory_mean.tum", &r.mean},
-                                         std::pair{"dead_reckoning.tum", &r.dead_reckoning}, std::pair{"reference.tum", &log.groundtruth}}) {
-    if (auto st = formats::write_tum(out / name, *trajectory); !st) return st;
-  }
-  const auto summary = summary_json(o, r, log, degraded);
-  if (auto st = formats::write_file_atomic(out / "summary.json", [&](std::ostream& s) {
-        s << summary.dump(2) << "\n";
-        return Status{};
-      }); !st) {
-    return st;
-  }
-  return o.no_plots ? Status{} : write_plots(out / "plots", map, r, log);
-}
-
-int run_localize(LocalizeOptions o, const GlobalOptions& global) {
-  const auto noise = parse_noise(o.odom_noise);
+int run_localize(const LocalizeOptions& o, const GlobalOptions& global) {
+  const auto noise = parse_odometry_noise(o.odom_noise);
   if (!noise) return report(noise.error());
   auto map = read_map(o.map_dir);
   if (!map) return report(map.error());
@@ -197,32 +85,39 @@ int run_localize(LocalizeOptions o, const GlobalOptions& global) {
   if (!log) return report(log.error());
   if (log->scans.empty()) return report(BadInput(fmt::format("{}: the log has no laser scans", o.log)));
   auto inputs = log->files;
+  if (!o.reference.empty()) inputs.push_back(o.reference);
   for (const auto& files : {floor_map_files(o.map_dir), map_dir_files(o.map_dir)})  // laser | camera sensor
     inputs.insert(inputs.end(), files.begin(), files.end());
-  if (auto st = refuse_overwriting_inputs_in(o.out_dir, kWritten, inputs); !st) return report(st);
+  if (auto st = refuse_overwriting_inputs_in(o.out_dir, localize_written(), inputs); !st) return report(st);
   if (o.config.max_scans > 0 && log->scans.size() > o.config.max_scans) log->scans.resize(o.config.max_scans);
-  if (log->groundtruth.empty() && localize::ensure_increasing_timestamps(*log)) {
+  if (log->groundtruth.empty() && o.reference.empty() && localize::ensure_increasing_timestamps(*log)) {
     spdlog::warn("{}: scan timestamps repeat; restamped at 10 Hz to associate poses by time", o.log);
   }
   auto sensor = make_sensor(o, *map);
   if (!sensor) return report(sensor.error());
-  const bool degraded = prepare_log(*log, o, *noise);
+  const auto reference = choose_reference(*log, o);  // before any degradation: the log's poses as recorded
+  if (!reference) return report(reference.error());
+  if (*noise) localize::degrade_scan_odometry(*log, **noise, o.seed ^ 0x9E3779B97F4A7C15ull);
   const auto initial = localize::pose_at(log->groundtruth, log->scans.front().t, 0.5).value_or(log->scans.front().robot_pose);
-  if (o.no_kld) o.config.filter.kld.enabled = false;
-  if (o.no_recovery) o.config.filter.recovery.enabled = false;
-  if (o.global_candidates > 0) o.config.global_candidates = o.global_candidates;
-  o.config.filter.kld.max_particles = std::max(o.config.filter.kld.max_particles, o.config.particles);
-  o.config.filter.kld.min_particles = std::min(o.config.filter.kld.min_particles, o.config.particles);
   ProgressBar bar("localizing", global.quiet);
   const auto result = localize::run_localization(*log, *map, *make_motion(o.motion), **sensor, o.config, initial, o.seed,
                                                  [&](double f) { bar.update(f); });
   bar.finish();
-  if (auto st = write_outputs(o, *map, result, *log, degraded); !st) return report(st);
+  localize::RunQualityConfig quality_config;
+  quality_config.converged_weight = o.config.converged_weight;
+  const localize::ScanFitter fitter(*map, o.laser, quality_config.fit_sigmas);
+  const auto quality = localize::assess_run(result, *log, &fitter, quality_config);
+  const LocalizeRun run{*map, *log, result, quality, *reference, *noise, fitter.fit_distance()};
+  if (auto st = write_localize_outputs(o, run); !st) return report(st);
   if (const auto* camera = dynamic_cast<const localize::CameraSensorModel*>(sensor->get()); camera && !o.no_plots) {
     if (auto st = localize::write_camera_comparisons(fs::path(o.out_dir) / "plots", *camera, *log, result); !st) return report(st);
   }
-  const auto e = localize::compare_trajectories(result.best, log->groundtruth);
-  if (e) spdlog::info("localize: {} updates, best-lineage error mean {:.3f} m, max {:.3f} m", result.steps.size() - 1, e->mean_xy, e->max_xy);
+  const std::string converged = quality.converged_update ? fmt::format("converged at update {}", *quality.converged_update)
+                                                         : std::string("not converged");
+  spdlog::info("localize: {} updates, {}, scan fit {:.0f}% of end points, {} odometry jumps", result.steps.size() - 1,
+               converged, 100.0 * quality.mean_fit, quality.jumps.size());
+  if (const auto e = localize::compare_trajectories(result.best, log->groundtruth); e && reference->present())
+    spdlog::info("localize: best-lineage error vs the reference mean {:.3f} m, max {:.3f} m", e->mean_xy, e->max_xy);
   return 0;
 }
 
@@ -231,43 +126,9 @@ int run_localize(LocalizeOptions o, const GlobalOptions& global) {
 Command add_localize_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand("localize", "Monte Carlo localization of a robot log in a floor map");
   auto o = std::make_shared<LocalizeOptions>();
-  sub->add_option("MAPDIR", o->map_dir, "Map folder with floor.yaml (or the yaml itself)")->required();
-  sub->add_option("LOGDIR", o->log, "Robot log folder, or a CARMEN .clf/.log(.gz) file")->required();
-  sub->add_option("-o,--output", o->out_dir, "Output folder")->required();
-  sub->add_option("--sensor", o->sensor, "laser | camera | floorline")->capture_default_str();
-  sub->add_option("--model", o->model, "Laser model: likelihood | beam | propagation")->capture_default_str();
-  sub->add_option("--motion", o->motion, "Motion model: eliazar-parr | odometry")->capture_default_str();
-  sub->add_option("--particles", o->config.particles, "Initial particles (KLD adapts within min..max)")->capture_default_str();
-  sub->add_option("--min-particles", o->config.filter.kld.min_particles, "KLD minimum")->capture_default_str();
-  sub->add_option("--max-particles", o->config.filter.kld.max_particles, "KLD maximum")->capture_default_str();
-  sub->add_flag("--no-kld", o->no_kld, "Keep the particle count fixed");
-  sub->add_flag("--no-recovery", o->no_recovery, "No augmented-MCL random particles");
-  sub->add_flag("--no-plots", o->no_plots, "Write trajectories and summary.json only, no PNGs");
-  sub->add_flag("--global", o->config.global, "Unknown start: particles uniform over the free space");
-  sub->add_option("--global-candidates", o->global_candidates,
-                  "Global: uniform draws per particle weighed by the first update (default: 40 for the laser and the camera)");
-  sub->add_option("--seed", o->seed, "Random seed")->capture_default_str();
-  sub->add_option("--odom-noise", o->odom_noise, "auto | none | T,R,D: odometry degradation (auto: logs without ground truth)")->capture_default_str();
-  sub->add_option("--beams", o->laser.beams, "Beams used per scan")->capture_default_str();
-  sub->add_option("--max-range", o->laser.max_range, "Readings at or beyond are no return [m]; 0: the log's");
-  sub->add_option("--update-min-d", o->config.update_min_translation, "Update after this travel [m]")->capture_default_str();
-  sub->add_option("--update-min-a", o->config.update_min_rotation, "... or this turn [rad]")->capture_default_str();
-  sub->add_option("--max-scans", o->config.max_scans, "Use only the first N scans; 0: all");
-  sub->add_option("--sigma2", o->camera.score.sigma2, "Camera: sigma^2 of exp(-l^2 / 2 sigma^2)")->capture_default_str();
-  sub->add_option("--camera-gaps", o->camera_gaps,
-                  "Camera: pixels the map cannot color are inpainted (the paper; default) or masked out of the score")
-      ->check(CLI::IsMember({"inpaint", "mask"}));
-  sub->add_option("--floorline-scale", o->floorline.likelihood_scale,
-                  "Floorline: factor on the summed log-likelihood (beams are not independent)")->capture_default_str();
-  sub->add_option("--floorline-z-rand", o->floorline.z_rand, "Floorline: weight of a random reading")->capture_default_str();
-  sub->add_option("--threads", o->config.filter.threads, "Weighting threads; 0: all");
+  add_localize_options(*sub, *o);
   return {sub, [o, sub, &global] {
-            // --particles alone fixes the largest set too (KLD may still shrink it).
-            if (sub->count("--particles") > 0 && sub->count("--max-particles") == 0) {
-              o->config.filter.kld.max_particles = o->config.particles;
-            }
-            if (o->camera_gaps == localize::gap_scoring_name(localize::GapScoring::kMask))
-              o->camera.score.gaps = localize::GapScoring::kMask;
+            finish_localize_options(*sub, *o);
             return run_localize(*o, global);
           }};
 }

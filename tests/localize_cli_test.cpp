@@ -1,6 +1,8 @@
 // texgrid floor --from-log, localize and eval end to end, and their answers to bad inputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +10,8 @@
 #include <sys/wait.h>
 
 #include "formats/robot_log.hpp"
+#include "formats/trajectory.hpp"
+#include "localize/core/eval.hpp"
 #include "localize_fixtures.hpp"
 
 namespace texgrid::localize {
@@ -56,9 +60,21 @@ TEST_F(LocalizeCli, FloorLocalizeEval) {
   for (const char* f : {"trajectory_best.tum", "trajectory_mean.tum", "summary.json", "plots/trajectories.png"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
+  for (const char* f : {"reference.tum", "plots/quality.png"}) EXPECT_TRUE(fs::exists(out / f)) << f;
   const auto summary = read_json(out / "summary.json");
-  EXPECT_TRUE(summary["odometry_degraded"].get<bool>());
+  EXPECT_TRUE(summary["odometry_degraded"].get<bool>());  // asked for: --odom-noise
+  EXPECT_EQ(summary["odometry_noise"]["translation_sigma"].get<double>(), 0.05);
+  EXPECT_EQ(summary["reference"]["source"], "groundtruth");  // the run folder's groundtruth.tum
   EXPECT_EQ(summary["particles"].size(), summary["updates"].get<std::size_t>());
+  // Truth-based convergence and the reference-free measures side by side.
+  ASSERT_TRUE(summary["convergence_step"].is_number());
+  ASSERT_TRUE(summary["converged_update"].is_number());
+  EXPECT_LE(summary["converged_update"].get<int>(), 5);
+  const auto& quality = summary["quality"];
+  EXPECT_EQ(quality["scan_fit"].size(), summary["updates"].get<std::size_t>());
+  EXPECT_EQ(quality["spread_xy_m"].size(), summary["updates"].get<std::size_t>());
+  EXPECT_GT(quality["mean_scan_fit"].get<double>(), 0.85);
+  EXPECT_TRUE(quality["jump_updates"].empty());
   EXPECT_GT(summary["errors"]["dead_reckoning"]["max_xy_m"].get<double>(), 0.3);
   EXPECT_LE(summary["errors"]["best"]["mean_xy_m"].get<double>(), 0.10);
 
@@ -89,23 +105,164 @@ TEST_F(LocalizeCli, BadInputs) {
   EXPECT_EQ(texgrid("localize " + map + " " + run + " --sensor camera --camera-gaps blur -o " + (dir_ / "o6").string()), 1);
   EXPECT_EQ(texgrid("localize " + map + " " + run), 1);
   EXPECT_EQ(texgrid("localize " + map + " " + run + " --odom-noise 1,2 -o " + (dir_ / "o7").string()), 1);
+  EXPECT_EQ(texgrid("localize " + map + " " + run + " --odom-noise auto -o " + (dir_ / "o7").string()), 1);
+  // A reference is one thing: a file or the log's poses, not both; a bad file is named with its line.
+  EXPECT_EQ(texgrid("localize " + map + " " + run + " --reference " + (dir_ / "run/groundtruth.tum").string() +
+                    " --reference-from-log -o " + (dir_ / "o8").string()),
+            1);
+  {
+    std::ofstream bad(dir_ / "bad.tum");
+    bad << "0.0 1 2 0 0 0 0 1\n0.1 1 two 0 0 0 0 1\n";
+  }
+  EXPECT_EQ(texgrid("localize " + map + " " + run + " --reference " + (dir_ / "bad.tum").string() + " -o " +
+                    (dir_ / "o9").string()),
+            2);
+  EXPECT_EQ(texgrid("localize " + map + " " + run + " --reference " + (dir_ / "missing.tum").string() + " -o " +
+                    (dir_ / "o9").string()),
+            2);
+  EXPECT_FALSE(fs::exists(dir_ / "o9" / "summary.json"));
+  // The reference is an input: localize does not write over it.
+  fs::create_directories(dir_ / "o10");
+  fs::copy_file(dir_ / "run/groundtruth.tum", dir_ / "o10/reference.tum");
+  EXPECT_EQ(texgrid("localize " + map + " " + run + " --reference " + (dir_ / "o10/reference.tum").string() + " -o " +
+                    (dir_ / "o10").string()),
+            2);
+  EXPECT_FALSE(fs::exists(dir_ / "o10" / "summary.json"));
   EXPECT_EQ(texgrid("floor --from-log " + run), 1);
   EXPECT_EQ(texgrid("eval " + (dir_ / "none.tum").string() + " " + (dir_ / "run/groundtruth.tum").string()), 2);
   EXPECT_FALSE(fs::exists(dir_ / "o3" / "summary.json"));
 }
 
-TEST_F(LocalizeCli, RealBuilding) {
-  const fs::path log = fs::path(TEXGRID_SHARED_DATA) / "real/carmen_corrected/aces-corrected.log.gz";
-  if (!fs::exists(log)) GTEST_SKIP() << log << " absent";
-  ASSERT_EQ(texgrid("floor --from-log " + log.string() + " --max-scans 150 --max-range 20 -o " + (dir_ / "aces").string()), 0);
-  const auto out = dir_ / "aces_out";
-  ASSERT_EQ(texgrid("localize " + (dir_ / "aces").string() + " " + log.string() +
-                    " --sensor laser --max-scans 150 --max-range 20 --particles 500 -o " + out.string()),
-            0);
+std::vector<formats::StampedPose> read_tum_file(const fs::path& path) {
+  auto t = formats::read_tum(path);
+  EXPECT_TRUE(t.ok()) << path;
+  return t.ok() ? *t : formats::Trajectory{};
+}
+
+/// A real CARMEN log (SLAM-corrected poses as its odometry) and a map made from its first scans.
+class LocalizeRealLog : public LocalizeCli {
+ protected:
+  static fs::path log() { return fs::path(TEXGRID_SHARED_DATA) / "real/carmen_corrected/aces-corrected.log.gz"; }
+  static std::string map() {
+    const auto dir = dir_ / "aces";
+    if (!fs::exists(dir / "floor.yaml")) {
+      EXPECT_EQ(texgrid("floor --from-log " + log().string() + " --max-scans 150 --max-range 20 -o " + dir.string()), 0);
+    }
+    return dir.string();
+  }
+  static std::string localize(const std::string& args, const fs::path& out) {
+    return "localize " + map() + " " + log().string() + " --sensor laser --max-scans 150 --max-range 20 " + args +
+           " -o " + out.string();
+  }
+};
+
+TEST_F(LocalizeRealLog, WithheldPosesGiveQualityButNoErrors) {
+  if (!fs::exists(log())) GTEST_SKIP() << log() << " absent";
+  const auto out = dir_ / "aces_withheld";
+  ASSERT_EQ(texgrid(localize("--particles 500", out)), 0);
   const auto summary = read_json(out / "summary.json");
-  EXPECT_TRUE(summary["odometry_degraded"].get<bool>());  // no ground truth: degraded by default
+  EXPECT_FALSE(summary["odometry_degraded"].get<bool>());
+  EXPECT_FALSE(summary.contains("odometry_noise"));
+  EXPECT_TRUE(summary["reference"].is_null());
+  EXPECT_FALSE(summary.contains("errors"));
+  EXPECT_FALSE(summary.contains("convergence_step"));
+  EXPECT_FALSE(fs::exists(out / "reference.tum"));
+  for (const char* f : {"plots/trajectories.png", "plots/quality.png", "plots/particles_step_0000.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  ASSERT_TRUE(summary["converged_update"].is_number());
+  EXPECT_LE(summary["converged_update"].get<int>(), 5);
+  EXPECT_GT(summary["quality"]["mean_scan_fit"].get<double>(), 0.8);
+  EXPECT_TRUE(summary["quality"]["jump_updates"].empty());
+  // The odometry is the log's, untouched: dead reckoning starts at the log's first pose and
+  // repeats the log's poses (the map frame is the log's here).
+  auto read = formats::read_robot_log(log());
+  ASSERT_TRUE(read.ok());
+  const auto dead_reckoning = read_tum_file(out / "dead_reckoning.tum");
+  ASSERT_EQ(dead_reckoning.size(), 150u);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < dead_reckoning.size(); ++i) {
+    const auto p = formats::to_pose2(dead_reckoning[i].pose);
+    worst = std::max(worst, std::hypot(p.x - read->scans[i].robot_pose.x, p.y - read->scans[i].robot_pose.y));
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+/// The log's own poses (SLAM-corrected), held back from localize: the check on its verdict.
+formats::Trajectory withheld_poses(const fs::path& log) {
+  auto read = formats::read_robot_log(log);
+  EXPECT_TRUE(read.ok());
+  formats::Trajectory poses;
+  if (read.ok())
+    for (const auto& scan : read->scans) poses.push_back({scan.t, formats::to_pose3(scan.robot_pose)});
+  return poses;
+}
+
+/// Mean XY error of trajectory_mean.tum's poses from `first_update` on against the withheld poses.
+double error_from(const fs::path& out, std::size_t first_update, const formats::Trajectory& withheld) {
+  const auto mean = read_tum_file(out / "trajectory_mean.tum");
+  if (first_update >= mean.size()) return 1e9;
+  const auto e = compare_trajectories(formats::Trajectory(mean.begin() + long(first_update), mean.end()), withheld);
+  return e.ok() ? e->mean_xy : 1e9;
+}
+
+TEST_F(LocalizeRealLog, GlobalStartConvergesWithoutAReference) {
+  if (!fs::exists(log())) GTEST_SKIP() << log() << " absent";
+  const auto withheld = withheld_poses(log());
+  // Default global start: 40 candidates per particle at the first update.
+  const auto out = dir_ / "aces_global";
+  ASSERT_EQ(texgrid(localize("--global --particles 3000 --seed 2 --no-plots", out)), 0);
+  auto summary = read_json(out / "summary.json");
+  EXPECT_FALSE(summary.contains("errors"));
+  ASSERT_TRUE(summary["converged_update"].is_number());
+  std::size_t converged = summary["converged_update"].get<std::size_t>();
+  EXPECT_LE(converged, 5u);
+  EXPECT_GT(summary["quality"]["mean_scan_fit"].get<double>(), 0.9);
+  EXPECT_LE(error_from(out, converged, withheld), 0.15);  // the verdict holds against the withheld poses
+  // One candidate per particle: the set collapses onto wrong places again and again (ACES's
+  // corridors look alike). The spread alone would call those converged; the scans do not fit there,
+  // recovery moves the estimate (jumps the odometry does not show), and converged_update comes only
+  // after the last jump.
+  const auto hard = dir_ / "aces_global_1";
+  ASSERT_EQ(texgrid(localize("--global --global-candidates 1 --particles 3000 --seed 2 --no-plots", hard)), 0);
+  summary = read_json(hard / "summary.json");
+  ASSERT_TRUE(summary["converged_update"].is_number());
+  converged = summary["converged_update"].get<std::size_t>();
+  const auto& q = summary["quality"];
+  const std::size_t updates = q["scan_fit"].size();
+  std::cout << "ACES global, 1 candidate: converged at update " << converged << " of " << updates << ", "
+            << q["odometry_jumps"] << " jumps, scan fit from there " << q["mean_scan_fit_converged"] << "\n";
+  ASSERT_FALSE(q["jump_updates"].empty());
+  EXPECT_GE(converged, q["jump_updates"].back().get<std::size_t>());
+  EXPECT_GT(converged, 10u);
+  double fit_before = 0.0, tight_before = 0.0, fit_last = 0.0;
+  for (std::size_t k = 0; k + 1 < converged; ++k) {
+    fit_before += q["scan_fit"][k].get<double>() / double(converged - 1);
+    if (q["spread_xy_m"][k].get<double>() < 0.1) tight_before += 1.0;
+  }
+  for (std::size_t k = updates - 20; k < updates; ++k) fit_last += q["scan_fit"][k].get<double>() / 20.0;
+  EXPECT_GT(tight_before, 10.0) << "the set was tight, and wrong, for a while before converged_update";
+  EXPECT_LT(fit_before, 0.8);
+  EXPECT_GT(fit_last, 0.9);
+  EXPECT_LE(error_from(hard, updates - 20, withheld), 0.15);  // right at the end, as the scan fit says
+}
+
+TEST_F(LocalizeRealLog, ReferenceFromLogGivesErrors) {
+  if (!fs::exists(log())) GTEST_SKIP() << log() << " absent";
+  const auto out = dir_ / "aces_out";
+  ASSERT_EQ(texgrid(localize("--particles 500 --reference-from-log --odom-noise default", out)), 0);
+  const auto summary = read_json(out / "summary.json");
+  EXPECT_TRUE(summary["odometry_degraded"].get<bool>());  // asked for
+  EXPECT_EQ(summary["reference"]["source"], "log");
   EXPECT_LE(summary["errors"]["mean"]["mean_xy_m"].get<double>(), 0.15);
   EXPECT_GT(summary["errors"]["dead_reckoning"]["max_xy_m"].get<double>(), 0.3);
+  ASSERT_TRUE(summary["converged_update"].is_number());
+  EXPECT_TRUE(fs::exists(out / "reference.tum"));
+  // The reference is the log's poses as recorded, before the odometry was degraded.
+  const auto reference = read_tum_file(out / "reference.tum");
+  auto read = formats::read_robot_log(log());
+  ASSERT_TRUE(read.ok());
+  ASSERT_EQ(reference.size(), 150u);
+  EXPECT_NEAR(formats::to_pose2(reference.back().pose).x, read->scans[149].robot_pose.x, 1e-6);
 }
 
 }  // namespace

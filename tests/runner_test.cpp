@@ -141,6 +141,21 @@ TEST(StageSummary, UpdateTimesBelowAMillisecondKeepTheirDigits) {
   EXPECT_EQ(line(35.27), "laser 40 updates, 35.3 ms per update");
 }
 
+TEST(StageSummary, LocalizeLineShowsConvergenceAndScanFit) {
+  // summarize_stage flattens summary.json: "quality.x" are the reference-free measures.
+  nlohmann::json s = {{"sensor", "laser"}, {"updates", 40}, {"mean_update_ms", 0.8}, {"converged_update", 3},
+                      {"quality.converged_weight", 0.95}, {"quality.mean_scan_fit", 0.914},
+                      {"quality.mean_scan_fit_converged", 0.962}};
+  EXPECT_EQ(summary_line("localize", s),
+            "laser 40 updates, 800.0 µs per update, converged at update 3, scan fit 91% (96% from the converged update)");
+  s.erase("converged_update");
+  s.erase("quality.mean_scan_fit_converged");
+  EXPECT_EQ(summary_line("localize", s), "laser 40 updates, 800.0 µs per update, not converged, scan fit 91%");
+  // An older summary.json without the quality block: the line as before.
+  EXPECT_EQ(summary_line("localize", {{"sensor", "laser"}, {"updates", 40}, {"mean_update_ms", 0.8}}),
+            "laser 40 updates, 800.0 µs per update");
+}
+
 TEST(PipelineSpec, SamplePipelinesParse) {
   for (const char* name : {"lab", "hallway", "my_scans"}) {
     auto spec = read_pipeline_spec(fs::path(TEXGRID_SAMPLE_DATA) / "pipelines" / (std::string(name) + ".yaml"));

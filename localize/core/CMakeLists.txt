@@ -11,6 +11,9 @@ add_library(texgrid_localize
   beam_model.cpp
   propagation_model.cpp
   localization_run.cpp
+  particle_spread.cpp
+  run_quality.cpp
+  run_quality_plot.cpp
   odometry_noise.cpp
   log_map.cpp
   eval.cpp

@@ -50,6 +50,8 @@ void record(LocalizationResult& result, const ParticleFilter& filter, const Loca
             const formats::RobotLog& log, StepRecord step, const std::vector<std::size_t>& snapshots) {
   step.mean = filter.mean();
   step.weight_near_mean = filter.weight_within(step.mean, config.converged_radius);
+  step.spread = particle_spread(filter.poses(), filter.weights(), step.mean, config.converged_radius,
+                                config.converged_heading);
   if (const auto truth = pose_at(log.groundtruth, step.t, 0.05)) {
     step.weight_near_truth = filter.weight_within(*truth, config.converged_radius);
   }
@@ -117,7 +119,7 @@ LocalizationResult run_localization(const formats::RobotLog& log, const formats:
     StepRecord step;
     step.stats = filter.update(delta, motion, sensor, z);
     step.update_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    step.t = scan.t, step.odometry = scan.robot_pose;
+    step.t = scan.t, step.odometry = scan.robot_pose, step.scan_index = i;
     last_odom = scan.robot_pose;
     ++result.scans_used;
     record(result, filter, config, log, step, snapshots);

@@ -1,6 +1,7 @@
 #pragma once
 // A localization run over a robot log: the particle filter fed with each scan's odometry and
 // observation, with AMCL-style update gating, and the trajectories the run reports.
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "formats/robot_log.hpp"
 #include "formats/trajectory.hpp"
 #include "localize/core/particle_filter.hpp"
+#include "localize/core/particle_spread.hpp"
 
 namespace texgrid::localize {
 
@@ -26,6 +28,7 @@ struct LocalizerConfig {
   double update_min_rotation = 0.5;        ///< [rad] ... or this turn (ROS amcl update_min_a)
   double converged_radius = 0.5;           ///< [m] converged: converged_weight of the weight within this
   double converged_weight = 0.95;
+  double converged_heading = 10.0 * M_PI / 180.0;  ///< [rad] spread: near the mean also in heading
   std::size_t snapshot_count = 4;          ///< particle clouds kept for plots (evenly spaced steps)
   std::size_t max_scans = 0;               ///< use only the first N scans; 0: all
 };
@@ -37,7 +40,9 @@ struct StepRecord {
   formats::Pose2 mean;           ///< weighted mean of the particles after the update
   UpdateStats stats;
   double update_ms = 0.0;        ///< wall time of the update
+  std::size_t scan_index = 0;    ///< the scan of log.scans this update used (step 0: the first)
   double weight_near_mean = 0.0; ///< fraction of the weight within converged_radius of the mean
+  ParticleSpread spread;         ///< around the mean; near: converged_radius and converged_heading
   std::optional<double> weight_near_truth;  ///< ... of the ground truth, when the log has it
 };
 

@@ -19,6 +19,12 @@ cv::Point to_pixel(const formats::Grid2D& g, int scale, double x, double y) {
   return {int(std::lround(px)), int(std::lround(py))};
 }
 
+void draw_pose(cv::Mat& image, const formats::Grid2D& g, int scale, const formats::Pose2& p, const cv::Scalar& color) {
+  const auto c = to_pixel(g, scale, p.x, p.y);
+  cv::circle(image, c, 8, color, 2, cv::LINE_AA);
+  cv::line(image, c, to_pixel(g, scale, p.x + 0.5 * std::cos(p.yaw), p.y + 0.5 * std::sin(p.yaw)), color, 2, cv::LINE_AA);
+}
+
 }  // namespace
 
 int plot_scale(const formats::Grid2D& grid, int min_pixels) {
@@ -60,7 +66,8 @@ cv::Mat plot_trajectories(const formats::Grid2D& grid, const std::vector<PlotPat
 }
 
 cv::Mat plot_particles(const formats::Grid2D& grid, const std::vector<formats::Pose2>& poses,
-                       const std::vector<double>& weights, const formats::Pose2* truth, const std::string& title) {
+                       const std::vector<double>& weights, const formats::Pose2* truth, const std::string& title,
+                       const formats::Pose2* estimate) {
   const int scale = plot_scale(grid);
   cv::Mat image = render_map(grid, scale);
   const double w_max = weights.empty() ? 1.0 : *std::max_element(weights.begin(), weights.end());
@@ -69,12 +76,8 @@ cv::Mat plot_particles(const formats::Grid2D& grid, const std::vector<formats::P
     const cv::Scalar color(40, 40, 120 + 135 * f);  // dark to bright red
     cv::circle(image, to_pixel(grid, scale, poses[i].x, poses[i].y), 2, color, cv::FILLED);
   }
-  if (truth != nullptr) {
-    const auto c = to_pixel(grid, scale, truth->x, truth->y);
-    cv::circle(image, c, 8, cv::Scalar(0, 160, 0), 2, cv::LINE_AA);
-    const auto tip = to_pixel(grid, scale, truth->x + 0.5 * std::cos(truth->yaw), truth->y + 0.5 * std::sin(truth->yaw));
-    cv::line(image, c, tip, cv::Scalar(0, 160, 0), 2, cv::LINE_AA);
-  }
+  if (estimate != nullptr) draw_pose(image, grid, scale, *estimate, cv::Scalar(255, 90, 0));
+  if (truth != nullptr) draw_pose(image, grid, scale, *truth, cv::Scalar(0, 160, 0));
   cv::putText(image, title, {10, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   return image;
 }

@@ -26,9 +26,11 @@ struct PlotPath {
 };
 
 cv::Mat plot_trajectories(const formats::Grid2D& grid, const std::vector<PlotPath>& paths);
-/// Particles as dots (brighter = heavier), the truth as a green circle if given.
+/// Particles as dots (brighter = heavier), the truth as a green circle and the estimate (weighted
+/// mean) as a blue one, each with its heading, where given.
 cv::Mat plot_particles(const formats::Grid2D& grid, const std::vector<formats::Pose2>& poses,
-                       const std::vector<double>& weights, const formats::Pose2* truth, const std::string& title);
+                       const std::vector<double>& weights, const formats::Pose2* truth, const std::string& title,
+                       const formats::Pose2* estimate = nullptr);
 
 Status write_png(const std::filesystem::path& path, const cv::Mat& image);
 

@@ -116,9 +116,17 @@ std::string summary_line(const std::string& kind, const nlohmann::json& s) {
     return fmt::format("{} at {} m: {:.0f} occupied, {:.0f} free voxels", s.value("backend", ""), num("resolution"),
                        num("voxels.occupied"), num("voxels.free"));
   if (kind == "floor" && s.contains("resolution")) return fmt::format("map_server {} map at {} m", s.value("mode", ""), num("resolution"));
-  if (kind == "localize" && s.contains("updates"))
-    return fmt::format("{} {} updates, {} per update", s.value("sensor", ""), s.value("updates", 0),
-                       duration_text(num("mean_update_ms")));
+  if (kind == "localize" && s.contains("updates")) {
+    std::string line = fmt::format("{} {} updates, {} per update", s.value("sensor", ""), s.value("updates", 0),
+                                   duration_text(num("mean_update_ms")));
+    if (s.contains("quality.converged_weight"))  // the reference-free measures (null: not converged)
+      line += s.contains("converged_update") ? fmt::format(", converged at update {}", s.value("converged_update", 0))
+                                             : std::string(", not converged");
+    if (s.contains("quality.mean_scan_fit")) line += fmt::format(", scan fit {:.0f}%", 100.0 * num("quality.mean_scan_fit"));
+    if (s.contains("quality.mean_scan_fit_converged"))
+      line += fmt::format(" ({:.0f}% from the converged update)", 100.0 * num("quality.mean_scan_fit_converged"));
+    return line;
+  }
   if (kind == "mesh") {
     std::string line;
     for (const auto& [k, v] : s.items()) line += fmt::format("{}{} ({:.1f} MB)", line.empty() ? "" : ", ", k, v.get<double>() / 1e6);

@@ -1,0 +1,73 @@
+#include "cli/localize_options.hpp"
+
+#include <fmt/format.h>
+
+#include <sstream>
+
+namespace texgrid::cli {
+
+Result<std::optional<localize::OdometryNoiseConfig>> parse_odometry_noise(const std::string& text) {
+  if (text == "none") return std::optional<localize::OdometryNoiseConfig>();
+  localize::OdometryNoiseConfig n;
+  if (text == "default") return std::optional(n);
+  double t = 0, r = 0, d = 0;
+  char c1 = 0, c2 = 0;
+  std::istringstream in(text);
+  if (!(in >> t >> c1 >> r >> c2 >> d) || c1 != ',' || c2 != ',' || t < 0 || r < 0 || d < 0 || !(in >> std::ws).eof()) {
+    return Error{ErrorCode::kUsage, fmt::format("--odom-noise: expected none, default or T,R,D, got '{}'", text)};
+  }
+  n.translation_sigma = t, n.rotation_sigma = r, n.drift_sigma = d;
+  return std::optional(n);
+}
+
+void add_localize_options(CLI::App& sub, LocalizeOptions& o) {
+  sub.add_option("MAPDIR", o.map_dir, "Map folder with floor.yaml (or the yaml itself)")->required();
+  sub.add_option("LOGDIR", o.log, "Robot log folder, or a CARMEN .clf/.log(.gz) file")->required();
+  sub.add_option("-o,--output", o.out_dir, "Output folder")->required();
+  sub.add_option("--sensor", o.sensor, "laser | camera | floorline")->capture_default_str();
+  sub.add_option("--model", o.model, "Laser model: likelihood | beam | propagation")->capture_default_str();
+  sub.add_option("--motion", o.motion, "Motion model: eliazar-parr | odometry")->capture_default_str();
+  sub.add_option("--particles", o.config.particles, "Initial particles (KLD adapts within min..max)")->capture_default_str();
+  sub.add_option("--min-particles", o.config.filter.kld.min_particles, "KLD minimum")->capture_default_str();
+  sub.add_option("--max-particles", o.config.filter.kld.max_particles, "KLD maximum")->capture_default_str();
+  sub.add_flag("--no-kld", o.no_kld, "Keep the particle count fixed");
+  sub.add_flag("--no-recovery", o.no_recovery, "No augmented-MCL random particles");
+  sub.add_flag("--no-plots", o.no_plots, "Write trajectories and summary.json only, no PNGs");
+  sub.add_flag("--global", o.config.global, "Unknown start: particles uniform over the free space");
+  sub.add_option("--global-candidates", o.global_candidates,
+                 "Global: uniform draws per particle weighed by the first update (default: 40 for the laser and the camera)");
+  sub.add_option("--seed", o.seed, "Random seed")->capture_default_str();
+  auto* reference = sub.add_option("--reference", o.reference,
+                                   "Reference poses (TUM) to report errors against; default: the log folder's groundtruth.tum");
+  sub.add_flag("--reference-from-log", o.reference_from_log,
+               "The log's own poses are the reference (SLAM-corrected logs such as CARMEN's)")
+      ->excludes(reference);
+  sub.add_option("--odom-noise", o.odom_noise,
+                 "none | default | T,R,D: degrade the log's odometry (an experiment; recorded in summary.json)")
+      ->capture_default_str();
+  sub.add_option("--beams", o.laser.beams, "Beams used per scan")->capture_default_str();
+  sub.add_option("--max-range", o.laser.max_range, "Readings at or beyond are no return [m]; 0: the log's");
+  sub.add_option("--update-min-d", o.config.update_min_translation, "Update after this travel [m]")->capture_default_str();
+  sub.add_option("--update-min-a", o.config.update_min_rotation, "... or this turn [rad]")->capture_default_str();
+  sub.add_option("--max-scans", o.config.max_scans, "Use only the first N scans; 0: all");
+  sub.add_option("--sigma2", o.camera.score.sigma2, "Camera: sigma^2 of exp(-l^2 / 2 sigma^2)")->capture_default_str();
+  sub.add_option("--camera-gaps", o.camera_gaps,
+                 "Camera: pixels the map cannot color are inpainted (the paper; default) or masked out of the score")
+      ->check(CLI::IsMember({"inpaint", "mask"}));
+  sub.add_option("--floorline-scale", o.floorline.likelihood_scale,
+                 "Floorline: factor on the summed log-likelihood (beams are not independent)")->capture_default_str();
+  sub.add_option("--floorline-z-rand", o.floorline.z_rand, "Floorline: weight of a random reading")->capture_default_str();
+  sub.add_option("--threads", o.config.filter.threads, "Weighting threads; 0: all");
+}
+
+void finish_localize_options(const CLI::App& sub, LocalizeOptions& o) {
+  if (sub.count("--particles") > 0 && sub.count("--max-particles") == 0) o.config.filter.kld.max_particles = o.config.particles;
+  if (o.camera_gaps == localize::gap_scoring_name(localize::GapScoring::kMask)) o.camera.score.gaps = localize::GapScoring::kMask;
+  if (o.no_kld) o.config.filter.kld.enabled = false;
+  if (o.no_recovery) o.config.filter.recovery.enabled = false;
+  if (o.global_candidates > 0) o.config.global_candidates = o.global_candidates;
+  o.config.filter.kld.max_particles = std::max(o.config.filter.kld.max_particles, o.config.particles);
+  o.config.filter.kld.min_particles = std::min(o.config.filter.kld.min_particles, o.config.particles);
+}
+
+}  // namespace texgrid::cli

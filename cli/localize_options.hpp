@@ -1,0 +1,45 @@
+#pragma once
+// The options of `texgrid localize` and their parsing: what to localize with, the reference poses
+// (if any) and the odometry degradation experiment (off unless asked for).
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "formats/status.hpp"
+#include "localize/camera/camera_sensor_model.hpp"
+#include "localize/core/laser_beams.hpp"
+#include "localize/core/localization_run.hpp"
+#include "localize/core/odometry_noise.hpp"
+#include "localize/floorline/floorline_sensor_model.hpp"
+
+namespace texgrid::cli {
+
+struct LocalizeOptions {
+  std::string map_dir, log, out_dir;
+  std::string sensor = "laser", model = "likelihood", motion = "eliazar-parr";
+  std::string odom_noise = "none";  ///< none | default | T,R,D (translation, rotation, drift sigmas)
+  std::string reference;            ///< --reference REF.tum; empty: the log folder's groundtruth.tum, if any
+  bool reference_from_log = false;  ///< the log's own poses are the reference (SLAM-corrected logs)
+  std::uint64_t seed = 1;
+  bool no_kld = false, no_recovery = false;
+  bool no_plots = false;  ///< trajectories and summary only (sweeps of many runs)
+  std::size_t global_candidates = 0;  ///< --global-candidates; 0: the sensor model's
+  std::string camera_gaps;  ///< --camera-gaps inpaint | mask, applied to camera.score.gaps after parsing
+  localize::LocalizerConfig config;
+  localize::LaserModelConfig laser;
+  localize::CameraModelConfig camera;
+  localize::FloorlineModelConfig floorline;
+};
+
+/// --odom-noise: nullopt for "none"; "default" is OdometryNoiseConfig{}; "T,R,D" sets its sigmas.
+Result<std::optional<localize::OdometryNoiseConfig>> parse_odometry_noise(const std::string& text);
+
+/// Adds the options and positionals to the subcommand, bound to `o`.
+void add_localize_options(CLI::App& sub, LocalizeOptions& o);
+
+/// Applies what parsing leaves to be combined (e.g. --particles alone also fixes the largest set).
+void finish_localize_options(const CLI::App& sub, LocalizeOptions& o);
+
+}  // namespace texgrid::cli
