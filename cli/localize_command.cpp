@@ -15,11 +15,13 @@
 #include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
 #include "formats/grid2d.hpp"
+#include "formats/motion_yaml.hpp"
 #include "formats/robot_log.hpp"
 #include "localize/camera/camera_compare.hpp"
 #include "localize/core/eval.hpp"
 #include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
+#include "localize/core/motion_noise.hpp"
 #include "localize/core/run_quality.hpp"
 
 namespace texgrid::cli {
@@ -51,9 +53,36 @@ Result<std::unique_ptr<localize::SensorModel>> make_sensor(const LocalizeOptions
   return Error{ErrorCode::kUsage, fmt::format("localize: unknown --model '{}'", o.model)};
 }
 
-std::unique_ptr<localize::MotionModel> make_motion(const std::string& name) {
-  if (name == "odometry") return std::make_unique<localize::OdometryMotionModel>();
-  return std::make_unique<localize::EliazarParrMotionModel>();
+fs::path folder_of(const std::string& path) {
+  std::error_code ec;
+  return fs::is_directory(path, ec) ? fs::path(path) : fs::path(path).parent_path();
+}
+
+/// The motion model's parameters: the defaults, then MAPDIR's motion.yaml, then the log's (in
+/// LOGDIR, or beside a log file), then --motion-noise, each over the one before. A motion.yaml's
+/// `model` chooses the model unless --motion does. Returns the files read.
+Result<std::vector<fs::path>> configure_motion(LocalizeOptions& o) {
+  const fs::path map_folder = folder_of(o.map_dir), log_folder = folder_of(o.log);
+  std::vector<fs::path> candidates = {map_folder / formats::kMotionYaml};
+  std::error_code ec;
+  if (!fs::equivalent(map_folder.empty() ? "." : map_folder, log_folder.empty() ? "." : log_folder, ec))
+    candidates.push_back(log_folder / formats::kMotionYaml);
+  std::vector<fs::path> read;
+  for (const auto& path : candidates) {
+    if (!fs::is_regular_file(path, ec)) continue;
+    auto yaml = formats::read_motion_yaml(path, localize::motion_parameter_names(), localize::motion_model_names());
+    if (!yaml) return yaml.error();
+    for (const auto& [name, value] : yaml->parameters)
+      if (auto st = localize::set_motion_parameter(o.config.motion, name, value); !st)
+        return BadInput(fmt::format("{}: {}", path.string(), st.error().message));
+    if (!yaml->model.empty() && !o.motion_given) o.motion = yaml->model;
+    if (!yaml->model.empty() && o.motion_given && yaml->model != o.motion)
+      spdlog::warn("{}: its parameters are for the {} model; --motion {} is used", path.string(), yaml->model, o.motion);
+    read.push_back(path);
+  }
+  if (!o.motion_noise.empty())
+    if (auto st = localize::apply_motion_parameters(o.config.motion, o.motion_noise); !st) return st.error();
+  return read;
 }
 
 /// Puts the chosen reference into log.groundtruth (read_robot_log filled it from groundtruth.tum,
@@ -76,9 +105,11 @@ Result<ReferenceSource> choose_reference(formats::RobotLog& log, const LocalizeO
   return source;
 }
 
-int run_localize(const LocalizeOptions& o, const GlobalOptions& global) {
+int run_localize(LocalizeOptions o, const GlobalOptions& global) {
   const auto noise = parse_odometry_noise(o.odom_noise);
   if (!noise) return report(noise.error());
+  const auto motion_files = configure_motion(o);
+  if (!motion_files) return report(motion_files.error());
   auto map = read_map(o.map_dir);
   if (!map) return report(map.error());
   auto log = formats::read_robot_log(o.log);
@@ -100,14 +131,15 @@ int run_localize(const LocalizeOptions& o, const GlobalOptions& global) {
   if (*noise) localize::degrade_scan_odometry(*log, **noise, o.seed ^ 0x9E3779B97F4A7C15ull);
   const auto initial = localize::pose_at(log->groundtruth, log->scans.front().t, 0.5).value_or(log->scans.front().robot_pose);
   ProgressBar bar("localizing", global.quiet);
-  const auto result = localize::run_localization(*log, *map, *make_motion(o.motion), **sensor, o.config, initial, o.seed,
+  const auto result = localize::run_localization(*log, *map, *localize::make_motion_model(o.motion, o.config.motion), **sensor,
+                                                 o.config, initial, o.seed,
                                                  [&](double f) { bar.update(f); });
   bar.finish();
   localize::RunQualityConfig quality_config;
   quality_config.converged_weight = o.config.converged_weight;
   const localize::ScanFitter fitter(*map, o.laser, quality_config.fit_sigmas);
   const auto quality = localize::assess_run(result, *log, &fitter, quality_config);
-  const LocalizeRun run{*map, *log, result, quality, *reference, *noise, fitter.fit_distance()};
+  const LocalizeRun run{*map, *log, result, quality, *reference, *noise, fitter.fit_distance(), *motion_files};
   if (auto st = write_localize_outputs(o, run); !st) return report(st);
   if (const auto* camera = dynamic_cast<const localize::CameraSensorModel*>(sensor->get()); camera && !o.no_plots) {
     if (auto st = localize::write_camera_comparisons(fs::path(o.out_dir) / "plots", *camera, *log, result); !st) return report(st);

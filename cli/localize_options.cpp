@@ -26,7 +26,11 @@ void add_localize_options(CLI::App& sub, LocalizeOptions& o) {
   sub.add_option("-o,--output", o.out_dir, "Output folder")->required();
   sub.add_option("--sensor", o.sensor, "laser | camera | floorline")->capture_default_str();
   sub.add_option("--model", o.model, "Laser model: likelihood | beam | propagation")->capture_default_str();
-  sub.add_option("--motion", o.motion, "Motion model: eliazar-parr | odometry")->capture_default_str();
+  sub.add_option("--motion", o.motion, "Motion model: eliazar-parr | odometry")
+      ->check(CLI::IsMember(localize::motion_model_names()))
+      ->capture_default_str();
+  sub.add_option("--motion-noise", o.motion_noise,
+                 "Motion-model parameters NAME=VALUE,... (sigma_dd, ..., alpha1, ...), over motion.yaml beside the log or map");
   sub.add_option("--particles", o.config.particles, "Initial particles (KLD adapts within min..max)")->capture_default_str();
   sub.add_option("--min-particles", o.config.filter.kld.min_particles, "KLD minimum")->capture_default_str();
   sub.add_option("--max-particles", o.config.filter.kld.max_particles, "KLD maximum")->capture_default_str();
@@ -61,6 +65,7 @@ void add_localize_options(CLI::App& sub, LocalizeOptions& o) {
 }
 
 void finish_localize_options(const CLI::App& sub, LocalizeOptions& o) {
+  o.motion_given = sub.count("--motion") > 0;
   if (sub.count("--particles") > 0 && sub.count("--max-particles") == 0) o.config.filter.kld.max_particles = o.config.particles;
   if (o.camera_gaps == localize::gap_scoring_name(localize::GapScoring::kMask)) o.camera.score.gaps = localize::GapScoring::kMask;
   if (o.no_kld) o.config.filter.kld.enabled = false;

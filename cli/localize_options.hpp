@@ -19,6 +19,8 @@ namespace texgrid::cli {
 struct LocalizeOptions {
   std::string map_dir, log, out_dir;
   std::string sensor = "laser", model = "likelihood", motion = "eliazar-parr";
+  bool motion_given = false;        ///< --motion on the command line (else a motion.yaml's model may choose)
+  std::string motion_noise;         ///< --motion-noise NAME=VALUE,...: over motion.yaml and the defaults
   std::string odom_noise = "none";  ///< none | default | T,R,D (translation, rotation, drift sigmas)
   std::string reference;            ///< --reference REF.tum; empty: the log folder's groundtruth.tum, if any
   bool reference_from_log = false;  ///< the log's own poses are the reference (SLAM-corrected logs)

@@ -7,6 +7,7 @@
 
 #include "formats/atomic_file.hpp"
 #include "localize/core/eval.hpp"
+#include "localize/core/motion_noise.hpp"
 #include "localize/core/plots.hpp"
 #include "localize/core/run_quality_plot.hpp"
 
@@ -93,6 +94,11 @@ nlohmann::json summary_json(const LocalizeOptions& o, const LocalizeRun& run) {
                            {"drift_sigma", n->drift_sigma}, {"translation_bias", n->translation_bias},
                            {"drift_bias", n->drift_bias}};
   }
+  nlohmann::json motion = {{"files", nlohmann::json::array()}, {"command_line", o.motion_noise}};
+  for (const auto& f : run.motion_files) motion["files"].push_back(f.string());
+  for (const auto& name : localize::motion_parameter_names(o.motion))
+    motion["parameters"][name] = localize::motion_parameter(o.config.motion, name);
+  j["motion_noise"] = motion;
   j["quality"] = quality_json(run, o.config);
   if (o.sensor == "camera") {  // the sensor model's parameters (section V-B)
     const auto& score = o.camera.score;

@@ -5,6 +5,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "cli/localize_options.hpp"
 #include "formats/grid2d.hpp"
@@ -30,6 +31,7 @@ struct LocalizeRun {
   ReferenceSource reference;
   std::optional<localize::OdometryNoiseConfig> odometry_noise;  ///< set when the odometry was degraded
   double fit_distance = 0.0;  ///< [m] ScanFitter::fit_distance
+  std::vector<std::filesystem::path> motion_files;  ///< the motion.yaml files read, in order
 };
 
 /// Every name write_localize_outputs and the camera comparisons write under OUTDIR.

@@ -12,6 +12,7 @@ add_library(texgrid_formats
   grid2d.cpp
   carmen.cpp
   robot_log.cpp
+  motion_yaml.cpp  # motion.yaml (localize)
   # point clouds: shared decoding, then one reader/writer pair per format
   input_file.cpp
   text_scanner.cpp

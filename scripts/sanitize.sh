@@ -20,7 +20,7 @@ suites=(
   # pipeline/grid: both backends, file round trips, the loaders' guards
   grid_test grid_backends_test grid_file_guard_test
   # localization and floor-boundary cores, the pipeline runner's config and stage logic
-  localize_models_test localize_filter_test localize_quality_test floor_projection_test floorline_test
+  localize_models_test localize_filter_test localize_quality_test localize_motion_noise_test floor_projection_test floorline_test
   floorline_sensor_model_test runner_test
 )
 # every reader's fuzz corpus (the world reader needs texgrid::sim and Embree: fuzzed, not replayed here)

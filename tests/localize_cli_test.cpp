@@ -133,6 +133,43 @@ TEST_F(LocalizeCli, BadInputs) {
   EXPECT_FALSE(fs::exists(dir_ / "o3" / "summary.json"));
 }
 
+TEST_F(LocalizeCli, MotionYamlBesideTheLogOrTheMap) {
+  const auto map = dir_ / "map_motion", run = dir_ / "run_motion";
+  ASSERT_EQ(texgrid("floor --from-log " + (dir_ / "run").string() + " -o " + map.string()), 0);
+  fs::copy(dir_ / "run", run, fs::copy_options::recursive);
+  std::ofstream(map / "motion.yaml") << "sigma_dd: 0.2\nalpha1: 0.07\nalpha2: 0.04\n";
+  std::ofstream(run / "motion.yaml") << "# this robot\nmodel: odometry\nalpha1: 0.03\n";
+  const std::string base = "localize " + map.string() + " " + run.string() + " --particles 200 --no-plots --seed 2 ";
+  auto localize = [&](const std::string& args, const std::string& out) { return texgrid(base + args + " -o " + (dir_ / out).string()); };
+  ASSERT_EQ(localize("", "m1"), 0);
+  auto summary = read_json(dir_ / "m1/summary.json");
+  EXPECT_EQ(summary["motion"], "odometry");  // the log's motion.yaml chose the model
+  const auto& parameters = summary["motion_noise"]["parameters"];
+  EXPECT_EQ(parameters["alpha1"].get<double>(), 0.03);  // the log's over the map's
+  EXPECT_EQ(parameters["alpha2"].get<double>(), 0.04);  // the map's
+  EXPECT_EQ(parameters["alpha3"].get<double>(), 0.02);  // the default
+  EXPECT_EQ(summary["motion_noise"]["files"].size(), 2u);
+  EXPECT_LE(summary["errors"]["mean"]["mean_xy_m"].get<double>(), 0.15);
+  ASSERT_EQ(localize("--motion-noise alpha1=0.05,alpha4=0.02", "m2"), 0);
+  summary = read_json(dir_ / "m2/summary.json");
+  EXPECT_EQ(summary["motion_noise"]["parameters"]["alpha1"].get<double>(), 0.05);  // the command line over both
+  EXPECT_EQ(summary["motion_noise"]["parameters"]["alpha4"].get<double>(), 0.02);
+  ASSERT_EQ(localize("--motion eliazar-parr", "m3"), 0);
+  summary = read_json(dir_ / "m3/summary.json");
+  EXPECT_EQ(summary["motion"], "eliazar-parr");
+  EXPECT_EQ(summary["motion_noise"]["parameters"]["sigma_dd"].get<double>(), 0.2);
+  EXPECT_FALSE(summary["motion_noise"]["parameters"].contains("alpha1"));
+  // Bad values: a file's are bad input (exit 2), the command line's a usage error (exit 1).
+  EXPECT_EQ(localize("--motion-noise alpha9=1", "m4"), 1);
+  EXPECT_EQ(localize("--motion-noise sigma_dd=-1", "m4"), 1);
+  EXPECT_EQ(localize("--motion ackermann", "m4"), 1);
+  std::ofstream(run / "motion.yaml") << "alpha1: -0.1\n";
+  EXPECT_EQ(localize("", "m4"), 2);
+  std::ofstream(run / "motion.yaml") << "alpha9: 0.1\n";
+  EXPECT_EQ(localize("", "m4"), 2);
+  EXPECT_FALSE(fs::exists(dir_ / "m4/summary.json"));
+}
+
 std::vector<formats::StampedPose> read_tum_file(const fs::path& path) {
   auto t = formats::read_tum(path);
   EXPECT_TRUE(t.ok()) << path;

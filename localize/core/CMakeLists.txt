@@ -2,6 +2,7 @@
 # motion models, laser sensor models on a 2D grid, maps from laser logs, evaluation and plots.
 add_library(texgrid_localize
   motion_model.cpp
+  motion_noise.cpp
   kld.cpp
   free_space.cpp
   particle_filter.cpp

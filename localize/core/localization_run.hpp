@@ -9,6 +9,7 @@
 #include "formats/grid2d.hpp"
 #include "formats/robot_log.hpp"
 #include "formats/trajectory.hpp"
+#include "localize/core/motion_noise.hpp"
 #include "localize/core/particle_filter.hpp"
 #include "localize/core/particle_spread.hpp"
 
@@ -18,6 +19,8 @@ using ProgressFn = std::function<void(double)>;
 
 struct LocalizerConfig {
   ParticleFilterConfig filter;
+  /// Both motion models' noise parameters (make_motion_model builds the chosen one from them).
+  MotionNoiseConfig motion;
   std::size_t particles = 2000;            ///< initial particle count (KLD adapts it within [min, max])
   bool global = false;                     ///< kidnapped robot: start uniform over the free space
   /// Global: uniform draws per particle weighed by the first update; empty: the sensor model's
