@@ -24,7 +24,7 @@ suites=(
   floorline_sensor_model_test runner_test
 )
 # every reader's fuzz corpus (the world reader needs texgrid::sim and Embree: fuzzed, not replayed here)
-replays=(ply pcd xyz tum kitti carmen scan_set camera_yaml map_yaml map_pgm grid_vdb grid_ot e57 las ptx)
+replays=(ply pcd xyz tum kitti carmen scan_set camera_yaml map_yaml map_pgm grid_vdb grid_ot e57 las ptx motion_yaml)
 if [ $# -gt 0 ]; then
   suites=() replays=()
   for name in "$@"; do

@@ -16,5 +16,6 @@ foreach(reader ply pcd xyz tum kitti carmen scan_set camera_yaml map_yaml map_pg
   texgrid_fuzz_replay(${reader} LIBS texgrid::formats)
 endforeach()
 texgrid_fuzz_replay(world LIBS texgrid::sim)
+texgrid_fuzz_replay(motion_yaml LIBS texgrid::localize)
 texgrid_fuzz_replay(grid_vdb LIBS texgrid::grid)
 texgrid_fuzz_replay(grid_ot LIBS texgrid::grid)

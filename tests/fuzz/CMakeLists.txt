@@ -10,5 +10,6 @@ foreach(reader ply pcd xyz tum kitti carmen scan_set camera_yaml map_yaml map_pg
   texgrid_fuzz(${reader} LIBS texgrid::formats)
 endforeach()
 texgrid_fuzz(world LIBS texgrid::sim)
+texgrid_fuzz(motion_yaml LIBS texgrid::localize)
 texgrid_fuzz(grid_vdb LIBS texgrid::grid)
 texgrid_fuzz(grid_ot LIBS texgrid::grid)
