@@ -26,7 +26,7 @@ void add_bag_options(CLI::App* command, rb::BagLogConfig& config, bool with_imag
   command->add_option("--base-frame", config.base_frame,
                       "Robot base frame (default: the odometry's child_frame_id; from tf: base_footprint, else base_link)");
   command->add_option("--odom-frame", config.odom_frame, "Odometry frame of --odom tf")->capture_default_str();
-  command->add_option("--reference", config.reference_topic, "PoseStamped / PoseWithCovarianceStamped topic of reference poses");
+  command->add_option("--reference-topic", config.reference_topic, "PoseStamped / PoseWithCovarianceStamped topic of reference poses");
   command->add_flag("--receive-time", config.receive_time, "Stamp messages by bag receive time, not header.stamp");
   if (with_image) {
     command->add_option("--image", config.image_topic, "Image or CompressedImage topic to write as camera frames");

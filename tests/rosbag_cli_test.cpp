@@ -69,7 +69,7 @@ TEST_F(RosbagCli, InfoListsTopicsCountsAndFrames) {
 }
 
 TEST_F(RosbagCli, IngestWritesTheLogFolderOfTheSameRun) {
-  ASSERT_EQ(texgrid("ingest rosbag " + path("run_bag") + " --reference /ground_truth -o " + path("ingested")), 0);
+  ASSERT_EQ(texgrid("ingest rosbag " + path("run_bag") + " --reference-topic /ground_truth -o " + path("ingested")), 0);
   auto log = formats::read_robot_log(path("ingested"));
   ASSERT_TRUE(log) << log.error().message;
   ASSERT_EQ(log->scans.size(), log_->scans.size());
@@ -96,7 +96,7 @@ TEST_F(RosbagCli, IngestWritesTheLogFolderOfTheSameRun) {
 TEST_F(RosbagCli, BagLocalizesExactlyAsTheLogFolder) {
   const std::string common = " --particles 300 --seed 4 --no-plots";
   ASSERT_EQ(texgrid("localize " + path("map.yaml") + " " + path("run") + common + " -o " + path("from_log")), 0);
-  ASSERT_EQ(texgrid("localize " + path("map.yaml") + " " + path("run_bag") + " --reference /ground_truth" + common +
+  ASSERT_EQ(texgrid("localize " + path("map.yaml") + " " + path("run_bag") + " --reference-topic /ground_truth" + common +
                     " --bag-out " + path("estimate_bag") + " -o " + path("from_bag")),
             0);
   auto a = formats::read_tum(path("from_log") + "/trajectory_best.tum");
@@ -142,7 +142,7 @@ TEST_F(RosbagCli, SimulateBagLocalizesAsItsLogFolder) {
   ASSERT_EQ(texgrid("floor --from-log " + path("sim") + "/robot -o " + path("sim_map")), 0);
   const std::string common = " --particles 300 --seed 3 --no-plots";
   ASSERT_EQ(texgrid("localize " + path("sim_map") + " " + path("sim") + "/robot" + common + " -o " + path("sim_a")), 0);
-  ASSERT_EQ(texgrid("localize " + path("sim_map") + " " + path("sim") + "/robot_bag --reference /ground_truth" + common +
+  ASSERT_EQ(texgrid("localize " + path("sim_map") + " " + path("sim") + "/robot_bag --reference-topic /ground_truth" + common +
                     " -o " + path("sim_b")),
             0);
   auto a = formats::read_tum(path("sim_a") + "/trajectory_best.tum");
@@ -159,14 +159,15 @@ TEST_F(RosbagCli, SimulateBagLocalizesAsItsLogFolder) {
 
 // Real bags end to end: the floor map drawn from one Neato run (ingested, its scans at their odometry
 // poses), the other run of the same session (same odometry frame) localized in it from its bag. The
-// estimate stays within centimetres of that run's odometry, the only reference there is.
+// estimate stays within centimetres of that run's odometry, the only reference there is
+// (--reference-from-log).
 TEST_F(RosbagCli, RealBagTracksInTheMapOfAnotherRun) {
   const fs::path bags = fs::path(TEXGRID_SHARED_DATA) / "real/ros_bags/neato_ros1";
   if (!fs::exists(bags / "left_side.bag")) GTEST_SKIP() << bags << " absent";
   ASSERT_EQ(texgrid("ingest rosbag " + (bags / "left_side.bag").string() + " -o " + path("left")), 0);
   ASSERT_EQ(texgrid("floor --from-log " + path("left") + " -o " + path("left_map")), 0);
   ASSERT_EQ(texgrid("localize " + path("left_map") + " " + (bags / "right_side.bag").string() +
-                    " --particles 500 --seed 1 --no-plots -o " + path("right")),
+                    " --reference-from-log --particles 500 --seed 1 --no-plots -o " + path("right")),
             0);
   std::ifstream in(path("right") + "/summary.json");
   const auto j = nlohmann::json::parse(in);
@@ -193,7 +194,7 @@ TEST_F(RosbagCli, DamagedBagsAreExit2AndWriteNothing) {
   // Asking for a topic the bag lacks, or of the wrong type.
   EXPECT_EQ(texgrid("ingest rosbag " + path("run_bag") + " --scan /nope -o " + path("never")), 2);
   EXPECT_EQ(texgrid("ingest rosbag " + path("run_bag") + " --scan /odom -o " + path("never")), 2);
-  EXPECT_EQ(texgrid("ingest rosbag " + path("run_bag") + " --reference /scan -o " + path("never")), 2);
+  EXPECT_EQ(texgrid("ingest rosbag " + path("run_bag") + " --reference-topic /scan -o " + path("never")), 2);
   EXPECT_FALSE(fs::exists(path("never") + "/log.clf"));
   // --bag-out never replaces a folder that is not a bag.
   testing::write_text(path("keep") + "/notes.txt", "mine");

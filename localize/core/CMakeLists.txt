@@ -2,6 +2,7 @@
 # motion models, laser sensor models on a 2D grid, maps from laser logs, evaluation and plots.
 add_library(texgrid_localize
   motion_model.cpp
+  motion_noise.cpp
   kld.cpp
   free_space.cpp
   particle_filter.cpp
@@ -11,6 +12,9 @@ add_library(texgrid_localize
   beam_model.cpp
   propagation_model.cpp
   localization_run.cpp
+  particle_spread.cpp
+  run_quality.cpp
+  run_quality_plot.cpp
   odometry_noise.cpp
   log_map.cpp
   eval.cpp

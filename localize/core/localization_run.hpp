@@ -2,6 +2,7 @@
 // A localization run over a robot log: the particle filter fed with each scan's odometry and
 // observation, with AMCL-style update gating, and the trajectories the run reports.
 #include <array>
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -9,7 +10,9 @@
 #include "formats/grid2d.hpp"
 #include "formats/robot_log.hpp"
 #include "formats/trajectory.hpp"
+#include "localize/core/motion_noise.hpp"
 #include "localize/core/particle_filter.hpp"
+#include "localize/core/particle_spread.hpp"
 
 namespace texgrid::localize {
 
@@ -17,6 +20,8 @@ using ProgressFn = std::function<void(double)>;
 
 struct LocalizerConfig {
   ParticleFilterConfig filter;
+  /// Both motion models' noise parameters (make_motion_model builds the chosen one from them).
+  MotionNoiseConfig motion;
   std::size_t particles = 2000;            ///< initial particle count (KLD adapts it within [min, max])
   bool global = false;                     ///< kidnapped robot: start uniform over the free space
   /// Global: uniform draws per particle weighed by the first update; empty: the sensor model's
@@ -27,6 +32,7 @@ struct LocalizerConfig {
   double update_min_rotation = 0.5;        ///< [rad] ... or this turn (ROS amcl update_min_a)
   double converged_radius = 0.5;           ///< [m] converged: converged_weight of the weight within this
   double converged_weight = 0.95;
+  double converged_heading = 10.0 * M_PI / 180.0;  ///< [rad] spread: near the mean also in heading
   std::size_t snapshot_count = 4;          ///< particle clouds kept for plots (evenly spaced steps)
   std::size_t max_scans = 0;               ///< use only the first N scans; 0: all
 };
@@ -39,7 +45,9 @@ struct StepRecord {
   std::array<double, 9> covariance{};  ///< (x, y, yaw) covariance of the particles about `mean`, row-major
   UpdateStats stats;
   double update_ms = 0.0;        ///< wall time of the update
+  std::size_t scan_index = 0;    ///< the scan of log.scans this update used (step 0: the first)
   double weight_near_mean = 0.0; ///< fraction of the weight within converged_radius of the mean
+  ParticleSpread spread;         ///< around the mean; near: converged_radius and converged_heading
   std::optional<double> weight_near_truth;  ///< ... of the ground truth, when the log has it
 };
 
