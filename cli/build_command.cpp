@@ -46,6 +46,7 @@ int run_build(const BuildOptions& opts, const GlobalOptions& global) {
   auto scans = formats::read_scan_set(opts.scans);
   if (!scans) return report(scans.error());
   if (scans->scans.empty()) return report(BadInput(opts.scans + ": no scans"));
+  if (auto st = formats::require_known_poses(*scans, opts.scans); !st) return report(st);
   std::vector<pipeline::MapInput> inputs;
   auto hash = pipeline::fnv1a64_file(opts.scans);
   if (!hash) return report(hash.error());

@@ -1,6 +1,8 @@
 // texgrid ingest rgbd DIR -o SCANS.yaml [--depth-scale S] [--min-depth M] [--max-depth M] [--stride N]
 //   [--voxel M]: a folder of color + 16-bit depth frames -> one colored PLY per frame + scans.yaml.
 // texgrid ingest e57|ptx FILE -o SCANS.yaml [--voxel M]: one PLY per scan (cli/ingest_scans.cpp).
+// texgrid ingest scans DIR -o SCANS.yaml: the point-cloud files of a folder, referenced where they
+//   are, poses only where the files carry them (E57), for `register` to find the rest.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -13,6 +15,7 @@
 #include "formats/cloud_io.hpp"
 #include "formats/cloud_ops.hpp"
 #include "formats/rgbd_frames.hpp"
+#include "formats/scan_folder.hpp"
 #include "formats/scan_set.hpp"
 #include "pipeline/register/rgbd_ingest.hpp"
 
@@ -69,6 +72,28 @@ int run_ingest_rgbd(const IngestOptions& o, const GlobalOptions& global) {
   return 0;
 }
 
+int run_ingest_folder(const std::string& dir, const std::string& out, const GlobalOptions& global) {
+  const fs::path out_dir = fs::absolute(out).parent_path();
+  ProgressBar bar("reading " + dir, global.quiet);
+  auto folder = formats::list_scan_folder(dir, out_dir, [&](double f) { bar.update(f); });
+  bar.finish();
+  if (!folder) return report(folder.error());
+  std::vector<fs::path> inputs;
+  for (const auto& f : folder->files) inputs.push_back(f.path);
+  if (auto st = refuse_overwriting_inputs(out, inputs); !st) return report(st);
+  for (const auto& f : folder->files) spdlog::debug("{}: {} points", f.path.string(), f.points);
+  for (const auto& [file, why] : folder->skipped) spdlog::info("{}: skipped ({})", file.string(), why);
+  std::size_t posed = 0;
+  for (const auto& s : folder->set.scans) posed += s.pose_known ? 1 : 0;
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) return report(BadInput(fmt::format("{}: cannot create: {}", out_dir.string(), ec.message())));
+  if (auto st = formats::write_scan_set(out, folder->set); !st) return report(st);
+  spdlog::info("wrote {}: {} scans from {} files, {} with a pose{}", out, folder->set.scans.size(), folder->files.size(),
+               posed, posed < folder->set.scans.size() ? " (texgrid register finds the others)" : "");
+  return 0;
+}
+
 }  // namespace
 
 Command add_ingest_command(CLI::App& app, const GlobalOptions& global) {
@@ -92,7 +117,14 @@ Command add_ingest_command(CLI::App& app, const GlobalOptions& global) {
     command->add_option("-o,--output", scanner->out, "scans.yaml to write (clouds go to scans/ beside it)")->required();
     command->add_option("--voxel", scanner->voxel_m, "Voxel downsampling of each cloud [m] (default: none)")->check(CLI::PositiveNumber);
   }
-  return {sub, [o, scanner, e57, ptx, &global] {
+  auto folder = std::make_shared<std::pair<std::string, std::string>>();
+  CLI::App* scans = sub->add_subcommand(
+      "scans", "Folder of point-cloud files (any format texgrid reads) -> scans.yaml, poses only where the files carry them");
+  scans->add_option("DIR", folder->first, "Folder of scans (.ply .pcd .xyz .txt .pts .csv .e57 .las .ptx); ids from the file names")
+      ->required();
+  scans->add_option("-o,--output", folder->second, "scans.yaml to write (it references the files where they are)")->required();
+  return {sub, [o, scanner, e57, ptx, scans, folder, &global] {
+            if (scans->parsed()) return run_ingest_folder(folder->first, folder->second, global);
             if (e57->parsed()) return run_ingest_e57(*scanner, global);
             if (ptx->parsed()) return run_ingest_ptx(*scanner, global);
             return run_ingest_rgbd(*o, global);

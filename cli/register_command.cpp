@@ -1,9 +1,13 @@
 // texgrid register SCANS.yaml -o REGISTERED.yaml [--method gicp|ndt|icp] [--targets T.yaml]
 //   [--targets-only] [--allow-partial]: scans aligned into one frame, with a registration report.
+//   Scans without a pose (or all, with --ignore-poses) are registered without a guess
+//   [--upright] [--strict] (pipeline/register/global/unposed_registration.hpp).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <optional>
 
 #include "cli/command.hpp"
 #include "cli/output_guard.hpp"
@@ -11,6 +15,7 @@
 #include "formats/cloud_io.hpp"
 #include "formats/scan_set.hpp"
 #include "formats/targets.hpp"
+#include "pipeline/register/global/unposed_registration.hpp"
 #include "pipeline/register/registration.hpp"
 #include "pipeline/register/target_align.hpp"
 
@@ -21,6 +26,7 @@ namespace fs = std::filesystem;
 struct RegisterOptions {
   std::string scans, out, method = "gicp", targets;
   bool targets_only = false, allow_partial = false;
+  bool ignore_poses = false, upright = false, strict = false;
   double voxel_m = 0.05;
   int graph_partners = 0;
   std::size_t source_points = pipeline::PairConfig{}.max_source_points;
@@ -91,11 +97,38 @@ formats::ScanSet registered_set(const formats::ScanSet& in, const pipeline::Regi
     formats::ScanEntry e = in.scans[k];
     e.file = fs::proximate(fs::absolute(in.resolve(in.scans[k])), out_dir);
     e.T_world_scanner = report.scans[k].T_world_scanner * Eigen::Translation3d(-folded[k]);
+    e.pose_known = true;
     out.scans.push_back(e);
   }
   out.registration = pipeline::to_registration_block(report);
   if (targets_only) out.registration->method = "targets";
+  for (const auto& s : report.scans)
+    if (!s.registered) out.registration->left_out.push_back(s.id + ": " + s.failure);
   return out;
+}
+
+/// Registration without (all) initial poses; the tried pairs go to `block`'s candidate_pairs.
+Result<pipeline::RegistrationReport> register_unposed(const RegisterOptions& o, const formats::ScanSet& set,
+                                                      const std::vector<pipeline::ScanInput>& inputs,
+                                                      const pipeline::RegistrationConfig& config, bool quiet,
+                                                      std::vector<formats::CandidatePairRegistration>& candidates) {
+  std::vector<std::optional<formats::Pose3>> known;
+  for (std::size_t k = 0; k < inputs.size(); ++k)
+    known.push_back(set.scans[k].pose_known && !o.ignore_poses ? std::optional(inputs[k].T_world_scanner) : std::nullopt);
+  pipeline::global::UnposedConfig unposed;
+  unposed.features.upright = o.upright;
+  ProgressBar bar(fmt::format("registering {} scans without initial poses", inputs.size()), quiet);
+  auto result = pipeline::global::register_without_poses(inputs, known, config, unposed, [&](double f) { bar.update(f); });
+  bar.finish();
+  if (!result) return result.error();
+  for (const auto& p : result->candidates) {
+    candidates.push_back({inputs[p.source].id, inputs[p.target].id, p.estimate.matches, p.estimate.inliers,
+                          p.refined.fitness, p.refined.overlap, p.kept, p.why});
+    spdlog::info("pair {} -> {}: {} matches, {} inliers, fitness {:.3f}, overlap {:.3f}: {}", inputs[p.source].id,
+                 inputs[p.target].id, p.estimate.matches, p.estimate.inliers, p.refined.fitness, p.refined.overlap,
+                 p.kept ? "kept" : "dropped (" + p.why + ")");
+  }
+  return std::move(result->registration);
 }
 
 int run_register(const RegisterOptions& o, const GlobalOptions& global) {
@@ -120,9 +153,18 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
   config.graph_partners = o.graph_partners;
   config.pair.max_source_points = o.source_points;
   config.refine = !o.targets_only;
-  ProgressBar bar(fmt::format("registering {} scans ({})", inputs->size(), o.method), global.quiet);
-  auto result = pipeline::register_scans(*inputs, config, [&](double f) { bar.update(f); });
-  bar.finish();
+  const bool unposed = o.ignore_poses || std::any_of(set->scans.begin(), set->scans.end(), [](const auto& e) { return !e.pose_known; });
+  if (unposed && !o.targets.empty())
+    return report({ErrorCode::kUsage, "--targets needs every scan's initial pose (scans without a pose are registered without targets)"});
+  std::vector<formats::CandidatePairRegistration> candidates;
+  Result<pipeline::RegistrationReport> result = pipeline::RegistrationReport{};
+  if (unposed) {
+    result = register_unposed(o, *set, *inputs, config, global.quiet, candidates);
+  } else {
+    ProgressBar bar(fmt::format("registering {} scans ({})", inputs->size(), o.method), global.quiet);
+    result = pipeline::register_scans(*inputs, config, [&](double f) { bar.update(f); });
+    bar.finish();
+  }
   if (!result) return report(result.error());
   for (const auto& s : result->scans) {
     if (!s.registered) spdlog::warn("scan {} left out: {}", s.id, s.failure);
@@ -132,9 +174,14 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
   if (const fs::path parent = fs::absolute(o.out).parent_path(); !fs::exists(parent, ec))
     if (fs::create_directories(parent, ec); ec)
       return report(BadInput(fmt::format("{}: cannot create: {}", parent.string(), ec.message())));
-  if (auto st = formats::write_scan_set(o.out, registered_set(*set, *result, folded, o.out, o.targets_only)); !st)
-    return report(st);
+  auto out_set = registered_set(*set, *result, folded, o.out, o.targets_only);
+  out_set.registration->candidate_pairs = std::move(candidates);
+  if (auto st = formats::write_scan_set(o.out, out_set); !st) return report(st);
   spdlog::info("wrote {}", o.out);
+  const auto left_out = out_set.registration->left_out.size();
+  if (left_out > 0 && o.strict)
+    return report(StageFailed(fmt::format("{} of {} scans left out (--strict); {} lists them", left_out,
+                                          result->scans.size(), o.out)));
   return 0;
 }
 
@@ -149,6 +196,9 @@ Command add_register_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--targets", o->targets, "targets.yaml: named target centres per scan (scanner frame)");
   sub->add_flag("--targets-only", o->targets_only, "Poses from the targets alone, no ICP refinement")->needs("--targets");
   sub->add_flag("--allow-partial", o->allow_partial, "Leave failed scans out instead of failing");
+  sub->add_flag("--ignore-poses", o->ignore_poses, "Register as if no scan had a pose (features, no initial guess)");
+  sub->add_flag("--upright", o->upright, "Scans are levelled (z up): search x, y, z and yaw only, without poses");
+  sub->add_flag("--strict", o->strict, "Exit 3 when a scan is left out (written to the output's left_out list)");
   sub->add_option("--voxel", o->voxel_m, "Finest voxel edge [m]; levels 8x, 2x, 1x (default 0.05)")->check(CLI::PositiveNumber);
   sub->add_option("--graph-partners", o->graph_partners,
                   "Global refinement over each scan's N most overlapping partners (default 0: every overlapping pair)")

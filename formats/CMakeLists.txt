@@ -7,6 +7,7 @@ add_library(texgrid_formats
   # poses, scan sets, maps and robot logs (poses)
   trajectory.cpp
   scan_set.cpp
+  scan_folder.cpp  # a folder of point-cloud files as a scan set
   camera_config.cpp
   pgm.cpp
   grid2d.cpp

@@ -52,6 +52,17 @@ Result<Pose3> e57_scan_pose(const fs::path& file, std::size_t index, const std::
   return info->scans[index].T_file_scan;
 }
 
+/// A misspelt field (`pos:`) must not silently make a scan's pose unknown.
+Status check_scan_fields(const YAML::Node& node, const std::string& where) {
+  for (const auto& kv : node) {
+    const std::string key = kv.first.Scalar();
+    if (key != "id" && key != "file" && key != "scan" && key != "pose")
+      return BadInput(fmt::format("{} ({}): unknown field '{}' (a scan has id, file, scan and pose)", where,
+                                  yaml::line_of(kv.first), key));
+  }
+  return {};
+}
+
 Result<ScanEntry> read_scan(const YAML::Node& node, std::size_t index, const ScanSet& set, const std::string& file) {
   std::string where = fmt::format("{}: scans[{}]", file, index);
   if (!node.IsMap()) return BadInput(fmt::format("{} ({}): expected a mapping with id, file, pose", where, yaml::line_of(node)));
@@ -59,6 +70,7 @@ Result<ScanEntry> read_scan(const YAML::Node& node, std::size_t index, const Sca
   if (auto st = yaml::read_field(node, "id", entry.id, where); !st) return st.error();
   if (entry.id.empty()) return BadInput(fmt::format("{} ({}): empty id", where, yaml::line_of(node)));
   where = fmt::format("{}: scan '{}'", file, entry.id);
+  if (auto st = check_scan_fields(node, where); !st) return st.error();
   std::string scan_file;
   if (auto st = yaml::read_field(node, "file", scan_file, where); !st) return st.error();
   entry.file = scan_file;
@@ -75,6 +87,11 @@ Result<ScanEntry> read_scan(const YAML::Node& node, std::size_t index, const Sca
     if (!e57) return e57.error();
     entry.T_world_scanner = Eigen::Translation3d(-set.origin) * *e57;
     if (!node["pose"].IsDefined()) return entry;  // the E57 scan's own pose, in the world frame
+  }
+  if (const YAML::Node p = node["pose"]; !p.IsDefined() || p.IsNull()) {
+    entry.T_world_scanner = Pose3::Identity();
+    entry.pose_known = false;  // `pose: ~` (or none): to be found by `register`
+    return entry;
   }
   auto pose = read_pose(node, where);
   if (!pose) return pose.error();
@@ -122,6 +139,29 @@ Result<RegistrationBlock> read_registration(const YAML::Node& node, const std::s
     if (!st) return st.error();
     block.pairs.push_back(p);
   }
+  for (std::size_t i = 0; node["candidate_pairs"] && i < node["candidate_pairs"].size(); ++i) {
+    const YAML::Node n = node["candidate_pairs"][i];
+    CandidatePairRegistration p;
+    const std::string at = fmt::format("{}.candidate_pairs[{}]", where, i);
+    long long matches = 0, inliers = 0;
+    Status st = yaml::read_field(n, "source", p.source, at);
+    if (st) st = yaml::read_field(n, "target", p.target, at);
+    if (st) st = known(p.source, at, n);
+    if (st) st = known(p.target, at, n);
+    if (st) st = yaml::read_field(n, "matches", matches, at);
+    if (st) st = yaml::read_field(n, "inliers", inliers, at);
+    if (st) st = yaml::read_field(n, "fitness", p.fitness, at);
+    if (st) st = yaml::read_field(n, "overlap", p.overlap, at);
+    if (st) st = yaml::read_field(n, "kept", p.kept, at);
+    if (st) st = yaml::read_field(n, "why", p.why, at, /*optional=*/true);
+    if (!st) return st.error();
+    if (matches < 0 || inliers < 0) return BadInput(fmt::format("{} ({}): negative count", at, yaml::line_of(n)));
+    p.matches = static_cast<std::size_t>(matches);
+    p.inliers = static_cast<std::size_t>(inliers);
+    block.candidate_pairs.push_back(p);
+  }
+  for (std::size_t i = 0; node["left_out"] && i < node["left_out"].size(); ++i)
+    block.left_out.push_back(node["left_out"][i].Scalar());
   return block;
 }
 
@@ -156,7 +196,25 @@ void emit_registration(YAML::Emitter& out, const RegistrationBlock& block) {
     emit_fit(out, p.fitness, p.rmse_m, p.iterations, p.converged);
     out << YAML::Key << "overlap" << YAML::Value << num(p.overlap) << YAML::EndMap;
   }
-  out << YAML::EndSeq << YAML::EndMap;
+  out << YAML::EndSeq;
+  if (!block.candidate_pairs.empty()) {
+    out << YAML::Key << "candidate_pairs" << YAML::Value << YAML::BeginSeq;
+    for (const auto& p : block.candidate_pairs) {
+      out << YAML::Flow << YAML::BeginMap << YAML::Key << "source" << YAML::Value << p.source;
+      out << YAML::Key << "target" << YAML::Value << p.target << YAML::Key << "matches" << YAML::Value << p.matches;
+      out << YAML::Key << "inliers" << YAML::Value << p.inliers << YAML::Key << "fitness" << YAML::Value << num(p.fitness);
+      out << YAML::Key << "overlap" << YAML::Value << num(p.overlap) << YAML::Key << "kept" << YAML::Value << p.kept;
+      if (!p.why.empty()) out << YAML::Key << "why" << YAML::Value << p.why;
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  }
+  if (!block.left_out.empty()) {
+    out << YAML::Key << "left_out" << YAML::Value << YAML::BeginSeq;
+    for (const auto& s : block.left_out) out << s;
+    out << YAML::EndSeq;
+  }
+  out << YAML::EndMap;
 }
 
 }  // namespace
@@ -210,7 +268,8 @@ Status write_scan_set(const fs::path& path, const ScanSet& scans) {
     out << YAML::BeginMap << YAML::Key << "id" << YAML::Value << s.id;
     out << YAML::Key << "file" << YAML::Value << s.file.generic_string();
     if (s.scan) out << YAML::Key << "scan" << YAML::Value << *s.scan;
-    emit_pose(out, s.T_world_scanner);
+    if (s.pose_known) emit_pose(out, s.T_world_scanner);
+    else if (s.scan) out << YAML::Key << "pose" << YAML::Value << YAML::Null;  // not the E57 scan's pose
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
@@ -221,6 +280,14 @@ Status write_scan_set(const fs::path& path, const ScanSet& scans) {
     os << out.c_str() << "\n";
     return Status{};
   });
+}
+
+Status require_known_poses(const ScanSet& set, const fs::path& path) {
+  for (const auto& s : set.scans)
+    if (!s.pose_known)
+      return BadInput(fmt::format("{}: scan '{}' has no pose (register the scans first: texgrid register {} -o registered.yaml)",
+                                  path.string(), s.id, path.string()));
+  return {};
 }
 
 Result<ScanCloud> read_scan_cloud(const ScanSet& set, const ScanEntry& entry, const ProgressFn& progress) {

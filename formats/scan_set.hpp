@@ -15,6 +15,9 @@ struct ScanEntry {
   std::string id;
   std::filesystem::path file;        ///< as written in the YAML (relative to the YAML's folder)
   Pose3 T_world_scanner = Pose3::Identity();  ///< maps the file's coordinates (the scan's, with `scan`) to the world
+  /// false: the entry has no `pose` (e.g. `ingest scans` of plain point-cloud files); T_world_scanner is
+  /// identity then and means nothing until `register` finds the pose.
+  bool pose_known = true;
   std::optional<std::size_t> scan = std::nullopt;  ///< one scan of a multi-scan .e57 file (its /data3D index, from 0)
 };
 
@@ -34,10 +37,22 @@ struct PairRegistration {
   int iterations = 0;
   bool converged = false;
 };
+/// A pair tried by registration without initial poses (`candidate_pairs:`).
+struct CandidatePairRegistration {
+  std::string source, target;
+  std::size_t matches = 0;   ///< mutual feature matches
+  std::size_t inliers = 0;   ///< of those, consistent with the robust estimate
+  double fitness = 0.0;      ///< of the fine alignment from that estimate
+  double overlap = 0.0;
+  bool kept = false;         ///< used to place the scans
+  std::string why;           ///< why not kept
+};
 struct RegistrationBlock {
   std::string method;        ///< gicp | ndt | icp | targets
   std::vector<ScanRegistration> scans;
   std::vector<PairRegistration> pairs;
+  std::vector<CandidatePairRegistration> candidate_pairs;  ///< registration without poses only
+  std::vector<std::string> left_out;  ///< scans not registered, "id: why"
 };
 
 struct ScanSet {
@@ -56,9 +71,11 @@ struct ScanSet {
 
 /// Validates: every scan file exists, quaternions have unit norm (within 1e-3), ids are unique,
 /// `scan: N` names an existing scan of an .e57 file (whose E57 pose, less `origin`, is the default
-/// `pose` then).
+/// `pose` then), a scan entry has no fields but id, file, scan and pose. An entry without `pose`
+/// (and without `scan`) has an unknown pose (ScanEntry::pose_known).
 Result<ScanSet> read_scan_set(const std::filesystem::path& path);
-/// Writes atomically; scan paths are written as stored (keep them relative to `path`'s folder).
+/// Writes atomically; scan paths are written as stored (keep them relative to `path`'s folder);
+/// scans whose pose is not known are written without `pose`.
 Status write_scan_set(const std::filesystem::path& path, const ScanSet& scans);
 
 /// A scan's points ready for registration or mapping: the cloud (one E57 scan with `scan: N`,
@@ -72,4 +89,10 @@ struct ScanCloud {
 };
 Result<ScanCloud> read_scan_cloud(const ScanSet& set, const ScanEntry& entry, const ProgressFn& progress = {});
 
+}  // namespace texgrid::formats
+
+namespace texgrid::formats {
+/// kBadInput naming the first scan of `set` without a known pose (commands that need every pose:
+/// build, mesh), or ok.
+Status require_known_poses(const ScanSet& set, const std::filesystem::path& path);
 }  // namespace texgrid::formats

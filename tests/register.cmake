@@ -7,3 +7,6 @@ texgrid_test(register_io_test register_io_test.cpp LIBS texgrid::register opencv
 add_dependencies(register_io_test texgrid)
 # The simulated lab (--preset small) with the default settings: accuracy and large initial errors.
 texgrid_test(register_lab_test register_lab_test.cpp LIBS texgrid::register texgrid::sim)
+# Registration without initial poses: max clique, GNC-TLS, FPFH pairs (synthetic and real).
+texgrid_test(register_global_test register_global_test.cpp LIBS texgrid::register)
+texgrid_test(register_global_real_test register_global_real_test.cpp LIBS texgrid::register)

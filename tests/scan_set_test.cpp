@@ -124,7 +124,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"id: scan_01", "id: scan_00", "scans[1] (line 6): duplicate scan id 'scan_00'"},
         BadCase{"    file: scans/scan_00.ply\n", "", "scan 'scan_00' (line 3): missing field 'file'"},
         BadCase{"id: scan_01", "name: scan_01", "scans[1] (line 6): missing field 'id'"},
-        BadCase{"pose: {translation: [1.5, -2, 0.25], rotation: [1, 0, 0, 0]}", "pos: {}", "scan 'scan_00' (line 3): missing field 'pose'"},
+        BadCase{"pose: {translation: [1.5, -2, 0.25], rotation: [1, 0, 0, 0]}", "pos: {}", "scan 'scan_00' (line 5): unknown field 'pos'"},
         BadCase{"[1.5, -2, 0.25]", "[1.5, -2]", "field 'translation' must be a list of 3 numbers"},
         BadCase{"[1.5, -2, 0.25]", "[1.5, abc, 0.25]", "field 'translation'[1]: 'abc' is not a number"},
         BadCase{"rotation: [1, 0, 0, 0]", "rotation: [1, 0, 0, .nan]", "field 'rotation'[3] is not finite"},
@@ -201,9 +201,48 @@ TEST_F(ScanSetTest, ScanIndexIsValidated) {
   auto not_e57 = load("scans:\n  - {id: x, file: scans/scan_00.ply, scan: 0}\n");
   ASSERT_FALSE(not_e57);
   EXPECT_THAT(not_e57.error().message, HasSubstr("selects a scan of an .e57 file"));
-  auto no_pose = load("scans:\n  - {id: x, file: site.e57}\n");  // a whole file still needs its pose
-  ASSERT_FALSE(no_pose);
-  EXPECT_THAT(no_pose.error().message, HasSubstr("missing field 'pose'"));
+  auto no_pose = load("scans:\n  - {id: x, file: site.e57}\n");  // a whole file without a pose: unknown
+  ASSERT_TRUE(no_pose) << no_pose.error().message;
+  EXPECT_FALSE(no_pose->scans[0].pose_known);
+  auto e57_pose = load("scans:\n  - {id: x, file: site.e57, scan: 0}\n");  // the E57 scan's pose
+  ASSERT_TRUE(e57_pose) << e57_pose.error().message;
+  EXPECT_TRUE(e57_pose->scans[0].pose_known);
+  auto not_e57_pose = load("scans:\n  - {id: x, file: site.e57, scan: 0, pose: ~}\n");  // explicitly unknown
+  ASSERT_TRUE(not_e57_pose) << not_e57_pose.error().message;
+  EXPECT_FALSE(not_e57_pose->scans[0].pose_known);
+  ASSERT_TRUE(write_scan_set(dir_ / "again.yaml", *not_e57_pose));
+  auto again = read_scan_set(dir_ / "again.yaml");
+  ASSERT_TRUE(again) << again.error().message;
+  EXPECT_FALSE(again->scans[0].pose_known);  // written as `pose: ~`, not dropped back to the E57 pose
+  EXPECT_EQ(again->scans[0].scan, std::optional<std::size_t>(0));
+}
+
+/// A scans.yaml may mix scans with and without poses: the unknown ones stay unknown through a
+/// write and a read, and commands that need every pose say which one lacks it.
+TEST_F(ScanSetTest, ScansWithoutAPoseRoundTrip) {
+  auto set = load("scans:\n  - {id: a, file: scans/scan_00.ply, pose: {translation: [1, 2, 3], rotation: [1, 0, 0, 0]}}\n"
+                  "  - {id: b, file: scans/scan_01.ply}\n");
+  ASSERT_TRUE(set) << set.error().message;
+  EXPECT_TRUE(set->scans[0].pose_known);
+  EXPECT_FALSE(set->scans[1].pose_known);
+  EXPECT_TRUE(set->scans[1].T_world_scanner.isApprox(Pose3::Identity()));
+  auto st = require_known_poses(*set, dir_ / "scans.yaml");
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.error().code, ErrorCode::kBadInput);
+  EXPECT_THAT(st.error().message, HasSubstr("scan 'b' has no pose"));
+  ASSERT_TRUE(write_scan_set(dir_ / "out.yaml", *set));
+  const YAML::Node root = YAML::LoadFile((dir_ / "out.yaml").string());
+  EXPECT_TRUE(root["scans"][0]["pose"].IsDefined());
+  EXPECT_FALSE(root["scans"][1]["pose"].IsDefined());
+  auto again = read_scan_set(dir_ / "out.yaml");
+  ASSERT_TRUE(again) << again.error().message;
+  EXPECT_TRUE(again->scans[0].pose_known);
+  EXPECT_FALSE(again->scans[1].pose_known);
+  EXPECT_TRUE(again->scans[0].T_world_scanner.translation().isApprox(Eigen::Vector3d(1, 2, 3)));
+  auto typo = load("scans:\n  - {id: a, file: scans/scan_00.ply, pse: {translation: [1, 2, 3], rotation: [1, 0, 0, 0]}}\n");
+  ASSERT_FALSE(typo);
+  EXPECT_THAT(typo.error().message, HasSubstr("(line 2"));
+  EXPECT_THAT(typo.error().message, HasSubstr("unknown field 'pse'"));
 }
 
 }  // namespace

@@ -13,6 +13,12 @@ add_library(texgrid_register
   preprocess.cpp
   rgbd_ingest.cpp
   target_align.cpp
+  # registration without initial poses: features, robust estimate, which scans overlap
+  global/global_align.cpp
+  global/pair_graph.cpp
+  global/pcl_features.cpp
+  global/robust_estimate.cpp
+  global/unposed_registration.cpp
 )
 add_library(texgrid::register ALIAS texgrid_register)
 target_include_directories(texgrid_register PUBLIC ${PROJECT_SOURCE_DIR})
@@ -23,5 +29,5 @@ target_link_libraries(texgrid_register
   PRIVATE ${PCL_LIBRARIES} TBB::tbb spdlog::spdlog fmt::fmt)
 texgrid_warnings(texgrid_register)
 # PCL's inlined Eigen code trips GCC 12's flow warnings; they are not ours.
-set_source_files_properties(pcl_align.cpp pcl_preprocess.cpp PROPERTIES
+set_source_files_properties(pcl_align.cpp pcl_preprocess.cpp global/pcl_features.cpp PROPERTIES
   COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-array-bounds;-Wno-stringop-overflow")

@@ -1,0 +1,139 @@
+// Cycle checks and placement over the pair graph (pair_graph.hpp).
+#include "pipeline/register/global/pair_graph.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <map>
+#include <numeric>
+#include <queue>
+
+namespace texgrid::pipeline::global {
+namespace {
+
+using formats::Pose3;
+
+/// T_a_b from an edge between a and b.
+Pose3 relative(const PairEdge& e, std::size_t a) { return e.target == a ? e.T_target_source : e.T_target_source.inverse(); }
+
+std::size_t other(const PairEdge& e, std::size_t a) { return e.target == a ? e.source : e.target; }
+
+std::size_t find_root(std::vector<std::size_t>& parent, std::size_t x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+}  // namespace
+
+void reject_inconsistent_cycles(std::vector<PairEdge>& edges, std::size_t scans, double shift_m, double turn_rad) {
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> index;  // (low, high) -> kept edge
+  for (std::size_t k = 0; k < edges.size(); ++k)
+    if (edges[k].kept) index[{std::min(edges[k].target, edges[k].source), std::max(edges[k].target, edges[k].source)}] = k;
+  const auto edge_of = [&](std::size_t a, std::size_t b) -> const std::size_t* {
+    const auto it = index.find({std::min(a, b), std::max(a, b)});
+    return it == index.end() ? nullptr : &it->second;
+  };
+  std::vector<int> consistent(edges.size(), 0);
+  struct Open {
+    std::array<std::size_t, 3> edges;
+    std::string what;
+  };
+  std::vector<Open> open;  // triangles that do not close
+  for (std::size_t i = 0; i < scans; ++i)
+    for (std::size_t j = i + 1; j < scans; ++j) {
+      const auto* ij = edge_of(i, j);
+      if (!ij) continue;
+      for (std::size_t k = j + 1; k < scans; ++k) {
+        const auto* jk = edge_of(j, k);
+        const auto* ki = edge_of(k, i);
+        if (!jk || !ki) continue;
+        const Pose3 loop = relative(edges[*ij], i) * relative(edges[*jk], j) * relative(edges[*ki], k);
+        const double shift = loop.translation().norm(), turn = Eigen::AngleAxisd(loop.linear()).angle();
+        if (shift < shift_m && turn < turn_rad) {
+          for (const auto e : {*ij, *jk, *ki}) ++consistent[e];
+          continue;
+        }
+        open.push_back({{*ij, *jk, *ki}, fmt::format("{}-{}-{} ({:.2f} m / {:.1f} deg)", i, j, k, shift, turn * 180.0 / M_PI)});
+      }
+    }
+  // An open triangle blames its edges that close no triangle; when none of its edges closes one,
+  // the lightest.
+  for (const auto& t : open) {
+    std::vector<std::size_t> blamed;
+    for (const auto e : t.edges)
+      if (consistent[e] == 0) blamed.push_back(e);
+    if (blamed.size() == 3)
+      blamed = {*std::min_element(t.edges.begin(), t.edges.end(),
+                                  [&](std::size_t a, std::size_t b) { return edges[a].weight < edges[b].weight; })};
+    for (const auto e : blamed)
+      if (edges[e].kept) {
+        edges[e].kept = false;
+        edges[e].why = "inconsistent around the cycle of scans " + t.what;
+      }
+  }
+}
+
+Placement place_scans(const std::vector<PairEdge>& edges, const std::vector<std::optional<Pose3>>& known) {
+  const std::size_t n = known.size();
+  Placement out;
+  out.T_world_scanner.assign(n, std::nullopt);
+  out.why_not.assign(n, {});
+  // Kruskal: heaviest kept edges first.
+  std::vector<std::size_t> by_weight;
+  for (std::size_t k = 0; k < edges.size(); ++k)
+    if (edges[k].kept) by_weight.push_back(k);
+  std::stable_sort(by_weight.begin(), by_weight.end(),
+                   [&](std::size_t a, std::size_t b) { return edges[a].weight > edges[b].weight; });
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<std::vector<std::size_t>> tree(n);  // edge indices per scan
+  for (const auto k : by_weight) {
+    const auto a = find_root(parent, edges[k].target), b = find_root(parent, edges[k].source);
+    if (a == b) continue;
+    parent[a] = b;
+    tree[edges[k].target].push_back(k);
+    tree[edges[k].source].push_back(k);
+    out.tree_edges.push_back(k);
+  }
+  std::map<std::size_t, std::vector<std::size_t>> groups;  // root -> members, ascending
+  for (std::size_t s = 0; s < n; ++s) groups[find_root(parent, s)].push_back(s);
+  const bool any_known = std::any_of(known.begin(), known.end(), [](const auto& p) { return p.has_value(); });
+  std::size_t largest = n;
+  if (!any_known)
+    for (const auto& [root, members] : groups)
+      if (largest == n || members.size() > groups[largest].size()) largest = root;
+  std::vector<std::pair<std::size_t, std::size_t>> roots;  // (first member, group root) of the placed groups
+  for (const auto& [root, members] : groups) {
+    const auto first_known = std::find_if(members.begin(), members.end(), [&](std::size_t s) { return known[s].has_value(); });
+    if (first_known != members.end()) roots.push_back({*first_known, root});
+    else if (root == largest) roots.push_back({members.front(), root});
+  }
+  std::sort(roots.begin(), roots.end());
+  for (const auto& [start, root] : roots) {
+    out.T_world_scanner[start] = known[start] ? *known[start] : Pose3::Identity();
+    std::queue<std::size_t> todo;
+    todo.push(start);
+    while (!todo.empty()) {
+      const auto s = todo.front();
+      todo.pop();
+      out.order.push_back(s);
+      for (const auto k : tree[s]) {
+        const auto c = other(edges[k], s);
+        if (out.T_world_scanner[c]) continue;
+        out.T_world_scanner[c] = known[c] ? *known[c] : Pose3(*out.T_world_scanner[s] * relative(edges[k], s));
+        todo.push(c);
+      }
+    }
+  }
+  for (std::size_t s = 0; s < n; ++s)
+    if (!out.T_world_scanner[s])
+      out.why_not[s] = groups[find_root(parent, s)].size() == 1
+                           ? "matches no other scan reliably"
+                           : fmt::format("its group of {} scans is tied to none of the placed scans",
+                                         groups[find_root(parent, s)].size());
+  return out;
+}
+
+}  // namespace texgrid::pipeline::global

@@ -1,0 +1,41 @@
+#pragma once
+// Which pairwise results to believe when no scan's pose is known, and where that puts the scans:
+// pairs that disagree around a triangle of the pose graph are dropped (a wrong match is off by
+// metres; three right ones compose to identity), then a maximum spanning tree over the rest places
+// each connected group of scans from its root. Pure functions over poses: no clouds.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "formats/pose.hpp"
+
+namespace texgrid::pipeline::global {
+
+struct PairEdge {
+  std::size_t target = 0, source = 0;
+  formats::Pose3 T_target_source = formats::Pose3::Identity();
+  double weight = 0.0;  ///< how much to trust it (fitness): the spanning tree prefers heavy edges
+  bool kept = true;
+  std::string why;      ///< why it was dropped (empty while kept)
+};
+
+/// Every triangle of kept edges is composed. A triangle that does not close within shift_m /
+/// turn_rad drops its edges that close no other triangle (kept = false, `why` names the scans), or,
+/// when none of its three closes one, its lightest. Edges in no open triangle stay as they are.
+void reject_inconsistent_cycles(std::vector<PairEdge>& edges, std::size_t scans, double shift_m, double turn_rad);
+
+struct Placement {
+  std::vector<std::optional<formats::Pose3>> T_world_scanner;  ///< nullopt: not placed
+  std::vector<std::size_t> order;  ///< placed scans, each group's root first, then breadth first
+  std::vector<std::string> why_not;  ///< per scan: why it was not placed (empty when placed)
+  std::vector<std::size_t> tree_edges;  ///< indices into the edges: the spanning tree
+};
+
+/// A maximum spanning forest over the kept edges. A group holding scans of known pose is placed
+/// from the first of them (and its known-pose scans keep their poses); when no scan's pose is
+/// known, the largest group is placed with its first scan at the identity. Scans of other groups
+/// are not placed: nothing ties them to the placed frame.
+Placement place_scans(const std::vector<PairEdge>& edges, const std::vector<std::optional<formats::Pose3>>& known);
+
+}  // namespace texgrid::pipeline::global

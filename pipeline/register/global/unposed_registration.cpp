@@ -1,0 +1,134 @@
+// register_without_poses (unposed_registration.hpp).
+#include "pipeline/register/global/unposed_registration.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+#include "pipeline/register/global/pair_graph.hpp"
+
+namespace texgrid::pipeline::global {
+namespace {
+
+using formats::Pose3;
+
+/// The median of the scans' feature voxels: one scale for every scan, so that features compare.
+double site_voxel(const std::vector<formats::ColorCloud>& clouds, const std::vector<bool>& usable,
+                  const GlobalPairConfig& config) {
+  if (config.voxel_m > 0.0) return config.voxel_m;
+  std::vector<double> v(clouds.size(), 0.0);
+  tbb::parallel_for(std::size_t{0}, clouds.size(), [&](std::size_t k) {
+    if (usable[k]) v[k] = feature_voxel(clouds[k], config.target_points);
+  });
+  std::vector<double> used;
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (usable[k]) used.push_back(v[k]);
+  if (used.empty()) return 0.0;
+  std::sort(used.begin(), used.end());
+  return used[used.size() / 2];
+}
+
+}  // namespace
+
+Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans,
+                                             const std::vector<std::optional<Pose3>>& known,
+                                             const RegistrationConfig& config, const UnposedConfig& unposed,
+                                             const formats::ProgressFn& progress) {
+  if (scans.empty()) return StageFailed("no scans to register");
+  const std::size_t n = scans.size();
+  UnposedReport out;
+  PreprocessConfig preprocess = config.preprocess;
+  preprocess.normal_neighbors = 0;  // the levels and the features estimate their own normals
+  std::vector<formats::ColorCloud> pre(n);
+  std::vector<std::string> failed(n);
+  std::vector<PreparedCloud> prepared(n);
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
+    auto p = preprocess_scan(scans[k].cloud, preprocess, scans[k].id);
+    if (!p) {
+      failed[k] = p.error().message;
+      return;
+    }
+    pre[k] = std::move(p).value();
+    prepared[k] = prepare_cloud(pre[k], config.pair);
+  });
+  std::vector<bool> usable(n);
+  for (std::size_t k = 0; k < n; ++k) usable[k] = failed[k].empty();
+  out.feature_voxel_m = site_voxel(pre, usable, unposed.features);
+  std::vector<ScanFeatures> features(n);
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
+    if (usable[k]) features[k] = scan_features(pre[k], out.feature_voxel_m, unposed.features);
+  });
+  spdlog::info("registration without poses: features at {:.3f} m voxels ({} scans)", out.feature_voxel_m, n);
+  if (progress) progress(0.1);
+  // Every pair of usable scans.
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      if (usable[i] && usable[j]) out.candidates.push_back({i, j, {}, {}, false, {}});
+  tbb::parallel_for(std::size_t{0}, out.candidates.size(), [&](std::size_t c) {
+    auto& p = out.candidates[c];
+    if (known[p.target] && known[p.source]) {  // both given: their poses are the guess
+      p.estimate.T_target_source = known[p.target]->inverse() * *known[p.source];
+      p.refined = align_prepared(prepared[p.target], prepared[p.source], p.estimate.T_target_source, config.pair);
+      return;
+    }
+    const auto r = register_pair_without_guess(prepared[p.target], prepared[p.source], features[p.target],
+                                               features[p.source], unposed.features, config.pair);
+    p.estimate = r.estimate;
+    p.refined = r.refined;
+  });
+  if (progress) progress(0.5);
+  std::vector<PairEdge> edges;
+  for (const auto& p : out.candidates)
+    edges.push_back({p.target, p.source, p.refined.T_target_source, p.refined.fitness, p.refined.ok(), p.refined.failure});
+  reject_inconsistent_cycles(edges, n, unposed.cycle_shift_m, unposed.cycle_turn_rad);
+  for (std::size_t c = 0; c < edges.size(); ++c) {
+    out.candidates[c].kept = edges[c].kept;
+    out.candidates[c].why = edges[c].why;
+    const auto& p = out.candidates[c];
+    spdlog::debug("pair {} -> {}: {} matches, {} inliers, fitness {:.3f}, overlap {:.3f}: {}", scans[p.source].id,
+                  scans[p.target].id, p.estimate.matches, p.estimate.inliers, p.refined.fitness, p.refined.overlap,
+                  p.kept ? "kept" : p.why);
+  }
+  std::vector<std::optional<Pose3>> known_usable = known;
+  for (std::size_t k = 0; k < n; ++k)
+    if (!usable[k]) known_usable[k].reset();
+  const Placement placement = place_scans(edges, known_usable);
+  // register_scans over the placed scans, in placement order (the first is the anchor).
+  std::vector<ScanInput> placed;
+  for (const auto k : placement.order)
+    if (usable[k]) placed.push_back({scans[k].id, scans[k].cloud, *placement.T_world_scanner[k]});
+  auto& report = out.registration;
+  report.method = config.pair.method;
+  for (std::size_t k = 0; k < n; ++k) {
+    ScanOutcome s;
+    s.id = scans[k].id;
+    s.T_world_scanner = known[k] ? *known[k] : Pose3::Identity();
+    s.failure = !usable[k] ? failed[k] : placement.why_not[k];
+    out.registration.scans.push_back(std::move(s));
+  }
+  if (placed.empty()) return StageFailed("registration without poses: no scan could be placed");
+  RegistrationConfig refine = config;
+  refine.allow_partial = true;  // a placed scan the map rejects is left out, as unplaced ones are
+  auto result = register_scans(placed, refine, [&](double f) {
+    if (progress) progress(0.5 + 0.5 * f);
+  });
+  if (!result) return result.error();
+  std::vector<std::size_t> input_of;  // placed index -> input index
+  for (const auto k : placement.order)
+    if (usable[k]) input_of.push_back(k);
+  for (std::size_t p = 0; p < placed.size(); ++p) report.scans[input_of[p]] = result->scans[p];
+  for (const auto o : result->order) report.order.push_back(input_of[o]);
+  for (auto pair : result->pairs) {
+    pair.source = input_of[pair.source];
+    pair.target = input_of[pair.target];
+    report.pairs.push_back(pair);
+  }
+  report.preprocess_seconds = result->preprocess_seconds;
+  for (const auto& s : report.scans)
+    if (!s.registered) spdlog::warn("scan {}: not placed: {}", s.id, s.failure);
+  return out;
+}
+
+}  // namespace texgrid::pipeline::global

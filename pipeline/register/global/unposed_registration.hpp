@@ -1,0 +1,46 @@
+#pragma once
+// register_scans for scans without (all) initial poses: every pair registered without a guess
+// (global_align.hpp), verified by its fine alignment's fitness and by the cycles of the pair graph
+// (pair_graph.hpp), the scans placed over a spanning tree of the verified pairs, then the usual
+// register_scans from there (map, pose graph over the overlapping pairs). A scan that matches
+// nothing reliably is left out and says why, never placed at a guess.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipeline/register/global/global_align.hpp"
+#include "pipeline/register/registration.hpp"
+
+namespace texgrid::pipeline::global {
+
+struct UnposedConfig {
+  GlobalPairConfig features;
+  double cycle_shift_m = 0.25;         ///< [m] a triangle of right pairs closes within this ...
+  double cycle_turn_rad = 3.0 * M_PI / 180.0;  ///< [rad] ... and this
+};
+
+/// One pair (i target, j source, i < j) as tried.
+struct CandidatePair {
+  std::size_t target = 0, source = 0;
+  GlobalEstimate estimate;      ///< from the features (both poses known: from those poses)
+  RegistrationResult refined;   ///< GICP from the estimate
+  bool kept = false;            ///< used to place the scans
+  std::string why;              ///< why not kept
+};
+
+struct UnposedReport {
+  RegistrationReport registration;  ///< every input scan, in input order (left-out ones not registered)
+  std::vector<CandidatePair> candidates;
+  double feature_voxel_m = 0.0;
+};
+
+/// `known[k]`: scan k's pose when the input gave one (a prior: its initial guess, and the frame of
+/// its group), nullopt otherwise (scans[k].T_world_scanner is not looked at then). Scans that
+/// cannot be placed are reported with registered = false; the run fails (kStageFailed) only when
+/// no scan can be registered at all.
+Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans,
+                                             const std::vector<std::optional<formats::Pose3>>& known,
+                                             const RegistrationConfig& config, const UnposedConfig& unposed,
+                                             const formats::ProgressFn& progress = {});
+
+}  // namespace texgrid::pipeline::global

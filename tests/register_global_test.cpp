@@ -1,0 +1,216 @@
+// Registration without initial poses, synthetic: max clique, GNC-TLS against plain least squares,
+// the whole robust estimate under 90 % wrong matches, FPFH pairs of the synthetic room from any
+// yaw, upright and not.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "formats/cloud_ops.hpp"
+#include "pipeline/register/global/global_align.hpp"
+#include "pipeline/register/global/pair_graph.hpp"
+#include "pipeline/register/global/robust_estimate.hpp"
+#include "tests/register_fixtures.hpp"
+
+namespace texgrid {
+namespace {
+using formats::Pose3;
+using pipeline::global::RobustConfig;
+using test::pose_error;
+
+constexpr double kDeg = M_PI / 180.0;
+
+Pose3 tilted(double x, double y, double z, double yaw, double tilt) {
+  Pose3 T = test::station(x, y, z, yaw);
+  T.linear() = T.linear() * Eigen::AngleAxisd(tilt, Eigen::Vector3d(1, 0.5, 0).normalized()).toRotationMatrix();
+  return T;
+}
+
+/// n correspondences of which `inliers` are b = T a + noise and the rest random in a 10 m box.
+void make_matches(const Pose3& T, std::size_t n, std::size_t inliers, double noise_m, std::uint64_t seed,
+                  std::vector<Eigen::Vector3d>& a, std::vector<Eigen::Vector3d>& b) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> box(-5.0, 5.0), jitter(-noise_m, noise_m);
+  a.clear();
+  b.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d p(box(rng), box(rng), box(rng));
+    a.push_back(p);
+    b.push_back(i % (n / inliers) == 0 ? Eigen::Vector3d(T * p + Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng)))
+                                       : Eigen::Vector3d(box(rng), box(rng), box(rng)));
+  }
+}
+
+TEST(MaxClique, FindsThePlantedCliqueInARandomGraph) {
+  std::mt19937_64 rng(3);
+  const std::size_t n = 200;
+  std::vector<std::vector<std::size_t>> adj(n);
+  std::bernoulli_distribution edge(0.1);
+  std::vector<std::size_t> planted;
+  for (std::size_t v = 0; v < n; v += 10) planted.push_back(v);  // 20 vertices
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      if ((i % 10 == 0 && j % 10 == 0) || edge(rng)) adj[i].push_back(j), adj[j].push_back(i);
+  for (auto& l : adj) std::sort(l.begin(), l.end());
+  const auto clique = pipeline::global::max_clique_heuristic(adj);
+  EXPECT_EQ(clique, planted);
+  for (std::size_t x = 0; x < clique.size(); ++x)  // and it is a clique
+    for (std::size_t y = x + 1; y < clique.size(); ++y)
+      EXPECT_TRUE(std::binary_search(adj[clique[x]].begin(), adj[clique[x]].end(), clique[y]));
+  EXPECT_TRUE(pipeline::global::max_clique_heuristic({}).empty());
+}
+
+TEST(GncTls, RejectsOutliersThatPullLeastSquaresAway) {
+  const Pose3 T = tilted(1.0, -2.0, 0.3, 50 * kDeg, 10 * kDeg);
+  std::vector<Eigen::Vector3d> a, b;
+  make_matches(T, 100, 50, 0.01, 5, a, b);  // half wrong
+  const std::vector<double> ones(a.size(), 1.0);
+  const auto plain = pose_error(T, pipeline::global::weighted_rigid_fit(a, b, ones, false));
+  RobustConfig config;
+  config.noise_bound_m = 0.05;
+  std::vector<double> w;
+  const auto robust = pose_error(T, pipeline::global::gnc_tls(a, b, config, w));
+  EXPECT_GT(plain.rotation_rad, 5 * kDeg);  // the baseline is pulled far off
+  EXPECT_LT(robust.translation_m, 0.01);
+  EXPECT_LT(robust.rotation_rad, 0.2 * kDeg);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    kept += w[i] > 0.5;
+    if (i % 2 == 0) {
+      EXPECT_EQ(w[i], 1.0) << i;
+    }
+  }
+  EXPECT_LE(kept, 55u);
+}
+
+TEST(RobustEstimate, NinetyPercentWrongMatchesFullAndUpright) {
+  for (const bool upright : {false, true}) {
+    const Pose3 T = upright ? test::station(2.0, 0.5, 0.1, 140 * kDeg) : tilted(2.0, 0.5, 0.1, 140 * kDeg, 25 * kDeg);
+    std::vector<Eigen::Vector3d> a, b;
+    make_matches(T, 1000, 100, 0.02, 11, a, b);
+    RobustConfig config;
+    config.noise_bound_m = 0.05;
+    config.upright = upright;
+    const auto est = pipeline::global::robust_estimate(a, b, config);
+    ASSERT_TRUE(est.ok);
+    EXPECT_GE(est.clique_size, 95u);
+    EXPECT_LE(est.clique_size, 110u);
+    const auto e = pose_error(T, est.T_target_source);
+    EXPECT_LT(e.translation_m, 0.01) << upright;
+    EXPECT_LT(e.rotation_rad, 0.3 * kDeg) << upright;
+    if (upright) {
+      EXPECT_NEAR(std::abs(Eigen::AngleAxisd(est.T_target_source.linear()).axis().z()), 1.0, 1e-9);
+    }
+  }
+  std::vector<Eigen::Vector3d> a = {{0, 0, 0}, {1, 0, 0}}, b = a;
+  EXPECT_FALSE(pipeline::global::robust_estimate(a, b, {}).ok);  // two matches fix no pose
+}
+
+/// The synthetic room seen from two stations 3 m and 120 deg apart: features and the robust
+/// estimate land within GICP's reach, GICP on the truth; identity (the baseline) is far off.
+TEST(GlobalPair, SyntheticRoomFromNoGuess) {
+  const auto room = test::make_room(0.05F);
+  const Pose3 A = test::station(3.0, 3.0, 1.2, 0.0), B = test::station(6.0, 4.0, 1.0, 120 * kDeg);
+  pipeline::PreprocessConfig pre;
+  const auto ta = pipeline::preprocess_scan(test::view_from(room, A, 12.0, 0.005, 1), pre, "a");
+  const auto tb = pipeline::preprocess_scan(test::view_from(room, B, 12.0, 0.005, 2), pre, "b");
+  ASSERT_TRUE(ta.ok() && tb.ok());
+  const Pose3 truth = A.inverse() * B;
+  pipeline::PairConfig pair;
+  const auto target = pipeline::prepare_cloud(*ta, pair), source = pipeline::prepare_cloud(*tb, pair);
+  for (const bool upright : {false, true}) {
+    pipeline::global::GlobalPairConfig config;
+    config.upright = upright;
+    const double voxel = pipeline::global::feature_voxel(*ta, config.target_points);
+    EXPECT_GT(voxel, 0.05);
+    const auto fa = pipeline::global::scan_features(*ta, voxel, config);
+    const auto fb = pipeline::global::scan_features(*tb, voxel, config);
+    EXPECT_GT(fa.points.size(), 2000u);
+    const auto r = pipeline::global::register_pair_without_guess(target, source, fa, fb, config, pair);
+    ASSERT_TRUE(r.ok()) << r.estimate.failure << " / " << r.refined.failure;
+    const auto coarse = pose_error(truth, r.estimate.T_target_source);
+    EXPECT_LT(coarse.translation_m, 2.0 * voxel) << upright;
+    EXPECT_LT(coarse.rotation_rad, 3 * kDeg) << upright;
+    const auto fine = pose_error(truth, r.refined.T_target_source);
+    EXPECT_LT(fine.translation_m, 0.01) << upright;
+    EXPECT_LT(fine.rotation_rad, 0.1 * kDeg) << upright;
+    EXPECT_GT(pose_error(truth, Pose3::Identity()).translation_m, 1.0);
+  }
+}
+
+}  // namespace
+}  // namespace texgrid
+
+namespace texgrid {
+namespace {
+
+pipeline::global::PairEdge edge(std::size_t t, std::size_t s, const formats::Pose3& T_t_s, double w) {
+  return {t, s, T_t_s, w, true, {}};
+}
+
+/// Four scans on a line, every pair matched; one pair (1, 3) matched wrongly (1 m off). Its
+/// triangles do not close: it is dropped, the right pairs stay, and the placement is the truth.
+TEST(PairGraph, AWrongPairIsDroppedByItsCyclesAndTheRestPlaceTheScans) {
+  std::vector<Pose3> truth = {Pose3::Identity(), test::station(2, 0, 0, 0.3), test::station(4, 1, 0, 0.8),
+                              test::station(6, 1, 0.2, 1.5)};
+  std::vector<pipeline::global::PairEdge> edges;
+  for (std::size_t i = 0; i < 4; ++i)
+    for (std::size_t j = i + 1; j < 4; ++j) {
+      Pose3 T = truth[i].inverse() * truth[j];
+      if (i == 1 && j == 3) T = T * test::station(1.0, 0, 0, 0.4);
+      edges.push_back(edge(i, j, T, i == 1 && j == 3 ? 0.95 : 0.8));  // the wrong one fits best
+    }
+  pipeline::global::reject_inconsistent_cycles(edges, 4, 0.25, 3 * kDeg);
+  for (const auto& e : edges) {
+    const bool wrong = e.target == 1 && e.source == 3;
+    EXPECT_EQ(e.kept, !wrong) << e.target << "-" << e.source << ": " << e.why;
+    if (wrong) {
+      EXPECT_NE(e.why.find("inconsistent around the cycle"), std::string::npos);
+    }
+  }
+  // The wrong pair is the heaviest: without the check the spanning tree would take it.
+  const auto placed = pipeline::global::place_scans(edges, {std::nullopt, std::nullopt, std::nullopt, std::nullopt});
+  ASSERT_EQ(placed.order.size(), 4u);
+  EXPECT_EQ(placed.order.front(), 0u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    ASSERT_TRUE(placed.T_world_scanner[k].has_value());
+    EXPECT_LT(pose_error(truth[k], *placed.T_world_scanner[k]).translation_m, 1e-9) << k;
+  }
+}
+
+/// A scan that matches nothing is not placed, and says so; a group tied to no known pose is left
+/// out when another group has one; the known poses are kept.
+TEST(PairGraph, UnmatchedScansAndUntiedGroupsAreLeftOut) {
+  const Pose3 A = test::station(10, 0, 0, 0.0), B = test::station(12, 0, 0, 0.5);
+  std::vector<pipeline::global::PairEdge> edges = {edge(0, 1, A.inverse() * B, 0.9),
+                                                   edge(2, 3, test::station(1, 0, 0, 0), 0.9)};
+  auto failed = edge(0, 4, Pose3::Identity(), 0.1);
+  failed.kept = false;
+  edges.push_back(failed);
+  const auto placed = pipeline::global::place_scans(edges, {A, std::nullopt, std::nullopt, std::nullopt, std::nullopt});
+  EXPECT_TRUE(placed.T_world_scanner[0].has_value());
+  ASSERT_TRUE(placed.T_world_scanner[1].has_value());
+  EXPECT_LT(pose_error(B, *placed.T_world_scanner[1]).translation_m, 1e-9);
+  EXPECT_FALSE(placed.T_world_scanner[2].has_value());
+  EXPECT_FALSE(placed.T_world_scanner[3].has_value());
+  EXPECT_FALSE(placed.T_world_scanner[4].has_value());
+  EXPECT_NE(placed.why_not[2].find("tied to none"), std::string::npos);
+  EXPECT_NE(placed.why_not[4].find("matches no other scan"), std::string::npos);
+  EXPECT_EQ(placed.order, (std::vector<std::size_t>{0, 1}));
+  // No pose known at all: the largest group is placed, from its first scan.
+  const auto free = pipeline::global::place_scans(edges, std::vector<std::optional<Pose3>>(5));
+  EXPECT_EQ(free.order.size(), 2u);
+}
+
+/// Three scans, one wrong pair: no triangle closes anywhere, so the lightest pair is blamed.
+TEST(PairGraph, ThreeScansBlameTheLightestPair) {
+  std::vector<pipeline::global::PairEdge> edges = {edge(0, 1, test::station(1, 0, 0, 0), 0.9),
+                                                   edge(1, 2, test::station(1, 0, 0, 0), 0.9),
+                                                   edge(0, 2, test::station(3, 1, 0, 1.0), 0.4)};
+  pipeline::global::reject_inconsistent_cycles(edges, 3, 0.25, 3 * kDeg);
+  EXPECT_TRUE(edges[0].kept);
+  EXPECT_TRUE(edges[1].kept);
+  EXPECT_FALSE(edges[2].kept);
+}
+
+}  // namespace
+}  // namespace texgrid
