@@ -1,13 +1,21 @@
 // Registration without initial poses on real scans recorded by others (../shared/data): PCL's two
-// room scans from identity. Skips when the data folder is absent.
+// room scans from identity, 7-Scenes frames and MRPT's Kinect views shuffled without poses. Skips
+// when the data folder is absent.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <numeric>
+#include <random>
 
 #include "formats/cloud_io.hpp"
+#include "formats/rgbd_frames.hpp"
 #include "pipeline/register/global/global_align.hpp"
+#include "pipeline/register/global/robust_estimate.hpp"
+#include "pipeline/register/global/unposed_registration.hpp"
+#include "pipeline/register/rgbd_ingest.hpp"
 #include "pipeline/register/registration.hpp"
 #include "tests/register_fixtures.hpp"
 
@@ -67,6 +75,120 @@ TEST(RegisterGlobalReal, PclRoomScansFromIdentity) {
     EXPECT_LT(e.rotation_rad, 0.5 * kDeg) << upright;
     EXPECT_LT(pose_error(published, r.refined.T_target_source).translation_m, 0.03) << upright;
   }
+}
+
+}  // namespace
+}  // namespace texgrid
+
+namespace texgrid {
+namespace {
+
+struct TrajectoryErrors {
+  double median_m = 0.0, worst_m = 0.0;
+  std::size_t placed = 0;
+};
+
+/// Translation errors of every registered scan against `truth` after the rigid motion that best
+/// lays the registered positions onto the true ones (ATE: registration without poses has no world
+/// frame of its own).
+TrajectoryErrors errors_against(const pipeline::RegistrationReport& report, const std::vector<Pose3>& truth) {
+  std::vector<Eigen::Vector3d> est, ref;
+  for (std::size_t k = 0; k < truth.size(); ++k)
+    if (report.scans[k].registered) {
+      est.push_back(report.scans[k].T_world_scanner.translation());
+      ref.push_back(truth[k].translation());
+    }
+  TrajectoryErrors out;
+  out.placed = est.size();
+  if (est.empty()) return out;
+  const Pose3 D = est.size() < 3 ? Pose3(truth[report.order.front()] * report.scans[report.order.front()].T_world_scanner.inverse())
+                                 : pipeline::global::weighted_rigid_fit(est, ref, std::vector<double>(est.size(), 1.0), false);
+  std::vector<double> e;
+  for (std::size_t k = 0; k < est.size(); ++k) e.push_back((D * est[k] - ref[k]).norm());
+  std::sort(e.begin(), e.end());
+  out.median_m = e[e.size() / 2];
+  out.worst_m = e.back();
+  return out;
+}
+
+/// 7-Scenes redkitchen, second half, every 30th frame (500, 530, ..., 980): all poses unknown,
+/// order shuffled. Every frame is placed; median <= 6 cm, worst <= 20 cm of the published poses.
+TEST(RegisterGlobalReal, SevenScenesEveryThirtiethFrameShuffledWithoutPoses) {
+  const fs::path dir = real("7scenes_redkitchen_second_half");
+  if (!fs::exists(dir)) GTEST_SKIP() << dir << " absent";
+  auto folder = formats::list_rgbd_folder(dir, 3);  // the folder holds every 10th frame
+  ASSERT_TRUE(folder.ok()) << folder.error().message;
+  std::vector<pipeline::ScanInput> scans;
+  std::vector<Pose3> truth;
+  for (const auto& files : folder->frames) {
+    auto frame = formats::read_rgbd_frame(files);
+    ASSERT_TRUE(frame.ok()) << frame.error().message;
+    auto scan = pipeline::rgbd_to_cloud(*frame, folder->intrinsics, {});
+    ASSERT_TRUE(scan.ok()) << scan.error().message;
+    ASSERT_TRUE(scan->pose_known);
+    truth.push_back(scan->T_world_camera);
+    scans.push_back({frame->name, std::move(scan->cloud), Pose3::Identity()});
+  }
+  ASSERT_EQ(scans.size(), 17u);
+  std::vector<std::size_t> perm(scans.size());
+  std::iota(perm.begin(), perm.end(), 0);
+  std::shuffle(perm.begin(), perm.end(), std::mt19937_64(25));
+  std::vector<pipeline::ScanInput> shuffled;
+  std::vector<Pose3> shuffled_truth;
+  for (const auto k : perm) {
+    shuffled.push_back(scans[k]);
+    shuffled_truth.push_back(truth[k]);
+  }
+  pipeline::RegistrationConfig config;  // register's defaults
+  const auto report = pipeline::global::register_without_poses(
+      shuffled, std::vector<std::optional<Pose3>>(shuffled.size()), config, {});
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  std::size_t kept = 0;
+  for (const auto& p : report->candidates) kept += p.kept;
+  const auto e = errors_against(report->registration, shuffled_truth);
+  std::cout << "7-Scenes: " << e.placed << "/" << shuffled.size() << " placed, " << kept << "/"
+            << report->candidates.size() << " pairs kept, median " << e.median_m << " m, worst " << e.worst_m << " m\n";
+  for (const auto& s : report->registration.scans) EXPECT_TRUE(s.registered) << s.id << ": " << s.failure;
+  EXPECT_LE(e.median_m, 0.06);
+  EXPECT_LE(e.worst_m, 0.20);
+}
+
+/// MRPT's four Kinect views from identity, order reversed. A mostly planar 1 m scene at 160 x 120:
+/// the default features match views 2 and 3 (and 1 only at other feature scales, where view 0's
+/// wrong matches also pass the fine alignment's fitness: docs/experiments.md). What is placed is
+/// where the published (approximate) poses put it; what is not is left out with its reason, never
+/// misplaced.
+TEST(RegisterGlobalReal, MrptKinectViewsWithoutPoses) {
+  const fs::path dir = real("mrpt_pbmap_kinect4");
+  if (!fs::exists(dir)) GTEST_SKIP() << dir << " absent";
+  std::vector<pipeline::ScanInput> scans;
+  std::vector<Pose3> truth;
+  for (int k = 3; k >= 0; --k) {
+    auto pose = formats::read_pose_matrix(dir / ("pose" + std::to_string(k) + ".txt"));
+    ASSERT_TRUE(pose.ok()) << pose.error().message;
+    truth.push_back(*pose);
+    scans.push_back({"view" + std::to_string(k), read(dir / ("pointcloud" + std::to_string(k) + ".pcd")), Pose3::Identity()});
+  }
+  pipeline::RegistrationConfig config;  // as register_real_test's run from the given poses
+  config.preprocess.voxel_m = config.map_voxel_m = 0.02;
+  config.pair.levels_m = {0.08, 0.04, 0.02};
+  config.pair.min_fitness = 0.2;
+  config.overlap_radius_m = 0.1;
+  const auto report =
+      pipeline::global::register_without_poses(scans, std::vector<std::optional<Pose3>>(scans.size()), config, {});
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  const auto e = errors_against(report->registration, truth);
+  std::cout << "MRPT: " << e.placed << "/4 placed, median " << e.median_m << " m, worst " << e.worst_m << " m\n";
+  for (const auto& p : report->candidates)
+    std::cout << "  " << scans[p.source].id << " -> " << scans[p.target].id << ": " << p.estimate.inliers
+              << " inliers, fitness " << p.refined.fitness << (p.kept ? " kept" : " dropped: " + p.why) << "\n";
+  EXPECT_GE(e.placed, 2u);
+  for (const auto& s : report->registration.scans)
+    if (!s.registered) {
+      EXPECT_FALSE(s.failure.empty()) << s.id;
+    }
+  EXPECT_LE(e.median_m, 0.06);
+  EXPECT_LE(e.worst_m, 0.20);
 }
 
 }  // namespace

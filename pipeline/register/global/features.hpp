@@ -24,8 +24,9 @@ struct ScanFeatures {
 ScanFeatures compute_fpfh(const std::vector<Eigen::Vector3f>& points, double normal_radius_m, double feature_radius_m);
 
 /// (source index, target index) of every pair that are each other's nearest neighbour in feature
-/// space (exact search), in source order.
-std::vector<std::pair<std::size_t, std::size_t>> mutual_matches(const std::vector<Fpfh>& source,
-                                                                const std::vector<Fpfh>& target);
+/// space (exact search), in source order; not `mutual_only`: every point's nearest neighbour either
+/// way (more right matches among more wrong ones, for the max clique to sort out).
+std::vector<std::pair<std::size_t, std::size_t>> feature_matches(const std::vector<Fpfh>& source,
+                                                                 const std::vector<Fpfh>& target, bool mutual_only = true);
 
 }  // namespace texgrid::pipeline::global

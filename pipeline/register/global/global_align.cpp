@@ -39,7 +39,7 @@ ScanFeatures scan_features(const formats::ColorCloud& cloud, double voxel_m, con
 GlobalEstimate estimate_from_features(const ScanFeatures& target, const ScanFeatures& source,
                                       const GlobalPairConfig& config) {
   GlobalEstimate out;
-  const auto matches = mutual_matches(source.features, target.features);
+  const auto matches = feature_matches(source.features, target.features, config.mutual_only);
   out.matches = matches.size();
   std::vector<Eigen::Vector3d> a, b;
   for (const auto& [s, t] : matches) {

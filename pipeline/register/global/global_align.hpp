@@ -23,6 +23,7 @@ struct GlobalPairConfig {
   double feature_radius_factor = 5.0;  ///< FPFH within factor × voxel (idem)
   double noise_factor = 1.0;           ///< inlier bound of a match = factor × voxel
   bool upright = false;                ///< x, y, z, yaw only (levelled scans)
+  bool mutual_only = true;             ///< feature_matches' choice
   std::size_t min_inliers = 8;         ///< fewer consistent matches: no estimate
 };
 

@@ -38,6 +38,7 @@ std::vector<std::size_t> nearest(const pcl::PointCloud<pcl::FPFHSignature33>::Pt
 }  // namespace
 
 ScanFeatures compute_fpfh(const std::vector<Eigen::Vector3f>& points, double normal_radius_m, double feature_radius_m) {
+  if (!(normal_radius_m > 0.0 && feature_radius_m > 0.0) || points.empty()) return {};
   auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   cloud->resize(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) (*cloud)[i] = pcl::PointXYZ(points[i].x(), points[i].y(), points[i].z());
@@ -70,14 +71,18 @@ ScanFeatures compute_fpfh(const std::vector<Eigen::Vector3f>& points, double nor
   return out;
 }
 
-std::vector<std::pair<std::size_t, std::size_t>> mutual_matches(const std::vector<Fpfh>& source,
-                                                                const std::vector<Fpfh>& target) {
+std::vector<std::pair<std::size_t, std::size_t>> feature_matches(const std::vector<Fpfh>& source,
+                                                                 const std::vector<Fpfh>& target, bool mutual_only) {
   if (source.empty() || target.empty()) return {};
   const auto s = to_pcl(source), t = to_pcl(target);
   const auto s_to_t = nearest(t, *s), t_to_s = nearest(s, *t);
   std::vector<std::pair<std::size_t, std::size_t>> out;
   for (std::size_t i = 0; i < s_to_t.size(); ++i)
-    if (s_to_t[i] < t_to_s.size() && t_to_s[s_to_t[i]] == i) out.emplace_back(i, s_to_t[i]);
+    if (s_to_t[i] < t_to_s.size() && (!mutual_only || t_to_s[s_to_t[i]] == i)) out.emplace_back(i, s_to_t[i]);
+  if (!mutual_only)
+    for (std::size_t j = 0; j < t_to_s.size(); ++j)
+      if (t_to_s[j] < s_to_t.size() && s_to_t[t_to_s[j]] != j) out.emplace_back(t_to_s[j], j);
+  std::sort(out.begin(), out.end());
   return out;
 }
 

@@ -14,13 +14,14 @@ namespace {
 
 using formats::Pose3;
 
-/// The median of the scans' feature voxels: one scale for every scan, so that features compare.
+/// The median of the scans' feature voxels: one scale for every scan, so that features compare;
+/// never finer than the clouds were preprocessed to (`floor_m`).
 double site_voxel(const std::vector<formats::ColorCloud>& clouds, const std::vector<bool>& usable,
-                  const GlobalPairConfig& config) {
+                  const GlobalPairConfig& config, double floor_m) {
   if (config.voxel_m > 0.0) return config.voxel_m;
   std::vector<double> v(clouds.size(), 0.0);
   tbb::parallel_for(std::size_t{0}, clouds.size(), [&](std::size_t k) {
-    if (usable[k]) v[k] = feature_voxel(clouds[k], config.target_points);
+    if (usable[k]) v[k] = std::max(floor_m, feature_voxel(clouds[k], config.target_points));
   });
   std::vector<double> used;
   for (std::size_t k = 0; k < v.size(); ++k)
@@ -55,7 +56,7 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
   });
   std::vector<bool> usable(n);
   for (std::size_t k = 0; k < n; ++k) usable[k] = failed[k].empty();
-  out.feature_voxel_m = site_voxel(pre, usable, unposed.features);
+  out.feature_voxel_m = site_voxel(pre, usable, unposed.features, config.preprocess.voxel_m);
   std::vector<ScanFeatures> features(n);
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
     if (usable[k]) features[k] = scan_features(pre[k], out.feature_voxel_m, unposed.features);
