@@ -10,3 +10,4 @@ texgrid_test(register_lab_test register_lab_test.cpp LIBS texgrid::register texg
 # Registration without initial poses: max clique, GNC-TLS, FPFH pairs (synthetic and real).
 texgrid_test(register_global_test register_global_test.cpp LIBS texgrid::register)
 texgrid_test(register_global_real_test register_global_real_test.cpp LIBS texgrid::register)
+texgrid_test(register_global_lab_test register_global_lab_test.cpp LIBS texgrid::register texgrid::sim)
