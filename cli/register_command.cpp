@@ -136,6 +136,9 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
   if (!method) return report({ErrorCode::kUsage, fmt::format("--method: '{}' is not gicp, ndt or icp", o.method)});
   auto set = formats::read_scan_set(o.scans);
   if (!set) return report(set.error());
+  const bool unposed = o.ignore_poses || std::any_of(set->scans.begin(), set->scans.end(), [](const auto& e) { return !e.pose_known; });
+  if (unposed && !o.targets.empty())
+    return report({ErrorCode::kUsage, "--targets needs every scan's initial pose (scans without a pose are registered without targets)"});
   std::vector<fs::path> read_files = scan_set_files(o.scans, *set);
   if (!o.targets.empty()) read_files.push_back(o.targets);
   if (auto st = refuse_overwriting_inputs(o.out, read_files); !st) return report(st);
@@ -153,9 +156,6 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
   config.graph_partners = o.graph_partners;
   config.pair.max_source_points = o.source_points;
   config.refine = !o.targets_only;
-  const bool unposed = o.ignore_poses || std::any_of(set->scans.begin(), set->scans.end(), [](const auto& e) { return !e.pose_known; });
-  if (unposed && !o.targets.empty())
-    return report({ErrorCode::kUsage, "--targets needs every scan's initial pose (scans without a pose are registered without targets)"});
   std::vector<formats::CandidatePairRegistration> candidates;
   Result<pipeline::RegistrationReport> result = pipeline::RegistrationReport{};
   if (unposed) {

@@ -139,6 +139,15 @@ Result<RegistrationBlock> read_registration(const YAML::Node& node, const std::s
     if (!st) return st.error();
     block.pairs.push_back(p);
   }
+  // Candidate pairs may name scans that were left out (listed as "id: why" in left_out).
+  for (std::size_t i = 0; node["left_out"] && i < node["left_out"].size(); ++i)
+    block.left_out.push_back(node["left_out"][i].Scalar());
+  std::set<std::string> tried = ids;
+  for (const auto& l : block.left_out) tried.insert(l.substr(0, l.find(": ")));
+  const auto tried_scan = [&](const std::string& id, const std::string& at, const YAML::Node& n) -> Status {
+    if (tried.count(id)) return {};
+    return BadInput(fmt::format("{} ({}): scan id '{}' is neither in scans nor in left_out", at, yaml::line_of(n), id));
+  };
   for (std::size_t i = 0; node["candidate_pairs"] && i < node["candidate_pairs"].size(); ++i) {
     const YAML::Node n = node["candidate_pairs"][i];
     CandidatePairRegistration p;
@@ -146,8 +155,8 @@ Result<RegistrationBlock> read_registration(const YAML::Node& node, const std::s
     long long matches = 0, inliers = 0;
     Status st = yaml::read_field(n, "source", p.source, at);
     if (st) st = yaml::read_field(n, "target", p.target, at);
-    if (st) st = known(p.source, at, n);
-    if (st) st = known(p.target, at, n);
+    if (st) st = tried_scan(p.source, at, n);
+    if (st) st = tried_scan(p.target, at, n);
     if (st) st = yaml::read_field(n, "matches", matches, at);
     if (st) st = yaml::read_field(n, "inliers", inliers, at);
     if (st) st = yaml::read_field(n, "fitness", p.fitness, at);
@@ -160,8 +169,6 @@ Result<RegistrationBlock> read_registration(const YAML::Node& node, const std::s
     p.inliers = static_cast<std::size_t>(inliers);
     block.candidate_pairs.push_back(p);
   }
-  for (std::size_t i = 0; node["left_out"] && i < node["left_out"].size(); ++i)
-    block.left_out.push_back(node["left_out"][i].Scalar());
   return block;
 }
 

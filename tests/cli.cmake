@@ -9,3 +9,6 @@ add_dependencies(cli_inputs_kept_test texgrid)
 # The scanner formats (E57, LAS, PTX) through info, convert, ingest and build.
 texgrid_test(cli_scanner_test cli_scanner_test.cpp LIBS texgrid::formats nlohmann_json::nlohmann_json fmt::fmt)
 add_dependencies(cli_scanner_test texgrid)
+# A folder of scans without poses: ingest scans, register without a guess, --strict, build refused.
+texgrid_test(cli_unposed_test cli_unposed_test.cpp LIBS texgrid::formats)
+add_dependencies(cli_unposed_test texgrid)

@@ -1,0 +1,116 @@
+// A folder of scans without poses from the command line: `ingest scans`, then `register` finds the
+// poses; a scan that matches nothing is left out and listed (exit 3 with --strict), never placed;
+// `build` refuses a scans.yaml whose poses are unknown; bad files are named (exit 2).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <random>
+
+#include "formats/cloud_io.hpp"
+#include "formats/scan_set.hpp"
+#include "poses_fixtures.hpp"
+#include "tests/register_fixtures.hpp"
+
+namespace texgrid {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+constexpr double kDeg = M_PI / 180.0;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+class CliUnposedTest : public ::testing::Test {
+ protected:
+  RunResult texgrid(const std::string& args) {
+    const auto out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = std::string("'") + TEXGRID_BINARY + "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, testing::read_text(out), testing::read_text(err)};
+  }
+  std::string p(const std::string& name) const { return "'" + (dir_ / name).string() + "'"; }
+  /// Two stations of the synthetic room (3 m and 100 deg apart) and a cloud of something else.
+  void write_scans() {
+    fs::create_directories(dir_ / "in");
+    const auto room = test::make_room(0.05F);
+    truth_ = test::station(3.0, 3.0, 1.2, 0.0).inverse() * test::station(6.0, 4.0, 1.0, 100 * kDeg);
+    ASSERT_TRUE(formats::write_cloud(dir_ / "in/a.ply", test::view_from(room, test::station(3.0, 3.0, 1.2, 0.0), 12.0, 0.005, 1)).ok());
+    ASSERT_TRUE(formats::write_cloud(dir_ / "in/b.pcd", test::view_from(room, test::station(6.0, 4.0, 1.0, 100 * kDeg), 12.0, 0.005, 2)).ok());
+    formats::ColorCloud blob;  // a ball of noise: no surface, no feature, no overlap
+    std::mt19937_64 rng(9);
+    std::normal_distribution<float> g(0.0F, 0.5F);
+    for (int i = 0; i < 3000; ++i) blob.points.emplace_back(g(rng) + 40.0F, g(rng), g(rng));
+    ASSERT_TRUE(formats::write_cloud(dir_ / "in/c.xyz", blob).ok());
+  }
+  formats::Pose3 truth_ = formats::Pose3::Identity();
+  testing::TempDir dir_;
+};
+
+TEST_F(CliUnposedTest, IngestThenRegisterWithoutPoses) {
+  write_scans();
+  const RunResult ingest = texgrid("ingest scans " + p("in") + " -o " + p("scans.yaml"));
+  ASSERT_EQ(ingest.exit_code, 0) << ingest.err;
+  auto set = formats::read_scan_set(dir_ / "scans.yaml");
+  ASSERT_TRUE(set) << set.error().message;
+  ASSERT_EQ(set->scans.size(), 3u);
+  EXPECT_EQ(set->scans[0].id, "a");
+  for (const auto& s : set->scans) EXPECT_FALSE(s.pose_known) << s.id;
+  const RunResult build = texgrid("build " + p("scans.yaml") + " -o " + p("map"));
+  EXPECT_EQ(build.exit_code, 2);
+  EXPECT_THAT(build.err, HasSubstr("scan 'a' has no pose"));
+
+  const RunResult reg = texgrid("-q register " + p("scans.yaml") + " -o " + p("registered.yaml"));
+  ASSERT_EQ(reg.exit_code, 0) << reg.err;
+  auto out = formats::read_scan_set(dir_ / "registered.yaml");
+  ASSERT_TRUE(out) << out.error().message;
+  ASSERT_EQ(out->scans.size(), 2u);  // c is left out
+  EXPECT_EQ(out->scans[0].id, "a");
+  EXPECT_EQ(out->scans[1].id, "b");
+  const auto e = test::pose_error(truth_, out->scans[0].T_world_scanner.inverse() * out->scans[1].T_world_scanner);
+  EXPECT_LT(e.translation_m, 0.01);
+  EXPECT_LT(e.rotation_rad, 0.1 * kDeg);
+  ASSERT_TRUE(out->registration.has_value());
+  ASSERT_EQ(out->registration->left_out.size(), 1u);
+  EXPECT_THAT(out->registration->left_out[0], HasSubstr("c: "));
+  ASSERT_EQ(out->registration->candidate_pairs.size(), 3u);  // every pair tried, each with its figures
+  std::size_t kept = 0;
+  for (const auto& c : out->registration->candidate_pairs) {
+    kept += c.kept;
+    if (c.kept) {
+      EXPECT_GT(c.inliers, 8u);
+      EXPECT_GT(c.overlap, 0.3);
+    } else {
+      EXPECT_FALSE(c.why.empty());
+    }
+  }
+  EXPECT_EQ(kept, 1u);
+  const RunResult strict = texgrid("-q register " + p("scans.yaml") + " -o " + p("strict.yaml") + " --strict --upright");
+  EXPECT_EQ(strict.exit_code, 3);
+  EXPECT_THAT(strict.err, HasSubstr("1 of 3 scans left out (--strict)"));
+  const RunResult targets = texgrid("register " + p("scans.yaml") + " -o " + p("t.yaml") + " --targets " + p("scans.yaml"));
+  EXPECT_EQ(targets.exit_code, 1);
+}
+
+TEST_F(CliUnposedTest, BadFolderInputsAreNamed) {
+  fs::create_directories(dir_ / "in");
+  const RunResult empty = texgrid("ingest scans " + p("in") + " -o " + p("scans.yaml"));
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_THAT(empty.err, HasSubstr("no point-cloud files"));
+  testing::write_text(dir_ / "in/broken.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\n");
+  const RunResult broken = texgrid("ingest scans " + p("in") + " -o " + p("scans.yaml"));
+  EXPECT_EQ(broken.exit_code, 2);
+  EXPECT_THAT(broken.err, HasSubstr("broken.pcd"));
+  EXPECT_FALSE(fs::exists(dir_ / "scans.yaml"));
+  const RunResult missing = texgrid("ingest scans " + p("nope") + " -o " + p("scans.yaml"));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("not a folder"));
+}
+
+}  // namespace
+}  // namespace texgrid
