@@ -54,6 +54,9 @@ class CliUnposedTest : public ::testing::Test {
 
 TEST_F(CliUnposedTest, IngestThenRegisterWithoutPoses) {
   write_scans();
+  const RunResult over = texgrid("ingest scans " + p("in") + " -o " + p("in/a.ply"));  // an input
+  EXPECT_EQ(over.exit_code, 2);
+  EXPECT_TRUE(formats::read_cloud(dir_ / "in/a.ply").ok());
   const RunResult ingest = texgrid("ingest scans " + p("in") + " -o " + p("scans.yaml"));
   ASSERT_EQ(ingest.exit_code, 0) << ingest.err;
   auto set = formats::read_scan_set(dir_ / "scans.yaml");

@@ -43,5 +43,27 @@ TEST(RegisterGlobalLab, SmallPresetWithEveryPoseUnknown) {
   }
 }
 
+/// A mixed set: scan 0 at its true pose, scan 2 at the simulator's rough guess (a prior), scan 1
+/// unknown. Every scan lands within 1 cm / 0.1 deg of the truth in the known poses' world frame.
+TEST(RegisterGlobalLab, SmallPresetWithSomePosesKnown) {
+  const test::Lab lab = test::simulated_lab("small", {}, 1);
+  ASSERT_EQ(lab.scans.size(), 3U);
+  EXPECT_GT(test::pose_error(lab.truth[2], lab.scans[2].T_world_scanner).translation_m, 0.05);  // rough
+  std::vector<std::optional<formats::Pose3>> known = {lab.scans[0].T_world_scanner, std::nullopt,
+                                                      lab.scans[2].T_world_scanner};
+  auto scans = lab.scans;
+  scans[1].T_world_scanner = formats::Pose3::Identity();
+  const auto report =
+      pipeline::global::register_without_poses(scans, known, pipeline::RegistrationConfig{}, {});
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  const auto& r = report->registration;
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    ASSERT_TRUE(r.scans[k].registered) << r.scans[k].id << ": " << r.scans[k].failure;
+    const auto e = test::pose_error(lab.truth[k], r.scans[k].T_world_scanner);
+    EXPECT_LT(e.translation_m, 0.01) << r.scans[k].id;
+    EXPECT_LT(e.rotation_rad, 0.1 * kDeg) << r.scans[k].id;
+  }
+}
+
 }  // namespace
 }  // namespace texgrid
