@@ -9,6 +9,8 @@
 #include "pipeline/register/global/global_align.hpp"
 #include "pipeline/register/global/pair_graph.hpp"
 #include "pipeline/register/global/robust_estimate.hpp"
+#include "pipeline/register/global/scan_context.hpp"
+#include "pipeline/register/global/unposed_registration.hpp"
 #include "tests/register_fixtures.hpp"
 
 namespace texgrid {
@@ -210,6 +212,69 @@ TEST(PairGraph, ThreeScansBlameTheLightestPair) {
   EXPECT_TRUE(edges[0].kept);
   EXPECT_TRUE(edges[1].kept);
   EXPECT_FALSE(edges[2].kept);
+}
+
+}  // namespace
+}  // namespace texgrid
+
+namespace texgrid {
+namespace {
+
+/// Another place: a 6 x 5 x 2.6 m room with its own furniture.
+formats::ColorCloud other_room() {
+  std::mt19937_64 rng(17);
+  formats::ColorCloud room;
+  test::sample_box(room, {20, 0, 0}, {26, 5, 2.6F}, 0.05F, {200, 200, 190}, rng);
+  test::sample_box(room, {21, 1, 0}, {23, 1.5F, 1.0F}, 0.05F, {90, 90, 90}, rng);
+  test::sample_box(room, {24.5F, 3, 0}, {25.5F, 4, 2.0F}, 0.05F, {90, 90, 90}, rng);
+  return room;
+}
+
+/// Two views of one place 0.4 m and 90 deg apart are nearer by Scan Context than views of another
+/// place, the best shift is the yaw, and the shortlist pairs views of the same place only.
+TEST(ScanContext, SamePlaceIsNearerAndTheShiftIsTheYaw) {
+  const auto a_room = test::make_room(0.05F), b_room = other_room();
+  const pipeline::global::ScanContextConfig config;
+  std::vector<pipeline::global::ScanContext> contexts;
+  const Pose3 stations[] = {test::station(3.0, 3.0, 1.2, 0.0), test::station(3.4, 3.0, 1.2, 90 * kDeg),
+                            test::station(3.0, 3.4, 1.2, -60 * kDeg), test::station(22, 2.5, 1.2, 0.0),
+                            test::station(22.4, 2.5, 1.2, 45 * kDeg), test::station(22, 2.9, 1.2, 170 * kDeg)};
+  for (std::size_t k = 0; k < 6; ++k)
+    contexts.push_back(pipeline::global::scan_context(
+        test::view_from(k < 3 ? a_room : b_room, stations[k], 12.0, 0.005, k).points, config));
+  int shift = -1;
+  const double same = pipeline::global::scan_context_distance(contexts[0], contexts[1], &shift);
+  const double other = pipeline::global::scan_context_distance(contexts[0], contexts[3]);
+  EXPECT_LT(same, 0.5 * other) << same << " vs " << other;
+  // Scan 1 turned 90 deg left: its sector c holds what scan 0 sees in sector c + 15 (6 deg each).
+  EXPECT_NEAR(std::min(shift, 60 - shift), 15, 1) << shift;
+  const auto pairs = pipeline::global::shortlist_pairs(contexts, 2);
+  EXPECT_EQ(pairs.size(), 6u);
+  for (const auto& [i, j] : pairs) EXPECT_EQ(i < 3, j < 3) << i << "-" << j;
+}
+
+/// More scans than all_pairs_up_to: the shortlist still finds the pairs that place every scan.
+TEST(ScanContext, ShortlistedRegistrationPlacesEveryScan) {
+  const auto room = test::make_room(0.05F);
+  std::vector<pipeline::ScanInput> scans;
+  std::vector<Pose3> truth;
+  for (int k = 0; k < 6; ++k) {
+    truth.push_back(test::station(2.0 + 1.2 * k, 2.5 + 0.4 * (k % 3), 1.2, 50.0 * k * kDeg));
+    scans.push_back({"s" + std::to_string(k), test::view_from(room, truth.back(), 12.0, 0.005, 40 + k), Pose3::Identity()});
+  }
+  pipeline::global::UnposedConfig unposed;
+  unposed.all_pairs_up_to = 2;
+  unposed.shortlist_partners = 2;
+  const auto report = pipeline::global::register_without_poses(scans, std::vector<std::optional<Pose3>>(6),
+                                                               pipeline::RegistrationConfig{}, unposed);
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  EXPECT_LE(report->candidates.size(), 12u);  // of 15
+  const auto& r = report->registration;
+  const Pose3 to_truth = truth[r.order.front()] * r.scans[r.order.front()].T_world_scanner.inverse();
+  for (std::size_t k = 0; k < 6; ++k) {
+    ASSERT_TRUE(r.scans[k].registered) << r.scans[k].id << ": " << r.scans[k].failure;
+    EXPECT_LT(pose_error(truth[k], to_truth * r.scans[k].T_world_scanner).translation_m, 0.01) << k;
+  }
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ add_library(texgrid_register
   global/pair_graph.cpp
   global/pcl_features.cpp
   global/robust_estimate.cpp
+  global/scan_context.cpp
   global/unposed_registration.cpp
 )
 add_library(texgrid::register ALIAS texgrid_register)

@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <set>
 
 #include "pipeline/register/global/pair_graph.hpp"
 
@@ -29,6 +30,34 @@ double site_voxel(const std::vector<formats::ColorCloud>& clouds, const std::vec
   if (used.empty()) return 0.0;
   std::sort(used.begin(), used.end());
   return used[used.size() / 2];
+}
+
+/// Every pair of usable scans, or for more than all_pairs_up_to of them the Scan Context shortlist
+/// and every pair of known poses.
+std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(const std::vector<formats::ColorCloud>& clouds,
+                                                                 const std::vector<bool>& usable,
+                                                                 const std::vector<std::optional<Pose3>>& known,
+                                                                 const UnposedConfig& config) {
+  std::vector<std::size_t> used;
+  for (std::size_t k = 0; k < clouds.size(); ++k)
+    if (usable[k]) used.push_back(k);
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  if (used.size() <= config.all_pairs_up_to) {
+    for (std::size_t a = 0; a < used.size(); ++a)
+      for (std::size_t b = a + 1; b < used.size(); ++b) out.emplace_back(used[a], used[b]);
+    return out;
+  }
+  std::vector<ScanContext> contexts(used.size());
+  tbb::parallel_for(std::size_t{0}, used.size(),
+                    [&](std::size_t u) { contexts[u] = scan_context(clouds[used[u]].points, config.shortlist); });
+  std::set<std::pair<std::size_t, std::size_t>> chosen;
+  for (const auto& [a, b] : shortlist_pairs(contexts, config.shortlist_partners)) chosen.insert({used[a], used[b]});
+  for (std::size_t a = 0; a < used.size(); ++a)
+    for (std::size_t b = a + 1; b < used.size(); ++b)
+      if (known[used[a]] && known[used[b]]) chosen.insert({used[a], used[b]});
+  spdlog::info("registration without poses: {} scans, {} candidate pairs from the Scan Context shortlist", used.size(),
+               chosen.size());
+  return {chosen.begin(), chosen.end()};
 }
 
 }  // namespace
@@ -63,10 +92,7 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
   });
   spdlog::info("registration without poses: features at {:.3f} m voxels ({} scans)", out.feature_voxel_m, n);
   if (progress) progress(0.1);
-  // Every pair of usable scans.
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j)
-      if (usable[i] && usable[j]) out.candidates.push_back({i, j, {}, {}, false, {}});
+  for (const auto& [i, j] : candidate_pairs(pre, usable, known, unposed)) out.candidates.push_back({i, j, {}, {}, false, {}});
   tbb::parallel_for(std::size_t{0}, out.candidates.size(), [&](std::size_t c) {
     auto& p = out.candidates[c];
     if (known[p.target] && known[p.source]) {  // both given: their poses are the guess

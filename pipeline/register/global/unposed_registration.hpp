@@ -1,6 +1,6 @@
 #pragma once
-// register_scans for scans without (all) initial poses: every pair registered without a guess
-// (global_align.hpp), verified by its fine alignment's fitness and by the cycles of the pair graph
+// register_scans for scans without (all) initial poses: every pair (or, for many scans, a Scan
+// Context shortlist of them) registered without a guess (global_align.hpp), verified by its fine alignment's fitness and by the cycles of the pair graph
 // (pair_graph.hpp), the scans placed over a spanning tree of the verified pairs, then the usual
 // register_scans from there (map, pose graph over the overlapping pairs). A scan that matches
 // nothing reliably is left out and says why, never placed at a guess.
@@ -9,12 +9,19 @@
 #include <vector>
 
 #include "pipeline/register/global/global_align.hpp"
+#include "pipeline/register/global/scan_context.hpp"
 #include "pipeline/register/registration.hpp"
 
 namespace texgrid::pipeline::global {
 
 struct UnposedConfig {
   GlobalPairConfig features;
+  /// Up to this many usable scans every pair is tried; beyond, each scan with its
+  /// shortlist_partners most similar others by Scan Context (scan_context.hpp), plus every pair of
+  /// scans whose poses are both known.
+  std::size_t all_pairs_up_to = 30;
+  std::size_t shortlist_partners = 6;
+  ScanContextConfig shortlist;
   double cycle_shift_m = 0.25;         ///< [m] a triangle of right pairs closes within this ...
   double cycle_turn_rad = 3.0 * M_PI / 180.0;  ///< [rad] ... and this
 };
