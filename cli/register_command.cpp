@@ -107,7 +107,8 @@ formats::ScanSet registered_set(const formats::ScanSet& in, const pipeline::Regi
   return out;
 }
 
-/// Registration without (all) initial poses; the tried pairs go to `block`'s candidate_pairs.
+/// Registration without (all) initial poses; the tried pairs go to `candidates`. With
+/// --ignore-poses and every pose given, the poses' verticals level the scans (an upright search).
 Result<pipeline::RegistrationReport> register_unposed(const RegisterOptions& o, const formats::ScanSet& set,
                                                       const std::vector<pipeline::ScanInput>& inputs,
                                                       const pipeline::RegistrationConfig& config, bool quiet,
@@ -117,8 +118,12 @@ Result<pipeline::RegistrationReport> register_unposed(const RegisterOptions& o, 
     known.push_back(set.scans[k].pose_known && !o.ignore_poses ? std::optional(inputs[k].T_world_scanner) : std::nullopt);
   pipeline::global::UnposedConfig unposed;
   unposed.features.upright = o.upright;
+  std::vector<Eigen::Matrix3d> levelling;
+  if (std::all_of(set.scans.begin(), set.scans.end(), [](const auto& e) { return e.pose_known; }))
+    for (const auto& in : inputs) levelling.push_back(pipeline::global::levelling_of(in.T_world_scanner));
   ProgressBar bar(fmt::format("registering {} scans without initial poses", inputs.size()), quiet);
-  auto result = pipeline::global::register_without_poses(inputs, known, config, unposed, [&](double f) { bar.update(f); });
+  auto result = pipeline::global::register_without_poses(inputs, known, config, unposed, [&](double f) { bar.update(f); },
+                                                         levelling);
   bar.finish();
   if (!result) return result.error();
   for (const auto& p : result->candidates) {
@@ -196,7 +201,8 @@ Command add_register_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--targets", o->targets, "targets.yaml: named target centres per scan (scanner frame)");
   sub->add_flag("--targets-only", o->targets_only, "Poses from the targets alone, no ICP refinement")->needs("--targets");
   sub->add_flag("--allow-partial", o->allow_partial, "Leave failed scans out instead of failing");
-  sub->add_flag("--ignore-poses", o->ignore_poses, "Register as if no scan had a pose (features, no initial guess)");
+  sub->add_flag("--ignore-poses", o->ignore_poses,
+                "Register as if no scan had a pose (features, no initial guess; the poses' verticals level the scans)");
   sub->add_flag("--upright", o->upright, "Scans are levelled (z up): search x, y, z and yaw only, without poses");
   sub->add_flag("--strict", o->strict, "Exit 3 when a scan is left out (written to the output's left_out list)");
   sub->add_option("--voxel", o->voxel_m, "Finest voxel edge [m]; levels 8x, 2x, 1x (default 0.05)")->check(CLI::PositiveNumber);

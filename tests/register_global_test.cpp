@@ -279,3 +279,33 @@ TEST(ScanContext, ShortlistedRegistrationPlacesEveryScan) {
 
 }  // namespace
 }  // namespace texgrid
+
+namespace texgrid {
+namespace {
+
+/// Two views of the synthetic room from scanners tilted 12 and 8 deg: with their verticals known
+/// (levelling) the upright search places them on the truth; the estimate is already near it.
+TEST(Levelling, TiltedScansWithKnownVerticalsSearchUpright) {
+  const auto room = test::make_room(0.05F);
+  Pose3 A = tilted(3.0, 3.0, 1.2, 0.0, 12 * kDeg), B = tilted(6.0, 4.0, 1.0, 130 * kDeg, -8 * kDeg);
+  std::vector<pipeline::ScanInput> scans = {{"a", test::view_from(room, A, 12.0, 0.005, 1), Pose3::Identity()},
+                                            {"b", test::view_from(room, B, 12.0, 0.005, 2), Pose3::Identity()}};
+  const std::vector<Eigen::Matrix3d> levelling = {pipeline::global::levelling_of(A), pipeline::global::levelling_of(B)};
+  EXPECT_NEAR((levelling[0] * A.linear().transpose() * Eigen::Vector3d::UnitZ()).z(), 1.0, 1e-9);  // z up
+  const auto report = pipeline::global::register_without_poses(scans, std::vector<std::optional<Pose3>>(2),
+                                                               pipeline::RegistrationConfig{}, {}, {}, levelling);
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  ASSERT_EQ(report->candidates.size(), 1u);
+  const Pose3 truth = A.inverse() * B;
+  const auto coarse = pose_error(truth, report->candidates[0].estimate.T_target_source);
+  EXPECT_LT(coarse.rotation_rad, 3 * kDeg);
+  EXPECT_LT(coarse.translation_m, 0.3);
+  const auto& r = report->registration;
+  ASSERT_TRUE(r.scans[1].registered) << r.scans[1].failure;
+  const auto e = pose_error(truth, r.scans[0].T_world_scanner.inverse() * r.scans[1].T_world_scanner);
+  EXPECT_LT(e.translation_m, 0.01);
+  EXPECT_LT(e.rotation_rad, 0.1 * kDeg);
+}
+
+}  // namespace
+}  // namespace texgrid

@@ -5,9 +5,12 @@
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <set>
 
+#include "formats/cloud_ops.hpp"
 #include "pipeline/register/global/pair_graph.hpp"
 
 namespace texgrid::pipeline::global {
@@ -62,12 +65,23 @@ std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(const std::vect
 
 }  // namespace
 
+Eigen::Matrix3d levelling_of(const Pose3& T_world_scanner) {
+  const Eigen::Matrix3d R = T_world_scanner.linear();
+  return Eigen::AngleAxisd(-std::atan2(R(1, 0), R(0, 0)), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R;
+}
+
 Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans,
                                              const std::vector<std::optional<Pose3>>& known,
                                              const RegistrationConfig& config, const UnposedConfig& unposed,
-                                             const formats::ProgressFn& progress) {
+                                             const formats::ProgressFn& progress,
+                                             const std::vector<Eigen::Matrix3d>& levelling) {
   if (scans.empty()) return StageFailed("no scans to register");
   const std::size_t n = scans.size();
+  const bool levelled = levelling.size() == n;
+  GlobalPairConfig features_config = unposed.features;
+  if (levelled) features_config.upright = true;
+  std::vector<Pose3> level(n, Pose3::Identity());  // scanner -> levelled frame
+  for (std::size_t k = 0; levelled && k < n; ++k) level[k].linear() = levelling[k];
   UnposedReport out;
   PreprocessConfig preprocess = config.preprocess;
   preprocess.normal_neighbors = 0;  // the levels and the features estimate their own normals
@@ -88,9 +102,13 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
   out.feature_voxel_m = site_voxel(pre, usable, unposed.features, config.preprocess.voxel_m);
   std::vector<ScanFeatures> features(n);
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
-    if (usable[k]) features[k] = scan_features(pre[k], out.feature_voxel_m, unposed.features);
+    if (!usable[k]) return;
+    formats::ColorCloud levelled_cloud;
+    if (levelled) levelled_cloud.points = formats::transformed(pre[k], level[k]).points;
+    features[k] = scan_features(levelled ? levelled_cloud : pre[k], out.feature_voxel_m, features_config);
   });
-  spdlog::info("registration without poses: features at {:.3f} m voxels ({} scans)", out.feature_voxel_m, n);
+  spdlog::info("registration without poses: features at {:.3f} m voxels ({} scans){}", out.feature_voxel_m, n,
+               levelled ? ", verticals known: x, y, z, yaw search" : features_config.upright ? ", upright" : "");
   if (progress) progress(0.1);
   for (const auto& [i, j] : candidate_pairs(pre, usable, known, unposed)) out.candidates.push_back({i, j, {}, {}, false, {}});
   tbb::parallel_for(std::size_t{0}, out.candidates.size(), [&](std::size_t c) {
@@ -100,10 +118,14 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
       p.refined = align_prepared(prepared[p.target], prepared[p.source], p.estimate.T_target_source, config.pair);
       return;
     }
-    const auto r = register_pair_without_guess(prepared[p.target], prepared[p.source], features[p.target],
-                                               features[p.source], unposed.features, config.pair);
-    p.estimate = r.estimate;
-    p.refined = r.refined;
+    p.estimate = estimate_from_features(features[p.target], features[p.source], features_config);
+    // From the levelled frames back to the scanners' (identity without levelling).
+    p.estimate.T_target_source = level[p.target].inverse() * p.estimate.T_target_source * level[p.source];
+    if (!p.estimate.ok()) {
+      p.refined.failure = "no estimate: " + p.estimate.failure;
+      return;
+    }
+    p.refined = align_prepared(prepared[p.target], prepared[p.source], p.estimate.T_target_source, config.pair);
   });
   if (progress) progress(0.5);
   std::vector<PairEdge> edges;

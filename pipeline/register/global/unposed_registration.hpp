@@ -44,10 +44,18 @@ struct UnposedReport {
 /// `known[k]`: scan k's pose when the input gave one (a prior: its initial guess, and the frame of
 /// its group), nullopt otherwise (scans[k].T_world_scanner is not looked at then). Scans that
 /// cannot be placed are reported with registered = false; the run fails (kStageFailed) only when
-/// no scan can be registered at all.
+/// no scan can be registered at all. `levelling[k]` (empty, or one per scan): the rotation taking
+/// scan k's coordinates to a frame whose z is the world's vertical; when every scan has one the
+/// features are matched in those frames and the search is upright (x, y, z, yaw) whatever
+/// unposed.features.upright says.
 Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans,
                                              const std::vector<std::optional<formats::Pose3>>& known,
                                              const RegistrationConfig& config, const UnposedConfig& unposed,
-                                             const formats::ProgressFn& progress = {});
+                                             const formats::ProgressFn& progress = {},
+                                             const std::vector<Eigen::Matrix3d>& levelling = {});
+
+/// The levelling rotation of a scan whose vertical is known from its pose: R_world_scanner without
+/// its heading (Rz(-yaw) R, yaw the heading of the scanner's x axis).
+Eigen::Matrix3d levelling_of(const formats::Pose3& T_world_scanner);
 
 }  // namespace texgrid::pipeline::global
