@@ -93,6 +93,14 @@ TEST_F(CliUnposedTest, IngestThenRegisterWithoutPoses) {
     }
   }
   EXPECT_EQ(kept, 1u);
+  // Every pose known now: --ignore-poses registers again from no guess, levelled by those poses.
+  const RunResult again = texgrid("register " + p("registered.yaml") + " -o " + p("again.yaml") + " --ignore-poses");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_THAT(again.err, HasSubstr("verticals known"));
+  auto re = formats::read_scan_set(dir_ / "again.yaml");
+  ASSERT_TRUE(re) << re.error().message;
+  ASSERT_EQ(re->scans.size(), 2u);
+  EXPECT_LT(test::pose_error(truth_, re->scans[0].T_world_scanner.inverse() * re->scans[1].T_world_scanner).translation_m, 0.01);
   const RunResult strict = texgrid("-q register " + p("scans.yaml") + " -o " + p("strict.yaml") + " --strict --upright");
   EXPECT_EQ(strict.exit_code, 3);
   EXPECT_THAT(strict.err, HasSubstr("1 of 3 scans left out (--strict)"));
