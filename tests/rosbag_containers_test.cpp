@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "formats/rosbag/bag.hpp"
+#include "formats/rosbag/decompress.hpp"
 #include "formats/rosbag/messages.hpp"
 #include "formats/rosbag/rosbag2_writer.hpp"
 #include "poses_fixtures.hpp"
@@ -163,6 +164,33 @@ TEST(Ros1Counts, ChunkInfoDisagreeingWithTheChunksIsAnError) {
   auto bag = open_ros1_bytes(b, "t.bag");
   ASSERT_FALSE(bag);
   EXPECT_THAT(bag.error().message, HasSubstr("topic /odom: the chunk info records state 14 messages, the chunks hold 13"));
+}
+
+// The stated size bounds the output but is never trusted for the allocation: a chunk claiming a
+// terabyte fails after decoding what it really holds.
+TEST(Decompress, StatedSizesAreCheckedWithoutTrustingThem) {
+  Bytes data(100000);
+  for (std::size_t i = 0; i < data.size(); ++i) data[i] = static_cast<std::uint8_t>((i * 7) % 13);
+  for (const std::string codec : {"zstd", "lz4", "bz2"}) {
+    const Bytes packed = *compress(data, codec);
+    auto same = decompress(packed, codec, data.size());
+    ASSERT_TRUE(same) << codec << ": " << same.error().message;
+    EXPECT_EQ(*same, data);
+    auto huge = decompress(packed, codec, std::uint64_t{1} << 40);
+    ASSERT_FALSE(huge) << codec;
+    EXPECT_THAT(huge.error().message, HasSubstr("100000 bytes decompressed, 1099511627776 stated"));
+    auto fewer = decompress(packed, codec, data.size() - 1);
+    ASSERT_FALSE(fewer) << codec;
+    EXPECT_THAT(fewer.error().message, ::testing::AnyOf(HasSubstr("more data than the stated size"),
+                                                         HasSubstr("100000 bytes decompressed, 99999 stated")));
+    auto much_fewer = decompress(packed, codec, 1000);
+    ASSERT_FALSE(much_fewer) << codec;
+    EXPECT_THAT(much_fewer.error().message, HasSubstr("more data than the stated size"));
+    auto cut = decompress(std::span(packed).first(packed.size() / 2), codec, data.size());
+    ASSERT_FALSE(cut) << codec;
+    EXPECT_THAT(cut.error().message, HasSubstr(codec + ":"));
+  }
+  EXPECT_THAT(decompress(data, "snappy", 1).error().message, HasSubstr("unknown compression 'snappy'"));
 }
 
 TEST(EveryPrefix, NeverCrashes) {
