@@ -5,7 +5,8 @@
 // +-5 deg yaw, +-1 deg tilt) and from larger ones (+-0.5 m, +-10 deg yaw); PCL's two real room scans
 // (from the tutorial's guess and from a worse one; no ground truth, so the reference is texgrid's
 // result from the tutorial guess and fitness is shown for both tools); a synthetic ring of six
-// stations with known poses.
+// stations with known poses; 17 real 7-Scenes kitchen frames from their published poses moved
+// 5 cm / 3 deg and 15 cm / 8 deg (the reference: the published poses).
 // Open3D gets texgrid's preprocessed clouds (voxels, outliers) and only its ICP is timed (its
 // per-level voxels and normals included); texgrid is timed from the raw scans ("all") and without
 // its preprocessing ("align", the work Open3D's time covers: the per-level voxels and covariances
@@ -23,11 +24,13 @@
 #include <unistd.h>
 
 #include <random>
+#include <tuple>
 
 #include "formats/cloud_io.hpp"
 #include "pipeline/register/registration.hpp"
 #include "tests/register_fixtures.hpp"
 #include "tests/register_lab.hpp"
+#include "tests/register_seven_scenes.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -170,6 +173,20 @@ std::vector<Case> room_cases() {
   return {t, w};
 }
 
+/// 17 real 7-Scenes kitchen frames (Kinect, handheld) from the published poses moved 5 cm / 3 deg
+/// and 15 cm / 8 deg (tests/register_seven_scenes.hpp); the reference is the published poses.
+std::vector<Case> seven_scenes_cases() {
+  std::vector<Case> out;
+  const std::vector<std::tuple<std::string, double, double>> starts = {{"7scenes_5cm_3deg", 0.05, 3.0},
+                                                                       {"7scenes_15cm_8deg", 0.15, 8.0}};
+  for (const auto& [name, shift_m, turn_deg] : starts) {
+    auto set = test::seven_scenes(3, shift_m, turn_deg * M_PI / 180.0);
+    if (set.scans.empty()) return {};
+    out.push_back({name, std::move(set.scans), std::move(set.published), 0.05, {0.4, 0.1, 0.05}});
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -184,6 +201,7 @@ int main(int argc, char** argv) {
   fmt::print("load average at start: {}\n", load());
   std::vector<Case> cases = lab_cases(preset);
   for (auto& c : room_cases()) cases.push_back(std::move(c));
+  for (auto& c : seven_scenes_cases()) cases.push_back(std::move(c));
   cases.push_back(ring_case());
   if (const char* only = std::getenv("TEXGRID_REGISTER_ONLY"))  // one case, e.g. lab_full, while tuning
     std::erase_if(cases, [&](const Case& c) { return c.name != only && c.name != "room_tutorial_guess"; });

@@ -23,6 +23,9 @@
 namespace texgrid::cli {
 namespace {
 
+/// [deg] A floor tilted more than this makes the floor map's height band cut through it.
+constexpr double kLevelToleranceDeg = 1.0;
+
 namespace fs = std::filesystem;
 
 struct FloorOptions {
@@ -88,10 +91,18 @@ int run_from_map(const FloorOptions& o) {
   if (auto st = refuse_overwriting_inputs_in(o.map_dir, floor_files, map_dir_files(o.map_dir), "MAPDIR"); !st)
     return report(st);
   auto maps = pipeline::make_floor_maps(*grid, config);
-  if (!maps) return report(maps.error());
+  if (!maps) {
+    if (maps.error().message.find("no plane within") != std::string::npos)
+      spdlog::warn("floor: the map may not be level (RGB-D and handheld poses are not gravity-aligned): "
+                   "`texgrid register --level` rotates the registered map so that its floor is z = 0");
+    return report(maps.error());
+  }
   if (maps->plane) {
     spdlog::info("floor: z = {:.3f} m (RANSAC: {} of {} voxels, tilt {:.2f} deg)", maps->floor_z, maps->plane->inliers,
                  maps->plane->candidates, maps->plane->tilt_deg);
+    if (maps->plane->tilt_deg > kLevelToleranceDeg)
+      spdlog::warn("floor: the map is not level: its floor is tilted {:.2f} deg (`texgrid register --level` rotates the "
+                   "registered map so that the floor is z = 0)", maps->plane->tilt_deg);
   }
   auto written = pipeline::write_floor_maps(o.map_dir, *maps);
   if (!written) return report(written.error());

@@ -3,14 +3,18 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <fmt/ranges.h>
+
 #include <filesystem>
 
 #include "cli/command.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
 #include "formats/cloud_io.hpp"
+#include "formats/cloud_ops.hpp"
 #include "formats/scan_set.hpp"
 #include "formats/targets.hpp"
+#include "pipeline/register/level_frame.hpp"
 #include "pipeline/register/registration.hpp"
 #include "pipeline/register/target_align.hpp"
 
@@ -18,9 +22,13 @@ namespace texgrid::cli {
 namespace {
 namespace fs = std::filesystem;
 
+/// Default uncertainty of a pose from targets ([m], [rad]): their centres are found to millimetres.
+constexpr double kTargetSigmaM = 0.05;
+constexpr double kTargetSigmaRad = 1.0 * M_PI / 180.0;
+
 struct RegisterOptions {
   std::string scans, out, method = "gicp", targets;
-  bool targets_only = false, allow_partial = false;
+  bool targets_only = false, allow_partial = false, strict = false, level = false;
   double voxel_m = 0.05;
   int graph_partners = 0;
   std::size_t source_points = pipeline::PairConfig{}.max_source_points;
@@ -37,7 +45,8 @@ Result<std::vector<pipeline::ScanInput>> read_scans(const formats::ScanSet& set,
     if (!read) return read.error();
     if (read->info.dropped_nonfinite > 0)
       spdlog::warn("scan {}: {} non-finite points dropped", entry.id, read->info.dropped_nonfinite);
-    inputs.push_back({entry.id, std::move(read->cloud), read->T_world_cloud});
+    inputs.push_back({entry.id, std::move(read->cloud), read->T_world_cloud, entry.sigma_m.value_or(0.0),
+                      entry.sigma_deg.value_or(0.0) * M_PI / 180.0});
     folded.push_back(read->folded_origin);
   }
   return inputs;
@@ -61,6 +70,10 @@ Status apply_targets(const RegisterOptions& o, formats::ScanSet& set, std::vecto
   for (std::size_t k = inputs.size(); k-- > 0;) {
     if (aligned.aligned[k]) {
       inputs[k].T_world_scanner = aligned.T_world_scanner[k] * Eigen::Translation3d(folded[k]);
+      // A pose from targets is known to about their residual: the trust region is that tight
+      // unless scans.yaml states otherwise.
+      if (inputs[k].sigma_m <= 0.0) inputs[k].sigma_m = std::max(kTargetSigmaM, 3.0 * aligned.rmse_m[k]);
+      if (inputs[k].sigma_rad <= 0.0) inputs[k].sigma_rad = kTargetSigmaRad;
       if (k > 0)
         spdlog::info("scan {}: aligned on {} targets, rmse {:.4f} m", inputs[k].id, aligned.shared_targets[k],
                      aligned.rmse_m[k]);
@@ -98,6 +111,31 @@ formats::ScanSet registered_set(const formats::ScanSet& in, const pipeline::Regi
   return out;
 }
 
+/// --level: the registered map rotated so that its floor is z = 0 (level_frame.hpp), every pose
+/// moved with it and the transform recorded in `out.level`.
+Status level_scan_set(formats::ScanSet& out, const std::vector<pipeline::ScanInput>& inputs,
+                      const pipeline::RegistrationReport& report, const std::vector<Eigen::Vector3d>& folded) {
+  const pipeline::LevelConfig config;
+  formats::ColorCloud map;
+  std::vector<formats::Pose3> sensors;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    if (!report.scans[k].registered) continue;
+    const auto thin = formats::transformed(formats::voxel_downsample(inputs[k].cloud, config.voxel_m),
+                                           report.scans[k].T_world_scanner);
+    map.points.insert(map.points.end(), thin.points.begin(), thin.points.end());
+    sensors.push_back(report.scans[k].T_world_scanner * Eigen::Translation3d(-folded[k]));  // the scanner itself
+  }
+  const auto level = pipeline::find_level_frame(map, sensors, config);
+  if (level.source == "none") return StageFailed("--level: no floor and no sensor pose to level the map on");
+  spdlog::info("level: {} ({} points), up ({:.3f}, {:.3f}, {:.3f}) was {:.1f} deg from z", level.source,
+               level.floor_points, level.up_world.x(), level.up_world.y(), level.up_world.z(),
+               level.tilt_rad * 180.0 / M_PI);
+  if (level.source != "floor plane") spdlog::warn("level: no floor plane found; levelled on the sensors' mean up-vector");
+  for (auto& e : out.scans) e.T_world_scanner = level.T_levelled_world * e.T_world_scanner;
+  out.level = formats::LevelRecord{level.T_levelled_world, level.source, level.tilt_rad * 180.0 / M_PI};
+  return {};
+}
+
 int run_register(const RegisterOptions& o, const GlobalOptions& global) {
   const auto method = pipeline::parse_registration_method(o.method);
   if (!method) return report({ErrorCode::kUsage, fmt::format("--method: '{}' is not gicp, ndt or icp", o.method)});
@@ -132,9 +170,17 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
   if (const fs::path parent = fs::absolute(o.out).parent_path(); !fs::exists(parent, ec))
     if (fs::create_directories(parent, ec); ec)
       return report(BadInput(fmt::format("{}: cannot create: {}", parent.string(), ec.message())));
-  if (auto st = formats::write_scan_set(o.out, registered_set(*set, *result, folded, o.out, o.targets_only)); !st)
-    return report(st);
+  formats::ScanSet out = registered_set(*set, *result, folded, o.out, o.targets_only);
+  if (o.level)
+    if (auto st = level_scan_set(out, *inputs, *result, folded); !st) return report(st);
+  if (auto st = formats::write_scan_set(o.out, out); !st) return report(st);
   spdlog::info("wrote {}", o.out);
+  std::vector<std::string> suspect;
+  for (const auto& s : result->scans)
+    if (s.registered && s.suspect) suspect.push_back(s.id);
+  if (!suspect.empty() && o.strict)
+    return report(StageFailed(fmt::format("{} suspect scan(s) (--strict): {} (see their suspect_reason in {})",
+                                          suspect.size(), fmt::join(suspect, ", "), o.out)));
   return 0;
 }
 
@@ -149,6 +195,8 @@ Command add_register_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--targets", o->targets, "targets.yaml: named target centres per scan (scanner frame)");
   sub->add_flag("--targets-only", o->targets_only, "Poses from the targets alone, no ICP refinement")->needs("--targets");
   sub->add_flag("--allow-partial", o->allow_partial, "Leave failed scans out instead of failing");
+  sub->add_flag("--strict", o->strict, "Exit 3 when a scan is suspect (the output is still written, flags included)");
+  sub->add_flag("--level", o->level, "Rotate the map so that the floor is z = 0 (recorded under 'level:')");
   sub->add_option("--voxel", o->voxel_m, "Finest voxel edge [m]; levels 8x, 2x, 1x (default 0.05)")->check(CLI::PositiveNumber);
   sub->add_option("--graph-partners", o->graph_partners,
                   "Global refinement over each scan's N most overlapping partners (default 0: every overlapping pair)")

@@ -74,8 +74,15 @@ Result<ScanEntry> read_scan(const YAML::Node& node, std::size_t index, const Sca
     auto e57 = e57_scan_pose(set.resolve(entry), *entry.scan, where + " (" + yaml::line_of(n) + ")");
     if (!e57) return e57.error();
     entry.T_world_scanner = Eigen::Translation3d(-set.origin) * *e57;
-    if (!node["pose"].IsDefined()) return entry;  // the E57 scan's own pose, in the world frame
   }
+  for (const char* key : {"sigma_m", "sigma_deg"}) {
+    if (!node[key].IsDefined() || node[key].IsNull()) continue;
+    double sigma = 0.0;
+    if (auto st = yaml::read_field(node, key, sigma, where); !st) return st.error();
+    if (!(sigma > 0.0)) return BadInput(fmt::format("{} ({}): field '{}' must be above 0", where, yaml::line_of(node[key]), key));
+    (std::string_view(key) == "sigma_m" ? entry.sigma_m : entry.sigma_deg) = sigma;
+  }
+  if (entry.scan && !node["pose"].IsDefined()) return entry;  // the E57 scan's own pose, in the world frame
   auto pose = read_pose(node, where);
   if (!pose) return pose.error();
   entry.T_world_scanner = *pose;
@@ -106,7 +113,18 @@ Result<RegistrationBlock> read_registration(const YAML::Node& node, const std::s
     const std::string at = fmt::format("{}.scans[{}]", where, i);
     if (auto st = yaml::read_field(n, "id", r.id, at); !st) return st.error();
     if (auto st = known(r.id, at, n); !st) return st.error();
-    if (auto st = read_fit(n, at + " '" + r.id + "'", r.fitness, r.rmse_m, r.iterations, r.converged); !st) return st.error();
+    const std::string named = at + " '" + r.id + "'";
+    Status st = read_fit(n, named, r.fitness, r.rmse_m, r.iterations, r.converged);
+    if (st) st = yaml::read_field(n, "moved_m", r.moved_m, named, true);
+    if (st) st = yaml::read_field(n, "moved_deg", r.moved_deg, named, true);
+    if (st) st = yaml::read_field(n, "move_sigmas", r.move_sigmas, named, true);
+    if (st) st = yaml::read_field(n, "degenerate_directions", r.degenerate_directions, named, true);
+    if (st) st = yaml::read_field(n, "degenerate", r.degenerate, named, true);
+    if (st) st = yaml::read_field(n, "smallest_eigenvalue", r.smallest_eigenvalue, named, true);
+    if (st) st = yaml::read_field(n, "eigenvalue_ratio", r.eigenvalue_ratio, named, true);
+    if (st) st = yaml::read_field(n, "suspect", r.suspect, named, true);
+    if (st) st = yaml::read_field(n, "suspect_reason", r.suspect_reason, named, true);
+    if (!st) return st.error();
     block.scans.push_back(r);
   }
   for (std::size_t i = 0; node["pairs"] && i < node["pairs"].size(); ++i) {
@@ -119,6 +137,10 @@ Result<RegistrationBlock> read_registration(const YAML::Node& node, const std::s
     if (st) st = known(p.target, at, n);
     if (st) st = read_fit(n, at, p.fitness, p.rmse_m, p.iterations, p.converged);
     if (st) st = yaml::read_field(n, "overlap", p.overlap, at, /*optional=*/true);
+    if (st) st = yaml::read_field(n, "disagreement_m", p.disagreement_m, at, true);
+    if (st) st = yaml::read_field(n, "weight", p.weight, at, true);
+    if (st) st = yaml::read_field(n, "degenerate_directions", p.degenerate_directions, at, true);
+    if (st) st = yaml::read_field(n, "eigenvalue_ratio", p.eigenvalue_ratio, at, true);
     if (!st) return st.error();
     block.pairs.push_back(p);
   }
@@ -147,6 +169,14 @@ void emit_registration(YAML::Emitter& out, const RegistrationBlock& block) {
   for (const auto& s : block.scans) {
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "id" << YAML::Value << s.id;
     emit_fit(out, s.fitness, s.rmse_m, s.iterations, s.converged);
+    out << YAML::Key << "moved_m" << YAML::Value << num(s.moved_m) << YAML::Key << "moved_deg" << YAML::Value
+        << num(s.moved_deg) << YAML::Key << "move_sigmas" << YAML::Value << num(s.move_sigmas);
+    out << YAML::Key << "degenerate_directions" << YAML::Value << s.degenerate_directions;
+    if (!s.degenerate.empty()) out << YAML::Key << "degenerate" << YAML::Value << s.degenerate;
+    out << YAML::Key << "smallest_eigenvalue" << YAML::Value << num(s.smallest_eigenvalue) << YAML::Key
+        << "eigenvalue_ratio" << YAML::Value << num(s.eigenvalue_ratio);
+    out << YAML::Key << "suspect" << YAML::Value << s.suspect;
+    if (s.suspect) out << YAML::Key << "suspect_reason" << YAML::Value << s.suspect_reason;
     out << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::Key << "pairs" << YAML::Value << YAML::BeginSeq;
@@ -154,7 +184,10 @@ void emit_registration(YAML::Emitter& out, const RegistrationBlock& block) {
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "source" << YAML::Value << p.source;
     out << YAML::Key << "target" << YAML::Value << p.target;
     emit_fit(out, p.fitness, p.rmse_m, p.iterations, p.converged);
-    out << YAML::Key << "overlap" << YAML::Value << num(p.overlap) << YAML::EndMap;
+    out << YAML::Key << "overlap" << YAML::Value << num(p.overlap);
+    out << YAML::Key << "disagreement_m" << YAML::Value << num(p.disagreement_m) << YAML::Key << "weight" << YAML::Value
+        << num(p.weight) << YAML::Key << "degenerate_directions" << YAML::Value << p.degenerate_directions << YAML::Key
+        << "eigenvalue_ratio" << YAML::Value << num(p.eigenvalue_ratio) << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;
 }
@@ -186,6 +219,16 @@ Result<ScanSet> read_scan_set(const fs::path& path) {
       return BadInput(fmt::format("{}: scans[{}] ({}): duplicate scan id '{}'", file, i, yaml::line_of(scans[i]), entry->id));
     set.scans.push_back(std::move(entry).value());
   }
+  if (const YAML::Node level = (*root)["level"]; level.IsDefined() && !level.IsNull()) {
+    const std::string where = file + ": level";
+    LevelRecord record;
+    auto pose = read_pose(level, where);
+    if (!pose) return pose.error();
+    record.T_levelled_original = *pose;
+    if (auto st = yaml::read_field(level, "source", record.source, where, true); !st) return st.error();
+    if (auto st = yaml::read_field(level, "tilt_deg", record.tilt_deg, where, true); !st) return st.error();
+    set.level = record;
+  }
   if (const YAML::Node reg = (*root)["registration"]; reg.IsDefined() && !reg.IsNull()) {
     auto block = read_registration(reg, ids, file);
     if (!block) return block.error();
@@ -211,9 +254,17 @@ Status write_scan_set(const fs::path& path, const ScanSet& scans) {
     out << YAML::Key << "file" << YAML::Value << s.file.generic_string();
     if (s.scan) out << YAML::Key << "scan" << YAML::Value << *s.scan;
     emit_pose(out, s.T_world_scanner);
+    if (s.sigma_m) out << YAML::Key << "sigma_m" << YAML::Value << num(*s.sigma_m);
+    if (s.sigma_deg) out << YAML::Key << "sigma_deg" << YAML::Value << num(*s.sigma_deg);
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
+  if (scans.level) {
+    out << YAML::Key << "level" << YAML::Value << YAML::BeginMap << YAML::Key << "source" << YAML::Value
+        << scans.level->source << YAML::Key << "tilt_deg" << YAML::Value << num(scans.level->tilt_deg);
+    emit_pose(out, scans.level->T_levelled_original);
+    out << YAML::EndMap;
+  }
   if (scans.registration) emit_registration(out, *scans.registration);
   out << YAML::EndMap;
   if (!out.good()) return BadInput(fmt::format("{}: YAML emitter error: {}", path.string(), out.GetLastError()));

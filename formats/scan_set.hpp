@@ -16,6 +16,10 @@ struct ScanEntry {
   std::filesystem::path file;        ///< as written in the YAML (relative to the YAML's folder)
   Pose3 T_world_scanner = Pose3::Identity();  ///< maps the file's coordinates (the scan's, with `scan`) to the world
   std::optional<std::size_t> scan = std::nullopt;  ///< one scan of a multi-scan .e57 file (its /data3D index, from 0)
+  /// The stated uncertainty of the pose (`sigma_m`, `sigma_deg`): how far registration may move it
+  /// without overwhelming evidence. Absent: registration's default for the pose's source.
+  std::optional<double> sigma_m = std::nullopt;
+  std::optional<double> sigma_deg = std::nullopt;
 };
 
 /// Per-scan and per-pair figures of a registration run (the `registration:` block).
@@ -25,6 +29,17 @@ struct ScanRegistration {
   double rmse_m = 0.0;       ///< inlier RMSE [m]
   int iterations = 0;
   bool converged = false;
+  /// The figures that catch a slide (registration.hpp's ScanOutcome): the move from the initial
+  /// pose against its uncertainty, the weakest direction of the alignment, and the verdict.
+  double moved_m = 0.0;
+  double moved_deg = 0.0;
+  double move_sigmas = 0.0;
+  int degenerate_directions = 0;
+  std::string degenerate = {};      ///< which directions, e.g. "translation along (0.98, 0.10, 0.00)"
+  double smallest_eigenvalue = 0.0;
+  double eigenvalue_ratio = 0.0;
+  bool suspect = false;
+  std::string suspect_reason = {};  ///< empty unless suspect
 };
 struct PairRegistration {
   std::string source, target;
@@ -33,6 +48,16 @@ struct PairRegistration {
   double overlap = 0.0;      ///< fraction of the source overlapping the target
   int iterations = 0;
   bool converged = false;
+  double disagreement_m = 0.0;  ///< the pair's own alignment against the final poses (pose graph residual)
+  double weight = 1.0;          ///< the pose graph's robust weight of this pair (below 0.5: down-weighted)
+  int degenerate_directions = 0;
+  double eigenvalue_ratio = 0.0;
+};
+/// The rotation `register --level` applied to the whole map (floor at z = 0).
+struct LevelRecord {
+  Pose3 T_levelled_original = Pose3::Identity();  ///< maps the frame before levelling into the levelled one
+  std::string source;        ///< "floor plane" | "camera up-vector"
+  double tilt_deg = 0.0;     ///< how far the old z axis was from up
 };
 struct RegistrationBlock {
   std::string method;        ///< gicp | ndt | icp | targets
@@ -47,6 +72,7 @@ struct ScanSet {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   std::vector<ScanEntry> scans;
   std::optional<RegistrationBlock> registration;
+  std::optional<LevelRecord> level;  ///< written by `register --level`
   std::filesystem::path base_dir;    ///< folder of the YAML; scan files resolve against it
 
   std::filesystem::path resolve(const ScanEntry& scan) const {

@@ -202,6 +202,7 @@ TEST(Register, ThinWallSeenFromBothSidesDoesNotPullTheScans) {
   for (const bool facing : {true, false}) {
     pipeline::RegistrationConfig config = fast_config();
     config.pair.match_facing = facing;
+    if (!facing) config.pair.robust_factor = 0.0;  // the robust kernel alone takes most of the pull away (to 2.8 mm)
     const auto report = pipeline::register_scans(scans, config);
     ASSERT_TRUE(report.ok()) << report.error().message;
     error_m[facing ? 0 : 1] = pose_error(B, report->scans[1].T_world_scanner).translation_m;

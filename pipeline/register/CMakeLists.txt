@@ -3,7 +3,9 @@
 # point-to-plane ICP are our own Gauss-Newton (gicp.cpp), NDT is PCL's.
 add_library(texgrid_register
   cloud_metrics.cpp
+  degeneracy.cpp
   gicp.cpp
+  level_frame.cpp
   global_refinement.cpp
   multi_scan.cpp
   pair_align.cpp
@@ -11,8 +13,10 @@ add_library(texgrid_register
   pcl_preprocess.cpp
   pose_graph.cpp
   preprocess.cpp
+  robust_pose_graph.cpp
   rgbd_ingest.cpp
   target_align.cpp
+  trust_region.cpp
 )
 add_library(texgrid::register ALIAS texgrid_register)
 target_include_directories(texgrid_register PUBLIC ${PROJECT_SOURCE_DIR})

@@ -36,11 +36,15 @@ constexpr double kCovarianceRadiusVoxels = 2.5;
 
 struct Normal {
   Matrix6d H = Matrix6d::Zero();
+  /// J^T W J without the robust weights (only when they apply): what the geometry constrains,
+  /// whatever the kernel makes of the residuals, decides the degenerate directions.
+  Matrix6d H_geometry = Matrix6d::Zero();
   Vector6d b = Vector6d::Zero();
   double cost = 0.0;
   std::size_t count = 0;
   void add(const Normal& o) {
     H += o.H;
+    H_geometry += o.H_geometry;
     b += o.b;
     cost += o.cost;
     count += o.count;
@@ -75,6 +79,7 @@ Normal block_system(const LevelCloud& target, const LevelCloud& source, const fo
   Normal n;
   const Eigen::Matrix3d R = T.linear();
   const std::size_t stride = std::max<std::size_t>(params.source_stride, 1);
+  const bool geometry = params.robust_scale_m > 0.0 && params.degeneracy.min_eigenvalue_ratio > 0.0;
   for (std::size_t i = begin; i < end; i += stride) {
     const Eigen::Vector3d p = source.points[i].cast<double>();
     const Eigen::Vector3d Tp = T * p;
@@ -85,23 +90,32 @@ Normal block_system(const LevelCloud& target, const LevelCloud& source, const fo
     if (!hit) continue;
     const std::size_t j = hit->index;
     const Eigen::Vector3d e = target.points[j].cast<double>() - Tp;
+    double w = 1.0;  // Geman-McClure weight of this correspondence
+    if (params.robust_scale_m > 0.0) {
+      const double k2 = params.robust_scale_m * params.robust_scale_m;
+      const double d2 = params.model == ErrorModel::kPlaneToPlane ? e.squaredNorm()
+                                                                  : std::pow(target.normals[j].cast<double>().dot(e), 2);
+      w = (k2 / (k2 + d2)) * (k2 / (k2 + d2));
+    }
     // d(T exp(d) p)/dd = R [I, -[p]x]; the residual q - T p has the opposite sign.
     Eigen::Matrix<double, 3, 6> J;
     J.leftCols<3>() = -R;
     J.rightCols<3>() = R * skew(p);
     if (params.model == ErrorModel::kPlaneToPlane) {
       const Eigen::Matrix3d C = target.covariances[j].cast<double>() + R * source.covariances[i].cast<double>() * R.transpose();
-      const Eigen::Matrix3d W = C.inverse();
+      const Eigen::Matrix3d W = w * C.inverse();
       n.H.noalias() += J.transpose() * W * J;
+      if (geometry) n.H_geometry.noalias() += J.transpose() * C.inverse() * J;
       n.b.noalias() += J.transpose() * W * e;
       n.cost += e.dot(W * e);
     } else {
       const Eigen::Vector3d nq = target.normals[j].cast<double>();
       const Eigen::Matrix<double, 1, 6> Jn = nq.transpose() * J;
       const double r = nq.dot(e);
-      n.H.noalias() += Jn.transpose() * Jn;
-      n.b.noalias() += Jn.transpose() * r;
-      n.cost += r * r;
+      n.H.noalias() += w * Jn.transpose() * Jn;
+      if (geometry) n.H_geometry.noalias() += Jn.transpose() * Jn;
+      n.b.noalias() += w * Jn.transpose() * r;
+      n.cost += w * r * r;
     }
     ++n.count;
   }
@@ -237,11 +251,28 @@ LevelCloud LevelMerger::cloud(double search_m) const {
   return out;
 }
 
+namespace {
+
+/// [m] RMS distance of the (strided) source points from the source's origin: the lever arm of a rotation.
+double rms_range(const LevelCloud& source, std::size_t stride) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < source.size(); i += std::max<std::size_t>(stride, 1), ++n)
+    sum += source.points[i].cast<double>().squaredNorm();
+  return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 1.0;
+}
+
+}  // namespace
+
 GaussNewtonResult align_gauss_newton(const LevelCloud& target, const LevelCloud& source,
                                      const formats::Pose3& guess, const GaussNewtonParams& params) {
   GaussNewtonResult out;
   out.T_target_source = guess;
   if (!target.grid || target.size() < 6 || source.size() < 6) return out;
+  DegeneracyConfig degeneracy = params.degeneracy;
+  if (degeneracy.length_m <= 0.0) degeneracy.length_m = std::max(rms_range(source, params.source_stride), 0.1);
+  const bool project = degeneracy.min_eigenvalue_ratio > 0.0;
+  if (!project) degeneracy.min_eigenvalue_ratio = DegeneracyConfig{}.min_eigenvalue_ratio;  // still reported
   formats::Pose3 T = guess;
   double previous_cost = 0.0;
   for (int it = 0; it < params.max_iterations; ++it) {
@@ -250,13 +281,16 @@ GaussNewtonResult align_gauss_newton(const LevelCloud& target, const LevelCloud&
     out.correspondences = n.count;
     if (n.count < 6) return out;
     out.information = n.H;
+    const bool weighted = params.robust_scale_m > 0.0 && project;
+    out.degeneracy = analyze_degeneracy(weighted ? n.H_geometry : n.H, degeneracy);
     // Levenberg-style damping: a direction the geometry does not constrain (a planar scene's
     // in-plane shift) gets no curvature of its own, and Gauss-Newton would step far along it on
     // noise; a small multiple of the largest curvature keeps such steps short.
     Matrix6d H = n.H;
     H.diagonal().array() += kDamping * std::max(H.diagonal().maxCoeff(), 1e-12);
-    const Vector6d d = H.ldlt().solve(-n.b);
+    Vector6d d = H.ldlt().solve(-n.b);
     if (!d.allFinite()) return out;
+    if (project) d = out.degeneracy.projector * d;  // no walk along what the data leaves free
     T = T * se3_exp(d);
     T.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();  // stay on SO(3)
     out.T_target_source = T;

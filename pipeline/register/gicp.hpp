@@ -15,6 +15,7 @@
 #include "formats/color_cloud.hpp"
 #include "formats/pose.hpp"
 #include "pipeline/register/cloud_metrics.hpp"
+#include "pipeline/register/degeneracy.hpp"
 
 namespace texgrid::pipeline::detail {
 
@@ -67,6 +68,13 @@ struct GaussNewtonParams {
   std::size_t source_stride = 1;
   double translation_eps_m = 1e-5;    ///< [m] converged when a step moves less than this ...
   double rotation_eps_rad = 1e-5;     ///< [rad] ... and turns less than this
+  /// [m] Geman-McClure kernel on each correspondence's distance d: weight (k² / (k² + d²))², so
+  /// that a point matched across a gap (a cabinet door ajar, a moved chair) barely pulls; 0: plain
+  /// least squares.
+  double robust_scale_m = 0.0;
+  /// Updates are projected onto the Hessian's well-constrained directions (degeneracy.hpp);
+  /// min_eigenvalue_ratio 0: off. length_m 0: the source's RMS range from its origin.
+  DegeneracyConfig degeneracy{0.0, 0.0};
 };
 
 struct GaussNewtonResult {
@@ -77,6 +85,9 @@ struct GaussNewtonResult {
   /// Gauss-Newton Hessian J^T W J at the last iteration: the information of T_target_source (right
   /// perturbation [rho, phi]); a direction the geometry leaves free gets none.
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
+  /// The eigen-analysis of `information` without the robust weights (with params.degeneracy's
+  /// ratio, or DegeneracyConfig's default when off).
+  DegeneracyAnalysis degeneracy;
 };
 
 /// Aligns `source` onto `target` from the guess. A step without correspondences or with a singular

@@ -12,6 +12,7 @@
 #include "pipeline/register/gicp.hpp"
 #include "pipeline/register/multi_scan_stage.hpp"
 #include "pipeline/register/pose_graph.hpp"
+#include "pipeline/register/robust_pose_graph.hpp"
 
 namespace texgrid::pipeline::multi_scan {
 namespace {
@@ -22,6 +23,9 @@ using formats::Pose3;
 /// [rad] A pair whose finest-level alignment turns it this far was not where the map put it (the
 /// lab's pairs turn <= 0.04 deg; the MRPT Kinect views' up to 7 deg): it is aligned coarse to fine.
 constexpr double kFinestPairRad = 0.005;
+
+/// The robust pose graph's least kernel scale, in finest voxels (RegistrationConfig::graph_robust_scale_m).
+constexpr double kGraphScaleVoxels = 6.0;
 
 /// The pairs of registered scans the pose graph gets, (i, j) with i < j: each scan with its
 /// config.graph_partners most overlapping others (all with graph_partners 0), of those overlapping
@@ -69,6 +73,20 @@ RegistrationResult realign_pair(const Stage& s, std::size_t i, std::size_t j) {
   return r;
 }
 
+/// [m] The lever arm at which a rotation disagreement counts as a shift: the scans' RMS range
+/// from their own origins (their finest level).
+double scene_length_m(const Stage& s) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const auto k : s.report.order) {
+    const auto& levels = s.clouds[k].levels;
+    if (levels.empty()) continue;
+    const auto& points = levels[finest_level_index(s.config.pair)]->points;
+    for (std::size_t i = 0; i < points.size(); i += 16, ++n) sum += points[i].cast<double>().squaredNorm();
+  }
+  return n > 0 ? std::max(std::sqrt(sum / static_cast<double>(n)), 0.1) : 1.0;
+}
+
 }  // namespace
 
 /// Step 4: the overlapping registered pairs (graph_pairs) aligned again, then one pose graph over them.
@@ -84,22 +102,50 @@ void refine_globally(Stage& s) {
                   seconds_since(pair_start));
   });
   std::vector<PoseGraphEdge> edges;
-  for (auto& p : pairs) {
+  std::vector<std::size_t> edge_pair;  // index into pairs of each edge
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    auto& p = pairs[k];
     if (!p.result.ok()) continue;
     p.used_in_graph = true;
     edges.push_back({p.target, p.source, p.result.T_target_source, p.result.information});
+    edge_pair.push_back(k);
   }
-  s.report.pairs = std::move(pairs);
-  if (edges.empty() || !s.config.global_refinement) return;
   std::vector<Pose3> poses;
   std::vector<bool> fixed;
   for (std::size_t k = 0; k < s.inputs.size(); ++k) {
     poses.push_back(s.report.scans[k].T_world_scanner);
-    fixed.push_back(!s.report.scans[k].registered || k == s.report.order.front());
+    // A refused scan keeps its initial pose: the pairs that would drag it are what was refused.
+    fixed.push_back(!s.report.scans[k].registered || k == s.report.order.front() || s.report.scans[k].refused);
   }
-  const auto graph = optimize_pose_graph(poses, edges, fixed, s.config.graph_iterations);
-  spdlog::info("pose graph: {} edges, cost {:.4g} -> {:.4g} in {} iterations", edges.size(), graph.initial_cost,
-               graph.final_cost, graph.iterations);
+  const double length_m = scene_length_m(s);
+  for (std::size_t e = 0; e < edges.size(); ++e)
+    pairs[edge_pair[e]].disagreement_m = edge_disagreement_m(edges[e], poses, length_m);
+  s.report.pairs = std::move(pairs);
+  if (edges.empty() || !s.config.global_refinement) return;
+  RobustGraphConfig robust;
+  const auto& levels = s.config.pair.levels_m;
+  robust.scale_m = s.config.graph_robust_scale_m > 0.0
+                       ? s.config.graph_robust_scale_m
+                       : kGraphScaleVoxels * (levels.empty() ? s.config.map_voxel_m : levels[finest_level_index(s.config.pair)]);
+  robust.length_m = length_m;
+  if (s.config.graph_robust_scale_m < 0.0) robust.rounds = 0;
+  const auto result = robust.rounds > 0 ? optimize_robust_pose_graph(poses, edges, fixed, s.config.graph_iterations, robust)
+                                        : RobustGraphResult{optimize_pose_graph(poses, edges, fixed, s.config.graph_iterations),
+                                                            0.0, std::vector<double>(edges.size(), 1.0), {}};
+  const auto& graph = result.graph;
+  std::size_t down = 0;
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    auto& p = s.report.pairs[edge_pair[e]];
+    p.weight = result.weights[e];
+    p.disagreement_m = edge_disagreement_m(edges[e], graph.poses, length_m);
+    if (p.weight < robust.reported_weight) {
+      ++down;
+      spdlog::warn("pose graph: pair {} -> {} disagrees with the rest by {:.3f} m: down-weighted to {:.2f}",
+                   s.inputs[p.source].id, s.inputs[p.target].id, p.disagreement_m, p.weight);
+    }
+  }
+  spdlog::info("pose graph: {} edges ({} down-weighted, kernel scale {:.3f} m), cost {:.4g} -> {:.4g} in {} iterations",
+               edges.size(), down, result.scale_m, graph.initial_cost, graph.final_cost, graph.iterations);
   for (std::size_t k = 0; k < poses.size(); ++k) s.report.scans[k].T_world_scanner = graph.poses[k];
 }
 

@@ -12,6 +12,7 @@
 #include "pipeline/register/gicp.hpp"
 #include "pipeline/register/multi_scan_stage.hpp"
 #include "pipeline/register/registration.hpp"
+#include "pipeline/register/trust_region.hpp"
 
 namespace texgrid::pipeline {
 namespace multi_scan {
@@ -162,6 +163,7 @@ Status grow_map(Stage& s, const std::vector<Pose3>& initial, const formats::Prog
       continue;
     }
     out.T_world_scanner = out.to_map.T_target_source;
+    apply_trust_region(s, map, next, out);
     out.registered = true;
     order.push_back(next);
     add_to_map(s, next);
@@ -195,7 +197,7 @@ Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, c
   std::vector<Pose3> initial;
   s.coarse_grids.resize(scans.size());
   for (std::size_t k = 0; k < scans.size(); ++k) {
-    s.report.scans.push_back({scans[k].id, scans[k].T_world_scanner, false, {}, {}, 0.0, 0.0});
+    s.report.scans.push_back({scans[k].id, scans[k].T_world_scanner, false, {}, {}, 0.0, 0.0, 0.0, 0.0, 0.0, false, false, {}});
     initial.push_back(scans[k].T_world_scanner);
     if (!pre[k]) {
       if (auto st = fail_scan(s, k, pre[k].error().message); !st) return st.error();
@@ -223,6 +225,7 @@ Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, c
   if (config.refine) refine_globally(s);
   const double refined_s = seconds();
   final_figures(s);
+  judge_scans(s);
   spdlog::info("registration: preprocessing and levels {:.2f} s, map {:.2f} s, pairs + pose graph {:.2f} s, figures {:.2f} s",
                prepared_s, grown_s - prepared_s, refined_s - grown_s, seconds() - refined_s);
   if (progress) progress(1.0);
@@ -234,13 +237,28 @@ formats::RegistrationBlock to_registration_block(const RegistrationReport& repor
   block.method = std::string(registration_method_name(report.method));
   for (const auto& scan : report.scans) {
     if (!scan.registered) continue;
-    block.scans.push_back({scan.id, scan.final_fitness, scan.final_rmse_m, scan.to_map.iterations,
-                           scan.to_map.converged});
+    formats::ScanRegistration r{scan.id, scan.final_fitness, scan.final_rmse_m, scan.to_map.iterations,
+                                scan.to_map.converged};
+    r.moved_m = scan.moved_m;
+    r.moved_deg = scan.moved_rad * 180.0 / M_PI;
+    r.move_sigmas = scan.move_sigmas;
+    r.degenerate_directions = scan.to_map.degenerate_directions;
+    r.degenerate = scan.to_map.degenerate;
+    r.smallest_eigenvalue = scan.to_map.smallest_eigenvalue;
+    r.eigenvalue_ratio = scan.to_map.eigenvalue_ratio;
+    r.suspect = scan.suspect;
+    r.suspect_reason = scan.suspect_reason;
+    block.scans.push_back(std::move(r));
   }
   for (const auto& p : report.pairs) {
     const auto& r = p.result;
-    block.pairs.push_back({report.scans[p.source].id, report.scans[p.target].id, r.fitness, r.rmse_m, r.overlap,
-                           r.iterations, r.converged && r.ok()});
+    formats::PairRegistration pair{report.scans[p.source].id, report.scans[p.target].id, r.fitness, r.rmse_m, r.overlap,
+                                   r.iterations, r.converged && r.ok()};
+    pair.disagreement_m = p.disagreement_m;
+    pair.weight = p.weight;
+    pair.degenerate_directions = r.degenerate_directions;
+    pair.eigenvalue_ratio = r.eigenvalue_ratio;
+    block.pairs.push_back(std::move(pair));
   }
   return block;
 }

@@ -99,18 +99,19 @@ struct LevelOutcome {
   bool converged = false;
   int iterations = 0;
   std::optional<detail::Matrix6d> information;  ///< GICP / ICP: the cost's own Hessian
+  std::optional<detail::DegeneracyAnalysis> degeneracy;  ///< GICP / ICP: of `information`
 };
 
 /// One level: our Gauss-Newton GICP / point-to-plane ICP, or PCL's NDT.
 LevelOutcome align_one_level(const detail::LevelCloud& t, const detail::LevelCloud& s, const formats::Pose3& T,
-                             const PairConfig& config) {
+                             const PairConfig& config, bool finest) {
   const double max_corr = config.correspondence_factor * t.voxel_m;
   if (config.method == RegistrationMethod::kNdt) {
     formats::ColorCloud tc, sc;
     tc.points = t.points;
     sc.points = s.points;
     const auto r = detail::align_level(tc, sc, T, {config.method, t.voxel_m, max_corr, config.max_iterations});
-    return {r.T_target_source, r.converged, r.iterations, std::nullopt};
+    return {r.T_target_source, r.converged, r.iterations, std::nullopt, std::nullopt};
   }
   detail::GaussNewtonParams params;
   params.model = config.method == RegistrationMethod::kGicp ? detail::ErrorModel::kPlaneToPlane
@@ -119,21 +120,28 @@ LevelOutcome align_one_level(const detail::LevelCloud& t, const detail::LevelClo
   params.match_facing = config.match_facing;
   params.max_iterations = config.max_iterations;
   params.source_stride = source_stride(s.size(), config);
+  // The coarse levels find the basin and must move far; the finest level fixes the pose, and there
+  // a far correspondence is an outlier and a weak direction is noise.
+  if (finest) {
+    params.robust_scale_m = config.robust_factor * t.voxel_m;
+    params.degeneracy.min_eigenvalue_ratio = config.degenerate_ratio;
+  }
   const auto r = detail::align_gauss_newton(t, s, T, params);
-  return {r.T_target_source, r.converged, r.iterations, r.information};
+  return {r.T_target_source, r.converged, r.iterations, r.information, r.degeneracy};
 }
 
 /// The levels of `config`, coarse to fine (the first `max_levels` of them), from the guess.
 LevelOutcome align_levels(const PreparedCloud& target, const PreparedCloud& source, const formats::Pose3& guess,
                           const PairConfig& config, std::size_t max_levels) {
-  LevelOutcome out{guess, false, 0, std::nullopt};
+  LevelOutcome out{guess, false, 0, std::nullopt, std::nullopt};
   for (std::size_t l = 0; l < config.levels_m.size() && l < max_levels; ++l) {
     const auto t = level_of(target, config.levels_m[l], config), s = level_of(source, config.levels_m[l], config);
     if (t->size() < kMinLevelPoints || s->size() < kMinLevelPoints) continue;  // level too coarse for these clouds
-    const auto aligned = align_one_level(*t, *s, out.T_target_source, config);
+    const auto aligned = align_one_level(*t, *s, out.T_target_source, config, l == finest_level_index(config));
     out.iterations += aligned.iterations;
     out.converged = aligned.converged;
     out.information = aligned.information;
+    out.degeneracy = aligned.degeneracy;
     if (aligned.T_target_source.matrix().allFinite()) out.T_target_source = aligned.T_target_source;
   }
   return out;
@@ -172,6 +180,12 @@ RegistrationResult align_prepared(const PreparedCloud& target, const PreparedClo
   // The pose graph weighs an edge by what its cost constrains: GICP's own Hessian says that a
   // planar scene does not fix an in-plane shift; the point-to-point figure would claim it does.
   result.information = aligned.information ? *aligned.information : m.information;
+  const auto degeneracy = aligned.degeneracy ? *aligned.degeneracy
+                                             : detail::analyze_degeneracy(result.information, {config.degenerate_ratio > 0.0 ? config.degenerate_ratio : detail::DegeneracyConfig{}.min_eigenvalue_ratio, 1.0});
+  result.degenerate_directions = degeneracy.degenerate;
+  result.degenerate = detail::describe_degenerate(degeneracy);
+  result.smallest_eigenvalue = degeneracy.smallest;
+  result.eigenvalue_ratio = degeneracy.largest > 0.0 ? degeneracy.smallest / degeneracy.largest : 0.0;
   result.failure = judge(result, guess, config);
   if (result.failure.empty() && !result.converged) result.failure = "did not converge";
   return result;

@@ -14,6 +14,7 @@
 // Frames: T_world_scanner maps scanner coordinates to world; a pair result T_target_source maps
 // source coordinates into the target's frame. Units: metres, radians.
 #include <Eigen/Core>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -65,6 +66,13 @@ struct PairConfig {
   /// scan's origin: the clouds must be in scanner coordinates). Off, the two faces of a thin wall
   /// seen from either side are matched to each other and pull the scans apart by its thickness.
   bool match_facing = true;
+  /// GICP / ICP at the finest level: Geman-McClure kernel scale = this × its voxel (0: plain least
+  /// squares): correspondences across gaps and moved objects barely pull.
+  double robust_factor = 1.0;
+  /// GICP / ICP at the finest level: degeneracy-aware updates (Zhang et al. 2016, degeneracy.hpp): directions with
+  /// information under this fraction of the largest take no step (0: off, reported only). GICP's
+  /// plane regularisation leaves an in-plane shift about 1e-3 of a normal one.
+  double degenerate_ratio = 0.003;
 };
 
 /// What one pairwise alignment did (small_gicp style: results are data).
@@ -79,6 +87,13 @@ struct RegistrationResult {
   double overlap = 0.0;   ///< fraction of source points near the target at the final pose (2 × inlier distance)
   std::size_t inliers = 0;  ///< among the points measured
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  ///< of T_target_source [rho, phi]
+  /// The information's eigen-analysis at the finest level (GICP / ICP; NDT: of the point-to-point
+  /// figure): how many directions are degenerate, which, and the smallest eigenvalue against the
+  /// largest (rotation scaled by the source's RMS range, so both are per m²).
+  int degenerate_directions = 0;
+  std::string degenerate;          ///< e.g. "translation along (0.98, 0.10, 0.00)"; empty: none
+  double smallest_eigenvalue = 0.0;
+  double eigenvalue_ratio = 0.0;   ///< smallest / largest
   std::string failure;    ///< empty on success; otherwise why the pair failed ("diverged", "fitness 0.12 < 0.3")
   bool ok() const { return failure.empty(); }
 };
@@ -96,6 +111,20 @@ struct RegistrationConfig {
   int graph_partners = 0;
   int graph_iterations = 20;         ///< Gauss-Newton iterations of the pose graph
 
+  /// Trust region (trust_region.cpp): a scan may move from its initial pose by trust_sigmas of its
+  /// stated uncertainty (ScanInput::sigma_m / sigma_rad, or these defaults: hand-placed stations);
+  /// a larger move needs overwhelming evidence (its fit beats the initial pose's by trust_evidence,
+  /// along no degenerate direction) and is otherwise refused: the scan keeps its initial pose and
+  /// is flagged suspect. trust_sigmas 0: off.
+  double trust_sigmas = 3.0;
+  double default_sigma_m = 0.5;
+  double default_sigma_rad = 10.0 * M_PI / 180.0;
+  double trust_evidence = 0.25;
+  /// Pose graph with robust edge weights (robust_pose_graph.hpp): least kernel scale on an edge's
+  /// disagreement [m]; 0: 6 × the finest level's voxel (real pairs of RGB-D frames disagree by up
+  /// to 0.2 m where they overlap little). A negative value: plain least squares.
+  double graph_robust_scale_m = 0.0;
+
   bool allow_partial = false;        ///< a failed scan is left out instead of failing the run
   bool refine = true;                ///< false: keep the initial poses (e.g. from targets), only report
 };
@@ -104,6 +133,9 @@ struct ScanInput {
   std::string id;
   formats::ColorCloud cloud;                ///< scanner frame
   formats::Pose3 T_world_scanner = formats::Pose3::Identity();  ///< initial guess
+  /// Stated uncertainty of the guess ([m], [rad]); 0: RegistrationConfig's default.
+  double sigma_m = 0.0;
+  double sigma_rad = 0.0;
 };
 
 struct ScanOutcome {
@@ -114,12 +146,26 @@ struct ScanOutcome {
   RegistrationResult to_map;  ///< the alignment to the growing map (anchor: identity, converged)
   double final_fitness = 0.0; ///< against all other registered scans at the final poses (the even sample, as pairs)
   double final_rmse_m = 0.0;
+  /// The final pose against the initial one: how far it moved, and that in units of the stated
+  /// uncertainty (the larger of translation / sigma_m and rotation / sigma_rad).
+  double moved_m = 0.0;
+  double moved_rad = 0.0;
+  double move_sigmas = 0.0;
+  /// The alignment to the map moved the scan beyond the trust region without overwhelming
+  /// evidence: it kept its initial pose (and the pose graph left it there).
+  bool refused = false;
+  /// The figures disagree (a move beyond the trust region, a large move along a degenerate
+  /// direction, a pair that disagrees with the rest): the pose may be wrong whatever its fitness.
+  bool suspect = false;
+  std::string suspect_reason;
 };
 
 struct PairOutcome {
   std::size_t source = 0, target = 0;  ///< indices into the scans
   RegistrationResult result;
   bool used_in_graph = false;
+  double weight = 1.0;          ///< the robust pose graph's weight of this edge (under 0.5: down-weighted)
+  double disagreement_m = 0.0;  ///< the pair's own alignment against the final poses
 };
 
 struct RegistrationReport {

@@ -96,10 +96,15 @@ Status read_stages(const fs::path& file, const YAML::Node& root, PipelineSpec& s
     } else {
       auto method = get<std::string>(file, reg, "method", spec.register_method);
       auto args = get<std::vector<std::string>>(file, reg, "args", {});
+      auto level = get<std::string>(file, reg, "level", "off");
       if (!method) return method.status();
       if (!args) return args.status();
+      if (!level) return level.status();
+      if (*level != "auto" && *level != "off")
+        return field_error(file, reg["level"], fmt::format("register: 'level' must be auto or off, not '{}'", *level));
       spec.register_method = *method;
       spec.register_args = *args;
+      spec.register_level = *level == "auto";
     }
   }
   if (const auto build = root["build"]) {

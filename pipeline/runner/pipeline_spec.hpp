@@ -47,6 +47,7 @@ struct PipelineSpec {
   bool register_scans = true;
   std::string register_method = "gicp";
   std::vector<std::string> register_args;
+  bool register_level = false;              ///< `level: auto`: register --level (floor to z = 0)
 
   std::vector<std::string> backends = {"openvdb"};
   double resolution_m = 0.05;

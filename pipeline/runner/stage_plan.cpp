@@ -114,6 +114,7 @@ std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& w
     std::vector<std::string> args = {"register", scans.string(), "-o", out("scans.yaml"), "--method",
                                      spec.register_method};
     append(args, spec.register_args);
+    if (spec.register_level) args.push_back("--level");
     reg.commands.push_back({args, ""});
     stages.push_back(std::move(reg));
     scans = workdir / "register" / "scans.yaml";

@@ -15,6 +15,7 @@ inputs:
   robot: ../site_example/robot        # a robot log folder (leave out when there is none)
 register:
   method: gicp            # gicp | ndt | icp; `register: false` keeps the poses as they are
+  level: off              # auto: rotate the map so that the floor is z = 0 (RGB-D, handheld poses)
 build:
   backends: [openvdb]
   resolution: 0.05
