@@ -5,3 +5,5 @@ texgrid_test(register_checks_test register_checks_test.cpp LIBS texgrid::registe
 add_dependencies(register_checks_test texgrid)
 # A level map frame: the floor found and rotated to z = 0 (real 7-Scenes frames and a tilted room).
 texgrid_test(register_level_test register_level_test.cpp LIBS texgrid::register)
+# The pipeline key register.level: auto.
+texgrid_test(register_level_spec_test register_level_spec_test.cpp LIBS texgrid::runner)
