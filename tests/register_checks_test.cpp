@@ -98,6 +98,41 @@ TEST(RobustPoseGraph, ThePairThatDisagreesIsDownWeighted) {
   }
 }
 
+/// Two stations of the synthetic room, the second started 0.45 m off with a stated 1 cm: a move
+/// of 45 sigma. The fit it gains is evidence enough by default; demanding more than any fit can
+/// gain, the move is refused: the scan keeps its initial pose (the pose graph too) and is suspect.
+TEST(TrustRegion, AMoveWithoutOverwhelmingEvidenceIsRefused) {
+  const auto room = test::make_room(0.07F);
+  const Pose3 A = test::station(3, 3, 1.2, 0), B = test::station(4, 3.4, 1.2, 0.3);
+  const Pose3 start = B * test::station(0.4, 0.2, 0.0, 0.0);
+  std::vector<pipeline::ScanInput> scans = {{"a", test::view_from(room, A, 6.0, 0.002, 1), A},
+                                            {"b", test::view_from(room, B, 6.0, 0.002, 2), start, 0.01, 0.01}};
+  pipeline::RegistrationConfig config;
+  config.preprocess.voxel_m = config.map_voxel_m = 0.1;
+  config.pair.levels_m = {0.4, 0.2, 0.1};
+  const auto accepted = pipeline::register_scans(scans, config);
+  ASSERT_TRUE(accepted.ok()) << accepted.error().message;
+  EXPECT_FALSE(accepted->scans[1].refused);
+  EXPECT_LT(test::pose_error(B, accepted->scans[1].T_world_scanner).translation_m, 0.01);
+  EXPECT_GT(accepted->scans[1].move_sigmas, 40.0);
+  EXPECT_TRUE(accepted->scans[1].suspect);  // beyond 3 sigma, if accepted
+  config.trust_evidence = 1.01;              // more than a fitness can gain
+  const auto refused = pipeline::register_scans(scans, config);
+  ASSERT_TRUE(refused.ok()) << refused.error().message;
+  const auto& b = refused->scans[1];
+  EXPECT_TRUE(b.refused);
+  EXPECT_TRUE(b.suspect);
+  EXPECT_NE(b.suspect_reason.find("without overwhelming evidence"), std::string::npos) << b.suspect_reason;
+  EXPECT_LT(test::pose_error(start, b.T_world_scanner).translation_m, 1e-9);
+  EXPECT_LT(b.move_sigmas, 1e-6);
+  // Off: the same move, neither refused nor judged against a trust region.
+  config.trust_sigmas = 0.0;
+  const auto off = pipeline::register_scans(scans, config);
+  ASSERT_TRUE(off.ok());
+  EXPECT_FALSE(off->scans[1].refused);
+  EXPECT_LT(test::pose_error(B, off->scans[1].T_world_scanner).translation_m, 0.01);
+}
+
 int run(const std::string& args, const fs::path& dir) {
   const std::string cmd = std::string("'") + TEXGRID_BINARY + "' " + args + " > '" + (dir / "out.txt").string() +
                           "' 2> '" + (dir / "err.txt").string() + "'";
