@@ -85,15 +85,32 @@ std::string registration_table(const fs::path& scans_yaml) {
     return "";
   }
   if (!reg || !reg["scans"]) return "";
+  // Fitness and RMSE say how well a scan fits where it ended; the move against its uncertainty,
+  // its weakest direction and the verdict say whether it slid there.
   std::string html = fmt::format("<h3>Registration ({})</h3><table><tr><th>scan</th><th>fitness</th>"
-                                 "<th>RMSE [m]</th><th>iterations</th><th>converged</th></tr>\n",
+                                 "<th>RMSE [m]</th><th>iterations</th><th>converged</th><th>moved [m]</th>"
+                                 "<th>moved [sigma]</th><th>degenerate directions</th><th>eigenvalue ratio</th>"
+                                 "<th>suspect</th></tr>\n",
                                  escape(reg["method"].as<std::string>("")));
   for (const auto& s : reg["scans"])
-    html += fmt::format("<tr><td>{}</td><td>{:.3f}</td><td>{:.4f}</td><td>{}</td><td>{}</td></tr>\n",
+    html += fmt::format("<tr><td>{}</td><td>{:.3f}</td><td>{:.4f}</td><td>{}</td><td>{}</td><td>{:.3f}</td><td>{:.2f}</td>"
+                        "<td>{}</td><td>{:.2g}</td><td>{}</td></tr>\n",
                         escape(s["id"].as<std::string>("")), s["fitness"].as<double>(0.0),
                         s["rmse_m"].as<double>(s["rmse"].as<double>(0.0)), s["iterations"].as<int>(0),
-                        s["converged"].as<bool>(false) ? "yes" : "no");
-  return html + "</table>\n";
+                        s["converged"].as<bool>(false) ? "yes" : "no", s["moved_m"].as<double>(0.0),
+                        s["move_sigmas"].as<double>(0.0),
+                        escape(fmt::format("{} {}", s["degenerate_directions"].as<int>(0), s["degenerate"].as<std::string>(""))),
+                        s["eigenvalue_ratio"].as<double>(0.0),
+                        s["suspect"].as<bool>(false) ? "<b>yes</b>: " + escape(s["suspect_reason"].as<std::string>("")) : "no");
+  std::string down;
+  for (const auto& p : reg["pairs"])
+    if (p["weight"].as<double>(1.0) < 0.5)
+      down += fmt::format("<li>{} &rarr; {}: disagrees by {:.3f} m, weight {:.2f}</li>", escape(p["source"].as<std::string>("")),
+                          escape(p["target"].as<std::string>("")), p["disagreement_m"].as<double>(0.0),
+                          p["weight"].as<double>(1.0));
+  html += "</table>\n";
+  if (!down.empty()) html += "<p>Pairs the pose graph down-weighted:</p><ul>" + down + "</ul>\n";
+  return html;
 }
 
 /// The seed paper's Fig. 3: the chart and its numbers.
