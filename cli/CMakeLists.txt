@@ -3,6 +3,7 @@ add_executable(texgrid
   main.cpp
   progress.cpp
   build_command.cpp
+  calibrate_motion_command.cpp
   convert_command.cpp
   demo_command.cpp
   disagreement_command.cpp

@@ -26,6 +26,7 @@ inline int report(const Status& status) { return status.ok() ? 0 : report(status
 
 // One adder per subcommand (alphabetical). Each lives in cli/<name>_command.cpp.
 Command add_build_command(CLI::App& app, const GlobalOptions& global);
+Command add_calibrate_motion_command(CLI::App& app, const GlobalOptions& global);
 Command add_convert_command(CLI::App& app, const GlobalOptions& global);
 Command add_demo_command(CLI::App& app, const GlobalOptions& global);
 Command add_disagreement_command(CLI::App& app, const GlobalOptions& global);

@@ -28,6 +28,7 @@ int run_main(int argc, char** argv) {
 
   const std::vector<Command> commands = {
       add_build_command(app, global),
+      add_calibrate_motion_command(app, global),
       add_convert_command(app, global),
       add_demo_command(app, global),
       add_disagreement_command(app, global),

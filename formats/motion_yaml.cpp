@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include "formats/atomic_file.hpp"
 #include "formats/yaml_fields.hpp"
 
 namespace texgrid::formats {
@@ -48,6 +49,16 @@ Result<MotionYaml> read_motion_yaml(const std::filesystem::path& path, std::span
     out.parameters.emplace_back(*key, value);
   }
   return out;
+}
+
+Status write_motion_yaml(const std::filesystem::path& path, const MotionYaml& yaml,
+                         std::span<const std::string> header) {
+  return write_file_atomic(path, [&](std::ostream& out) -> Status {
+    for (const auto& line : header) out << "# " << line << "\n";
+    if (!yaml.model.empty()) out << "model: " << yaml.model << "\n";
+    for (const auto& [name, value] : yaml.parameters) out << fmt::format("{}: {}\n", name, value);
+    return {};
+  });
 }
 
 }  // namespace texgrid::formats

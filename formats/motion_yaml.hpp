@@ -26,4 +26,9 @@ struct MotionYaml {
 Result<MotionYaml> read_motion_yaml(const std::filesystem::path& path, std::span<const std::string> known,
                                     std::span<const std::string> models);
 
+/// Writes `yaml` (model first, then the parameters in order, full precision) atomically; `header`
+/// lines become comments at the top.
+Status write_motion_yaml(const std::filesystem::path& path, const MotionYaml& yaml,
+                         std::span<const std::string> header = {});
+
 }  // namespace texgrid::formats

@@ -3,6 +3,8 @@
 add_library(texgrid_localize
   motion_model.cpp
   motion_noise.cpp
+  motion_fit.cpp
+  motion_fit_plot.cpp
   kld.cpp
   free_space.cpp
   particle_filter.cpp
