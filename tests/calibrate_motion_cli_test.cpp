@@ -166,5 +166,25 @@ TEST_F(CalibrateMotionCli, DegradedCorrectedLogAgainstItsOwnPoses) {
   EXPECT_LT(fitted["sigma_dd"], 0.1);
 }
 
+TEST_F(CalibrateMotionCli, RecoversTheDegradationOfARealCorrectedLog) {
+  // ACES's corrected poses, degraded as localize's --odom-noise default does (OdometryNoiseConfig{}:
+  // per increment, distance x (1.03 + 0.05 n), turn + 0.02 d + 0.02 d n + 0.05 T n). Seen from the
+  // odometry, the truth is that divided by 1.03: the fit's means and spreads should say so. Seed 5
+  // (docs/experiments.md used seed 1).
+  const fs::path aces = fs::path(TEXGRID_SHARED_DATA) / "real/carmen_corrected/aces-corrected.log.gz";
+  if (!fs::exists(aces)) GTEST_SKIP() << aces << " not present";
+  const auto out = dir_ / "aces_motion.yaml";
+  ASSERT_EQ(texgrid("calibrate-motion " + aces.string() + " --reference-from-log --odom-noise default --seed 5 --fit-bias -o " +
+                    out.string()),
+            0);
+  const auto yaml = formats::read_motion_yaml(out, motion_parameter_names(), motion_model_names());
+  ASSERT_TRUE(yaml.ok()) << yaml.error().message;
+  std::map<std::string, double> fitted(yaml->parameters.begin(), yaml->parameters.end());
+  const std::pair<const char*, double> expected[] = {{"mu_dd", -0.03 / 1.03},   {"sigma_dd", 0.05 / 1.03},
+                                                     {"mu_td", -0.02 / 1.03},   {"sigma_td", 0.02 / 1.03},
+                                                     {"sigma_tt", 0.05}};
+  for (const auto& [name, value] : expected) EXPECT_NEAR(fitted[name], value, 0.2 * std::abs(value)) << name;
+}
+
 }  // namespace
 }  // namespace texgrid::localize
