@@ -103,5 +103,16 @@ TEST_F(MotionYamlTest, BadFilesNameFileAndLine) {
   EXPECT_FALSE(formats::read_motion_yaml(dir_ / "missing.yaml", motion_parameter_names(), motion_model_names()).ok());
 }
 
+TEST_F(MotionYamlTest, WritesWhatItReadsToTheLastBit) {
+  const formats::MotionYaml written{"eliazar-parr", {{"sigma_dd", 0.1 / 3.0}, {"mu_tt", -1e-7}, {"sigma_tt", 0.048167107383093787}}};
+  ASSERT_TRUE(formats::write_motion_yaml(dir_ / "written.yaml", written, std::vector<std::string>{"a comment"}).ok());
+  const auto m = formats::read_motion_yaml(dir_ / "written.yaml", motion_parameter_names(), motion_model_names());
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_EQ(m->model, written.model);
+  EXPECT_EQ(m->parameters, written.parameters);
+  // Into a folder that does not exist: an error naming the file, nothing written.
+  EXPECT_FALSE(formats::write_motion_yaml(dir_ / "no_such" / "motion.yaml", written).ok());
+}
+
 }  // namespace
 }  // namespace texgrid::localize
