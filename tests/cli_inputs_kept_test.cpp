@@ -156,6 +156,14 @@ TEST_F(InputsKeptTest, LocalizeMayWriteBesideTheLog) {
   EXPECT_EQ(testing::read_text(log / "log.clf"), before);
 }
 
+TEST_F(InputsKeptTest, CalibrateMotionOntoTheReferenceOrTheLog) {
+  expect_refused("calibrate-motion " + q(sim("robot")) + " -o " + q(sim("robot") / "groundtruth.tum"),
+                 sim("robot") / "groundtruth.tum");
+  expect_refused("calibrate-motion " + q(sim("robot")) + " --plot " + q(sim("robot") / "log.clf") + " -o " +
+                     q(dir_ / "motion.yaml"),
+                 sim("robot") / "log.clf");
+}
+
 TEST_F(InputsKeptTest, PlotOntoATrajectoryOrTheFloorImage) {
   const fs::path truth = sim("robot/groundtruth.tum");
   const std::string path = " --path laser=" + q(truth);
