@@ -3,6 +3,7 @@
 // in file order (chunks decompressed one at a time), and reading = walking, keeping the chosen
 // topics' messages and visiting them in receive-time order.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,5 +37,21 @@ class BufferedBag : public Bag {
   std::string name_;
   std::vector<BagTopic> topics_;
 };
+
+/// Opens a BufferedBag kind `B` (whose open() parses the container) over bytes in memory.
+template <class B>
+Result<std::unique_ptr<Bag>> open_buffered_bytes(std::vector<std::uint8_t> bytes, const std::string& name) {
+  auto bag = std::make_unique<B>(std::move(bytes), name);
+  if (auto st = bag->open(); !st) return st.error();
+  return std::unique_ptr<Bag>(std::move(bag));
+}
+
+/// Reads `path` into memory and opens it as a BufferedBag kind `B`.
+template <class B>
+Result<std::unique_ptr<Bag>> open_buffered_file(const std::filesystem::path& path) {
+  auto bytes = read_file_bytes(path);
+  if (!bytes) return bytes.error();
+  return open_buffered_bytes<B>(std::move(bytes).value(), path.string());
+}
 
 }  // namespace texgrid::formats::rosbag

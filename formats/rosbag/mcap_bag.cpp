@@ -223,15 +223,9 @@ Status McapBag::open() {
 }  // namespace
 
 Result<std::unique_ptr<Bag>> open_mcap_bytes(std::vector<std::uint8_t> bytes, const std::string& name) {
-  auto bag = std::make_unique<McapBag>(std::move(bytes), name);
-  if (auto st = bag->open(); !st) return st.error();
-  return std::unique_ptr<Bag>(std::move(bag));
+  return open_buffered_bytes<McapBag>(std::move(bytes), name);
 }
 
-Result<std::unique_ptr<Bag>> open_mcap_bag(const std::filesystem::path& mcap) {
-  auto bytes = read_file_bytes(mcap);
-  if (!bytes) return bytes.error();
-  return open_mcap_bytes(std::move(bytes).value(), mcap.string());
-}
+Result<std::unique_ptr<Bag>> open_mcap_bag(const std::filesystem::path& mcap) { return open_buffered_file<McapBag>(mcap); }
 
 }  // namespace texgrid::formats::rosbag

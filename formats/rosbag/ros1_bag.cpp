@@ -214,15 +214,9 @@ Status Ros1Bag::open() {
 }  // namespace
 
 Result<std::unique_ptr<Bag>> open_ros1_bytes(std::vector<std::uint8_t> bytes, const std::string& name) {
-  auto bag = std::make_unique<Ros1Bag>(std::move(bytes), name);
-  if (auto st = bag->open(); !st) return st.error();
-  return std::unique_ptr<Bag>(std::move(bag));
+  return open_buffered_bytes<Ros1Bag>(std::move(bytes), name);
 }
 
-Result<std::unique_ptr<Bag>> open_ros1_bag(const std::filesystem::path& bag) {
-  auto bytes = read_file_bytes(bag);
-  if (!bytes) return bytes.error();
-  return open_ros1_bytes(std::move(bytes).value(), bag.string());
-}
+Result<std::unique_ptr<Bag>> open_ros1_bag(const std::filesystem::path& bag) { return open_buffered_file<Ros1Bag>(bag); }
 
 }  // namespace texgrid::formats::rosbag
