@@ -1,4 +1,5 @@
 # The `texgrid` executable: one file per subcommand, no algorithms.
+add_subdirectory(runner)  # texgrid::runner: the staged pipeline `run` and `demo` drive
 add_executable(texgrid
   main.cpp
   progress.cpp

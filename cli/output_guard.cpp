@@ -6,8 +6,8 @@
 #include "formats/grid2d.hpp"
 #include "formats/scan_set.hpp"
 #include "pipeline/grid/map_dir.hpp"
-#include "pipeline/runner/pipeline_spec.hpp"
-#include "pipeline/runner/stage_plan.hpp"
+#include "cli/runner/pipeline_spec.hpp"
+#include "cli/runner/stage_plan.hpp"
 
 namespace texgrid::cli {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "pipeline/runner/stage_summary.hpp"
+#include "cli/runner/stage_summary.hpp"
 
 namespace texgrid::cli {
 

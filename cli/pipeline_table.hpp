@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/runner/stage_executor.hpp"
+#include "cli/runner/stage_executor.hpp"
 
 namespace texgrid::cli {
 

@@ -8,8 +8,8 @@
 #include "cli/output_guard.hpp"
 #include "cli/pipeline_table.hpp"
 #include "cli/subprocess.hpp"
-#include "pipeline/runner/pipeline_spec.hpp"
-#include "pipeline/runner/stage_executor.hpp"
+#include "cli/runner/pipeline_spec.hpp"
+#include "cli/runner/stage_executor.hpp"
 
 namespace texgrid::cli {
 

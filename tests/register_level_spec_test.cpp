@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <fstream>
 
-#include "pipeline/runner/pipeline_spec.hpp"
-#include "pipeline/runner/stage_plan.hpp"
+#include "cli/runner/pipeline_spec.hpp"
+#include "cli/runner/stage_plan.hpp"
 #include "tests/temp_dir.hpp"
 
 namespace texgrid {

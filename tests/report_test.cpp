@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/runner/report.hpp"
+#include "cli/runner/report.hpp"
 #include "temp_dir.hpp"
 
 namespace fs = std::filesystem;

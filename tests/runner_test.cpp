@@ -5,10 +5,11 @@
 #include <algorithm>
 #include <fstream>
 
-#include "pipeline/runner/content_hash.hpp"
-#include "pipeline/runner/pipeline_spec.hpp"
-#include "pipeline/runner/stage_executor.hpp"
-#include "pipeline/runner/stage_summary.hpp"
+#include "cli/runner/content_hash.hpp"
+#include "cli/runner/pipeline_spec.hpp"
+#include "cli/runner/stage_executor.hpp"
+#include "cli/runner/stage_kind.hpp"
+#include "cli/runner/stage_summary.hpp"
 #include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -224,4 +225,67 @@ TEST(PipelineSpec, BadSweepNamesTheLine) {
   auto r = read_pipeline_spec(dir / "r.yaml");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("seeds"), std::string::npos) << r.error().message;
+}
+
+TEST(PipelineSpec, DefaultsAreTheLibrarysOwn) {
+  const TempDir dir("runner_defaults");
+  write(dir / "p.yaml", "name: x\ninputs: {scans: s.yaml, robot: robot}\nbuild: {backends: [openvdb]}\n"
+                        "localize:\n  - {sensor: laser}\n  - {sensor: camera, particles: 300, global: true}\n");
+  auto spec = read_pipeline_spec(dir / "p.yaml");
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  EXPECT_EQ(spec->grid.resolution, GridConfig{}.resolution);
+  EXPECT_EQ(spec->grid.max_range, GridConfig{}.max_range);
+  ASSERT_EQ(spec->localize.size(), 2u);
+  EXPECT_EQ(spec->localize[0].config.particles, localize::LocalizerConfig{}.particles);
+  EXPECT_EQ(spec->localize[1].config.particles, 300u);
+  EXPECT_TRUE(spec->localize[1].config.global);
+  EXPECT_EQ(spec->localize[1].name, "camera-global");
+  const auto stages = plan_pipeline(*spec, dir / "w");
+  auto args_of = [&](const std::string& name) {
+    const auto it = std::find_if(stages.begin(), stages.end(), [&](const auto& s) { return s.name == name; });
+    return it == stages.end() ? std::vector<std::string>{} : it->commands.at(0).args;
+  };
+  auto has = [](const std::vector<std::string>& args, const std::string& a) {
+    return std::find(args.begin(), args.end(), a) != args.end();
+  };
+  // a count left at the default is not passed, so `texgrid localize` runs exactly as typed by hand
+  EXPECT_FALSE(has(args_of("localize-laser"), "--particles"));
+  EXPECT_TRUE(has(args_of("localize-camera-global"), "300"));
+  EXPECT_TRUE(has(args_of("localize-camera-global"), "--global"));
+  EXPECT_FALSE(has(args_of("build-openvdb"), "--max-range")) << "no limit by default";
+}
+
+TEST(PipelineSpec, BadStageValuesNameTheLine) {
+  const TempDir dir("runner_bad_values");
+  write(dir / "p.yaml", "name: x\ninputs: {scans: s.yaml}\nlocalize:\n  - {sensor: laser, particles: 0}\n");
+  auto p = read_pipeline_spec(dir / "p.yaml");
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.error().message.find("p.yaml: line 4"), std::string::npos) << p.error().message;
+  write(dir / "q.yaml", "name: x\ninputs: {scans: s.yaml}\nbuild:\n  max_range: -1\n");
+  auto q = read_pipeline_spec(dir / "q.yaml");
+  ASSERT_FALSE(q.ok());
+  EXPECT_NE(q.error().message.find("q.yaml: line 4"), std::string::npos) << q.error().message;
+  write(dir / "r.yaml", "name: x\ninputs: {scans: s.yaml}\nbuild:\n  resolution: fine\n");
+  auto r = read_pipeline_spec(dir / "r.yaml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("r.yaml: line 4"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("resolution"), std::string::npos) << r.error().message;
+}
+
+TEST(StageKinds, EveryPlannedStageHasAnEntryAndTheDesignDocNamesIt) {
+  auto lab = read_pipeline_spec(fs::path(TEXGRID_SAMPLE_DATA) / "pipelines" / "lab.yaml");
+  ASSERT_TRUE(lab.ok()) << lab.error().message;
+  for (const auto& stage : plan_pipeline(*lab, "/tmp/w")) {
+    const StageKind& kind = stage_kind(stage.kind);
+    EXPECT_EQ(kind.name, stage.kind) << stage.name << ": no entry in the stage table";
+  }
+  const std::string design = read(fs::path(TEXGRID_SAMPLE_DATA).parent_path() / "docs" / "design.md");
+  for (const StageKind& kind : stage_kinds()) {
+    EXPECT_FALSE(kind.inputs.empty()) << kind.name;
+    EXPECT_FALSE(kind.outputs.empty()) << kind.name;
+    EXPECT_NE(design.find("| `" + std::string(kind.name) + "` |"), std::string::npos)
+        << "docs/design.md's stage table lacks " << kind.name;
+  }
+  // a kind this version does not know (an older stage.json) still gets a line, never a crash
+  EXPECT_EQ(summary_line("retired", {{"a", 1}}), "a=1");
 }

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/runner/pipeline_spec.hpp"
+#include "cli/runner/pipeline_spec.hpp"
 
 namespace texgrid::pipeline {
 

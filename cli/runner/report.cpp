@@ -1,4 +1,4 @@
-#include "pipeline/runner/report.hpp"
+#include "cli/runner/report.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -8,7 +8,9 @@
 #include <sstream>
 
 #include "formats/atomic_file.hpp"
-#include "pipeline/runner/stage_summary.hpp"
+#include "cli/runner/report_parts.hpp"
+#include "cli/runner/stage_kind.hpp"
+#include "cli/runner/stage_summary.hpp"
 
 namespace texgrid::pipeline {
 namespace fs = std::filesystem;
@@ -131,29 +133,15 @@ std::string sweep_section(const StageOutcome& s) {
 std::string run_section(const PipelineRun& run, std::string& glb_out) {
   std::string html = fmt::format("<section><h2>{}</h2>\n<h3>Stages</h3>\n{}", escape(run.name), stage_table(run));
   html += registration_table(run.workdir / "register" / "scans.yaml");
-  std::string maps, plots, triptychs, sweep;
-  for (const auto& s : run.stages) {
-    if (s.kind == "floor")
-      for (const auto& p : pngs(s.folder, "floor")) maps += figure(p, s.name + ": " + p.filename().string());
-    if (s.kind == "localize") {
-      for (const auto& p : pngs(s.folder / "plots")) {
-        const bool triptych = p.filename().string().find("compare") != std::string::npos;
-        (triptych ? triptychs : plots) += figure(p, s.name + ": " + p.stem().string());
-      }
-    }
-    if (s.kind == "eval")
-      for (const auto& p : pngs(s.folder)) plots += figure(p, p.stem().string());
-    if (s.kind == "sweep") sweep = sweep_section(s);
-    if (s.kind == "mesh" && glb_out.empty()) {
-      std::error_code ec;
-      for (const auto& e : fs::directory_iterator(s.folder, ec))
-        if (e.path().extension() == ".glb" && glb_out.empty()) glb_out = read_file(e.path());
-    }
-  }
-  if (!maps.empty()) html += "<h3>Floor maps</h3><div class=grid>" + maps + "</div>\n";
-  if (!plots.empty()) html += "<h3>Localization</h3><div class=grid>" + plots + "</div>\n";
-  if (!triptychs.empty()) html += "<h3>Camera image / render / difference</h3><div class=grid>" + triptychs + "</div>\n";
-  html += sweep;
+  ReportParts parts;
+  parts.glb = std::move(glb_out);
+  for (const auto& s : run.stages) stage_kind(s.kind).add_to_report(s, parts);
+  glb_out = std::move(parts.glb);
+  if (!parts.floor_maps.empty()) html += "<h3>Floor maps</h3><div class=grid>" + parts.floor_maps + "</div>\n";
+  if (!parts.plots.empty()) html += "<h3>Localization</h3><div class=grid>" + parts.plots + "</div>\n";
+  if (!parts.triptychs.empty())
+    html += "<h3>Camera image / render / difference</h3><div class=grid>" + parts.triptychs + "</div>\n";
+  html += parts.sweep;
   return html + "</section>\n";
 }
 
@@ -195,6 +183,32 @@ constexpr const char* kViewerScript = R"(<script>
 </script>)";
 
 }  // namespace
+
+void report_nothing(const StageOutcome&, ReportParts&) {}
+
+void report_floor(const StageOutcome& s, ReportParts& parts) {
+  for (const auto& p : pngs(s.folder, "floor")) parts.floor_maps += figure(p, s.name + ": " + p.filename().string());
+}
+
+void report_localize(const StageOutcome& s, ReportParts& parts) {
+  for (const auto& p : pngs(s.folder / "plots")) {
+    const bool triptych = p.filename().string().find("compare") != std::string::npos;
+    (triptych ? parts.triptychs : parts.plots) += figure(p, s.name + ": " + p.stem().string());
+  }
+}
+
+void report_eval(const StageOutcome& s, ReportParts& parts) {
+  for (const auto& p : pngs(s.folder)) parts.plots += figure(p, p.stem().string());
+}
+
+void report_sweep(const StageOutcome& s, ReportParts& parts) { parts.sweep = sweep_section(s); }
+
+void report_mesh(const StageOutcome& s, ReportParts& parts) {
+  if (!parts.glb.empty()) return;  // the 3D view shows the first mesh
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(s.folder, ec))
+    if (e.path().extension() == ".glb" && parts.glb.empty()) parts.glb = read_file(e.path());
+}
 
 ReportAssets load_report_assets(const fs::path& vendor_dir) {
   ReportAssets a;

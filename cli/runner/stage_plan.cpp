@@ -1,4 +1,4 @@
-#include "pipeline/runner/stage_plan.hpp"
+#include "cli/runner/stage_plan.hpp"
 
 #include <fmt/format.h>
 
@@ -122,8 +122,8 @@ std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& w
 
   for (const auto& backend : spec.backends) {
     std::vector<std::string> args = {"build", scans.string(), "-o", out(), "--backend", backend,
-                                     "--resolution", fmt::format("{}", spec.resolution_m)};
-    if (spec.max_range_m) append(args, {"--max-range", fmt::format("{}", *spec.max_range_m)});
+                                     "--resolution", fmt::format("{}", spec.grid.resolution)};
+    if (spec.grid.max_range > 0.0) append(args, {"--max-range", fmt::format("{}", spec.grid.max_range)});
     // the registered scans.yaml points at the scan files beside the original one
     stages.push_back({"build-" + backend, "build", {{args, ""}}, {scans.parent_path(), scans_dir}, {}});
     const fs::path map = workdir / ("build-" + backend);
@@ -144,15 +144,17 @@ std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& w
   std::vector<std::pair<std::string, fs::path>> runs;  // non-global runs: name -> localize folder
   std::vector<std::pair<std::string, fs::path>> trajectories;
   for (const auto& run : spec.localize) {
-    std::vector<std::string> args = {"localize", map.string(), robot.string(), "--sensor", run.sensor,
-                                     "--particles", std::to_string(run.particles), "--seed",
-                                     std::to_string(run.seed), "-o", out()};
-    if (run.global) args.push_back("--global");
+    std::vector<std::string> args = {"localize", map.string(), robot.string(), "--sensor", run.sensor};
+    // left at the library's default, the count is not passed: `texgrid localize` then keeps its KLD bounds
+    if (run.config.particles != localize::LocalizerConfig{}.particles)
+      append(args, {"--particles", std::to_string(run.config.particles)});
+    append(args, {"--seed", std::to_string(run.seed), "-o", out()});
+    if (run.config.global) args.push_back("--global");
     append(args, run.args);
     stages.push_back({"localize-" + run.name, "localize", {{args, ""}}, {map, robot}, {}});
     const fs::path folder = workdir / ("localize-" + run.name);
     trajectories.emplace_back(run.name, folder / "trajectory_best.tum");
-    if (!run.global) runs.emplace_back(run.name, folder);
+    if (!run.config.global) runs.emplace_back(run.name, folder);
   }
   if (spec.sweep) stages.push_back(plan_sweep(*spec.sweep, map, robot));
   if (spec.eval) {

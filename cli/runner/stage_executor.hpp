@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "formats/status.hpp"
-#include "pipeline/runner/stage_plan.hpp"
+#include "cli/runner/stage_plan.hpp"
 
 namespace texgrid::pipeline {
 

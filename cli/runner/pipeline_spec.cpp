@@ -1,4 +1,4 @@
-#include "pipeline/runner/pipeline_spec.hpp"
+#include "cli/runner/pipeline_spec.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -39,21 +39,21 @@ Status read_localize(const fs::path& file, const YAML::Node& list, PipelineSpec&
   for (const auto& item : list) {
     LocalizeSpec run;
     auto sensor = get<std::string>(file, item, "sensor", run.sensor);
-    auto particles = get<int>(file, item, "particles", run.particles);
-    auto global = get<bool>(file, item, "global", run.global);
+    auto particles = get<long long>(file, item, "particles", static_cast<long long>(run.config.particles));
+    auto global = get<bool>(file, item, "global", run.config.global);
     auto seed = get<std::uint64_t>(file, item, "seed", run.seed);
     auto args = get<std::vector<std::string>>(file, item, "args", {});
     for (const Status& st : {sensor.status(), particles.status(), global.status(), seed.status(), args.status()})
       if (!st) return st;
     run.sensor = *sensor;
-    run.particles = *particles;
-    run.global = *global;
+    run.config.global = *global;
     run.seed = *seed;
     run.args = *args;
     if (!known_sensor(run.sensor))
       return field_error(file, item, fmt::format("unknown sensor '{}' (laser, camera, floorline)", run.sensor));
-    if (run.particles < 1) return field_error(file, item, "'particles' must be at least 1");
-    auto name = get<std::string>(file, item, "name", run.sensor + (run.global ? "-global" : ""));
+    if (*particles < 1) return field_error(file, item, "'particles' must be at least 1");
+    run.config.particles = static_cast<std::size_t>(*particles);
+    auto name = get<std::string>(file, item, "name", run.sensor + (run.config.global ? "-global" : ""));
     if (!name) return name.status();
     run.name = *name;
     if (!names.insert(run.name).second)
@@ -109,20 +109,18 @@ Status read_stages(const fs::path& file, const YAML::Node& root, PipelineSpec& s
   }
   if (const auto build = root["build"]) {
     auto backends = get<std::vector<std::string>>(file, build, "backends", spec.backends);
-    auto res = get<double>(file, build, "resolution", spec.resolution_m);
-    if (!backends) return backends.status();
-    if (!res) return res.status();
+    auto res = get<double>(file, build, "resolution", spec.grid.resolution);
+    auto range = get<double>(file, build, "max_range", spec.grid.max_range);
+    for (const Status& st : {backends.status(), res.status(), range.status()})
+      if (!st) return st;
     spec.backends = *backends;
-    spec.resolution_m = *res;
-    if (build["max_range"]) {
-      auto r = get<double>(file, build, "max_range", 0.0);
-      if (!r) return r.status();
-      spec.max_range_m = *r;
-    }
+    spec.grid.resolution = *res;
+    spec.grid.max_range = *range;
     for (const auto& b : spec.backends)
       if (b != "openvdb" && b != "octomap") return field_error(file, build, fmt::format("unknown backend '{}'", b));
     if (spec.backends.empty()) return field_error(file, build, "'backends' must name at least one backend");
-    if (spec.resolution_m <= 0.0) return field_error(file, build, "'resolution' must be positive");
+    if (spec.grid.resolution <= 0.0) return field_error(file, build, "'resolution' must be positive");
+    if (spec.grid.max_range < 0.0) return field_error(file, build, "'max_range' must not be negative (0: no limit)");
   }
   if (const auto floor = root["floor"]) {
     auto args = get<std::vector<std::string>>(file, floor, "args", {});

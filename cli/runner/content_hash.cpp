@@ -1,4 +1,4 @@
-#include "pipeline/runner/content_hash.hpp"
+#include "cli/runner/content_hash.hpp"
 
 #include <fmt/format.h>
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "formats/status.hpp"
-#include "pipeline/runner/stage_executor.hpp"
+#include "cli/runner/stage_executor.hpp"
 
 namespace texgrid::pipeline {
 

@@ -1,4 +1,4 @@
-#include "pipeline/runner/stage_executor.hpp"
+#include "cli/runner/stage_executor.hpp"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -9,8 +9,8 @@
 #include <fstream>
 
 #include "formats/atomic_file.hpp"
-#include "pipeline/runner/content_hash.hpp"
-#include "pipeline/runner/stage_summary.hpp"
+#include "cli/runner/content_hash.hpp"
+#include "cli/runner/stage_summary.hpp"
 
 namespace texgrid::pipeline {
 namespace fs = std::filesystem;

@@ -1,6 +1,7 @@
 #pragma once
 // A pipeline file: the inputs (or a world to simulate them from) and the parameters of each stage,
 // ingest -> register -> build (one map per backend) -> floor -> mesh -> localize -> eval.
+// Stage parameters are read into the stages' own config types, so their defaults are the library's.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -8,6 +9,8 @@
 #include <vector>
 
 #include "formats/status.hpp"
+#include "localize/core/localization_run.hpp"
+#include "pipeline/grid/textured_grid.hpp"
 
 namespace texgrid::pipeline {
 
@@ -20,8 +23,8 @@ struct SimulateSpec {
 struct LocalizeSpec {
   std::string name;             ///< stage suffix; defaults to the sensor (+ "-global")
   std::string sensor = "laser"; ///< laser | camera | floorline
-  int particles = 100;
-  bool global = false;          ///< kidnapped robot: start from a uniform belief
+  /// The file sets `particles` and `global` (kidnapped robot: start from a uniform belief).
+  localize::LocalizerConfig config;
   std::uint64_t seed = 1;
   std::vector<std::string> args;  ///< extra `texgrid localize` arguments, passed through
 };
@@ -50,8 +53,7 @@ struct PipelineSpec {
   bool register_level = false;              ///< `level: auto`: register --level (floor to z = 0)
 
   std::vector<std::string> backends = {"openvdb"};
-  double resolution_m = 0.05;
-  std::optional<double> max_range_m;
+  GridConfig grid;                          ///< the file sets `resolution` and `max_range`
 
   std::vector<std::string> floor_args;
   std::vector<std::string> mesh_styles = {"blocks"};

@@ -1,0 +1,18 @@
+# texgrid::runner: the staged pipeline (stage kinds, spec, plan, content hashes, stage records,
+# execution, report). It drives the `texgrid` subcommands, so it sits at the cli level and reads the
+# stages' own config types (GridConfig, LocalizerConfig) for their defaults.
+add_library(texgrid_runner
+  content_hash.cpp
+  report.cpp
+  pipeline_spec.cpp
+  stage_executor.cpp
+  stage_kind.cpp
+  stage_plan.cpp
+  stage_summary.cpp
+)
+add_library(texgrid::runner ALIAS texgrid_runner)
+target_include_directories(texgrid_runner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(texgrid_runner
+  PUBLIC texgrid::formats texgrid::grid texgrid::localize nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp spdlog::spdlog fmt::fmt)
+texgrid_warnings(texgrid_runner)
