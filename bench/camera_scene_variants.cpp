@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "formats/voxel_key.hpp"
 #include "render/camera.hpp"
 
 namespace texgrid::bench {
@@ -18,8 +19,8 @@ constexpr SceneVariant kVariants[] = {{0.0, 0.0, false, false, false}, {0.0, 0.0
                                       {0.5, 1.0, false, false, true},  {0.5, 1.0, true, true, true},
                                       {0.5, 1.0, false, true, true},   {0.5, 1.0, true, false, true}};
 
-std::int64_t pack(const render::VoxelIndex3& k) {
-  return (std::int64_t(k[0] + (1 << 20)) << 42) | (std::int64_t(k[1] + (1 << 20)) << 21) | std::int64_t(k[2] + (1 << 20));
+std::uint64_t pack(const render::VoxelIndex3& k) {
+  return formats::pack_voxel_key(k[0], k[1], k[2]);
 }
 
 }  // namespace

@@ -96,7 +96,7 @@ class HybridModel final : public localize::SensorModel {
   const sim::RobotRun& run_;
   Mode mode_;
   double res_ = 0.05;                                     ///< [m] the map's voxel edge
-  std::unordered_map<std::int64_t, cv::Vec3b> colors_;  ///< the map's voxel colors (BGR) by packed key
+  std::unordered_map<std::uint64_t, cv::Vec3b> colors_;  ///< the map's voxel colors (BGR) by packed key
 };
 
 }  // namespace texgrid::bench

@@ -1,6 +1,7 @@
 # texgrid::formats: types that cross stage boundaries and their file formats.
 add_library(texgrid_formats
   atomic_file.cpp
+  file_digest.cpp  # FNV-1a 64 of file contents (map.yaml, the runner)
   color_cloud.cpp
   rgbd_frames.cpp  # RGB-D frame folders (register)
   targets.cpp      # targets.yaml (register)

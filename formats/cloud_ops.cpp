@@ -10,6 +10,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "formats/voxel_key.hpp"
+
 namespace texgrid::formats {
 namespace {
 
@@ -21,12 +23,11 @@ void append_point(const ColorCloud& src, std::size_t i, ColorCloud& dst) {
   if (src.has_intensity()) dst.intensity.push_back(src.intensity[i]);
 }
 
-using VoxelKey = std::array<std::int64_t, 3>;
+/// 64-bit voxel coordinates: a cloud at a fine voxel edge can reach past formats::VoxelKey's 32 bits.
+using WideVoxelKey = std::array<std::int64_t, 3>;
 
-VoxelKey voxel_key(const Eigen::Vector3f& p, double voxel_m) {
-  return {static_cast<std::int64_t>(std::floor(double(p.x()) / voxel_m)),
-          static_cast<std::int64_t>(std::floor(double(p.y()) / voxel_m)),
-          static_cast<std::int64_t>(std::floor(double(p.z()) / voxel_m))};
+WideVoxelKey voxel_key(const Eigen::Vector3f& p, double voxel_m) {
+  return {voxel_coordinate(p.x(), voxel_m), voxel_coordinate(p.y(), voxel_m), voxel_coordinate(p.z(), voxel_m)};
 }
 
 /// Appends the mean of points index_at(begin) .. index_at(end - 1) (one voxel) to `dst`.
@@ -66,12 +67,12 @@ ColorCloud voxel_means(const ColorCloud& cloud, std::size_t n, const SameVoxel& 
 }
 
 /// Voxel keys packed into one integer: offsets from the cloud's lowest voxel, `bits` per axis,
-/// x first, so that packed keys order like VoxelKey.
+/// x first, so that packed keys order like WideVoxelKey.
 struct Packing {
-  VoxelKey lo;
+  WideVoxelKey lo;
   int bits[3];
   int total;
-  std::uint64_t pack(const VoxelKey& k) const {
+  std::uint64_t pack(const WideVoxelKey& k) const {
     const auto offset = [&](std::size_t a) {  // unsigned: defined (and right) for any k >= lo
       return static_cast<std::uint64_t>(k[a]) - static_cast<std::uint64_t>(lo[a]);
     };
@@ -87,7 +88,7 @@ std::optional<Packing> packing_of(const ColorCloud& cloud, double voxel_m) {
   Eigen::Vector3f min = cloud.points.front(), max = min;
   for (const auto& point : cloud.points) min = min.cwiseMin(point), max = max.cwiseMax(point);
   Packing p{voxel_key(min, voxel_m), {0, 0, 0}, 0};
-  const VoxelKey hi = voxel_key(max, voxel_m);
+  const WideVoxelKey hi = voxel_key(max, voxel_m);
   for (std::size_t a = 0; a < 3; ++a) {
     p.bits[a] = 64 - std::countl_zero(static_cast<std::uint64_t>(hi[a]) - static_cast<std::uint64_t>(p.lo[a]));
     p.total += p.bits[a];
@@ -150,7 +151,7 @@ ColorCloud voxel_downsample(const ColorCloud& cloud, double voxel_m) {
   if (const auto packing = packing_of(cloud, voxel_m))
     return packing->total <= 32 ? radix_downsample<std::uint32_t>(cloud, voxel_m, *packing)
                                 : radix_downsample<std::uint64_t>(cloud, voxel_m, *packing);
-  std::vector<VoxelKey> keys(cloud.size());  // keys wider than 63 bits, or an empty cloud
+  std::vector<WideVoxelKey> keys(cloud.size());  // keys wider than 63 bits, or an empty cloud
   for (std::size_t i = 0; i < cloud.size(); ++i) keys[i] = voxel_key(cloud.points[i], voxel_m);
   std::vector<std::size_t> order(cloud.size());
   std::iota(order.begin(), order.end(), std::size_t{0});

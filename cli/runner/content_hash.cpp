@@ -3,35 +3,18 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <fstream>
 #include <vector>
+
+#include "formats/file_digest.hpp"
 
 namespace texgrid::pipeline {
 namespace fs = std::filesystem;
 
-std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t seed) {
-  std::uint64_t h = seed;
-  for (const unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
 namespace {
 
-Result<std::uint64_t> hash_file(const fs::path& path, std::uint64_t seed) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return BadInput(fmt::format("{}: cannot read", path.string()));
-  std::vector<char> buffer(1 << 16);
-  std::uint64_t h = seed;
-  while (in) {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    h = fnv1a64(std::string_view(buffer.data(), static_cast<std::size_t>(in.gcount())), h);
-  }
-  if (in.bad()) return BadInput(fmt::format("{}: read error", path.string()));
-  return h;
-}
+using formats::fnv1a64;
+
+Result<std::uint64_t> hash_file(const fs::path& path, std::uint64_t seed) { return formats::fnv1a64_of_file(path, seed); }
 
 bool hidden(const fs::path& relative) {
   return std::any_of(relative.begin(), relative.end(),
@@ -45,7 +28,7 @@ Result<std::string> hash_path(const fs::path& path, const std::set<std::string>&
   if (fs::is_regular_file(path, ec)) {
     auto h = hash_file(path, fnv1a64("file"));
     if (!h) return h.error();
-    return fmt::format("{:016x}", *h);
+    return formats::digest_hex(*h);
   }
   if (!fs::is_directory(path, ec)) return BadInput(fmt::format("{}: no such file or folder", path.string()));
   std::vector<fs::path> files;
@@ -67,7 +50,7 @@ Result<std::string> hash_path(const fs::path& path, const std::set<std::string>&
     if (!fh) return fh.error();
     h = *fh;
   }
-  return fmt::format("{:016x}", h);
+  return formats::digest_hex(h);
 }
 
 }  // namespace texgrid::pipeline

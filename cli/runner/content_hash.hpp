@@ -1,17 +1,13 @@
 #pragma once
-// Content hashes of stage inputs, so that a re-run can skip stages whose inputs did not change.
-#include <cstdint>
+// Content hashes of stage inputs, so that a re-run can skip stages whose inputs did not change
+// (formats::fnv1a64 chained over names and contents).
 #include <filesystem>
 #include <string>
-#include <string_view>
 #include <set>
 
 #include "formats/status.hpp"
 
 namespace texgrid::pipeline {
-
-/// FNV-1a 64 of bytes, continuing from `seed` (pass a previous result to chain).
-std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t seed = 0xcbf29ce484222325ULL);
 
 /// Hash of a file's content, or of a folder: its files' relative paths and contents in sorted
 /// order (hidden entries, names starting with '.', are skipped: they are temp and partial outputs).

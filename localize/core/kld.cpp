@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "formats/voxel_key.hpp"
+
 namespace texgrid::localize {
 
 double normal_quantile(double p) {
@@ -37,13 +39,11 @@ double kld_bound(std::size_t k, double epsilon, double delta) {
 }
 
 bool KldHistogram::add(const formats::Pose2& pose) {
-  // 21 bits per axis (offset so negative indices pack): plenty for any building at 0.5 m bins.
-  const auto pack = [](double v, double size) {
-    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / size)) + (1 << 20)) & 0x1FFFFF;
-  };
-  const std::uint64_t key = pack(pose.x, config_.bin_xy) | (pack(pose.y, config_.bin_xy) << 21) |
-                            (pack(pose.yaw, config_.bin_yaw) << 42);
-  return bins_.insert(key).second;
+  // 21 bits per axis: plenty for any building at 0.5 m bins.
+  using formats::voxel_coordinate;
+  return bins_.insert(formats::pack_voxel_key(voxel_coordinate(pose.yaw, config_.bin_yaw), voxel_coordinate(pose.y, config_.bin_xy),
+                                              voxel_coordinate(pose.x, config_.bin_xy)))
+      .second;
 }
 
 }  // namespace texgrid::localize

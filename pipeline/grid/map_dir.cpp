@@ -7,24 +7,15 @@
 
 #include "formats/atomic_file.hpp"
 #include "formats/cloud_io.hpp"
+#include "formats/file_digest.hpp"
 #include "formats/yaml_fields.hpp"
 
 namespace texgrid::pipeline {
 
 Result<std::string> fnv1a64_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return BadInput(path.string() + ": cannot open for hashing");
-  std::uint64_t hash = 0xcbf29ce484222325ull;
-  std::vector<char> buffer(1 << 16);
-  while (in) {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    for (std::streamsize i = 0; i < in.gcount(); ++i) {
-      hash ^= static_cast<unsigned char>(buffer[static_cast<std::size_t>(i)]);
-      hash *= 0x100000001b3ull;
-    }
-  }
-  if (in.bad()) return BadInput(path.string() + ": read error while hashing");
-  return fmt::format("{:016x}", hash);
+  auto digest = formats::fnv1a64_of_file(path);
+  if (!digest) return digest.error();
+  return formats::digest_hex(*digest);
 }
 
 formats::ColorCloud voxel_centres(const FrozenGrid& grid) {

@@ -9,24 +9,12 @@
 #include <cstdint>
 #include <functional>
 
+#include "formats/voxel_key.hpp"
+
 namespace texgrid::pipeline {
 
-struct VoxelKey {
-  std::int32_t x = 0, y = 0, z = 0;
-  friend bool operator==(const VoxelKey&, const VoxelKey&) = default;
-  friend auto operator<=>(const VoxelKey&, const VoxelKey&) = default;  ///< lexicographic (x, y, z)
-  std::int32_t operator[](int axis) const { return axis == 0 ? x : (axis == 1 ? y : z); }
-  std::int32_t& operator[](int axis) { return axis == 0 ? x : (axis == 1 ? y : z); }
-};
-
-struct VoxelKeyHash {
-  std::size_t operator()(const VoxelKey& k) const {
-    // Teschner et al. spatial hash primes; cheap and well spread for voxel grids.
-    return static_cast<std::size_t>(static_cast<std::uint32_t>(k.x) * 73856093u ^
-                                    static_cast<std::uint32_t>(k.y) * 19349669u ^
-                                    static_cast<std::uint32_t>(k.z) * 83492791u);
-  }
-};
+using formats::VoxelKey;
+using formats::VoxelKeyHash;
 
 /// Keys stay within +-kMaxKey on every axis so that every backend can hold them
 /// (OctoMap's 16-level tree addresses 2^16 voxels per axis).

@@ -6,19 +6,12 @@
 #include <optional>
 #include <unordered_map>
 
+#include "formats/voxel_key.hpp"
 #include "pipeline/mesh/colored_mesh.hpp"
 
 namespace texgrid::pipeline::mesh_detail {
 
-struct KeyHash {
-  std::size_t operator()(const Eigen::Vector3i& k) const {
-    // Large odd multipliers (Teschner et al. 2003, spatial hashing).
-    const auto x = static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.x())) * 73856093ULL;
-    const auto y = static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.y())) * 19349663ULL;
-    const auto z = static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.z())) * 83492791ULL;
-    return static_cast<std::size_t>(x ^ y ^ z);
-  }
-};
+using KeyHash = formats::VoxelKeyHash;
 
 /// Index of each voxel of a VoxelSet by key. The set must outlive the index.
 class VoxelIndex {

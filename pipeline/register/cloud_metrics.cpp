@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "formats/voxel_key.hpp"
+
 namespace texgrid::pipeline::detail {
 
 NeighborGrid::NeighborGrid(const std::vector<Eigen::Vector3f>& points, double max_radius_m,
@@ -97,9 +99,7 @@ std::pair<std::uint32_t, std::uint32_t> NeighborGrid::cell(std::int64_t x, std::
 }
 
 std::uint64_t NeighborGrid::pack(std::int64_t x, std::int64_t y, std::int64_t z) {
-  constexpr std::int64_t kOffset = 1 << 20;  // ±1e6 cells per axis
-  const auto u = [](std::int64_t v) { return static_cast<std::uint64_t>((v + kOffset) & 0x1FFFFF); };
-  return (u(x) << 42) | (u(y) << 21) | u(z);
+  return formats::pack_voxel_key(x, y, z);  // ±1e6 cells per axis
 }
 
 template <class Visit>

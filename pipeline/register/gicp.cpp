@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "formats/cloud_ops.hpp"
+#include "formats/voxel_key.hpp"
 
 namespace texgrid::pipeline::detail {
 namespace {
@@ -191,14 +192,14 @@ constexpr std::uint64_t kNoKey = ~std::uint64_t{0};
 /// The voxel and facing of p packed in 63 bits, or kNoKey beyond +-5e5 voxels per axis (26 km at
 /// 5 cm), where the 20 bits per axis would wrap and merge far-apart points.
 std::uint64_t voxel_key(const Eigen::Vector3f& p, double voxel_m, std::uint64_t bucket) {
-  constexpr std::int64_t kOffset = 1 << 19;
-  std::uint64_t key = bucket;
+  constexpr double kHalf = 1 << 19;
+  std::int64_t k[3];
   for (int a = 0; a < 3; ++a) {
-    const double v = std::floor(p[a] / voxel_m) + static_cast<double>(kOffset);
-    if (!(v >= 0.0 && v < static_cast<double>(2 * kOffset))) return kNoKey;  // NaN included
-    key |= static_cast<std::uint64_t>(v) << (43 - 20 * a);
+    const double v = std::floor(p[a] / voxel_m);
+    if (!(v >= -kHalf && v < kHalf)) return kNoKey;  // NaN included
+    k[a] = static_cast<std::int64_t>(v);
   }
-  return key;
+  return formats::pack_voxel_key(k[0], k[1], k[2], 20) << 3 | bucket;
 }
 
 }  // namespace
