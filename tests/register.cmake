@@ -2,6 +2,7 @@
 # ../shared/data); RGB-D folders, targets.yaml and the `register` / `ingest rgbd` commands.
 texgrid_test(register_test register_test.cpp LIBS texgrid::register)
 texgrid_test(neighbor_grid_test neighbor_grid_test.cpp LIBS texgrid::register)
+texgrid_test(gicp_convergence_test gicp_convergence_test.cpp LIBS texgrid::register)
 texgrid_test(register_real_test register_real_test.cpp LIBS texgrid::register)
 texgrid_test(register_io_test register_io_test.cpp LIBS texgrid::register opencv_core opencv_imgcodecs)
 add_dependencies(register_io_test texgrid)

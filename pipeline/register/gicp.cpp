@@ -306,8 +306,8 @@ GaussNewtonResult align_gauss_newton(const LevelCloud& target, const LevelCloud&
       return out;
     }
   }
-  // Out of iterations: still a usable pose (PCL's GICP reports the same); the judge decides.
-  out.converged = true;
+  // Out of iterations: a usable pose, but not a converged one; the pair's judge decides.
+  out.out_of_iterations = true;
   return out;
 }
 

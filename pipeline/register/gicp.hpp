@@ -79,7 +79,8 @@ struct GaussNewtonParams {
 
 struct GaussNewtonResult {
   formats::Pose3 T_target_source = formats::Pose3::Identity();
-  bool converged = false;
+  bool converged = false;           ///< a small step or a flat cost stopped it
+  bool out_of_iterations = false;   ///< max_iterations stopped it first (converged stays false)
   int iterations = 0;
   std::size_t correspondences = 0;  ///< at the last iteration
   /// Gauss-Newton Hessian J^T W J at the last iteration: the information of T_target_source (right

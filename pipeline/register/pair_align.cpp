@@ -100,6 +100,7 @@ struct LevelOutcome {
   int iterations = 0;
   std::optional<detail::Matrix6d> information;  ///< GICP / ICP: the cost's own Hessian
   std::optional<detail::DegeneracyAnalysis> degeneracy;  ///< GICP / ICP: of `information`
+  bool out_of_iterations = false;  ///< GICP / ICP: stopped by max_iterations, the pose still usable
 };
 
 /// One level: our Gauss-Newton GICP / point-to-plane ICP, or PCL's NDT.
@@ -127,7 +128,7 @@ LevelOutcome align_one_level(const detail::LevelCloud& t, const detail::LevelClo
     params.degeneracy.min_eigenvalue_ratio = config.degenerate_ratio;
   }
   const auto r = detail::align_gauss_newton(t, s, T, params);
-  return {r.T_target_source, r.converged, r.iterations, r.information, r.degeneracy};
+  return {r.T_target_source, r.converged, r.iterations, r.information, r.degeneracy, r.out_of_iterations};
 }
 
 /// The levels of `config`, coarse to fine (the first `max_levels` of them), from the guess.
@@ -142,6 +143,7 @@ LevelOutcome align_levels(const PreparedCloud& target, const PreparedCloud& sour
     out.converged = aligned.converged;
     out.information = aligned.information;
     out.degeneracy = aligned.degeneracy;
+    out.out_of_iterations = aligned.out_of_iterations;
     if (aligned.T_target_source.matrix().allFinite()) out.T_target_source = aligned.T_target_source;
   }
   return out;
@@ -187,7 +189,8 @@ RegistrationResult align_prepared(const PreparedCloud& target, const PreparedClo
   result.smallest_eigenvalue = degeneracy.smallest;
   result.eigenvalue_ratio = degeneracy.largest > 0.0 ? degeneracy.smallest / degeneracy.largest : 0.0;
   result.failure = judge(result, guess, config);
-  if (result.failure.empty() && !result.converged) result.failure = "did not converge";
+  // out of iterations: reported as not converged, failed only by the judge's figures
+  if (result.failure.empty() && !result.converged && !aligned.out_of_iterations) result.failure = "did not converge";
   return result;
 }
 
