@@ -170,6 +170,17 @@ TEST(PipelineSpec, SamplePipelinesParse) {
   ASSERT_FALSE(stages.empty());
   EXPECT_EQ(stages.front().name, "simulate");
   EXPECT_EQ(stages.back().name, "eval");
+  // the demo's commands, exactly as the runner always typed them
+  const auto laser = std::find_if(stages.begin(), stages.end(), [](const auto& s) { return s.name == "localize-laser"; });
+  ASSERT_NE(laser, stages.end());
+  const std::vector<std::string> expected = {"localize", "/tmp/w/floor-openvdb", "/tmp/w/simulate/robot", "--sensor", "laser",
+                                             "--particles", "100", "--seed", "1", "-o", "{OUT}"};
+  EXPECT_EQ(laser->commands.at(0).args, expected);
+  const auto build = std::find_if(stages.begin(), stages.end(), [](const auto& s) { return s.name == "build-octomap"; });
+  ASSERT_NE(build, stages.end());
+  const std::vector<std::string> build_args = {"build", "/tmp/w/register/scans.yaml", "-o", "{OUT}", "--backend", "octomap",
+                                               "--resolution", "0.05"};
+  EXPECT_EQ(build->commands.at(0).args, build_args);
 }
 
 TEST(PipelineSpec, ErrorsNameFileLineAndField) {
