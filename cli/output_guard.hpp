@@ -1,5 +1,5 @@
 #pragma once
-// Inputs are never modified or overwritten (issue 10): before it writes anything, every subcommand
+// Inputs are never modified or overwritten: before it writes anything, every subcommand
 // checks what it will write against the files it reads. A refusal is kBadInput (exit 2, as the
 // first checks of convert and register had it) and names both paths: "-o X would overwrite the input Y".
 #include <filesystem>

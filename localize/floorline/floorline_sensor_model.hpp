@@ -1,5 +1,5 @@
 #pragma once
-// The floorline pseudo-laser as a particle-filter sensor model (issue 9, step 6): a likelihood
+// The floorline pseudo-laser as a particle-filter sensor model: a likelihood
 // field on the 2D floor map whose per-beam sigma comes from each reading's range-bearing
 // covariance (the paper's eq. 7), so far readings, which are less certain, weigh less.
 #include <functional>
