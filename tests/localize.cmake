@@ -5,6 +5,7 @@ texgrid_test(localize_quality_test localize_quality_test.cpp LIBS texgrid::local
 texgrid_test(localize_motion_noise_test localize_motion_noise_test.cpp LIBS texgrid::localize)
 texgrid_test(localize_motion_fit_test localize_motion_fit_test.cpp LIBS texgrid::localize texgrid::sim)
 texgrid_test(localize_carmen_test localize_carmen_test.cpp LIBS texgrid::localize)
+texgrid_test(odometry_degradation_test odometry_degradation_test.cpp LIBS texgrid::localize)
 texgrid_test(localize_cli_test localize_cli_test.cpp LIBS texgrid::localize nlohmann_json::nlohmann_json)
 add_dependencies(localize_cli_test texgrid)
 texgrid_test(localize_sim_test localize_sim_test.cpp LIBS texgrid::localize texgrid::sim)

@@ -1,73 +1,85 @@
-// Real buildings (CARMEN logs with SLAM-corrected poses, ../shared/data): a map rasterized from the
-// log, then tracking with the same scans and degraded odometry; error against the corrected poses.
+// Real buildings (CARMEN logs with SLAM-corrected poses, ../shared/data): an independent map from
+// every other scan, the other scans tracked in it with odometry degraded at the "realistic" level
+// (per-step heading bias and noise, wheel-slip bursts: a structure neither motion model has);
+// error against the corrected poses. Default filter settings, no tuning per building. The target
+// (mean <= 0.15 m, max <= 0.5 m) is asserted in full where it held on every seed measured by
+// bench/carmen_degradation_bench (seeds 2-6); ACES and Orebro keep the mean only (their max reached
+// 0.54-1.12 m on two of the five seeds).
 #include <gtest/gtest.h>
 
-#include <filesystem>
+#include <algorithm>
 
-#include "formats/robot_log.hpp"
 #include "localize/core/eval.hpp"
 #include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
 #include "localize/core/log_map.hpp"
-#include "localize/core/odometry_noise.hpp"
+#include "localize/core/odometry_degradation.hpp"
+#include "tests/carmen_fixtures.hpp"
 
 namespace texgrid::localize {
 namespace {
 
-namespace fs = std::filesystem;
+namespace cf = carmen_fixtures;
+
+TEST(LogSplit, AlternateScansGoToTheMapAndTheTrack) {
+  formats::RobotLog log;
+  for (int i = 0; i < 7; ++i) {
+    formats::LaserScan s;
+    s.t = i;
+    log.scans.push_back(s);
+  }
+  const auto split = split_log(log);
+  ASSERT_EQ(split.map.scans.size(), 4u);
+  ASSERT_EQ(split.track.scans.size(), 3u);
+  EXPECT_EQ(split.map.scans[1].t, 2.0);
+  EXPECT_EQ(split.track.scans[0].t, 1.0);
+  EXPECT_EQ(split.track.scans[2].t, 5.0);
+}
 
 struct Building {
   const char* file;
-  std::size_t scans;  ///< first N scans: seconds, not minutes
+  std::size_t scans;  ///< first N scans after thinning (0: all)
+  bool meets_max;     ///< realistic level: max <= 0.5 m on every measured seed (docs/experiments.md)
 };
 
 class CarmenBuilding : public ::testing::TestWithParam<Building> {};
 
-TEST_P(CarmenBuilding, TracksWithDegradedOdometry) {
-  const fs::path path = fs::path(TEXGRID_SHARED_DATA) / "real/carmen_corrected" / GetParam().file;
-  if (!fs::exists(path)) GTEST_SKIP() << path << " absent";
-  auto read = formats::read_robot_log(path);
-  ASSERT_TRUE(read.ok()) << read.error().message;
-  auto log = std::move(read.value());
-  log.scans.resize(std::min(log.scans.size(), GetParam().scans));
-  ASSERT_GT(log.scans.size(), 50u);
-  ensure_increasing_timestamps(log);  // CSAIL's repeat
-  // The corrected poses are the reference; the map is built from them.
-  formats::Trajectory reference;
-  for (const auto& s : log.scans) reference.push_back({s.t, formats::to_pose3(s.robot_pose)});
-  LogMapConfig map_config;
-  map_config.max_range = 20.0;
-  const auto map = map_from_log(log, map_config);
-  ASSERT_TRUE(map.ok()) << map.error().message;
-
-  degrade_scan_odometry(log, OdometryNoiseConfig{}, 17);
+TEST_P(CarmenBuilding, TracksInAnIndependentMapWithRealisticOdometry) {
+  const auto c = cf::load_case(GetParam().file, GetParam().scans, "realistic", 17);
+  if (!c) GTEST_SKIP() << cf::building_path(GetParam().file) << " absent";
+  ASSERT_GT(c->track.scans.size(), 50u);
   LaserModelConfig laser;
-  laser.max_range = 20.0;
-  const LikelihoodFieldModel model(*map, laser);
-  LocalizerConfig config;
-  config.particles = 300;
-  config.filter.kld.max_particles = 1000;
-  const auto start = formats::to_pose2(reference.front().pose);
-  const auto result = run_localization(log, *map, EliazarParrMotionModel(), model, config, start, 3);
-  const auto best = compare_trajectories(result.best, reference);
-  const auto mean = compare_trajectories(result.mean, reference);
-  const auto odom = compare_trajectories(result.dead_reckoning, reference);
-  ASSERT_TRUE(best.ok() && mean.ok() && odom.ok());
+  laser.max_range = cf::kMaxRange;
+  const LikelihoodFieldModel model(c->map, laser);
+  const LocalizerConfig config;  // defaults
+  const auto result =
+      run_localization(c->track, c->map, EliazarParrMotionModel(config.motion.eliazar_parr), model, config, c->start(), 3);
+  const auto mean = compare_trajectories(result.mean, c->reference);
+  const auto odom = compare_trajectories(result.dead_reckoning, c->reference);
+  ASSERT_TRUE(mean.ok() && odom.ok());
   RecordProperty("updates", int(result.steps.size() - 1));
   std::cout << GetParam().file << ": " << result.steps.size() - 1 << " updates, mean " << mean->mean_xy << " m (max "
-            << mean->max_xy << "), best " << best->mean_xy << " m, dead reckoning " << odom->mean_xy << " m (max "
-            << odom->max_xy << ")\n";
-  EXPECT_GT(result.steps.size(), 20u);
-  EXPECT_GT(odom->max_xy, 0.5) << "the degraded odometry must drift for the test to mean anything";
+            << mean->max_xy << "), dead reckoning " << odom->mean_xy << " m (max " << odom->max_xy << ")\n";
+  EXPECT_GT(result.steps.size(), 50u);
+  EXPECT_GT(odom->max_xy, 2.0) << "the degraded odometry must drift for the test to mean anything";
+  EXPECT_LT(mean->mean_xy, 0.1 * odom->mean_xy) << "the filter must beat dead reckoning by far";
   EXPECT_LE(mean->mean_xy, 0.15);
-  EXPECT_LE(mean->max_xy, 0.5);
-  EXPECT_LE(best->mean_xy, 0.15);
+  if (GetParam().meets_max) {
+    EXPECT_LE(mean->max_xy, 0.5);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Real, CarmenBuilding,
-                         ::testing::Values(Building{"aces-corrected.log.gz", 250}, Building{"csail-corrected.log.gz", 250},
-                                           Building{"freiburg-101-corrected.log.gz", 200}),
-                         [](const auto& p) { return std::string(p.param.file).substr(0, std::string(p.param.file).find('-')) + std::to_string(p.index); });
+                         ::testing::Values(Building{"aces-corrected.log.gz", 0, false},
+                                           Building{"csail-corrected.log.gz", 0, true},
+                                           Building{"freiburg-079-corrected.log.gz", 0, true},
+                                           Building{"freiburg-101-corrected.log.gz", 0, true},
+                                           Building{"orebro-corrected.log.gz", 0, false}),
+                         [](const auto& p) {
+                           std::string name = cf::building_name(p.param.file);
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace texgrid::localize

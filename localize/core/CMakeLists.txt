@@ -18,6 +18,7 @@ add_library(texgrid_localize
   run_quality.cpp
   run_quality_plot.cpp
   odometry_noise.cpp
+  odometry_degradation.cpp
   log_map.cpp
   eval.cpp
   disagreement.cpp

@@ -95,4 +95,12 @@ Result<formats::Grid2D> map_from_log(const formats::RobotLog& log, const LogMapC
   return g;
 }
 
+LogSplit split_log(const formats::RobotLog& log, std::size_t stride) {
+  stride = std::max<std::size_t>(stride, 2);
+  LogSplit split{log, log};
+  split.map.scans.clear(), split.track.scans.clear();
+  for (std::size_t i = 0; i < log.scans.size(); ++i) (i % stride == 0 ? split.map : split.track).scans.push_back(log.scans[i]);
+  return split;
+}
+
 }  // namespace texgrid::localize

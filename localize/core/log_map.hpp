@@ -25,4 +25,12 @@ struct LogMapConfig {
 /// (0.5 where nothing was observed). Errors: no scans, or a map over 100 M cells.
 Result<formats::Grid2D> map_from_log(const formats::RobotLog& log, const LogMapConfig& config = {});
 
+/// A log split for an independent map: scans i with i % stride == 0 build the map, the others are
+/// localized in it (the same building, not the same readings). Odometry readings, ground truth and
+/// camera frames go with both halves.
+struct LogSplit {
+  formats::RobotLog map, track;
+};
+LogSplit split_log(const formats::RobotLog& log, std::size_t stride = 2);
+
 }  // namespace texgrid::localize
