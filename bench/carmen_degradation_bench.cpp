@@ -4,7 +4,9 @@
 // the motion model calibrated (motion_fit, against the corrected poses) on another seed's
 // degradation, and dead reckoning; errors of the weighted-mean trajectory against the corrected
 // poses. Usage: carmen_degradation_bench [SCANS per building after thinning, default
-// 0: all] [THREADS, default 0: all] [SEED of the measured degradation, default 2; calibration: seed 1].
+// 0: all] [THREADS, default 0: all] [SEED of the measured degradation, default 2; calibration: seed 1]
+// [WIDENING max_scale, default MotionWideningConfig's; 1: off].
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +29,8 @@ constexpr std::uint64_t kCalibrationSeed = 1;
 struct Row {
   TrajectoryErrors errors;
   double seconds = 0.0;
+  std::size_t widened = 0;  ///< updates with the motion noise widened by over 5%
+  double max_scale = 1.0;
 };
 
 Row track(const cf::CarmenCase& c, const LocalizerConfig& config, const char* motion_name) {
@@ -39,6 +43,10 @@ Row track(const cf::CarmenCase& c, const LocalizerConfig& config, const char* mo
   Row row;
   row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (auto e = compare_trajectories(r.mean, c.reference)) row.errors = *e;
+  for (const auto& step : r.steps) {
+    if (step.stats.motion_scale > 1.05) ++row.widened;
+    row.max_scale = std::max(row.max_scale, step.stats.motion_scale);
+  }
   return row;
 }
 
@@ -71,13 +79,15 @@ int main(int argc, char** argv) {
   const std::size_t scans = argc > 1 ? std::size_t(std::atol(argv[1])) : 0;
   const int threads = argc > 2 ? std::atoi(argv[2]) : 0;
   const std::uint64_t kMeasureSeed = argc > 3 ? std::uint64_t(std::atoll(argv[3])) : 2;
+  const double widening = argc > 4 ? std::atof(argv[4]) : MotionWideningConfig{}.max_scale;
   std::printf("Independent maps (even scans), odd scans tracked; first %zu scans (0: all) after thinning to 0.3 m / 0.2 rad;\n"
               "default LocalizerConfig (eliazar-parr, likelihood field, %s threads); calibrated on degradation seed %llu,\n"
-              "all runs on seed %llu. Errors of the weighted mean vs the corrected poses, mean / max [m].\n",
+              "all runs on seed %llu; motion widening up to %.2f. Errors of the weighted mean vs the corrected poses, mean / max [m].\n",
               scans, threads > 0 ? std::to_string(threads).c_str() : "all", (unsigned long long)kCalibrationSeed,
-              (unsigned long long)kMeasureSeed);
-  std::printf("| building | level | scans tracked | default | calibrated | dead reckoning | default s | calibrated s |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+              (unsigned long long)kMeasureSeed, widening);
+  std::printf("| building | level | scans tracked | default | calibrated | dead reckoning | default s | calibrated s | "
+              "widened updates (max scale) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const char* file : carmen_fixtures::kBuildings) {
     for (const auto level : odometry_degradation_levels()) {
       const auto measure = carmen_fixtures::load_case(file, scans, std::string(level), kMeasureSeed);
@@ -88,6 +98,7 @@ int main(int argc, char** argv) {
       const auto calibration = carmen_fixtures::load_case(file, scans, std::string(level), kCalibrationSeed);
       LocalizerConfig config;
       config.filter.threads = threads;
+      config.filter.widening.max_scale = widening;
       const auto base = track(*measure, config, "eliazar-parr");
       LocalizerConfig calibrated = config;
       calibrated.motion = calibrate(*calibration, config);
@@ -98,10 +109,11 @@ int main(int argc, char** argv) {
       const auto to_map = formats::compose(measure->start(), formats::between({}, first.robot_pose));
       for (const auto& s : measure->track.scans) odom.push_back({s.t, formats::to_pose3(formats::compose(to_map, s.robot_pose))});
       const auto dr = compare_trajectories(odom, measure->reference);
-      std::printf("| %s | %s | %zu | %.3f / %.2f | %.3f / %.2f | %.2f / %.2f | %.1f | %.1f |\n",
+      std::printf("| %s | %s | %zu | %.3f / %.2f | %.3f / %.2f | %.2f / %.2f | %.1f | %.1f | %zu (%.2f) |\n",
                   carmen_fixtures::building_name(file).c_str(), std::string(level).c_str(), measure->track.scans.size(),
                   base.errors.mean_xy, base.errors.max_xy, fitted.errors.mean_xy, fitted.errors.max_xy,
-                  dr ? dr->mean_xy : 0.0, dr ? dr->max_xy : 0.0, base.seconds, fitted.seconds);
+                  dr ? dr->mean_xy : 0.0, dr ? dr->max_xy : 0.0, base.seconds, fitted.seconds, base.widened,
+                  base.max_scale);
       std::fflush(stdout);
     }
   }

@@ -4,6 +4,7 @@ add_library(texgrid_localize
   motion_model.cpp
   motion_noise.cpp
   motion_fit.cpp
+  motion_em.cpp
   motion_fit_plot.cpp
   kld.cpp
   free_space.cpp

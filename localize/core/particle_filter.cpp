@@ -59,7 +59,18 @@ void ParticleFilter::init_uniform(std::size_t n, std::size_t candidates_per_part
 UpdateStats ParticleFilter::update(const formats::Pose2& delta, const MotionModel& motion,
                                    const SensorModel& sensor, const Observation& z) {
   // 1a) Draw each particle's new pose from P(x_t | p_x, a_t). Sequential: one seeded stream.
-  for (auto& p : poses_) p = motion.sample(p, delta, rng_);
+  const double scale = motion_scale();
+  if (scale > 1.0) {
+    // Widened: the sample's deviation from the reported motion, scaled (rotation commutes with it).
+    for (auto& p : poses_) {
+      const auto nominal = formats::compose(p, delta);
+      const auto s = motion.sample(p, delta, rng_);
+      p = {nominal.x + scale * (s.x - nominal.x), nominal.y + scale * (s.y - nominal.y),
+           formats::wrap_angle(nominal.yaw + scale * formats::wrap_angle(s.yaw - nominal.yaw))};
+    }
+  } else {
+    for (auto& p : poses_) p = motion.sample(p, delta, rng_);
+  }
   // 1b) Weight by P(y_t | p_x, M), in log space, in parallel.
   std::vector<double> log_lik(poses_.size());
   const auto batch = sensor.weigh_all(z, poses_, log_lik);
@@ -79,6 +90,7 @@ UpdateStats ParticleFilter::update(const formats::Pose2& delta, const MotionMode
   for (double w : log_w_) sum_sq += std::exp(2.0 * w);
   stats.n_eff = 1.0 / sum_sq;
   stats.resampling_delayed = delayed;
+  stats.motion_scale = scale;
   stats.zero_weight = batch ? batch->zero_weight : 0;
   record_step();
   // 2) Resample n new particles (low variance, KLD-adaptive n, recovery injection).
@@ -131,6 +143,13 @@ void ParticleFilter::update_recovery(const std::vector<double>& log_lik, double 
   };
   log_w_slow_ = blend(*log_w_slow_, config_.recovery.alpha_slow);
   log_w_fast_ = blend(*log_w_fast_, config_.recovery.alpha_fast);
+}
+
+double ParticleFilter::motion_scale() const {
+  const auto& w = config_.widening;
+  if (!w.enabled || !log_w_slow_ || !log_w_fast_) return 1.0;
+  const double drop = std::max(0.0, 1.0 - std::exp(*log_w_fast_ - *log_w_slow_));
+  return 1.0 + (std::max(w.max_scale, 1.0) - 1.0) * drop;
 }
 
 ParticleFilter::ResampleResult ParticleFilter::resample() {

@@ -24,9 +24,21 @@ struct RecoveryConfig {
   double alpha_fast = 0.1;    ///< rate of the short-term average likelihood
 };
 
+/// While tracking, widen the motion noise when the fit drops, so the set spreads out to where the
+/// robot went instead of only waiting for random particles: each motion sample's deviation from
+/// the reported increment is scaled by 1 + (max_scale - 1) * drop, drop = max(0, 1 - w_fast / w_slow)
+/// (the recovery signal of Thrun, Burgard, Fox table 8.3; 0 while the fit holds). Off by default:
+/// on the degraded CARMEN logs that signal follows how well each building's map fits, not the
+/// odometry, and widening lost Orebro at the bad level (docs/experiments.md).
+struct MotionWideningConfig {
+  bool enabled = false;
+  double max_scale = 3.0;  ///< deviation scale at a complete drop (w_fast << w_slow)
+};
+
 struct ParticleFilterConfig {
   KldConfig kld;
   RecoveryConfig recovery;
+  MotionWideningConfig widening;
   double resample_neff_fraction = 1.0;  ///< resample when N_eff < fraction * N (1: every update, as section V)
   bool keep_lineage = true;             ///< store every step's poses and parents (for best_lineage)
   int threads = 0;                      ///< weighting threads; 0: all (TBB default)
@@ -40,6 +52,7 @@ struct UpdateStats {
   bool resampled = false;
   std::size_t injected = 0;            ///< random particles added by recovery
   double inject_probability = 0.0;
+  double motion_scale = 1.0;           ///< widening of the motion noise at this update (1: none)
   bool resampling_delayed = false;     ///< the sensor model asked to skip resampling (BatchWeighing)
   std::size_t zero_weight = 0;         ///< particles the sensor model gave probability zero
 };
@@ -68,6 +81,8 @@ class ParticleFilter {
   formats::Pose2 mean() const;
   /// Fraction of the weight within `radius` of `center` (convergence measure).
   double weight_within(const formats::Pose2& center, double radius) const;
+  /// The motion-noise scale the next update applies (MotionWideningConfig).
+  double motion_scale() const;
   /// Steps recorded: the initial set is step 0, each update adds one.
   std::size_t steps() const { return step_count_; }
   /// The pose, at every step (keep_lineage), of the ancestors of the currently highest-weight particle. Steps
