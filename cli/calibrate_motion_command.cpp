@@ -1,7 +1,8 @@
-// texgrid calibrate-motion LOGDIR [--reference REF.tum | --reference-from-log] -o motion.yaml
+// texgrid calibrate-motion LOGDIR [--reference REF.tum | --reference-from-log | --map MAPDIR] -o motion.yaml
 // [--motion MODEL] [--plot RESIDUALS.png] [--json]: maximum-likelihood fit of a motion model's
 // noise terms to the log's odometry increments against reference increments, over the increments
-// the filter applies (scans gated by --update-min-d / --update-min-a as in localize). Writes
+// the filter applies (scans gated by --update-min-d / --update-min-a as in localize); with --map
+// and no reference, Eliazar & Parr's EM (localize, fit to the localized trajectory, repeat). Writes
 // motion.yaml (the file localize reads beside a log or a map) and reports the fit on stderr (and
 // stdout with --json).
 #include <fmt/format.h>
@@ -18,6 +19,9 @@
 #include "formats/robot_log.hpp"
 #include "formats/trajectory.hpp"
 #include "localize/core/localization_run.hpp"
+#include "localize/core/laser_models.hpp"
+#include "localize/core/free_space.hpp"
+#include "localize/core/motion_em.hpp"
 #include "localize/core/motion_fit.hpp"
 #include "localize/core/motion_fit_plot.hpp"
 #include "localize/core/plots.hpp"
@@ -29,7 +33,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct CalibrateOptions {
-  std::string log, reference, output, plot, motion = "eliazar-parr", odom_noise = "none";
+  std::string log, reference, output, plot, map, motion = "eliazar-parr", odom_noise = "none";
   bool reference_from_log = false, json = false, fit_bias = false;
   double max_dt = 0.05;  ///< [s] a scan's reference pose is the nearest within this
   std::uint64_t seed = 1;
@@ -70,6 +74,50 @@ Result<std::pair<std::vector<formats::Pose2>, std::vector<formats::Pose2>>> upda
   return std::make_pair(std::move(odometry), std::move(truth));
 }
 
+/// Without reference poses: EM on the map (localize/core/motion_em.hpp), tracking from the first
+/// scan's odometry pose as localize does.
+int run_em(const CalibrateOptions& o, const GlobalOptions& global, formats::RobotLog log,
+           const std::optional<localize::OdometryNoiseConfig>& noise) {
+  const fs::path yaml = formats::floor_yaml(o.map);
+  if (!fs::exists(yaml)) return report(BadInput(fmt::format("{}: no floor map ({}) here", o.map, formats::kFloorYaml)));
+  auto map = formats::read_map_server(yaml);
+  if (!map) return report(map.error());
+  if (localize::count_free_cells(*map) == 0) return report(BadInput(fmt::format("{}: the map has no free cell", yaml.string())));
+  if (noise) localize::degrade_scan_odometry(log, *noise, o.seed ^ 0x9E3779B97F4A7C15ull);
+  const localize::LikelihoodFieldModel sensor(*map);
+  if (!global.quiet) spdlog::info("calibrate-motion: no reference poses; EM on {} (localize, fit, repeat)", o.map);
+  const auto em = localize::calibrate_motion_em(o.motion, log, *map, sensor, o.filter, log.scans.front().robot_pose, o.seed);
+  if (!em) return report(BadInput(fmt::format("{}: {}", o.log, em.error().message)));
+  const auto& fit = em->fit;
+  formats::MotionYaml motion_yaml{o.motion, fit.parameters};
+  const std::vector<std::string> header = {
+      fmt::format("texgrid calibrate-motion {}: {} model learned without reference poses (EM on {}, {} iterations{})",
+                  o.log, o.motion, o.map, em->iterations.size(), em->converged ? "" : ", not converged"),
+      fmt::format("log-likelihood against the localized trajectory {:.1f}", fit.log_likelihood)};
+  if (auto st = formats::write_motion_yaml(o.output, motion_yaml, header); !st) return report(st);
+  if (!o.plot.empty())
+    if (auto st = localize::write_png(o.plot, localize::plot_motion_residuals(fit)); !st) return report(st);
+  if (!global.quiet) {
+    for (std::size_t i = 0; i < em->iterations.size(); ++i)
+      spdlog::info("  EM iteration {}: log-likelihood {:.1f}, largest parameter change {:.1f}%", i + 1,
+                   em->iterations[i].log_likelihood, 100.0 * em->iterations[i].max_change);
+    for (const auto& [name, value] : fit.parameters) spdlog::info("  {:<9} {:.6g}", name, value);
+    if (!em->converged) spdlog::warn("calibrate-motion: EM did not settle within {} iterations", em->iterations.size());
+    spdlog::info("calibrate-motion: wrote {}", o.output);
+  }
+  if (o.json) {
+    nlohmann::json parameters = nlohmann::json::object();
+    for (const auto& [name, value] : fit.parameters) parameters[name] = value;
+    const nlohmann::json j = {{"log", o.log},           {"map", o.map},
+                              {"model", o.motion},      {"parameters", parameters},
+                              {"log_likelihood", fit.log_likelihood},
+                              {"em_iterations", em->iterations.size()},
+                              {"converged", em->converged}, {"output", o.output}};
+    std::cout << j.dump() << "\n";
+  }
+  return 0;
+}
+
 int run_calibrate(const CalibrateOptions& o, const GlobalOptions& global) {
   const auto noise = parse_odometry_noise(o.odom_noise);
   if (!noise) return report(noise.error());
@@ -78,6 +126,7 @@ int run_calibrate(const CalibrateOptions& o, const GlobalOptions& global) {
   if (log->scans.size() < 2) return report(BadInput(fmt::format("{}: the log has fewer than two laser scans", o.log)));
   auto inputs = log->files;
   if (!o.reference.empty()) inputs.push_back(o.reference);
+  if (!o.map.empty()) inputs.push_back(formats::floor_yaml(o.map));
   if (auto st = refuse_overwriting_inputs(o.output, inputs); !st) return report(st);
   if (auto st = refuse_overwriting_inputs(o.plot, inputs, "--plot"); !o.plot.empty() && !st) return report(st);
 
@@ -95,13 +144,15 @@ int run_calibrate(const CalibrateOptions& o, const GlobalOptions& global) {
       spdlog::warn("{}: scan timestamps repeat; restamped at 10 Hz to associate poses by time", o.log);
     for (const auto& s : log->scans) reference.push_back({s.t, formats::to_pose3(s.robot_pose)});
     reference_name = "log";
-  } else if (!log->groundtruth.empty()) {
+  } else if (!log->groundtruth.empty() && o.map.empty()) {
     reference = log->groundtruth;
     reference_name = (fs::path(o.log) / "groundtruth.tum").string();
+  } else if (!o.map.empty()) {
+    return run_em(o, global, std::move(log).value(), *noise);
   } else {
     return report(BadInput(fmt::format(
         "{}: no reference poses: give --reference REF.tum, put a groundtruth.tum in the log folder, or use "
-        "--reference-from-log for a corrected log (a fit without a reference is not available)",
+        "--reference-from-log for a corrected log, or --map MAPDIR to learn without a reference (EM)",
         o.log)));
   }
   if (reference.empty()) return report(BadInput(fmt::format("{}: the reference has no poses", reference_name)));
@@ -163,6 +214,9 @@ Command add_calibrate_motion_command(CLI::App& app, const GlobalOptions& global)
   auto* reference = sub->add_option("--reference", o->reference, "Reference poses (TUM); default: the log folder's groundtruth.tum");
   sub->add_flag("--reference-from-log", o->reference_from_log,
                 "The log's own poses are the reference (corrected logs such as CARMEN's; with --odom-noise)")
+      ->excludes(reference);
+  sub->add_option("--map", o->map,
+                  "Floor map folder: without reference poses, learn by EM (localize, fit to the localized path, repeat)")
       ->excludes(reference);
   sub->add_option("--odom-noise", o->odom_noise, "none | default | T,R,D: degrade the odometry first, as localize does")
       ->capture_default_str();

@@ -12,3 +12,5 @@ texgrid_test(localize_sim_test localize_sim_test.cpp LIBS texgrid::localize texg
 texgrid_test(calibrate_motion_cli_test calibrate_motion_cli_test.cpp LIBS texgrid::localize texgrid::sim nlohmann_json::nlohmann_json)
 add_dependencies(calibrate_motion_cli_test texgrid)
 texgrid_test(localize_motion_em_test localize_motion_em_test.cpp LIBS texgrid::localize texgrid::sim)
+texgrid_test(calibrate_motion_em_cli_test calibrate_motion_em_cli_test.cpp LIBS texgrid::localize texgrid::sim nlohmann_json::nlohmann_json)
+add_dependencies(calibrate_motion_em_cli_test texgrid)
