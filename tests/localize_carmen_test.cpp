@@ -13,6 +13,7 @@
 #include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
 #include "localize/core/log_map.hpp"
+#include "localize/core/motion_em.hpp"
 #include "localize/core/odometry_degradation.hpp"
 #include "tests/carmen_fixtures.hpp"
 
@@ -67,6 +68,32 @@ TEST_P(CarmenBuilding, TracksInAnIndependentMapWithRealisticOdometry) {
   if (GetParam().meets_max) {
     EXPECT_LE(mean->max_xy, 0.5);
   }
+}
+
+TEST(CarmenMotionEm, LearnsFromAcesWithoutReferenceAndTracksAnotherDraw) {
+  // EM on the realistic degradation drawn with seed 17 (no reference poses), then tracking on the
+  // one drawn with seed 18 with the learned model: still within the target, and the odometry is
+  // more likely under the learned model than under the first M-step.
+  const auto learn = cf::load_case("aces-corrected.log.gz", 0, "realistic", 17);
+  if (!learn) GTEST_SKIP() << "aces-corrected.log.gz absent";
+  const auto measure = cf::load_case("aces-corrected.log.gz", 0, "realistic", 18);
+  LaserModelConfig laser;
+  laser.max_range = cf::kMaxRange;
+  const LikelihoodFieldModel model(learn->map, laser);
+  const LocalizerConfig defaults;
+  const auto em = calibrate_motion_em("eliazar-parr", learn->track, learn->map, model, defaults, learn->start(), 3);
+  ASSERT_TRUE(em.ok()) << em.error().message;
+  for (const auto& [name, value] : em->fit.parameters) std::cout << "  " << name << " " << value << "\n";
+  std::cout << em->iterations.size() << " EM iterations, converged " << em->converged << "\n";
+  EXPECT_GT(em->iterations.back().log_likelihood, em->iterations.front().log_likelihood);
+  LocalizerConfig learned = defaults;
+  learned.motion = em->fit.config;
+  const auto run = run_localization(measure->track, measure->map, EliazarParrMotionModel(learned.motion.eliazar_parr),
+                                    model, learned, measure->start(), 3);
+  const auto errors = compare_trajectories(run.mean, measure->reference);
+  ASSERT_TRUE(errors.ok());
+  std::cout << "learned model on seed 18: mean " << errors->mean_xy << " m, max " << errors->max_xy << " m\n";
+  EXPECT_LE(errors->mean_xy, 0.15);
 }
 
 INSTANTIATE_TEST_SUITE_P(Real, CarmenBuilding,
