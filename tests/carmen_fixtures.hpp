@@ -30,7 +30,7 @@ inline std::filesystem::path building_path(const std::string& file) {
 
 struct CarmenCase {
   formats::Grid2D map;          ///< from the even scans
-  formats::RobotLog track;      ///< the odd scans, odometry degraded
+  formats::RobotLog track;      ///< the odd scans, odometry degraded, the corrected poses as ground truth
   formats::Trajectory reference;  ///< their corrected poses
   std::vector<formats::Pose2> corrected;  ///< the same, per scan of track
   formats::Pose2 start() const { return formats::to_pose2(reference.front().pose); }
@@ -60,6 +60,7 @@ inline std::optional<CarmenCase> load_case(const std::string& file, std::size_t 
     c.reference.push_back({s.t, formats::to_pose3(s.robot_pose)});
     c.corrected.push_back(s.robot_pose);
   }
+  c.track.groundtruth = c.reference;  // convergence is then judged against the truth
   if (!level.empty()) {
     const auto degradation = odometry_degradation_level(level);
     if (!degradation) throw std::runtime_error("unknown degradation level " + level);

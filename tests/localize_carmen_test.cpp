@@ -96,6 +96,51 @@ TEST(CarmenMotionEm, LearnsFromAcesWithoutReferenceAndTracksAnotherDraw) {
   EXPECT_LE(errors->mean_xy, 0.15);
 }
 
+struct GlobalCase {
+  const char* file;
+  bool converges;  ///< within 10 updates (95% of the weight within 0.5 m of the truth)
+  bool stays;      ///< ... and at every update after (docs/experiments.md: where this holds)
+};
+
+class CarmenGlobal : public ::testing::TestWithParam<GlobalCase> {};
+
+TEST_P(CarmenGlobal, ConvergesFromAUniformStart) {
+  const auto c = cf::load_case(GetParam().file, 0, "realistic", 17);
+  if (!c) GTEST_SKIP() << cf::building_path(GetParam().file) << " absent";
+  LaserModelConfig laser;
+  laser.max_range = cf::kMaxRange;
+  const LikelihoodFieldModel model(c->map, laser);
+  LocalizerConfig config;
+  config.global = true;
+  const auto result =
+      run_localization(c->track, c->map, EliazarParrMotionModel(config.motion.eliazar_parr), model, config, {}, 3);
+  const auto errors = compare_trajectories(result.mean, c->reference);
+  ASSERT_TRUE(errors.ok());
+  std::cout << GetParam().file << ": converged at update "
+            << (result.convergence_step ? std::to_string(*result.convergence_step) : std::string("never")) << ", stays "
+            << result.stays_converged << ", mean " << errors->mean_xy << " m, final " << errors->final_xy << " m\n";
+  ASSERT_TRUE(result.convergence_step.has_value());
+  if (GetParam().converges) {
+    EXPECT_LE(*result.convergence_step, 10u);
+  }
+  if (GetParam().stays) {
+    EXPECT_TRUE(result.stays_converged);
+  }
+  EXPECT_LE(errors->final_xy, 0.5) << "global localization must end at the robot";
+}
+
+INSTANTIATE_TEST_SUITE_P(Real, CarmenGlobal,
+                         ::testing::Values(GlobalCase{"aces-corrected.log.gz", true, false},
+                                           GlobalCase{"csail-corrected.log.gz", true, false},
+                                           GlobalCase{"freiburg-079-corrected.log.gz", false, false},
+                                           GlobalCase{"freiburg-101-corrected.log.gz", true, true},
+                                           GlobalCase{"orebro-corrected.log.gz", false, false}),
+                         [](const auto& p) {
+                           std::string name = cf::building_name(p.param.file);
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
+
 INSTANTIATE_TEST_SUITE_P(Real, CarmenBuilding,
                          ::testing::Values(Building{"aces-corrected.log.gz", 0, false},
                                            Building{"csail-corrected.log.gz", 0, true},

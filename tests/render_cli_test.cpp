@@ -122,6 +122,22 @@ TEST(CameraLocalizeCli, TracksARenderedDriveWithEitherGapScoring) {
     for (const auto& n : summary["n_eff"]) EXPECT_LT(n.get<double>(), 49.95) << gaps;
     EXPECT_LE(summary["errors"]["mean"]["max_xy_m"].get<double>(), 0.25) << gaps;
   }
+  // The camera and floor-boundary filters take the motion model from motion.yaml as the laser's
+  // does (the file calibrate-motion writes): model and values recorded in summary.json.
+  std::ofstream(log_dir / "motion.yaml") << "model: odometry\nalpha1: 0.03\nalpha3: 0.04\n";
+  for (const std::string sensor : {"camera", "floorline"}) {
+    const fs::path out = dir / ("out_motion_" + sensor);
+    ASSERT_EQ(texgrid("localize " + map.string() + " " + log_dir.string() + " --sensor " + sensor +
+                      " --particles 50 --odom-noise none --update-min-d 0.05 --no-plots --seed 3 -o " + out.string()),
+              0)
+        << sensor;
+    std::ifstream in(out / "summary.json");
+    const auto summary = nlohmann::json::parse(in);
+    EXPECT_EQ(summary["motion"], "odometry") << sensor;
+    EXPECT_EQ(summary["motion_noise"]["parameters"]["alpha1"].get<double>(), 0.03) << sensor;
+    EXPECT_EQ(summary["motion_noise"]["parameters"]["alpha3"].get<double>(), 0.04) << sensor;
+    EXPECT_EQ(summary["motion_noise"]["files"].size(), 1u) << sensor;
+  }
 }
 
 }  // namespace
