@@ -2,6 +2,8 @@
 // localization, recovery, determinism, lineage.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "localize/core/eval.hpp"
 #include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
@@ -128,6 +130,28 @@ TEST(ParticleFilter, RecoversFromKidnapping) {
   const auto lost = run_localization(log, world().map, EliazarParrMotionModel(), model, config, world().start(), 6);
   formats::Trajectory lost_tail(lost.mean.end() - 10, lost.mean.end());
   EXPECT_GT(compare_trajectories(lost_tail, log.groundtruth)->mean_xy, 0.5);
+}
+
+TEST(ParticleFilter, MotionWideningFollowsTheFitDrop) {
+  // Off by default: no update widens. On: the kidnapping's drop in fit widens the motion noise.
+  const LikelihoodFieldModel model(world().map);
+  const auto log = kidnapped_run(150);
+  LocalizerConfig config;
+  config.particles = 500;
+  const auto plain = run_localization(log, world().map, EliazarParrMotionModel(), model, config, world().start(), 6);
+  for (const auto& s : plain.steps) EXPECT_EQ(s.stats.motion_scale, 1.0);
+  config.filter.widening.enabled = true;
+  const auto widened = run_localization(log, world().map, EliazarParrMotionModel(), model, config, world().start(), 6);
+  double largest_before = 1.0, largest_after = 1.0;
+  for (const auto& s : widened.steps) {
+    EXPECT_GE(s.stats.motion_scale, 1.0);
+    EXPECT_LE(s.stats.motion_scale, config.filter.widening.max_scale);
+    auto& largest = s.t >= log.scans[150].t ? largest_after : largest_before;
+    largest = std::max(largest, s.stats.motion_scale);
+  }
+  std::cout << "largest motion-noise scale before the kidnapping " << largest_before << ", after " << largest_after << "\n";
+  EXPECT_GT(largest_after, 1.2);
+  EXPECT_GT(largest_after, largest_before);
 }
 
 TEST(ParticleFilter, SameSeedSameResult) {
