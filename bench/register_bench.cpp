@@ -5,8 +5,9 @@
 // +-5 deg yaw, +-1 deg tilt) and from larger ones (+-0.5 m, +-10 deg yaw); PCL's two real room scans
 // (from the tutorial's guess and from a worse one; no ground truth, so the reference is texgrid's
 // result from the tutorial guess and fitness is shown for both tools); a synthetic ring of six
-// stations with known poses; 17 real 7-Scenes kitchen frames from their published poses moved
-// 5 cm / 3 deg and 15 cm / 8 deg (the reference: the published poses).
+// stations with known poses; 17 real 7-Scenes kitchen frames, SUN3D frames 0-2 and MRPT's four
+// Kinect views from their published poses moved 5 cm / 3 deg and 15 cm / 8 deg (the reference: the
+// published poses), and the room pair likewise about the pose both tools reach from the tutorial's.
 // Open3D gets texgrid's preprocessed clouds (voxels, outliers) and only its ICP is timed (its
 // per-level voxels and normals included); texgrid is timed from the raw scans ("all") and without
 // its preprocessing ("align", the work Open3D's time covers: the per-level voxels and covariances
@@ -30,6 +31,7 @@
 #include "pipeline/register/registration.hpp"
 #include "tests/register_fixtures.hpp"
 #include "tests/register_lab.hpp"
+#include "tests/register_real_sets.hpp"
 #include "tests/register_seven_scenes.hpp"
 
 namespace {
@@ -43,6 +45,7 @@ struct Case {
   std::vector<Pose3> reference;  ///< ground truth, or empty (then texgrid's result from `reference_case`)
   double voxel_m = 0.05;
   std::vector<double> levels_m;
+  double overlap_radius_m = 0.5;
 };
 
 struct Run {
@@ -60,6 +63,7 @@ pipeline::RegistrationConfig config_for(const Case& c) {
   config.preprocess.voxel_m = config.map_voxel_m = c.voxel_m;
   config.pair.levels_m = c.levels_m;
   config.pair.min_fitness = 0.2;
+  config.overlap_radius_m = c.overlap_radius_m;
   config.preprocess.normal_neighbors = 0;  // register_scans makes its own per level
   return config;
 }
@@ -157,6 +161,11 @@ std::string load() {
   return a + " " + b + " " + c;
 }
 
+/// The seeded start errors of the real sets: name, shift [m], turn [deg].
+std::vector<std::tuple<std::string, double, double>> seeded_starts() {
+  return {{"5cm_3deg", 0.05, 3.0}, {"15cm_8deg", 0.15, 8.0}};
+}
+
 std::vector<Case> room_cases() {
   const fs::path dir = fs::path(TEXGRID_SHARED_DATA) / "real" / "pcl_room_scans";
   if (!fs::exists(dir)) return {};
@@ -170,7 +179,35 @@ std::vector<Case> room_cases() {
   Case w = t;
   w.name = "room_worse_guess";
   w.scans[1].T_world_scanner = worse;
-  return {t, w};
+  std::vector<Case> out = {t, w};
+  // The seeded starts about the pose texgrid and Open3D both reach from the tutorial guess (no
+  // published pose; the tutorial's is 0.7 m from it): texgrid's, which is also the reference.
+  auto answer = pipeline::register_scans(t.scans, config_for(t));
+  if (!answer) return out;
+  for (const auto& [name, shift_m, turn_deg] : seeded_starts()) {
+    Case s = t;
+    s.name = "room_" + name;
+    s.reference = {Pose3::Identity(), answer->scans[1].T_world_scanner};
+    s.scans[1].T_world_scanner = s.reference[1] * test::seeded_error(1, shift_m, turn_deg * M_PI / 180.0);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+/// SUN3D frames 0-2 and MRPT's Kinect views from their published poses moved 5 cm / 3 deg and
+/// 15 cm / 8 deg (tests/register_real_sets.hpp); the reference is the published poses.
+std::vector<Case> other_real_cases() {
+  std::vector<Case> out;
+  for (const auto& [name, shift_m, turn_deg] : seeded_starts()) {
+    const double turn = turn_deg * M_PI / 180.0;
+    for (auto [prefix, set] : {std::pair{"sun3d_", test::sun3d_frames(shift_m, turn)},
+                               std::pair{"mrpt_", test::mrpt_views(shift_m, turn)}}) {
+      if (set.scans.empty()) continue;
+      out.push_back({prefix + name, std::move(set.scans), std::move(set.published), set.voxel_m, set.levels_m,
+                     set.overlap_radius_m});
+    }
+  }
+  return out;
 }
 
 /// 17 real 7-Scenes kitchen frames (Kinect, handheld) from the published poses moved 5 cm / 3 deg
@@ -202,9 +239,14 @@ int main(int argc, char** argv) {
   std::vector<Case> cases = lab_cases(preset);
   for (auto& c : room_cases()) cases.push_back(std::move(c));
   for (auto& c : seven_scenes_cases()) cases.push_back(std::move(c));
+  for (auto& c : other_real_cases()) cases.push_back(std::move(c));
   cases.push_back(ring_case());
-  if (const char* only = std::getenv("TEXGRID_REGISTER_ONLY"))  // one case, e.g. lab_full, while tuning
-    std::erase_if(cases, [&](const Case& c) { return c.name != only && c.name != "room_tutorial_guess"; });
+  if (const char* only = std::getenv("TEXGRID_REGISTER_ONLY")) {  // cases, e.g. "lab_full,sun3d_5cm_3deg", while tuning
+    const std::string list = std::string(",") + only + ",";
+    std::erase_if(cases, [&](const Case& c) {
+      return list.find("," + c.name + ",") == std::string::npos && c.name != "room_tutorial_guess";
+    });
+  }
   // Rounds of texgrid then Open3D, alternating, so that a slower spell of the machine falls on
   // both; the table shows each case's median round (TEXGRID_REGISTER_ROUNDS, default 3).
   const char* rounds_env = std::getenv("TEXGRID_REGISTER_ROUNDS");

@@ -11,3 +11,5 @@ texgrid_test(register_lab_test register_lab_test.cpp LIBS texgrid::register texg
 texgrid_test(register_global_test register_global_test.cpp LIBS texgrid::register)
 texgrid_test(register_global_real_test register_global_real_test.cpp LIBS texgrid::register)
 texgrid_test(register_global_lab_test register_global_lab_test.cpp LIBS texgrid::register texgrid::sim)
+# The small real sets (SUN3D, MRPT) from perturbed published poses against Open3D's figures.
+texgrid_test(register_real_sets_test register_real_sets_test.cpp LIBS texgrid::register)

@@ -88,8 +88,9 @@ TEST(RegisterReal, MrptKinectViewsAgreeFromGivenAndPerturbedPoses) {
     const auto& a = given->scans[k];
     ASSERT_TRUE(a.registered) << a.failure;
     EXPECT_GT(a.final_fitness, 0.3) << a.id;
-    // The given poses are approximate: registration moves them a little, never far.
-    EXPECT_LT(pose_error(scans[k].T_world_scanner, a.T_world_scanner).translation_m, 0.15) << a.id;
+    // The given poses are approximate: registration moves them a little, never far (view2's
+    // lies 15 cm from the optimum that the perturbed start reaches too).
+    EXPECT_LT(pose_error(scans[k].T_world_scanner, a.T_world_scanner).translation_m, 0.2) << a.id;
     const auto e = pose_error(a.T_world_scanner, from_perturbed->scans[k].T_world_scanner);
     // A mostly planar 1 m scene constrains the views loosely: a few centimetres of slack.
     EXPECT_LT(e.translation_m, 0.04) << a.id;

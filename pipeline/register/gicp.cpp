@@ -93,8 +93,11 @@ Normal block_system(const LevelCloud& target, const LevelCloud& source, const fo
     double w = 1.0;  // Geman-McClure weight of this correspondence
     if (params.robust_scale_m > 0.0) {
       const double k2 = params.robust_scale_m * params.robust_scale_m;
-      const double d2 = params.model == ErrorModel::kPlaneToPlane ? e.squaredNorm()
-                                                                  : std::pow(target.normals[j].cast<double>().dot(e), 2);
+      // The distance along the target's normal, for GICP too: on a surface sampled at the voxel,
+      // a correct match lies up to a voxel aside in the plane, and the full distance would
+      // down-weight it as if it were an outlier (a target point without a normal: the full one).
+      const Eigen::Vector3d nq = target.normals[j].cast<double>();
+      const double d2 = nq.squaredNorm() > 0.0 ? std::pow(nq.dot(e), 2) : e.squaredNorm();
       w = (k2 / (k2 + d2)) * (k2 / (k2 + d2));
     }
     // d(T exp(d) p)/dd = R [I, -[p]x]; the residual q - T p has the opposite sign.

@@ -68,7 +68,8 @@ struct GaussNewtonParams {
   std::size_t source_stride = 1;
   double translation_eps_m = 1e-5;    ///< [m] converged when a step moves less than this ...
   double rotation_eps_rad = 1e-5;     ///< [rad] ... and turns less than this
-  /// [m] Geman-McClure kernel on each correspondence's distance d: weight (k² / (k² + d²))², so
+  /// [m] Geman-McClure kernel on each correspondence's distance d along the target's normal:
+  /// weight (k² / (k² + d²))², so
   /// that a point matched across a gap (a cabinet door ajar, a moved chair) barely pulls; 0: plain
   /// least squares.
   double robust_scale_m = 0.0;
