@@ -5,6 +5,7 @@
 // simulated lab (small preset, truth), the synthetic room from six yaws (truth), 7-Scenes
 // redkitchen frames 30 apart (published poses) and MRPT's Kinect views (published, approximate).
 // Timed per pair from the preprocessed clouds: levels, features, estimate, refinement.
+// `register_global_bench lab small|demo|full`: the whole simulated lab from identity instead.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -20,6 +21,7 @@
 #include "formats/cloud_io.hpp"
 #include "formats/rgbd_frames.hpp"
 #include "pipeline/register/global/global_align.hpp"
+#include "pipeline/register/global/unposed_registration.hpp"
 #include "pipeline/register/registration.hpp"
 #include "pipeline/register/rgbd_ingest.hpp"
 #include "tests/register_fixtures.hpp"
@@ -169,8 +171,39 @@ std::map<std::string, Outcome> run_open3d(const std::vector<Pair>& pairs, const 
 
 }  // namespace
 
-int main() {
+/// `register_global_bench lab PRESET`: the simulated lab with every pose unknown (identity),
+/// registered as `texgrid register` does without poses; each scan's error against the truth in
+/// scan 0's frame, and the wall time of the registration (the simulation not counted).
+int run_lab(const std::string& preset) {
+  const test::Lab lab = test::simulated_lab(preset, {}, 1);
+  auto scans = lab.scans;
+  for (auto& s : scans) s.T_world_scanner = Pose3::Identity();
+  const auto start = std::chrono::steady_clock::now();
+  const auto report = pipeline::global::register_without_poses(
+      scans, std::vector<std::optional<Pose3>>(scans.size()), pipeline::RegistrationConfig{}, {});
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!report) {
+    fmt::print("lab {}: FAILED: {}\n", preset, report.error().message);
+    return 1;
+  }
+  const auto& r = report->registration;
+  const Pose3 to_truth = lab.truth[r.order.front()] * r.scans[r.order.front()].T_world_scanner.inverse();
+  double worst_m = 0.0, worst_rad = 0.0;
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    const auto e = test::pose_error(lab.truth[k], to_truth * r.scans[k].T_world_scanner);
+    worst_m = std::max(worst_m, r.scans[k].registered ? e.translation_m : INFINITY);
+    worst_rad = std::max(worst_rad, r.scans[k].registered ? e.rotation_rad : INFINITY);
+    fmt::print("lab {} {:<8} {} {:.3f} cm / {:.4f} deg\n", preset, r.scans[k].id,
+               r.scans[k].registered ? "placed" : "LEFT OUT", 100 * e.translation_m, e.rotation_rad / kDeg);
+  }
+  fmt::print("lab {}: {} scans from identity, worst {:.3f} cm / {:.4f} deg, {:.1f} s wall, {} hardware threads\n",
+             preset, scans.size(), 100 * worst_m, worst_rad / kDeg, seconds, std::thread::hardware_concurrency());
+  return 0;
+}
+
+int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::warn);
+  if (argc == 3 && std::string(argv[1]) == "lab") return run_lab(argv[2]);
   const auto pairs = make_pairs();
   const fs::path dir = fs::temp_directory_path() / fmt::format("texgrid_register_global_bench_{}", ::getpid());
   fs::create_directories(dir);

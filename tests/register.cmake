@@ -13,3 +13,5 @@ texgrid_test(register_global_real_test register_global_real_test.cpp LIBS texgri
 texgrid_test(register_global_lab_test register_global_lab_test.cpp LIBS texgrid::register texgrid::sim)
 # The small real sets (SUN3D, MRPT) from perturbed published poses against Open3D's figures.
 texgrid_test(register_real_sets_test register_real_sets_test.cpp LIBS texgrid::register)
+# Known poses as weighted priors in the pose graph.
+texgrid_test(register_prior_test register_prior_test.cpp LIBS texgrid::register)

@@ -41,7 +41,9 @@ void expect_within_open3d(const test::RealSet& set, const std::map<std::string, 
               << 100 * open3d_m.at(s.id) << " cm), published pose " << 100 * offset << " cm from the optimum"
               << (s.suspect ? ", SUSPECT: " + s.suspect_reason : "") << "\n";
     EXPECT_LE(end, open3d_m.at(s.id)) << s.id;
-    if (!s.suspect) EXPECT_LT(end, start + offset + kSlackM) << s.id << " ended farther than it started, unflagged";
+    if (!s.suspect) {
+      EXPECT_LT(end, start + offset + kSlackM) << s.id << " ended farther than it started, unflagged";
+    }
   }
 }
 

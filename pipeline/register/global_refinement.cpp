@@ -12,6 +12,7 @@
 #include "pipeline/register/gicp.hpp"
 #include "pipeline/register/multi_scan_stage.hpp"
 #include "pipeline/register/pose_graph.hpp"
+#include "pipeline/register/pose_prior.hpp"
 #include "pipeline/register/robust_pose_graph.hpp"
 
 namespace texgrid::pipeline::multi_scan {
@@ -87,6 +88,33 @@ double scene_length_m(const Stage& s) {
   return n > 0 ? std::max(std::sqrt(sum / static_cast<double>(n)), 0.1) : 1.0;
 }
 
+/// The prior factors of the scans whose input states an uncertainty (RegistrationConfig::pose_priors):
+/// each held at its initial pose by a fixed node at the identity, appended to `poses` / `fixed`.
+std::vector<PoseGraphEdge> prior_edges(const Stage& s, const std::vector<PoseGraphEdge>& edges,
+                                       std::vector<Pose3>& poses, std::vector<bool>& fixed) {
+  std::vector<PoseGraphEdge> priors;
+  if (!s.config.pose_priors) return priors;
+  std::vector<PairScale> scales;
+  for (const auto& p : s.report.pairs)
+    if (p.used_in_graph) scales.push_back({p.result.information, p.result.rmse_m, p.result.inliers});
+  const auto& levels = s.config.pair.levels_m;
+  const double voxel_m = levels.empty() ? s.config.map_voxel_m : levels[finest_level_index(s.config.pair)];
+  const double metric = metric_per_edge_unit(scales, 0.1 * voxel_m);
+  if (metric <= 0.0 || edges.empty()) return priors;
+  const std::size_t holder = poses.size();
+  for (std::size_t k = 0; k < s.inputs.size(); ++k) {
+    const auto& in = s.inputs[k];
+    if (fixed[k] || (in.sigma_m <= 0.0 && in.sigma_rad <= 0.0)) continue;
+    priors.push_back(prior_edge(holder, k, in.T_world_scanner, in.sigma_m > 0.0 ? in.sigma_m : s.config.default_sigma_m,
+                                in.sigma_rad > 0.0 ? in.sigma_rad : s.config.default_sigma_rad, metric));
+  }
+  if (!priors.empty()) {
+    poses.push_back(Pose3::Identity());
+    fixed.push_back(true);
+  }
+  return priors;
+}
+
 }  // namespace
 
 /// Step 4: the overlapping registered pairs (graph_pairs) aligned again, then one pose graph over them.
@@ -122,6 +150,7 @@ void refine_globally(Stage& s) {
     pairs[edge_pair[e]].disagreement_m = edge_disagreement_m(edges[e], poses, length_m);
   s.report.pairs = std::move(pairs);
   if (edges.empty() || !s.config.global_refinement) return;
+  const std::vector<PoseGraphEdge> priors = prior_edges(s, edges, poses, fixed);
   RobustGraphConfig robust;
   const auto& levels = s.config.pair.levels_m;
   robust.scale_m = s.config.graph_robust_scale_m > 0.0
@@ -129,9 +158,12 @@ void refine_globally(Stage& s) {
                        : kGraphScaleVoxels * (levels.empty() ? s.config.map_voxel_m : levels[finest_level_index(s.config.pair)]);
   robust.length_m = length_m;
   if (s.config.graph_robust_scale_m < 0.0) robust.rounds = 0;
-  const auto result = robust.rounds > 0 ? optimize_robust_pose_graph(poses, edges, fixed, s.config.graph_iterations, robust)
-                                        : RobustGraphResult{optimize_pose_graph(poses, edges, fixed, s.config.graph_iterations),
-                                                            0.0, std::vector<double>(edges.size(), 1.0), {}};
+  std::vector<PoseGraphEdge> all = edges;
+  all.insert(all.end(), priors.begin(), priors.end());
+  const auto result = robust.rounds > 0
+                          ? optimize_robust_pose_graph(poses, edges, fixed, s.config.graph_iterations, robust, priors)
+                          : RobustGraphResult{optimize_pose_graph(poses, all, fixed, s.config.graph_iterations), 0.0,
+                                              std::vector<double>(edges.size(), 1.0), {}};
   const auto& graph = result.graph;
   std::size_t down = 0;
   for (std::size_t e = 0; e < edges.size(); ++e) {
@@ -144,9 +176,9 @@ void refine_globally(Stage& s) {
                    s.inputs[p.source].id, s.inputs[p.target].id, p.disagreement_m, p.weight);
     }
   }
-  spdlog::info("pose graph: {} edges ({} down-weighted, kernel scale {:.3f} m), cost {:.4g} -> {:.4g} in {} iterations",
-               edges.size(), down, result.scale_m, graph.initial_cost, graph.final_cost, graph.iterations);
-  for (std::size_t k = 0; k < poses.size(); ++k) s.report.scans[k].T_world_scanner = graph.poses[k];
+  spdlog::info("pose graph: {} edges ({} down-weighted, kernel scale {:.3f} m), {} pose priors, cost {:.4g} -> {:.4g} in {} iterations",
+               edges.size(), down, result.scale_m, priors.size(), graph.initial_cost, graph.final_cost, graph.iterations);
+  for (std::size_t k = 0; k < s.report.scans.size(); ++k) s.report.scans[k].T_world_scanner = graph.poses[k];
 }
 
 /// Step 5: each registered scan against all the others at the final poses, in one grid of every

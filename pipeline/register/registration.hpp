@@ -124,6 +124,10 @@ struct RegistrationConfig {
   /// disagreement [m]; 0: 6 × the finest level's voxel (real pairs of RGB-D frames disagree by up
   /// to 0.2 m where they overlap little). A negative value: plain least squares.
   double graph_robust_scale_m = 0.0;
+  /// A scan whose input states an uncertainty (ScanInput::sigma_m / sigma_rad: a known pose) is
+  /// also a prior factor in the pose graph (pose_prior.hpp): held at its given pose with
+  /// information 1 / sigma², so that the pairs move it only where they constrain it better.
+  bool pose_priors = true;
 
   bool allow_partial = false;        ///< a failed scan is left out instead of failing the run
   bool refine = true;                ///< false: keep the initial poses (e.g. from targets), only report

@@ -15,10 +15,12 @@ double edge_disagreement_m(const PoseGraphEdge& e, const std::vector<formats::Po
 
 RobustGraphResult optimize_robust_pose_graph(const std::vector<formats::Pose3>& poses,
                                              const std::vector<PoseGraphEdge>& edges, const std::vector<bool>& fixed,
-                                             int max_iterations, const RobustGraphConfig& config) {
+                                             int max_iterations, const RobustGraphConfig& config,
+                                             const std::vector<PoseGraphEdge>& priors) {
   RobustGraphResult out;
   out.weights.assign(edges.size(), 1.0);
   std::vector<PoseGraphEdge> weighted = edges;
+  weighted.insert(weighted.end(), priors.begin(), priors.end());
   std::vector<formats::Pose3> current = poses;
   for (int round = 0; round < std::max(config.rounds, 1); ++round) {
     // Weights from the disagreements at the latest poses (the given ones first), with a scale

@@ -31,8 +31,10 @@ struct RobustGraphResult {
 /// Edge e's disagreement with the poses: |t| and length_m·|rotation| of T_i_j^-1 · T_i^-1 · T_j, combined.
 double edge_disagreement_m(const PoseGraphEdge& e, const std::vector<formats::Pose3>& poses, double length_m);
 
+/// `priors`: edges kept at full weight and left out of the scale (a known pose's prior factor).
 RobustGraphResult optimize_robust_pose_graph(const std::vector<formats::Pose3>& poses,
                                              const std::vector<PoseGraphEdge>& edges, const std::vector<bool>& fixed,
-                                             int max_iterations, const RobustGraphConfig& config);
+                                             int max_iterations, const RobustGraphConfig& config,
+                                             const std::vector<PoseGraphEdge>& priors = {});
 
 }  // namespace texgrid::pipeline

@@ -147,7 +147,9 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
   // register_scans over the placed scans, in placement order (the first is the anchor).
   std::vector<ScanInput> placed;
   for (const auto k : placement.order)
-    if (usable[k]) placed.push_back({scans[k].id, scans[k].cloud, *placement.T_world_scanner[k]});
+    if (usable[k])  // a known pose keeps its stated uncertainty: the trust region's and the pose graph prior's
+      placed.push_back({scans[k].id, scans[k].cloud, *placement.T_world_scanner[k], known[k] ? scans[k].sigma_m : 0.0,
+                        known[k] ? scans[k].sigma_rad : 0.0});
   auto& report = out.registration;
   report.method = config.pair.method;
   for (std::size_t k = 0; k < n; ++k) {
