@@ -20,6 +20,8 @@
 
 #include "formats/cloud_io.hpp"
 #include "formats/rgbd_frames.hpp"
+#include "formats/cloud_ops.hpp"
+#include "pipeline/register/color_agreement.hpp"
 #include "pipeline/register/global/global_align.hpp"
 #include "pipeline/register/global/unposed_registration.hpp"
 #include "pipeline/register/registration.hpp"
@@ -195,6 +197,18 @@ int run_lab(const std::string& preset) {
     worst_rad = std::max(worst_rad, r.scans[k].registered ? e.rotation_rad : INFINITY);
     fmt::print("lab {} {:<8} {} {:.3f} cm / {:.4f} deg\n", preset, r.scans[k].id,
                r.scans[k].registered ? "placed" : "LEFT OUT", 100 * e.translation_m, e.rotation_rad / kDeg);
+  }
+  if (std::getenv("TEXGRID_COLOR_DIAG")) {  // each candidate pair's color agreement at its refined pose and at the truth
+    std::vector<formats::ColorCloud> thin;
+    for (const auto& s : scans) thin.push_back(formats::voxel_downsample(s.cloud, 0.05));
+    for (const auto& c : report->candidates) {
+      const Pose3 truth = lab.truth[c.target].inverse() * lab.truth[c.source];
+      const auto e = test::pose_error(truth, c.refined.T_target_source);
+      fmt::print("pair {}->{} {} fit {:.3f} err {:.2f} m / {:.1f} deg, color {:.1f} (at the truth {:.1f})\n", c.source,
+                 c.target, c.kept ? "kept" : "dropped", c.refined.fitness, e.translation_m, e.rotation_rad / kDeg,
+                 pipeline::color_disagreement(thin[c.target], thin[c.source], c.refined.T_target_source, 0.1),
+                 pipeline::color_disagreement(thin[c.target], thin[c.source], truth, 0.1));
+    }
   }
   fmt::print("lab {}: {} scans from identity, worst {:.3f} cm / {:.4f} deg, {:.1f} s wall, {} hardware threads\n",
              preset, scans.size(), 100 * worst_m, worst_rad / kDeg, seconds, std::thread::hardware_concurrency());

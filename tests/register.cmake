@@ -15,3 +15,5 @@ texgrid_test(register_global_lab_test register_global_lab_test.cpp LIBS texgrid:
 texgrid_test(register_real_sets_test register_real_sets_test.cpp LIBS texgrid::register)
 # Known poses as weighted priors in the pose graph.
 texgrid_test(register_prior_test register_prior_test.cpp LIBS texgrid::register)
+# Color agreement of an aligned pair (registration without poses drops look-alike matches).
+texgrid_test(color_agreement_test color_agreement_test.cpp LIBS texgrid::register)

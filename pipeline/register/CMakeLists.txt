@@ -13,6 +13,7 @@ add_library(texgrid_register
   pcl_preprocess.cpp
   pose_graph.cpp
   preprocess.cpp
+  color_agreement.cpp
   pose_prior.cpp
   robust_pose_graph.cpp
   rgbd_ingest.cpp

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "formats/cloud_ops.hpp"
+#include "pipeline/register/color_agreement.hpp"
 #include "pipeline/register/global/pair_graph.hpp"
 
 namespace texgrid::pipeline::global {
@@ -61,6 +62,31 @@ std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(const std::vect
   spdlog::info("registration without poses: {} scans, {} candidate pairs from the Scan Context shortlist", used.size(),
                chosen.size());
   return {chosen.begin(), chosen.end()};
+}
+
+/// Drops the refined pairs whose color disagrees far more than the site's pairs do (UnposedConfig::color_factor).
+void drop_color_disagreeing(std::vector<CandidatePair>& candidates, const std::vector<formats::ColorCloud>& pre,
+                            const PairConfig& pair, const UnposedConfig& unposed) {
+  if (unposed.color_factor <= 0.0) return;
+  const double voxel_m = pair.levels_m.empty() ? 0.05 : pair.levels_m[finest_level_index(pair)];
+  std::vector<double> d(candidates.size(), -1.0);
+  tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t c) {
+    const auto& p = candidates[c];
+    if (!p.refined.ok()) return;
+    d[c] = color_disagreement(pre[p.target], pre[p.source], p.refined.T_target_source, pair.inlier_factor * voxel_m,
+                              source_stride(pre[p.source].size(), pair));
+  });
+  std::vector<double> measured;
+  for (const double v : d)
+    if (v >= 0.0) measured.push_back(v);
+  if (measured.size() < 3) return;  // too few colored pairs to tell the site's agreement
+  std::nth_element(measured.begin(), measured.begin() + static_cast<std::ptrdiff_t>(measured.size() / 2), measured.end());
+  const double limit = std::max(unposed.color_floor, unposed.color_factor * measured[measured.size() / 2]);
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    if (d[c] <= limit) continue;
+    candidates[c].refined.failure = fmt::format("color disagrees ({:.1f} > {:.1f})", d[c], limit);
+    spdlog::debug("pair {} -> {}: {}", candidates[c].source, candidates[c].target, candidates[c].refined.failure);
+  }
 }
 
 }  // namespace
@@ -128,6 +154,7 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
     p.refined = align_prepared(prepared[p.target], prepared[p.source], p.estimate.T_target_source, config.pair);
   });
   if (progress) progress(0.5);
+  drop_color_disagreeing(out.candidates, pre, config.pair, unposed);
   std::vector<PairEdge> edges;
   for (const auto& p : out.candidates)
     edges.push_back({p.target, p.source, p.refined.T_target_source, p.refined.fitness, p.refined.ok(), p.refined.failure});

@@ -24,6 +24,11 @@ struct UnposedConfig {
   ScanContextConfig shortlist;
   double cycle_shift_m = 0.25;         ///< [m] a triangle of right pairs closes within this ...
   double cycle_turn_rad = 3.0 * M_PI / 180.0;  ///< [rad] ... and this
+  /// Colored scans: a refined pair whose color disagreement (color_agreement.hpp) exceeds this
+  /// many times the median of the site's refined pairs (and color_floor) is dropped: look-alike
+  /// parts of a site fit in geometry, not in color. 0: off.
+  double color_factor = 3.0;
+  double color_floor = 2.0;  ///< [0, 255] luminance: below this a pair always agrees
 };
 
 /// One pair (i target, j source, i < j) as tried.
