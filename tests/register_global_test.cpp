@@ -214,6 +214,23 @@ TEST(PairGraph, ThreeScansBlameTheLightestPair) {
   EXPECT_FALSE(edges[2].kept);
 }
 
+/// Scans 0, 1, 2 agree around their triangle; scan 3 ties to the group by its right pair to 1
+/// (its only one) and by a wrong, lighter pair to 2. The open triangle 1-2-3 blames the lighter
+/// of its two edges that close nothing: the bridge 1-3 stays and scan 3 is placed right.
+TEST(PairGraph, AnOpenTriangleKeepsTheHeavierOfTwoUnclosedEdges) {
+  std::vector<Pose3> truth = {Pose3::Identity(), test::station(2, 0, 0, 0.3), test::station(4, 1, 0, 0.8),
+                              test::station(6, 1, 0.2, 1.5)};
+  const auto right = [&](std::size_t i, std::size_t j, double w) { return edge(i, j, truth[i].inverse() * truth[j], w); };
+  std::vector<pipeline::global::PairEdge> edges = {right(0, 1, 0.9), right(1, 2, 0.9), right(0, 2, 0.9), right(1, 3, 0.85),
+                                                   edge(2, 3, test::station(-12, 0, 0, M_PI), 0.38)};
+  pipeline::global::reject_inconsistent_cycles(edges, 4, 0.25, 3 * kDeg);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_TRUE(edges[k].kept) << k << ": " << edges[k].why;
+  EXPECT_FALSE(edges[4].kept);
+  const auto placed = pipeline::global::place_scans(edges, std::vector<std::optional<Pose3>>(4));
+  ASSERT_TRUE(placed.T_world_scanner[3].has_value());
+  EXPECT_LT(pose_error(truth[3], *placed.T_world_scanner[3]).translation_m, 1e-9);
+}
+
 }  // namespace
 }  // namespace texgrid
 

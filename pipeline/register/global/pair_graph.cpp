@@ -58,14 +58,15 @@ void reject_inconsistent_cycles(std::vector<PairEdge>& edges, std::size_t scans,
         open.push_back({{*ij, *jk, *ki}, fmt::format("{}-{}-{} ({:.2f} m / {:.1f} deg)", i, j, k, shift, turn * 180.0 / M_PI)});
       }
     }
-  // An open triangle blames its edges that close no triangle; when none of its edges closes one,
-  // the lightest.
+  // An open triangle blames its edge that closes no triangle; when several close none, the
+  // lightest of them (one wrong edge opens the triangle; the other may be a right bridge that
+  // has no other triangle).
   for (const auto& t : open) {
     std::vector<std::size_t> blamed;
     for (const auto e : t.edges)
       if (consistent[e] == 0) blamed.push_back(e);
-    if (blamed.size() == 3)
-      blamed = {*std::min_element(t.edges.begin(), t.edges.end(),
+    if (blamed.size() > 1)
+      blamed = {*std::min_element(blamed.begin(), blamed.end(),
                                   [&](std::size_t a, std::size_t b) { return edges[a].weight < edges[b].weight; })};
     for (const auto e : blamed)
       if (edges[e].kept) {
