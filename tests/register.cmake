@@ -12,3 +12,9 @@ texgrid_test(register_lab_test register_lab_test.cpp LIBS texgrid::register texg
 texgrid_test(register_global_test register_global_test.cpp LIBS texgrid::register)
 texgrid_test(register_global_real_test register_global_real_test.cpp LIBS texgrid::register)
 texgrid_test(register_global_lab_test register_global_lab_test.cpp LIBS texgrid::register texgrid::sim)
+# The small real sets (SUN3D, MRPT) from perturbed published poses against Open3D's figures.
+texgrid_test(register_real_sets_test register_real_sets_test.cpp LIBS texgrid::register)
+# Known poses as weighted priors in the pose graph.
+texgrid_test(register_prior_test register_prior_test.cpp LIBS texgrid::register)
+# Color agreement of an aligned pair (registration without poses drops look-alike matches).
+texgrid_test(color_agreement_test color_agreement_test.cpp LIBS texgrid::register)
