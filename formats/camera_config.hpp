@@ -17,11 +17,16 @@ struct CameraConfig {
   double pitch_deg = 0.0;    ///< downward tilt [deg], positive looks down
   double x_m = 0.0;          ///< mounting offset forward of the robot base [m]
   double y_m = 0.0;          ///< mounting offset to the left of the robot base [m]
+  /// Pinhole intrinsics [px] of a calibrated camera, OpenCV's convention (pixel centres at integer
+  /// coordinates, so a centred cx is (width - 1) / 2); fx_px 0: from hfov_deg, square, centred.
+  double fx_px = 0.0, fy_px = 0.0, cx_px = 0.0, cy_px = 0.0;
 
-  double fx() const { return 0.5 * width / std::tan(0.5 * hfov_deg * M_PI / 180.0); }
-  double fy() const { return fx(); }  // square pixels
-  double cx() const { return 0.5 * width; }
-  double cy() const { return 0.5 * height; }
+  bool has_intrinsics() const { return fx_px > 0.0; }
+  double fx() const { return has_intrinsics() ? fx_px : 0.5 * width / std::tan(0.5 * hfov_deg * M_PI / 180.0); }
+  double fy() const { return has_intrinsics() ? fy_px : fx(); }
+  /// Principal point with pixel centres at +0.5 (pixel col's ray through (col + 0.5 - cx()) / fx()).
+  double cx() const { return has_intrinsics() ? cx_px + 0.5 : 0.5 * width; }
+  double cy() const { return has_intrinsics() ? cy_px + 0.5 : 0.5 * height; }
 
   /// Camera optical frame -> robot base frame (base at floor level, x forward, z up).
   Pose3 T_base_camera() const {
@@ -33,11 +38,17 @@ struct CameraConfig {
     T.translation() = Eigen::Vector3d(x_m, y_m, height_m);
     return T;
   }
-  /// Same config at another image size (scoring resolution): field of view kept.
+  /// Same config at another image size (scoring resolution): field of view kept (intrinsics
+  /// scaled per axis, pixel centres kept).
   CameraConfig resized(int w, int h) const {
     CameraConfig c = *this;
     c.width = w;
     c.height = h;
+    if (has_intrinsics()) {
+      const double sx = double(w) / width, sy = double(h) / height;
+      c.fx_px = fx_px * sx, c.fy_px = fy_px * sy;
+      c.cx_px = (cx_px + 0.5) * sx - 0.5, c.cy_px = (cy_px + 0.5) * sy - 0.5;
+    }
     return c;
   }
 };

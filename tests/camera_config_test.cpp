@@ -42,6 +42,30 @@ TEST(CameraConfig, OptionalMountingFieldsDefaultToZero) {
   EXPECT_EQ(read->x_m, 0.0);
 }
 
+TEST(CameraConfig, PinholeIntrinsicsInsteadOfAFieldOfView) {
+  testing::TempDir dir;
+  testing::write_text(dir / "c.yaml", "width: 640\nheight: 480\nfx: 585\nfy: 580\ncx: 319.5\ncy: 241\nheight_m: 0\n");
+  auto read = read_camera_config(dir / "c.yaml");
+  ASSERT_TRUE(read) << read.error().message;
+  ASSERT_TRUE(read->has_intrinsics());
+  EXPECT_DOUBLE_EQ(read->fx(), 585.0);
+  EXPECT_DOUBLE_EQ(read->fy(), 580.0);
+  EXPECT_DOUBLE_EQ(read->cx(), 320.0);  // pixel centres at +0.5 inside texgrid, integers in OpenCV's convention
+  EXPECT_DOUBLE_EQ(read->cy(), 241.5);
+  EXPECT_NEAR(read->hfov_deg, 2.0 * std::atan(320.0 / 585.0) * 180.0 / M_PI, 1e-9);
+  // At scoring size the principal point stays on the same spot of the picture.
+  const CameraConfig small = read->resized(64, 48);
+  EXPECT_DOUBLE_EQ(small.fx(), 58.5);
+  EXPECT_DOUBLE_EQ(small.fy(), 58.0);
+  EXPECT_DOUBLE_EQ(small.cx(), 32.0);
+  EXPECT_DOUBLE_EQ(small.cy(), 24.15);
+  ASSERT_TRUE(write_camera_config(dir / "again.yaml", *read));
+  auto again = read_camera_config(dir / "again.yaml");
+  ASSERT_TRUE(again) << again.error().message;
+  EXPECT_DOUBLE_EQ(again->fy(), 580.0);
+  EXPECT_DOUBLE_EQ(again->cx_px, 319.5);
+}
+
 struct BadCase {
   const char* yaml;
   const char* expect;
@@ -71,6 +95,12 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"width: 320\nheight: 240\nhfov: 48\nheight_m: 0.19\n", "unknown field 'hfov'"},
                       BadCase{"width: [320\n", "line 2"},
                       BadCase{"- 1\n- 2\n", "expected a mapping"},
+                      BadCase{"width: 640\nheight: 480\nfx: 585\nfy: 585\ncx: 320\nheight_m: 0\n", "3 of 4 given"},
+                      BadCase{"width: 640\nheight: 480\nhfov_deg: 50\nfx: 585\nfy: 585\ncx: 320\ncy: 240\nheight_m: 0\n",
+                              "either hfov_deg or fx"},
+                      BadCase{"width: 640\nheight: 480\nfx: -5\nfy: 585\ncx: 320\ncy: 240\nheight_m: 0\n", "'fx'"},
+                      BadCase{"width: 640\nheight: 480\nfx: 585\nfy: 0\ncx: 320\ncy: 240\nheight_m: 0\n", "'fy' = 0"},
+                      BadCase{"width: 640\nheight: 480\nfx: 585\nfy: 585\ncx: 5000\ncy: 240\nheight_m: 0\n", "'cx' = 5000"},
                       // Found by fuzzing: a key that is a mapping threw out of yaml-cpp.
                       BadCase{"? heigh[a: ", "expected a plain key"}));
 

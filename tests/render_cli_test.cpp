@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "formats/camera_config.hpp"
+#include "formats/pose.hpp"
 #include "formats/robot_log.hpp"
 #include "pipeline/grid/map_dir.hpp"
 #include "pipeline/grid/textured_grid.hpp"
@@ -73,6 +75,96 @@ TEST(RenderCli, RendersAViewAndAComparison) {
   EXPECT_EQ(texgrid("render " + map.string() + " --pose 1,1,0 --size 0x5 -o " + view), 1);
   EXPECT_EQ(texgrid("render " + (dir / "missing").string() + " --pose 1,1,0 -o " + view), 2);
   EXPECT_EQ(texgrid("render " + map.string() + " --pose 1,1,0 --compare " + (dir / "none.png").string() + " -o " + view), 2);
+}
+
+/// stdout of `texgrid -q ARGS`, and its exit code.
+std::pair<std::string, int> texgrid_stdout(const std::string& args) {
+  std::string out;
+  FILE* pipe = popen((std::string(TEXGRID_BINARY) + " -q " + args + " 2>/dev/null").c_str(), "r");
+  if (pipe == nullptr) return {"", -1};
+  char buffer[4096];
+  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
+  const int status = pclose(pipe);
+  return {out, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+}
+
+/// --camera-pose (camera to map, OpenCV axes) renders what --pose renders for the same camera;
+/// --compare --json scores an image against a pose, better at the pose it was taken from.
+TEST(RenderCli, CameraPoseIntrinsicsAndJsonScore) {
+  const testing::TempDir dir("render_cli_camera_pose_test");
+  const fs::path map = build_room_map(dir);
+  const std::string view = (dir / "view.png").string(), by_camera = (dir / "by_camera.png").string();
+  ASSERT_EQ(texgrid("render " + map.string() + " --pose 1.5,1.5,0.3 --size 160x120 -o " + view), 0);
+  const formats::CameraConfig camera = formats::CameraConfig{}.resized(160, 120);
+  const formats::Pose3 T = formats::to_pose3(formats::Pose2{1.5, 1.5, 0.3}) * camera.T_base_camera();
+  const Eigen::Quaterniond q(T.linear());
+  const auto camera_pose = [&](double dx) {
+    return fmt::format("{},{},{},{},{},{},{}", T.translation().x() + dx, T.translation().y(), T.translation().z(), q.w(),
+                       q.x(), q.y(), q.z());
+  };
+  ASSERT_EQ(texgrid("render " + map.string() + " --camera-pose " + camera_pose(0.0) + " --size 160x120 -o " + by_camera), 0);
+  const cv::Mat a = cv::imread(view, cv::IMREAD_COLOR), b = cv::imread(by_camera, cv::IMREAD_COLOR);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_LE(cv::norm(a, b, cv::NORM_L1) / double(a.total()), 1.0);  // equal up to rounding at edges
+
+  // The same camera as pinhole intrinsics (OpenCV's centre (w - 1) / 2): the same render.
+  const fs::path yaml = dir / "pinhole.yaml";
+  {
+    std::ofstream out(yaml);
+    out << fmt::format("width: 160\nheight: 120\nfx: {}\nfy: {}\ncx: 79.5\ncy: 59.5\nheight_m: 0.19\n", camera.fx(),
+                       camera.fx());
+  }
+  const std::string by_intrinsics = (dir / "by_intrinsics.png").string();
+  ASSERT_EQ(texgrid("render " + map.string() + " --camera-pose " + camera_pose(0.0) + " --camera " + yaml.string() +
+                    " -o " + by_intrinsics),
+            0);
+  EXPECT_LE(cv::norm(a, cv::imread(by_intrinsics, cv::IMREAD_COLOR), cv::NORM_L1) / double(a.total()), 1.0);
+
+  // The render as the "camera image", scored at its own pose and 0.3 m away; -o left out.
+  const auto [at_truth, rc0] = texgrid_stdout("render " + map.string() + " --camera-pose " + camera_pose(0.0) +
+                                              " --size 160x120 --compare " + view + " --json");
+  ASSERT_EQ(rc0, 0);
+  const auto j0 = nlohmann::json::parse(at_truth);
+  for (const char* key : {"l2", "log_weight", "missing_texture", "missing_occupancy"}) EXPECT_TRUE(j0.contains(key)) << key;
+  const auto [moved, rc1] = texgrid_stdout("render " + map.string() + " --camera-pose " + camera_pose(0.3) +
+                                           " --size 160x120 --compare " + view + " --json -o /dev/null");
+  ASSERT_EQ(rc1, 0);
+  const auto j1 = nlohmann::json::parse(moved);
+  EXPECT_LT(j0["l2"].get<double>(), j1["l2"].get<double>());
+  EXPECT_GT(j0["log_weight"].get<double>(), j1["log_weight"].get<double>());
+  EXPECT_LT(j0["missing_occupancy"].get<double>(), 0.5);
+
+  // Usage errors (1) and bad input (2), nothing written.
+  const std::string m = "render " + map.string() + " ";
+  const std::string none = (dir / "none.png").string();
+  EXPECT_EQ(texgrid(m + "--camera-pose 1,2,3,1,0,0 -o " + none), 1);        // six numbers
+  EXPECT_EQ(texgrid(m + "--camera-pose 1,2,3,1,0,0,0, -o " + none), 1);     // trailing comma
+  EXPECT_EQ(texgrid(m + "--camera-pose 1,2,3,2,0,0,0 -o " + none), 1);      // not a unit quaternion
+  EXPECT_EQ(texgrid(m + "--camera-pose 1,2,x,1,0,0,0 -o " + none), 1);      // not a number
+  EXPECT_EQ(texgrid(m + "--camera-pose 1,2,nan,1,0,0,0 -o " + none), 1);
+  EXPECT_EQ(texgrid(m + "--pose 1,1,0 --camera-pose 1,2,3,1,0,0,0 -o " + none), 1);  // both
+  EXPECT_EQ(texgrid(m + "-o " + none), 1);                                   // neither
+  EXPECT_EQ(texgrid(m + "--pose 1,1,0 --json -o " + none), 1);               // --json without --compare
+  EXPECT_EQ(texgrid(m + "--pose 1,1,0 --compare " + view), 1);               // no -o and no --json
+  EXPECT_FALSE(fs::exists(none));
+}
+
+TEST(RenderCli, IntrinsicsForAnotherImageSizeAreBadInput) {
+  const testing::TempDir dir("render_cli_intrinsics_test");
+  const fs::path map = build_room_map(dir);
+  const std::string view = (dir / "view.png").string();
+  ASSERT_EQ(texgrid("render " + map.string() + " --pose 1.5,1.5,0.3 --size 160x120 -o " + view), 0);
+  const fs::path yaml = dir / "k.yaml";
+  std::ofstream(yaml) << "width: 640\nheight: 480\nfx: 585\nfy: 585\ncx: 319.5\ncy: 239.5\nheight_m: 0.19\n";
+  const auto [out, rc] = texgrid_stdout("render " + map.string() + " --pose 1.5,1.5,0.3 --camera " + yaml.string() +
+                                        " --compare " + view + " --json");
+  EXPECT_EQ(rc, 2);
+  EXPECT_TRUE(out.empty());
+  std::ofstream(dir / "bad.yaml") << "width: 640\nheight: 480\nfx: 585\nheight_m: 0.19\n";
+  EXPECT_EQ(texgrid("render " + map.string() + " --pose 1.5,1.5,0.3 --camera " + (dir / "bad.yaml").string() +
+                    " -o " + (dir / "x.png").string()),
+            2);
+  EXPECT_FALSE(fs::exists(dir / "x.png"));
 }
 
 /// `texgrid localize --sensor camera` end to end on the room: camera images rendered by
