@@ -1,10 +1,14 @@
-// The camera model on real data (issue 8): a textured grid built from SUN3D frames 0-2 of a real
-// study room, rendered from frame 116's ground-truth pose and from perturbed poses; the score must
-// be best at (or within 10 cm and 3 degrees of) the true pose. Skipped when the data is absent.
+// The camera model on real data: a textured grid built from SUN3D frames 0-2 of a real study room,
+// rendered from frame 116's ground-truth pose and from perturbed poses, the score best at (or
+// within 10 cm and 3 degrees of) the true pose; and the 7-Scenes kitchen, a 2 cm grid from every
+// 20th frame, its held-back frames scored at their published poses against moved ones. Skipped
+// when the data is absent.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -117,6 +121,93 @@ TEST(CameraReal, Sun3dFrame116ScoresBestNearItsTruePose) {
     const auto view = model.render_view(poses[0], camera);
     cv::imwrite((fs::path(dir) / "sun3d_116_compare.png").string(), comparison_triptych(image, view, config.score));
   }
+}
+
+const fs::path kSevenScenes = fs::path(TEXGRID_SHARED_DATA) / "real" / "7scenes_redkitchen_second_half";
+
+/// The published pose moved 10 cm along each camera axis and turned 5 deg about each, both ways.
+std::vector<formats::Pose3> moved_poses(const formats::Pose3& truth) {
+  std::vector<formats::Pose3> out;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double sign : {-1.0, 1.0}) {
+      formats::Pose3 T = truth;
+      T.translation() += truth.linear().col(axis) * 0.1 * sign;
+      out.push_back(T);
+      T = truth;
+      T.linear() = truth.linear() * Eigen::AngleAxisd(sign * 5.0 * M_PI / 180.0, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
+      out.push_back(T);
+    }
+  }
+  return out;
+}
+
+TEST(CameraReal, SevenScenesHeldBackFramesScoreBestAtTheirPublishedPoses) {
+  if (!fs::exists(kSevenScenes)) GTEST_SKIP() << kSevenScenes << " is absent";
+  auto folder = formats::list_rgbd_folder(kSevenScenes);
+  ASSERT_TRUE(folder) << folder.error().message;
+  ASSERT_GE(folder->frames.size(), 4u);
+  // The folder holds every 10th frame of the sequence (500, 510, ...): frames 500, 520, ... map
+  // the kitchen, 510, 530, ... are held back and scored.
+  pipeline::GridConfig grid_config;
+  grid_config.resolution = 0.02;
+  grid_config.max_range = 4.0;
+  auto grid = pipeline::make_textured_grid(pipeline::Backend::kOpenVdb, grid_config);
+  std::vector<const formats::RgbdFrameFiles*> held_back;
+  for (std::size_t k = 0; k < folder->frames.size(); ++k) {
+    if (k % 2 == 1) {
+      held_back.push_back(&folder->frames[k]);
+      continue;
+    }
+    auto frame = formats::read_rgbd_frame(folder->frames[k]);
+    ASSERT_TRUE(frame) << frame.error().message;
+    auto ingested = pipeline::rgbd_to_cloud(*frame, folder->intrinsics, {});
+    ASSERT_TRUE(ingested && ingested->pose_known) << folder->frames[k].name;
+    // Every 3rd valid pixel: ~5 mm apart at 2 m, still several per 2 cm voxel face.
+    formats::ColorCloud thinned;
+    for (std::size_t i = 0; i < ingested->cloud.points.size(); i += 3) {
+      thinned.points.push_back(ingested->cloud.points[i]);
+      thinned.colors.push_back(ingested->cloud.colors[i]);
+    }
+    grid->insert_scan(thinned, ingested->T_world_camera);
+  }
+  auto scene = render::VoxelScene::build(scene_input(grid->freeze()));
+  ASSERT_TRUE(scene) << scene.error().message;
+  const auto& K = folder->intrinsics;
+  CameraModelConfig config;  // the defaults: the paper's inpainting, 64 x 48
+  config.intrinsics = render::Pinhole{640, 480, K.fx, K.fy, K.cx, K.cy};
+  const CameraSensorModel model(std::move(scene).value(), config);
+  const auto camera = model.scoring_camera({});
+  std::size_t frames = 0, best_of_all = 0, pairs = 0, pairs_won = 0;
+  for (const auto* files : held_back) {
+    auto frame = formats::read_rgbd_frame(*files);
+    ASSERT_TRUE(frame && frame->T_world_camera) << files->name;
+    const cv::Mat image = cv::imread(files->color->string(), cv::IMREAD_COLOR);
+    ASSERT_EQ(image.cols, 640) << files->name;
+    std::vector<formats::Pose3> poses{*frame->T_world_camera};
+    for (const auto& T : moved_poses(poses[0])) poses.push_back(T);
+    const cv::Mat z = scoring_image(image, config.score);
+    std::vector<double> l2(poses.size());
+    std::vector<ParticleScore> scores(poses.size());
+    for (std::size_t i = 0; i < poses.size(); ++i) {  // one at a time: no set-wide decision
+      const auto view = model.render_view(poses[i], camera);
+      scores[i] = classify(view, config.score);
+      score(scores[i], view, z, config.score);
+      l2[i] = scores[i].zero_weight ? std::numeric_limits<double>::infinity() : scores[i].l2_squared;
+    }
+    ++frames;
+    std::size_t won = 0;
+    for (std::size_t i = 1; i < poses.size(); ++i) won += l2[0] < l2[i] ? 1 : 0;
+    pairs += poses.size() - 1, pairs_won += won;
+    best_of_all += won == poses.size() - 1 ? 1 : 0;
+    std::cout << files->name << ": l2 at the published pose " << l2[0] << " (missing occupancy "
+              << scores[0].missing_occupancy << ", texture " << scores[0].missing_texture << "), better than " << won
+              << " of " << poses.size() - 1 << " moved poses\n";
+  }
+  const double fraction = double(best_of_all) / double(frames);
+  std::cout << "7-Scenes kitchen: the published pose scores best of 13 in " << best_of_all << " of " << frames
+            << " held-back frames (" << fraction << "); better than " << pairs_won << " of " << pairs << " moved poses\n";
+  RecordProperty("best_of_all_fraction", std::to_string(fraction));
+  EXPECT_GE(fraction, 0.75);
 }
 
 }  // namespace
