@@ -6,14 +6,17 @@
 // ("new") hallway, and camera vs laser tracking there with 100 particles.
 // Map: every station at --step degrees (default 0.3, the sim's demo density; the paper-scale full
 // preset is 0.06), ground-truth station poses; the whole robot loop.
-// Run by hand: build-*/bench/camera_paper_bench [--step DEG] [--seeds N]
-// (TEXGRID_SIGMA2_ONLY=1: the lab's sigma^2 from data only; TEXGRID_HALLWAY_ONLY=1: the hallway
-// rows only; TEXGRID_VOXEL_FACES=1: the map drawn on the voxels' own faces, two-sided, as before;
+// Run by hand: build-*/bench/camera_paper_bench [--step DEG] [--seeds N] [--sim-seed S] (S: the
+// simulator's scan and robot noise, default 11, of the test set 11-13; 1-3 were tuned on)
+// (TEXGRID_CONSTANT_SIGMA2=1: the constant sigma^2 instead of the per-update temperature;
+// TEXGRID_SIGMA2_ONLY=1: the lab's sigma^2 from data only; TEXGRID_HALLWAY_ONLY=1: the hallway
+// rows only; TEXGRID_LAB_ONLY=1: the lab's table only; TEXGRID_VOXEL_FACES=1: the map drawn on the voxels' own faces, two-sided, as before;
 // TEXGRID_GLOBAL_CANDIDATES=K: the kidnapped runs start from 1,000 x K uniform poses, resampled to
 // 1,000 at the first update (default: the camera model's 40; 1 = the paper's 1,000 uniform poses); TEXGRID_KIDNAPPED_ONLY=N: only the hallway's kidnapped run, for seeds
 // 7, 1, 2, ... (N of them), with its convergence update per seed; TEXGRID_KIDNAPPED_DIAG=1: each
 // kidnapped run taken apart per update (bench/camera_kidnapped.hpp) and the l^2 at the truth
-// against yaw and position offsets; TEXGRID_GLOBAL_NEFF=f: the kidnapped runs resample only when
+// against yaw and position offsets, l^2 read back from log-weights with the constant sigma^2, so
+// with TEXGRID_CONSTANT_SIGMA2=1 only; TEXGRID_GLOBAL_NEFF=f: the kidnapped runs resample only when
 // N_eff < f N (default 1: every update, as the paper); TEXGRID_GLOBAL_EXPONENT=b: the kidnapped runs
 // weigh with p^b, i.e. sigma^2 / b; TEXGRID_KIDNAPPED_TRACK=1: those runs start from the known pose;
 // TEXGRID_CAMERA_GAPS=mask: the camera scores its textured pixels only, GapScoring::kMask)
@@ -47,9 +50,12 @@ struct Filters {
 };
 
 /// Simulates a world and sets up both sensor models over the one map (the paper's point).
+std::uint64_t g_sim_seed = 11;  ///< --sim-seed: 11-13 are the test set, 1-3 the tuning set (docs/experiments.md)
+
 std::unique_ptr<Filters> prepare(const std::string& map_world, double step, const std::string& run_world = {}) {
   const auto t0 = Clock::now();
-  auto w = test::simulate_camera_world(kWorlds + map_world, {.angular_step_deg = step}, run_world.empty() ? "" : kWorlds + run_world);
+  auto w = test::simulate_camera_world(kWorlds + map_world, {.angular_step_deg = step, .seed = g_sim_seed},
+                                       run_world.empty() ? "" : kWorlds + run_world);
   if (!w) {
     fmt::print(stderr, "{}: {}\n", map_world, w.error().message);
     std::exit(1);
@@ -62,6 +68,7 @@ std::unique_ptr<Filters> prepare(const std::string& map_world, double step, cons
   localize::CameraModelConfig config;
   if (const char* gaps = std::getenv("TEXGRID_CAMERA_GAPS"); gaps != nullptr && std::strcmp(gaps, "mask") == 0)
     config.score.gaps = localize::GapScoring::kMask;
+  if (std::getenv("TEXGRID_CONSTANT_SIGMA2") != nullptr) config.score.temperature = localize::Temperature::kConstant;
   f->camera.emplace(render::VoxelScene::build(in).value(), test::in_memory_images(f->world.run, config));
   f->laser.emplace(f->world.floor);
   fmt::print("{}{}: {} occupied voxels, {} robot frames, {} riser faces; prepared in {:.0f} s\n", map_world,
@@ -79,6 +86,7 @@ std::size_t delayed(const localize::LocalizationResult& r) {
 
 struct Cell {
   double mean_sum = 0, max = 0, truth_mean_sum = 0, truth_max = 0, laser_truth_mean_sum = 0, delayed_sum = 0;
+  double weighted_truth_mean_sum = 0, weighted_truth_max = 0;
   int runs = 0, tracked = 0;
 };
 
@@ -174,8 +182,10 @@ void lab_table(const Filters& lab, int seeds) {
       const auto d = test::errors(cam.best, las.best);
       const auto t = test::errors(cam.best, lab.world.run.log.groundtruth);
       const auto lt = test::errors(las.best, lab.world.run.log.groundtruth);
-      if (!d || !t || !lt) continue;
+      const auto wt = test::errors(cam.mean, lab.world.run.log.groundtruth);
+      if (!d || !t || !lt || !wt) continue;
       Cell& c = cells[n];
+      c.weighted_truth_mean_sum += wt->mean_xy, c.weighted_truth_max = std::max(c.weighted_truth_max, wt->max_xy);
       c.mean_sum += d->mean_xy, c.max = std::max(c.max, d->max_xy);
       c.truth_mean_sum += t->mean_xy, c.truth_max = std::max(c.truth_max, t->max_xy);
       c.laser_truth_mean_sum += lt->mean_xy, c.delayed_sum += double(delayed(cam));
@@ -183,18 +193,23 @@ void lab_table(const Filters& lab, int seeds) {
       c.tracked += t->max_xy <= kTrackedMaxError ? 1 : 0;
     }
   }
-  fmt::print("\nFig. 3, lab: camera vs laser disagreement (best lineage, {} seeds each; paper read off Fig. 3)\n", seeds);
-  fmt::print("{:>9} | {:>9} | {:>8} | {:>16} | {:>14} | {:>14} | {:>7} | {:>7} | {}\n", "particles", "mean [m]", "max [m]",
-             "camera-truth mean", "camera-truth max", "laser-truth mean", "delayed", "tracked", "paper");
+  const auto dead = test::errors(test::run_filter(lab.world, *lab.laser, test::fixed_filter(1), 1).dead_reckoning,
+                                 lab.world.run.log.groundtruth);
+  fmt::print("\nFig. 3, lab, simulator seed {}: camera vs laser disagreement (best lineage, filter seeds 1-{} each; paper "
+             "read off Fig. 3); dead reckoning vs truth mean {:.3f} m, max {:.3f} m\n",
+             g_sim_seed, seeds, dead ? dead->mean_xy : 0.0, dead ? dead->max_xy : 0.0);
+  fmt::print("{:>9} | {:>9} | {:>8} | {:>16} | {:>14} | {:>19} | {:>14} | {:>7} | {:>7} | {}\n", "particles", "mean [m]",
+             "max [m]", "camera-truth mean", "camera-truth max", "weighted-truth mean/max", "laser-truth mean", "delayed",
+             "tracked", "paper");
   std::optional<std::size_t> minimum;
   for (const std::size_t n : counts) {
     const Cell& c = cells[n];
     if (c.runs == 0) continue;
     const double k = c.runs;
     const char* paper = n == 50 ? "< 0.34 mean (one robot width), < 0.68 max" : n == 12 ? "fewest that track" : "";
-    fmt::print("{:>9} | {:>9.3f} | {:>8.3f} | {:>16.3f} | {:>14.3f} | {:>14.3f} | {:>7.1f} | {:>4}/{:<2} | {}\n", n,
-               c.mean_sum / k, c.max, c.truth_mean_sum / k, c.truth_max, c.laser_truth_mean_sum / k, c.delayed_sum / k,
-               c.tracked, c.runs, paper);
+    fmt::print("{:>9} | {:>9.3f} | {:>8.3f} | {:>16.3f} | {:>14.3f} | {:>9.3f} / {:>7.3f} | {:>14.3f} | {:>7.1f} | {:>4}/{:<2} | {}\n",
+               n, c.mean_sum / k, c.max, c.truth_mean_sum / k, c.truth_max, c.weighted_truth_mean_sum / k,
+               c.weighted_truth_max, c.laser_truth_mean_sum / k, c.delayed_sum / k, c.tracked, c.runs, paper);
     if (!minimum && c.tracked == c.runs) minimum = n;
   }
   fmt::print("fewest particles tracking the whole lab run in every seed (max error <= {} m): {} (paper: 12)\n",
@@ -210,10 +225,12 @@ void hallway_rows(const Filters& f, const char* name, const char* paper_kidnappe
   const auto las = test::run_filter(f.world, *f.laser, test::fixed_filter(100), 1);
   const auto d = test::errors(cam.best, las.best);
   const auto t = test::errors(cam.best, f.world.run.log.groundtruth);
-  if (!d || !t) return;
+  const auto dr = test::errors(cam.dead_reckoning, f.world.run.log.groundtruth);
+  if (!d || !t || !dr) return;
   fmt::print("{:<13} tracking, 100 particles: camera vs laser mean {:.3f} m, max {:.3f} m; camera vs truth mean {:.3f} m, "
-             "max {:.3f} m; {} of {} updates delayed | paper: {}\n",
-             name, d->mean_xy, d->max_xy, t->mean_xy, t->max_xy, delayed(cam), cam.steps.size() - 1, paper_tracking);
+             "max {:.3f} m; dead reckoning vs truth mean {:.3f} m, max {:.3f} m; {} of {} updates delayed | paper: {}\n",
+             name, d->mean_xy, d->max_xy, t->mean_xy, t->max_xy, dr->mean_xy, dr->max_xy, delayed(cam), cam.steps.size() - 1,
+             paper_tracking);
 }
 
 /// TEXGRID_KIDNAPPED_ONLY: the hallway's kidnapped run alone, for seeds 7, 1, 2, ...
@@ -239,6 +256,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--step") == 0) step = std::atof(argv[i + 1]);
     if (std::strcmp(argv[i], "--seeds") == 0) seeds = std::max(1, std::atoi(argv[i + 1]));
+    if (std::strcmp(argv[i], "--sim-seed") == 0) g_sim_seed = std::uint64_t(std::max(1, std::atoi(argv[i + 1])));
   }
   const auto t0 = Clock::now();
   if (const char* k = std::getenv("TEXGRID_KIDNAPPED_ONLY")) {
@@ -246,14 +264,20 @@ int main(int argc, char** argv) {
     fmt::print("\ntotal {:.0f} s\n", std::chrono::duration<double>(Clock::now() - t0).count());
     return 0;
   }
-  fmt::print("camera paper benchmark: scanner step {} deg, sigma^2 {}, t1 {}, t2 {}\n", step,
-             localize::CameraScoreConfig{}.sigma2, localize::CameraScoreConfig{}.missing_texture_t1,
-             localize::CameraScoreConfig{}.delayed_t2);
+  fmt::print("camera paper benchmark: scanner step {} deg, simulator seed {}, sigma^2 {}, t1 {}, t2 {}\n", step, g_sim_seed,
+             std::getenv("TEXGRID_CONSTANT_SIGMA2") != nullptr
+                 ? fmt::format("{} (constant)", localize::CameraScoreConfig{}.sigma2)
+                 : fmt::format("per update for N_eff = {} N", localize::CameraScoreConfig{}.target_ess_fraction),
+             localize::CameraScoreConfig{}.missing_texture_t1, localize::CameraScoreConfig{}.delayed_t2);
   if (std::getenv("TEXGRID_HALLWAY_ONLY") == nullptr) {
     const auto lab = prepare("lab.yaml", step);
     sigma2_from_data(*lab);
     if (std::getenv("TEXGRID_SIGMA2_ONLY") != nullptr) return 0;
     lab_table(*lab, seeds);
+    if (std::getenv("TEXGRID_LAB_ONLY") != nullptr) {
+      fmt::print("\ntotal {:.0f} s\n", std::chrono::duration<double>(Clock::now() - t0).count());
+      return 0;
+    }
   }
   fmt::print("\nHallway (paper: Figs. 1, 4, 5)\n");
   {

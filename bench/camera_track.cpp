@@ -63,7 +63,7 @@ void track(const test::CameraSimWorld& w, const localize::SensorModel& m, const 
 void track_scenes(const test::CameraSimWorld& w, const render::TriangleScene& mesh, const render::Lighting& lighting,
                   const TrackOptions& options) {
   localize::CameraModelConfig config;
-  if (options.sigma2) config.score.sigma2 = *options.sigma2;
+  if (options.sigma2) config.score.sigma2 = *options.sigma2, config.score.temperature = localize::Temperature::kConstant;
   if (options.masked_gaps) config.score.gaps = localize::GapScoring::kMask;
   if (options.mesh) {  // the world's mesh instead of the map
     const std::string& which = *options.mesh;

@@ -56,7 +56,12 @@ void add_localize_options(CLI::App& sub, LocalizeOptions& o) {
   sub.add_option("--update-min-d", o.config.update_min_translation, "Update after this travel [m]")->capture_default_str();
   sub.add_option("--update-min-a", o.config.update_min_rotation, "... or this turn [rad]")->capture_default_str();
   sub.add_option("--max-scans", o.config.max_scans, "Use only the first N scans; 0: all");
-  sub.add_option("--sigma2", o.camera.score.sigma2, "Camera: sigma^2 of exp(-l^2 / 2 sigma^2)")->capture_default_str();
+  sub.add_option("--sigma2", o.camera.score.sigma2,
+                 "Camera: a constant sigma^2 of exp(-l^2 / 2 sigma^2) (default: set each update from the particles' l^2 spread)");
+  sub.add_option("--camera-ess", o.camera.score.target_ess_fraction,
+                 "Camera: effective sample size / particles that each update's sigma^2 gives the weights")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
   sub.add_option("--camera-gaps", o.camera_gaps,
                  "Camera: pixels the map cannot color are inpainted (the paper; default) or masked out of the score")
       ->check(CLI::IsMember({"inpaint", "mask"}));
@@ -74,6 +79,7 @@ void finish_localize_options(const CLI::App& sub, LocalizeOptions& o) {
   o.motion_given = sub.count("--motion") > 0;
   if (sub.count("--particles") > 0 && sub.count("--max-particles") == 0) o.config.filter.kld.max_particles = o.config.particles;
   if (o.camera_gaps == localize::gap_scoring_name(localize::GapScoring::kMask)) o.camera.score.gaps = localize::GapScoring::kMask;
+  if (sub.count("--sigma2") > 0) o.camera.score.temperature = localize::Temperature::kConstant;
   if (o.no_kld) o.config.filter.kld.enabled = false;
   if (o.no_recovery) o.config.filter.recovery.enabled = false;
   if (o.global_candidates > 0) o.config.global_candidates = o.global_candidates;

@@ -102,7 +102,11 @@ nlohmann::json summary_json(const LocalizeOptions& o, const LocalizeRun& run) {
   j["quality"] = quality_json(run, o.config);
   if (o.sensor == "camera") {  // the sensor model's parameters (section V-B)
     const auto& score = o.camera.score;
-    j["camera"] = {{"sigma2", score.sigma2}, {"t1", score.missing_texture_t1}, {"t2", score.delayed_t2},
+    const bool constant = score.temperature == localize::Temperature::kConstant;
+    j["camera"] = {{"temperature", localize::temperature_name(score.temperature)},
+                   {"sigma2", constant ? nlohmann::json(score.sigma2) : nlohmann::json(nullptr)},
+                   {"target_ess_fraction", constant ? nlohmann::json(nullptr) : nlohmann::json(score.target_ess_fraction)},
+                   {"t1", score.missing_texture_t1}, {"t2", score.delayed_t2},
                    {"max_missing_occupancy", score.max_missing_occupancy},
                    {"gaps", localize::gap_scoring_name(score.gaps)}};
   }

@@ -132,6 +132,46 @@ TEST(ImageScore, DelayedResamplingNeedsMoreThanT2ParticlesOverT1) {
   EXPECT_FALSE(delays_resampling(scores, config));
 }
 
+double effective_sample_size(const std::vector<double>& l2, double sigma2) {
+  double sum = 0.0, sum_sq = 0.0;
+  for (const double v : l2) {
+    const double w = std::exp(-(v - l2.front()) / (2.0 * sigma2));
+    sum += w, sum_sq += w * w;
+  }
+  return sum * sum / sum_sq;
+}
+
+TEST(ImageScore, TemperatureFromTheSpreadGivesTheTargetEffectiveSampleSize) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> spread(2000.0, 300.0);
+  std::vector<double> l2(200);
+  for (double& v : l2) v = spread(rng);
+  for (const double target : {0.1, 0.5, 0.9}) {
+    const auto sigma2 = sigma2_for_effective_sample_size(l2, target);
+    ASSERT_TRUE(sigma2);
+    EXPECT_NEAR(effective_sample_size(l2, *sigma2), target * 200.0, 0.5) << target;
+  }
+  // Scaling l^2 scales sigma^2 with it (the rule has no unit of its own); shifting it changes nothing.
+  std::vector<double> scaled = l2, shifted = l2;
+  for (double& v : scaled) v *= 3.0;
+  for (double& v : shifted) v += 5000.0;
+  EXPECT_NEAR(*sigma2_for_effective_sample_size(scaled, 0.5), 3.0 * *sigma2_for_effective_sample_size(l2, 0.5), 1e-6 * 3.0 * *sigma2_for_effective_sample_size(l2, 0.5));
+  EXPECT_NEAR(*sigma2_for_effective_sample_size(shifted, 0.5), *sigma2_for_effective_sample_size(l2, 0.5), 1e-6 * *sigma2_for_effective_sample_size(l2, 0.5));
+  // Equal l^2 (or one particle): no temperature to find; update_sigma2 falls back to the constant.
+  EXPECT_FALSE(sigma2_for_effective_sample_size(std::vector<double>(5, 7.0), 0.5));
+  EXPECT_FALSE(sigma2_for_effective_sample_size(std::vector<double>{3.0}, 0.5));
+  CameraScoreConfig config;
+  std::vector<ParticleScore> scores(3);
+  for (auto& s : scores) s.scored = true, s.l2_squared = 10.0;
+  EXPECT_EQ(update_sigma2(scores, config), config.sigma2);
+  scores[1].l2_squared = 20.0;
+  scores[2].zero_weight = true;  // left out of the set
+  const double s2 = update_sigma2(scores, config);
+  EXPECT_NEAR(effective_sample_size({10.0, 20.0}, s2), std::max(1.0, config.target_ess_fraction * 2.0), 1e-3);
+  config.temperature = Temperature::kConstant;
+  EXPECT_EQ(update_sigma2(scores, config), config.sigma2);
+}
+
 /// The true pose against 0.1 m, 5 cm and 0.08 rad perturbations, the camera image a sharper render
 /// with other gain and offset.
 void expect_true_pose_scores_best(GapScoring gaps) {

@@ -1,8 +1,9 @@
-// Camera tracking in the simulated lab at the small simulation size (tests/camera_sim.hpp), 50
-// particles, eight filter seeds: the floor near the robot renders textured, so resampling is
-// rarely delayed, and the errors stay within what is achieved, with the paper's inpainting and
-// with the score masked to the textured pixels (GapScoring::kMask).
-// Global localization (1,000 particles, hallway) takes minutes on 2 cores: bench/camera_paper_bench.
+// Camera tracking on simulated runs the camera model was not tuned on: simulator seeds 11-13 (new
+// scan noise, new robot noise; the model's constants were set on lab and hallway, simulator seeds
+// 1-3) and the changed hallway driven in the old hallway's map. The paper's model (inpainting),
+// best lineage (the paper's estimate), whole waypoint loop so that odometry drifts, and dead
+// reckoning of the same run as the baseline to beat (docs/experiments.md: tuning and test sets).
+// The paper's table (12-100 particles x six seeds) and the kidnapped robot: bench/camera_paper_bench.
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -14,80 +15,77 @@ namespace {
 
 const std::string kWorlds = std::string(TEXGRID_SAMPLE_DATA) + "/worlds/";
 
-std::size_t delayed(const localize::LocalizationResult& r) {
-  std::size_t n = 0;
-  for (std::size_t i = 1; i < r.steps.size(); ++i) n += r.steps[i].stats.resampling_delayed ? 1 : 0;
-  return n;
-}
-
-/// Mean and max XY error over eight filter seeds, best lineage and weighted mean.
-struct SeedErrors {
-  double mean = 0.0, max = 0.0, weighted_mean = 0.0, weighted_max = 0.0;
-  std::size_t updates = 0, delayed = 0;
+/// One camera run against ground truth and against the same run's dead reckoning.
+struct RunErrors {
+  localize::TrajectoryErrors camera, dead_reckoning;
 };
 
-SeedErrors track_eight_seeds(const CameraSimWorld& w, localize::GapScoring gaps) {
-  localize::CameraModelConfig config;
-  config.score.gaps = gaps;
+RunErrors track(const CameraSimWorld& w, std::size_t particles, localize::CameraModelConfig config = {}) {
   const localize::CameraSensorModel camera(render::VoxelScene::build(localize::scene_input(w.grid)).value(),
                                            in_memory_images(w.run, config));
-  // Eight filter seeds: one seed's mean ranges over 0.09-0.28 m on this short run.
-  const std::uint64_t seeds[] = {1, 2, 3, 4, 5, 6, 7, 8};
-  const double n = double(std::size(seeds));
-  SeedErrors out;
-  for (const std::uint64_t seed : seeds) {
-    const auto r = run_filter(w, camera, fixed_filter(50), seed);
-    const auto e = errors(r.best, w.run.log.groundtruth), m = errors(r.mean, w.run.log.groundtruth);
-    EXPECT_TRUE(e && m);
-    if (!e || !m) continue;
-    std::cout << "camera, 50 particles, seed " << seed << ": mean " << e->mean_xy << " m, max " << e->max_xy
-              << " m (weighted mean " << m->mean_xy << " / " << m->max_xy << " m)\n";
-    out.mean += e->mean_xy / n, out.max = std::max(out.max, e->max_xy);
-    out.weighted_mean += m->mean_xy / n, out.weighted_max = std::max(out.weighted_max, m->max_xy);
-    out.updates += r.steps.size() - 1, out.delayed += delayed(r);
+  const auto r = run_filter(w, camera, fixed_filter(particles), 1);
+  const auto e = errors(r.best, w.run.log.groundtruth), d = errors(r.dead_reckoning, w.run.log.groundtruth);
+  EXPECT_TRUE(e && d);
+  if (!e || !d) return {};
+  EXPECT_GE(e->matched, 40u);  // the whole loop, not a short straight line
+  return {*e, *d};
+}
+
+void print(const char* what, std::uint64_t seed, std::size_t particles, const RunErrors& r) {
+  std::cout << what << ", simulator seed " << seed << ", " << particles << " particles: camera mean " << r.camera.mean_xy
+            << " m, max " << r.camera.max_xy << " m; dead reckoning mean " << r.dead_reckoning.mean_xy << " m, max "
+            << r.dead_reckoning.max_xy << " m (" << r.camera.matched << " poses)\n";
+}
+
+/// The lab's whole loop at the small simulation size (0.6 deg scanner step, every station).
+Result<CameraSimWorld> lab(std::uint64_t seed) {
+  return simulate_camera_world(kWorlds + "lab.yaml", {.angular_step_deg = 0.6, .seed = seed});
+}
+
+/// Also the same runs with the constant sigma^2 (Temperature::kConstant, set from the lab's
+/// simulator seed 1): the temperature taken from the run's data (the default) does no worse.
+TEST(CameraSim, BeatsDeadReckoningOnTheLabLoop) {
+  double run_mean = 0.0, run_max = 0.0, constant_mean = 0.0, constant_max = 0.0;
+  for (const std::uint64_t seed : {11, 12, 13}) {
+    auto w = lab(seed);
+    ASSERT_TRUE(w) << w.error().message;
+    const RunErrors r = track(*w, 50);
+    print("lab", seed, 50, r);
+    EXPECT_LE(r.camera.mean_xy, 0.5 * r.dead_reckoning.mean_xy) << "seed " << seed;
+    EXPECT_LE(r.camera.max_xy, r.dead_reckoning.max_xy) << "seed " << seed;
+    localize::CameraModelConfig constant;
+    constant.score.temperature = localize::Temperature::kConstant;
+    const RunErrors c = track(*w, 50, constant);
+    print("lab, constant sigma^2", seed, 50, c);
+    run_mean += r.camera.mean_xy / 3.0, run_max = std::max(run_max, r.camera.max_xy);
+    constant_mean += c.camera.mean_xy / 3.0, constant_max = std::max(constant_max, c.camera.max_xy);
   }
-  std::cout << "camera, 50 particles, " << n << " seeds: mean " << out.mean << " m, max " << out.max
-            << " m (weighted mean " << out.weighted_mean << " / " << out.weighted_max << " m), " << out.updates
-            << " updates, " << out.delayed << " delayed\n";
-  return out;
+  // Measured: 0.160 / 0.456 m against the constant's 0.179 / 0.488 m (dead reckoning 0.43 / 1.62 m).
+  std::cout << "lab, 3 seeds: camera mean " << run_mean << " m, max " << run_max << " m (sigma^2 from the run); "
+            << constant_mean << " / " << constant_max << " m (constant)\n";
+  EXPECT_LE(run_mean, constant_mean);
+  EXPECT_LE(run_max, constant_max);
 }
 
-Result<CameraSimWorld> four_station_lab() {
-  return simulate_camera_world(kWorlds + "lab.yaml", {.angular_step_deg = 0.6, .max_stations = 4, .max_frames = 16});
-}
-
-TEST(CameraSim, TracksTheLabWith50Particles) {
-  auto w = four_station_lab();
+/// The hallway's whole loop (~65 m), a simulator seed of the test set.
+TEST(CameraSim, BeatsDeadReckoningOnTheHallwayLoop) {
+  auto w = simulate_camera_world(kWorlds + "hallway.yaml", {.angular_step_deg = 0.6, .seed = 12});
   ASSERT_TRUE(w) << w.error().message;
-  const SeedErrors e = track_eight_seeds(*w, localize::GapScoring::kInpaint);
-  const auto dead = errors(run_filter(*w, localize::LikelihoodFieldModel(w->floor), fixed_filter(1), 1).dead_reckoning,
-                           w->run.log.groundtruth);
-  ASSERT_TRUE(dead);
-  std::cout << "dead reckoning mean " << dead->mean_xy << " m\n";  // 0.06 m: 16 frames drift little
-  EXPECT_GE(e.updates, 30u);
-  // Issue 8's target is 0.15 m mean, 0.40 m max. Measured over these 8 seeds: best lineage mean
-  // 0.173 m, max 0.426 m (one seed; the others 0.22-0.37 m); weighted mean 0.092 / 0.249 m. Before
-  // holes at the render's border were inpainted from their surroundings (OpenCV filled them from
-  // their own black pixels) the mean was 0.22 m here (0.23 m, max 0.39 m, over the first 3 seeds).
-  EXPECT_LE(e.mean, 0.20);
-  EXPECT_LE(e.max, 0.45);
-  EXPECT_LE(e.weighted_mean, 0.12);
-  EXPECT_LE(e.weighted_max, 0.30);
-  EXPECT_LE(e.delayed, e.updates / 4);  // the floor near the robot is textured
+  const RunErrors r = track(*w, 50);
+  print("hallway", 12, 50, r);
+  EXPECT_LE(r.camera.mean_xy, 0.5 * r.dead_reckoning.mean_xy);
+  EXPECT_LE(r.camera.max_xy, r.dead_reckoning.max_xy);
 }
 
-/// The same run scored over the textured pixels only (GapScoring::kMask, --camera-gaps mask):
-/// the weighted mean within issue 8's targets with room to spare.
-TEST(CameraSim, MaskedGapsTrackTheLabWith50Particles) {
-  auto w = four_station_lab();
+/// The paper's "new hallway" (Fig. 5): the map of the hallway, the robot driving the changed one.
+TEST(CameraSim, TracksTheChangedHallway) {
+  auto w = simulate_camera_world(kWorlds + "hallway.yaml", {.angular_step_deg = 0.6, .seed = 11},
+                                 kWorlds + "hallway_changed.yaml");
   ASSERT_TRUE(w) << w.error().message;
-  const SeedErrors e = track_eight_seeds(*w, localize::GapScoring::kMask);
-  EXPECT_GE(e.updates, 30u);
-  // Measured: weighted mean 0.069 / 0.133 m; best lineage 0.191 / 0.379 m.
-  EXPECT_LE(e.weighted_mean, 0.10);
-  EXPECT_LE(e.weighted_max, 0.20);
-  EXPECT_LE(e.mean, 0.23);
-  EXPECT_LE(e.max, 0.42);
+  const RunErrors r = track(*w, 50);
+  print("changed hallway", 11, 50, r);
+  EXPECT_LE(r.camera.mean_xy, 0.5 * r.dead_reckoning.mean_xy);
+  EXPECT_LE(r.camera.max_xy, 0.8);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
@@ -108,12 +109,24 @@ CameraWeighing CameraSensorModel::weigh_camera_poses(const cv::Mat& camera_norma
     return result;
   }
   // 3) Inpaint and score the rest; too much missing occupancy: probability zero.
-  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
-    score(result.scores[i], views[i], camera_normalized, config_.score);
-    out[i] = log_weight(result.scores[i], config_.score);
-  });
+  tbb::parallel_for(std::size_t{0}, n,
+                    [&](std::size_t i) { score(result.scores[i], views[i], camera_normalized, config_.score); });
+  // 4) The temperature of this update (a constant, or from the spread of l^2 over the set).
+  result.sigma2 = update_sigma2(result.scores, config_.score);
+  for (std::size_t i = 0; i < n; ++i) out[i] = log_weight(result.scores[i], result.sigma2);
   for (const auto& s : result.scores) result.batch.zero_weight += s.zero_weight ? 1 : 0;
   return result;
+}
+
+double CameraSensorModel::run_sigma2(const Observation& z, double set_sigma2) const {
+  if (config_.score.temperature != Temperature::kRunEffectiveSampleSize) return set_sigma2;
+  std::lock_guard lock(run_mutex_);
+  if (z.log != run_log_ || z.t < run_last_t_) run_sigma2s_.clear();
+  run_log_ = z.log, run_last_t_ = z.t;
+  run_sigma2s_.push_back(set_sigma2);
+  std::vector<double> sorted = run_sigma2s_;
+  std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
+  return sorted[sorted.size() / 2];
 }
 
 std::optional<BatchWeighing> CameraSensorModel::weigh_all(const Observation& z, std::span<const formats::Pose2> poses,
@@ -126,7 +139,12 @@ std::optional<BatchWeighing> CameraSensorModel::weigh_all(const Observation& z, 
   const auto camera = camera_for(z);
   std::vector<formats::Pose3> T(poses.size());
   for (std::size_t i = 0; i < poses.size(); ++i) T[i] = camera_pose(poses[i], camera);
-  return weigh_camera_poses(camera_normalized, scoring_camera(camera), T, out).batch;
+  const CameraWeighing w = weigh_camera_poses(camera_normalized, scoring_camera(camera), T, out);
+  if (!w.batch.skip_resampling && config_.score.temperature == Temperature::kRunEffectiveSampleSize) {
+    const double sigma2 = run_sigma2(z, w.sigma2);  // the set's own sigma^2 -> the run's median
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = log_weight(w.scores[i], sigma2);
+  }
+  return w.batch;
 }
 
 void CameraSensorModel::log_likelihood(const Observation& z, std::span<const formats::Pose2> poses,
@@ -134,16 +152,18 @@ void CameraSensorModel::log_likelihood(const Observation& z, std::span<const for
   const cv::Mat camera_normalized = scoring_image_for(z);
   const auto camera = camera_for(z);
   const render::Pinhole pinhole = scoring_camera(camera);
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    if (camera_normalized.empty()) {
-      out[i] = 0.0;
-      continue;
-    }
-    const auto view = render_view(camera_pose(poses[i], camera), pinhole);
-    ParticleScore s = classify(view, config_.score);
-    score(s, view, camera_normalized, config_.score);
-    out[i] = log_weight(s, config_.score);
+  if (camera_normalized.empty()) {
+    std::fill(out.begin(), out.end(), 0.0);
+    return;
   }
+  std::vector<ParticleScore> scores(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const auto view = render_view(camera_pose(poses[i], camera), pinhole);
+    scores[i] = classify(view, config_.score);
+    score(scores[i], view, camera_normalized, config_.score);
+  }
+  const double sigma2 = update_sigma2(scores, config_.score);  // over the poses given, as over a particle set
+  for (std::size_t i = 0; i < poses.size(); ++i) out[i] = log_weight(scores[i], sigma2);
 }
 
 }  // namespace texgrid::localize

@@ -46,6 +46,7 @@ Result<render::VoxelScene> load_voxel_scene(const std::filesystem::path& mapdir)
 struct CameraWeighing {
   std::vector<ParticleScore> scores;
   BatchWeighing batch;
+  double sigma2 = 0.0;  ///< the temperature the weights used (0 when resampling was delayed)
 };
 
 class CameraSensorModel final : public SensorModel {
@@ -82,12 +83,20 @@ class CameraSensorModel final : public SensorModel {
  private:
   /// The normalized scoring image of z's frame, cached for the last frame.
   cv::Mat scoring_image_for(const Observation& z) const;
+  /// The temperature of an update at z whose set gave `set_sigma2` (update_sigma2): with
+  /// kRunEffectiveSampleSize the median over the run's updates so far, this one included (a run
+  /// starts again when z's log changes or its time goes back).
+  double run_sigma2(const Observation& z, double set_sigma2) const;
 
   render::VoxelScene scene_;
   CameraModelConfig config_;
   mutable std::mutex cache_mutex_;
   mutable const formats::CameraFrame* cached_frame_ = nullptr;
   mutable cv::Mat cached_image_;
+  mutable std::mutex run_mutex_;
+  mutable const formats::RobotLog* run_log_ = nullptr;
+  mutable double run_last_t_ = 0.0;
+  mutable std::vector<double> run_sigma2s_;
 };
 
 }  // namespace texgrid::localize

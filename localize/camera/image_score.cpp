@@ -174,9 +174,49 @@ void score(ParticleScore& s, const render::VoxelView& view, const cv::Mat& camer
   s.scored = true;
 }
 
-double log_weight(const ParticleScore& s, const CameraScoreConfig& config) {
+const char* temperature_name(Temperature t) {
+  return t == Temperature::kConstant ? "constant" : t == Temperature::kEffectiveSampleSize ? "ess" : "run-ess";
+}
+
+double log_weight(const ParticleScore& s, double sigma2) {
   if (s.zero_weight) return -std::numeric_limits<double>::infinity();
-  return -s.l2_squared / (2.0 * config.sigma2);
+  return -s.l2_squared / (2.0 * sigma2);
+}
+
+double log_weight(const ParticleScore& s, const CameraScoreConfig& config) { return log_weight(s, config.sigma2); }
+
+std::optional<double> sigma2_for_effective_sample_size(std::span<const double> l2, double target_fraction) {
+  if (l2.size() < 2) return std::nullopt;
+  const auto [lo_it, hi_it] = std::minmax_element(l2.begin(), l2.end());
+  const double lowest = *lo_it, range = *hi_it - *lo_it;
+  if (!(range > 0.0) || !std::isfinite(range)) return std::nullopt;
+  const double n = double(l2.size());
+  const double target = std::clamp(target_fraction * n, 1.0, n);
+  // beta = 1 / (2 sigma^2); weights exp(-beta (l2 - min)) so the best weighs 1.
+  const auto ess = [&](double beta) {
+    double sum = 0.0, sum_sq = 0.0;
+    for (const double v : l2) {
+      const double w = std::exp(-beta * (v - lowest));
+      sum += w, sum_sq += w * w;
+    }
+    return sum * sum / sum_sq;
+  };
+  double lo = 0.0, hi = 1.0 / range;
+  for (int k = 0; k < 200 && ess(hi) > target; ++k) lo = hi, hi *= 2.0;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (ess(mid) > target ? lo : hi) = mid;
+  }
+  return 1.0 / (2.0 * hi);
+}
+
+double update_sigma2(std::span<const ParticleScore> scores, const CameraScoreConfig& config) {
+  if (config.temperature == Temperature::kConstant) return config.sigma2;
+  std::vector<double> l2;
+  l2.reserve(scores.size());
+  for (const auto& s : scores)
+    if (s.scored && !s.zero_weight) l2.push_back(s.l2_squared);
+  return sigma2_for_effective_sample_size(l2, config.target_ess_fraction).value_or(config.sigma2);
 }
 
 bool delays_resampling(std::span<const ParticleScore> scores, const CameraScoreConfig& config) {

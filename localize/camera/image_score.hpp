@@ -4,6 +4,7 @@
 // and the missing-texture decision (delayed resampling) over a whole particle set.
 #include <cstddef>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <span>
 
 #include "localize/core/sensor_model.hpp"
@@ -19,6 +20,22 @@ enum class GapScoring {
 /// "inpaint" | "mask": the spelling of the command line (--camera-gaps) and of summary.json.
 const char* gap_scoring_name(GapScoring gaps);
 
+/// How the likelihood's temperature sigma^2 of p ∝ exp(-l^2 / 2 sigma^2) is set.
+enum class Temperature {
+  /// From the data of the run: each update finds the sigma^2 at which the weights' effective sample
+  /// size (sum w)^2 / sum w^2 is target_ess_fraction of the scored particles (the survival-rate
+  /// rule of the annealed particle filter, Deutscher, Blake, Reid, CVPR 2000, sec. 4: alpha = 0.5),
+  /// and weighs with the median of those over the run's updates so far. The scene's contrast sets
+  /// the scale; within the run one scale, so an update whose views differ more than usual weighs
+  /// more sharply (a per-update rule would make every update equally sharp: the set's own spread
+  /// normalized away, noise among near-equal views selected as strongly as real differences).
+  kRunEffectiveSampleSize,
+  kEffectiveSampleSize,  ///< the per-update sigma^2 above, without the run's median
+  kConstant,             ///< CameraScoreConfig::sigma2 at every update
+};
+/// "run-ess" | "ess" | "constant": the spelling of summary.json.
+const char* temperature_name(Temperature t);
+
 /// The four parameters of section V-B plus the scoring image size.
 struct CameraScoreConfig {
   int width = 64, height = 48;          ///< [px] scoring resolution (render and downsampled camera image)
@@ -30,6 +47,8 @@ struct CameraScoreConfig {
   /// informative without collapsing the set onto one particle. Per-pixel independence (sigma^2 =
   /// l^2 at truth / 9216 ~ 0.14) would make every update pick a single particle.
   double sigma2 = 800.0;
+  Temperature temperature = Temperature::kRunEffectiveSampleSize;  ///< sigma2 above: kConstant (and fallback)
+  double target_ess_fraction = 0.5;     ///< kEffectiveSampleSize: N_eff / N the weights are given
   double missing_texture_t1 = 0.025;    ///< t1: fraction of a render's pixels missing texture
   double delayed_t2 = 0.5;              ///< t2: fraction of the particles over t1 that delays resampling
   double max_missing_occupancy = 0.5;   ///< more than this fraction missing occupancy: probability zero
@@ -76,7 +95,19 @@ ParticleScore classify(const render::VoxelView& view, const CameraScoreConfig& c
 void score(ParticleScore& s, const render::VoxelView& view, const cv::Mat& camera_normalized,
            const CameraScoreConfig& config);
 /// log p = -l^2 / (2 sigma^2), -inf for zero weight.
+double log_weight(const ParticleScore& s, double sigma2);
+/// log_weight with config.sigma2.
 double log_weight(const ParticleScore& s, const CameraScoreConfig& config);
+
+/// The sigma^2 at which the weights exp(-l2_i / 2 sigma^2) have an effective sample size
+/// (sum w)^2 / sum w^2 of target_fraction · l2.size() (clamped to [1, size]): found by bisection on
+/// 1 / sigma^2, the effective sample size falling monotonically in it. nullopt when the l2 are all
+/// equal (any sigma^2 gives equal weights) or fewer than two.
+std::optional<double> sigma2_for_effective_sample_size(std::span<const double> l2, double target_fraction);
+/// The sigma^2 of one update's set: config.sigma2 (kConstant), else sigma2_for_effective_sample_size
+/// over the scored particles (config.sigma2 when that is undefined). kRunEffectiveSampleSize takes
+/// the run's median of these (CameraSensorModel).
+double update_sigma2(std::span<const ParticleScore> scores, const CameraScoreConfig& config);
 
 /// Delayed resampling: true when more than t2·N particles miss texture on more than t1 of their pixels.
 bool delays_resampling(std::span<const ParticleScore> scores, const CameraScoreConfig& config);
