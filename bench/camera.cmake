@@ -1,5 +1,5 @@
 # Camera sensor-model throughput (issue 8): updates/s at 100 and 1,000 particles, time shares.
-texgrid_bench(camera_update_bench camera_update_bench.cpp LIBS texgrid::camera_model TBB::tbb fmt::fmt)
+texgrid_bench(camera_update_bench camera_update_bench.cpp LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid TBB::tbb fmt::fmt)
 # The paper's experiment table (issue 8): Fig. 3 particle counts x seeds, kidnapped robot, new hallway;
 # the kidnapped run taken apart per update (camera_kidnapped).
 texgrid_bench(camera_paper_bench camera_paper_bench.cpp camera_kidnapped.cpp LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid fmt::fmt)

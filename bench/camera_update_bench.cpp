@@ -1,7 +1,9 @@
 // Camera sensor-model throughput (issue 8): one sensor update = render every particle's view of a
 // textured voxel room at 64x48 (Embree, TBB over particles), inpaint what is missing, normalize
 // and compare with the camera image. Prints rays/s, updates/s for 100 and 1,000 particles against
-// the goals (30/s and 3/s on 2 cores) and the share of time in rendering, inpainting and scoring.
+// the goals (30/s and 3/s on 2 cores) and the share of time in rendering, inpainting and scoring;
+// then the same on the simulated lab's map as the sensor sees it (every station at 0.6 deg, the
+// robot's first image, particles around its true pose), with both gap scorings.
 // Run by hand: build-*/bench/camera_update_bench [repeats]
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "localize/camera/camera_sensor_model.hpp"
+#include "tests/camera_sim.hpp"
 
 namespace {
 
@@ -64,6 +67,44 @@ std::vector<formats::Pose3> room_poses(const localize::CameraSensorModel& model,
 
 /// The issue's goal: 30 updates per second with 100 particles, 3 with 1,000.
 double goal_updates_per_s(std::size_t particles) { return particles <= 100 ? 30.0 : 3.0; }
+
+/// Updates on the simulated lab's map: n particles within 0.3 m / 0.1 rad of the robot's first
+/// true pose, weighed against its first camera image, inpainted and masked.
+void lab_rows(int repeats) {
+  const auto t0 = Clock::now();
+  auto w = test::simulate_camera_world(std::string(TEXGRID_SAMPLE_DATA) + "/worlds/lab.yaml",
+                                       {.angular_step_deg = 0.6, .max_frames = 2, .seed = 11});
+  if (!w) return fmt::print(stderr, "lab: {}\n", w.error().message);
+  const auto& log = w->run.log;
+  const auto truth = localize::pose_at(log.groundtruth, log.images.front().t, 0.05);
+  if (!truth || w->run.images.empty()) return fmt::print(stderr, "lab: no first frame\n");
+  fmt::print("\nlab map (simulated, 0.6 deg scanner step, every station): {} occupied voxels, prepared in {:.0f} s\n",
+             w->grid.occupied().size(), seconds_since(t0));
+  for (const auto gaps : {localize::GapScoring::kInpaint, localize::GapScoring::kMask}) {
+    localize::CameraModelConfig config;
+    config.score.gaps = gaps;
+    const localize::CameraSensorModel model(render::VoxelScene::build(localize::scene_input(w->grid)).value(), config);
+    const auto camera = log.camera.value_or(formats::CameraConfig{});
+    const auto pinhole = model.scoring_camera(camera);
+    const cv::Mat z = localize::scoring_image(w->run.images.front(), config.score);
+    for (const std::size_t n : {std::size_t(100), std::size_t(1000)}) {
+      std::mt19937_64 rng(5);
+      std::uniform_real_distribution<double> d(-0.3, 0.3), dyaw(-0.1, 0.1);
+      std::vector<formats::Pose3> poses(n);
+      for (auto& p : poses) p = model.camera_pose({truth->x + d(rng), truth->y + d(rng), truth->yaw + dyaw(rng)}, camera);
+      std::vector<double> out(n);
+      const auto start = Clock::now();
+      const std::clock_t cpu_start = std::clock();
+      for (int r = 0; r < repeats; ++r) model.weigh_camera_poses(z, pinhole, poses, out);
+      const double per_update = seconds_since(start) / repeats;
+      const double cpu = double(std::clock() - cpu_start) / CLOCKS_PER_SEC / repeats;
+      fmt::print("lab, {:<7} gaps, {:>4} particles: {:.1f} ms per update, {:.1f} updates/s (goal {:.0f}, ratio {:.2f}), "
+                 "{:.1f} CPU ms per update\n",
+                 localize::gap_scoring_name(gaps), n, 1e3 * per_update, 1.0 / per_update, goal_updates_per_s(n),
+                 (1.0 / per_update) / goal_updates_per_s(n), 1e3 * cpu);
+    }
+  }
+}
 
 struct Timing {
   double render = 0, inpaint = 0, score = 0, update = 0;
@@ -144,5 +185,6 @@ int main(int argc, char** argv) {
     fmt::print("masked gaps, {:>4} particles: {:.1f} ms per update, {:.1f} updates/s, ratio {:.2f}\n", n,
                1e3 * per_update, 1.0 / per_update, (1.0 / per_update) / goal);
   }
+  lab_rows(repeats);
   return 0;
 }
