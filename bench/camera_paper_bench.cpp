@@ -267,7 +267,8 @@ int main(int argc, char** argv) {
   fmt::print("camera paper benchmark: scanner step {} deg, simulator seed {}, sigma^2 {}, t1 {}, t2 {}\n", step, g_sim_seed,
              std::getenv("TEXGRID_CONSTANT_SIGMA2") != nullptr
                  ? fmt::format("{} (constant)", localize::CameraScoreConfig{}.sigma2)
-                 : fmt::format("per update for N_eff = {} N", localize::CameraScoreConfig{}.target_ess_fraction),
+                 : fmt::format("the run's median of per-update sigma^2 for N_eff = {} N",
+                               localize::CameraScoreConfig{}.target_ess_fraction),
              localize::CameraScoreConfig{}.missing_texture_t1, localize::CameraScoreConfig{}.delayed_t2);
   if (std::getenv("TEXGRID_HALLWAY_ONLY") == nullptr) {
     const auto lab = prepare("lab.yaml", step);
