@@ -210,5 +210,61 @@ TEST(CameraReal, SevenScenesHeldBackFramesScoreBestAtTheirPublishedPoses) {
   EXPECT_GE(fraction, 0.75);
 }
 
+/// SUN3D's four frames: each of frames 0, 1, 2 held back in turn, the grid (2 cm) from the other three.
+TEST(CameraReal, Sun3dHeldBackFramesScoreBestAtTheirPublishedPoses) {
+  if (!fs::exists(kSun3d)) GTEST_SKIP() << kSun3d << " is absent";
+  auto folder = formats::list_rgbd_folder(kSun3d);
+  ASSERT_TRUE(folder) << folder.error().message;
+  std::size_t frames = 0, best_of_all = 0, pairs = 0, pairs_won = 0;
+  for (std::size_t held = 0; held < 3 && held < folder->frames.size(); ++held) {
+    pipeline::GridConfig grid_config;
+    grid_config.resolution = 0.02;
+    grid_config.max_range = 4.0;
+    auto grid = pipeline::make_textured_grid(pipeline::Backend::kOpenVdb, grid_config);
+    for (std::size_t k = 0; k < folder->frames.size(); ++k) {
+      if (k == held) continue;
+      auto frame = formats::read_rgbd_frame(folder->frames[k]);
+      ASSERT_TRUE(frame) << frame.error().message;
+      auto ingested = pipeline::rgbd_to_cloud(*frame, folder->intrinsics, {});
+      ASSERT_TRUE(ingested && ingested->pose_known) << folder->frames[k].name;
+      grid->insert_scan(ingested->cloud, ingested->T_world_camera);
+    }
+    auto scene = render::VoxelScene::build(scene_input(grid->freeze()));
+    ASSERT_TRUE(scene) << scene.error().message;
+    const auto& K = folder->intrinsics;
+    CameraModelConfig config;
+    config.intrinsics = render::Pinhole{640, 480, K.fx, K.fy, K.cx, K.cy};
+    const CameraSensorModel model(std::move(scene).value(), config);
+    const auto camera = model.scoring_camera({});
+    auto frame = formats::read_rgbd_frame(folder->frames[held]);
+    ASSERT_TRUE(frame && frame->T_world_camera);
+    const cv::Mat image = cv::imread(folder->frames[held].color->string(), cv::IMREAD_COLOR);
+    ASSERT_FALSE(image.empty());
+    std::vector<formats::Pose3> poses{*frame->T_world_camera};
+    for (const auto& T : moved_poses(poses[0])) poses.push_back(T);
+    const cv::Mat z = scoring_image(image, config.score);
+    std::vector<double> l2(poses.size());
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const auto view = model.render_view(poses[i], camera);
+      ParticleScore s = classify(view, config.score);
+      score(s, view, z, config.score);
+      l2[i] = s.zero_weight ? std::numeric_limits<double>::infinity() : s.l2_squared;
+    }
+    std::size_t won = 0;
+    for (std::size_t i = 1; i < poses.size(); ++i) won += l2[0] < l2[i] ? 1 : 0;
+    ++frames, best_of_all += won == poses.size() - 1 ? 1 : 0;
+    pairs += poses.size() - 1, pairs_won += won;
+    std::cout << folder->frames[held].name << " held back: l2 at the published pose " << l2[0] << ", better than " << won
+              << " of " << poses.size() - 1 << " moved poses\n";
+  }
+  // Measured: best of all 13 in 2 of 3 frames (frame 0's l^2 7,186 loses to the pose 10 cm forward
+  // along the optical axis, 6,931); 35 of 36 moves beaten.
+  // Three frames are too few for the 7-Scenes test's per-frame fraction: the moves are counted.
+  std::cout << "SUN3D: best of 13 in " << best_of_all << " of " << frames << " held-back frames; better than " << pairs_won
+            << " of " << pairs << " moved poses\n";
+  EXPECT_GE(double(pairs_won) / double(pairs), 0.75);
+  EXPECT_GE(best_of_all, 1u);
+}
+
 }  // namespace
 }  // namespace texgrid::localize
