@@ -19,7 +19,9 @@ constexpr std::uint32_t kBoundaryMaterial = 1;
 constexpr std::uint32_t kBackSurfaceMaterial = 2;   ///< double_layer_depth_voxels deep
 constexpr std::uint32_t kFrontSurfaceMaterial = 3;  ///< 1 - double_layer_depth_voxels deep
 constexpr std::uint32_t kFaceMaterial = 4;          ///< on the voxel's face (vertical faces without vertical_depths)
-constexpr std::size_t kMaterials = 5;
+constexpr std::uint32_t kFittedMaterial = 5;        ///< a voxel's fitted plane (fitted_surfaces)
+constexpr std::uint32_t kFittedTwoSidedMaterial = 6;///< ... of a surface seen from both sides
+constexpr std::size_t kMaterials = 7;
 
 std::uint32_t material_of(std::uint8_t label) {
   switch (label) {
@@ -53,6 +55,43 @@ void add_axis_quad(TriangleMesh& mesh, int axis, int dir, float plane, Eigen::Ve
   if (dir < 0) std::swap(p[1], p[3]);
   const Eigen::Vector2f z = Eigen::Vector2f::Zero();
   mesh.add_quad(p, {z, z, z, z}, material);
+}
+
+/// The plane through `point` across unit `normal`, clipped to the box [lo, hi], as a fan of
+/// triangles counter-clockwise seen from the normal's side; returns the triangles added.
+std::size_t add_clipped_plane(TriangleMesh& mesh, const Eigen::Vector3f& point, const Eigen::Vector3f& normal,
+                              const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, std::uint32_t material) {
+  std::vector<Eigen::Vector3f> corners(8);
+  for (int c = 0; c < 8; ++c)
+    corners[c] = {(c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z()};
+  std::vector<Eigen::Vector3f> cut;  // where the plane crosses the box's 12 edges
+  for (int c = 0; c < 8; ++c)
+    for (const int bit : {1, 2, 4}) {
+      if ((c & bit) != 0) continue;
+      const Eigen::Vector3f& a = corners[c];
+      const Eigen::Vector3f& b = corners[c | bit];
+      const float da = normal.dot(a - point), db = normal.dot(b - point);
+      if ((da > 0.0f) == (db > 0.0f) || da == db) continue;
+      const Eigen::Vector3f x = a + (b - a) * (da / (da - db));
+      const float tiny = 1e-6f * (hi - lo).norm();
+      if (std::none_of(cut.begin(), cut.end(), [&](const Eigen::Vector3f& y) { return (x - y).norm() < tiny; }))
+        cut.push_back(x);
+    }
+  if (cut.size() < 3) return 0;
+  Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+  for (const auto& x : cut) centre += x;
+  centre /= float(cut.size());
+  const Eigen::Vector3f u = normal.unitOrthogonal(), v = normal.cross(u);  // u x v = normal
+  std::sort(cut.begin(), cut.end(), [&](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+    return std::atan2(v.dot(a - centre), u.dot(a - centre)) < std::atan2(v.dot(b - centre), u.dot(b - centre));
+  });
+  const int first = int(mesh.vertices.size());
+  for (const auto& x : cut) mesh.vertices.push_back(x), mesh.uvs.push_back(Eigen::Vector2f::Zero());
+  for (int i = 1; i + 1 < int(cut.size()); ++i) {
+    mesh.triangles.emplace_back(first, first + i, first + i + 1);
+    mesh.material_ids.push_back(material);
+  }
+  return cut.size() - 2;
 }
 
 struct Box {
@@ -162,6 +201,8 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
   // in whatever lies past its struct; unchecked, that dilated for billions of steps (issue 8).
   for (const double d : {input.surface_depth_voxels, input.double_layer_depth_voxels})
     if (!(d >= 0.0 && d <= 1.0)) return BadInput(fmt::format("voxel scene: face depth {} voxels is outside [0, 1]", d));
+  if (!(input.surface_overlap_voxels >= 0.0 && input.surface_overlap_voxels <= 0.5))
+    return BadInput(fmt::format("voxel scene: surface overlap {} voxels is outside [0, 0.5]", input.surface_overlap_voxels));
   if (input.free_dilation_voxels < 0 || input.free_dilation_voxels > kMaxFreeDilation)
     return BadInput(fmt::format("voxel scene: free_dilation_voxels {} is outside [0, {}]", input.free_dilation_voxels,
                                 kMaxFreeDilation));
@@ -202,6 +243,19 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
     states[j] = std::uint8_t(VoxelState::kOccupied);
   }
   dilate_free(states, box, input.free_dilation_voxels);
+  // Voxels drawn as their fitted plane: those with one and an exposed face (fitted_surfaces).
+  std::vector<std::uint32_t> fitted;
+  std::vector<std::uint8_t> fitted_at(input.fitted_surfaces ? box.size() : 0, 0);
+  for (std::size_t i = 0; input.fitted_surfaces && i < input.occupied.size(); ++i) {
+    const SceneVoxel& v = input.occupied[i];
+    if (!v.has_surface) continue;
+    bool exposed = false;
+    for (int axis = 0; axis < 3 && !exposed; ++axis)
+      for (const int dir : {+1, -1}) exposed = exposed || states[at(step(v.key, axis, dir))] != std::uint8_t(VoxelState::kOccupied);
+    if (!exposed) continue;
+    fitted.push_back(std::uint32_t(i));
+    fitted_at[at(v.key)] = 1;
+  }
   // 2) Per axis and direction, per slice: label the faces, merge them, add the quads.
   const auto occupied = [&](const VoxelIndex3& k) {
     for (int a = 0; a < 3; ++a)
@@ -230,7 +284,9 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
             std::uint8_t label = kNone;
             if (self == VoxelState::kOccupied && other != VoxelState::kOccupied) {
               ++stats.exposed_faces;
-              if (joins_layers(k, axis, dir, input.surface_steps, input.vertical_depths, occupied)) ++stats.joined_faces;
+              const bool drawn_as_plane = !fitted_at.empty() && fitted_at[at(k)] != 0;  // below
+              if (drawn_as_plane) label = kNone;
+              else if (joins_layers(k, axis, dir, input.surface_steps, input.vertical_depths, occupied)) ++stats.joined_faces;
               else label = surface_label(k, axis, dir, input.surface_steps, input.vertical_depths, occupied);
             }
             if (self == VoxelState::kFree && other == VoxelState::kUnknown) label = kBoundary;
@@ -250,13 +306,28 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
       }
     }
   }
+  const std::size_t first_fitted_triangle = mesh.triangles.size();
+  std::vector<std::uint32_t> fitted_voxel;
+  const Eigen::Vector3f overlap = Eigen::Vector3f::Constant(float(input.surface_overlap_voxels) * res);
+  for (const std::uint32_t i : fitted) {
+    const SceneVoxel& v = input.occupied[i];
+    const Eigen::Vector3f corner = Eigen::Vector3f(float(v.key[0]), float(v.key[1]), float(v.key[2])) * res;
+    const std::size_t added = add_clipped_plane(
+        mesh, Eigen::Vector3f(v.surface_point[0], v.surface_point[1], v.surface_point[2]),
+        Eigen::Vector3f(v.surface_normal[0], v.surface_normal[1], v.surface_normal[2]).normalized(), corner - overlap,
+        corner + Eigen::Vector3f::Constant(res) + overlap, v.surface_both_sides ? kFittedTwoSidedMaterial : kFittedMaterial);
+    fitted_voxel.insert(fitted_voxel.end(), added, i);
+    ++stats.fitted_surfaces;
+  }
   std::vector<Material> materials(kMaterials);
   materials[kSurfaceMaterial].name = "voxel surface";
   materials[kBoundaryMaterial].name = "free/unknown boundary";
   materials[kBackSurfaceMaterial].name = "voxel surface, outer of two layers";
   materials[kFrontSurfaceMaterial].name = "voxel surface, inner of two layers";
   materials[kFaceMaterial].name = "voxel face";
-  for (const std::uint32_t m : {kSurfaceMaterial, kBackSurfaceMaterial, kFrontSurfaceMaterial, kFaceMaterial})
+  materials[kFittedMaterial].name = "voxel's fitted surface";
+  materials[kFittedTwoSidedMaterial].name = "voxel's fitted surface, seen from both sides";
+  for (const std::uint32_t m : {kSurfaceMaterial, kBackSurfaceMaterial, kFrontSurfaceMaterial, kFaceMaterial, kFittedMaterial})
     materials[m].one_sided = input.one_sided_faces;  // VoxelSceneInput
   auto triangles = TriangleScene::build(std::move(mesh), std::move(materials));
   if (!triangles) return triangles.error();
@@ -267,6 +338,8 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
   scene.states_ = std::move(states);
   scene.occupied_index_ = std::move(occupied_index);
   scene.voxels_ = input.occupied;
+  scene.first_fitted_triangle_ = first_fitted_triangle;
+  scene.fitted_voxel_ = std::move(fitted_voxel);
   scene.horizontal_ = horizontal_surfaces(scene.voxels_, scene.states_, at, stats.riser_faces);
   scene.stats_ = stats;
   return scene;
@@ -287,6 +360,13 @@ Eigen::Vector3f VoxelScene::outward_normal(const Hit& hit) const {
 PixelSample VoxelScene::sample(const Hit& hit, const Eigen::Vector3f& ray_direction) const {
   PixelSample out;
   if (!hit.valid() || hit.material == kBoundaryMaterial) return out;
+  if (hit.material == kFittedMaterial || hit.material == kFittedTwoSidedMaterial) {
+    // Met from its front (or a two-sided one from either side): the side the scanner saw.
+    const SceneVoxel& voxel = voxels_[fitted_voxel_[hit.triangle - first_fitted_triangle_]];
+    out.cls = voxel.has_color ? PixelClass::kTextured : PixelClass::kMissingTexture;
+    if (voxel.has_color) out.rgb = voxel.rgb;
+    return out;
+  }
   // The hit lies on a face's plane, drawn `depth` voxels into the voxel: (0.5 - depth) voxels
   // against the normal (which faces the ray's origin) is the voxel's centre, and the face seen is
   // the one whose outward normal is n.

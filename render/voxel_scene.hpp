@@ -38,6 +38,11 @@ struct SceneVoxel {
   std::array<std::uint8_t, 3> rgb{};  ///< mean color, valid when has_color
   bool has_color = false;
   std::uint8_t face_mask = 0;         ///< faces seen while mapping (face_bit)
+  /// The plane fitted to the voxel's points (pipeline::fit_surface), used with fitted_surfaces.
+  bool has_surface = false;
+  std::array<float, 3> surface_point{};   ///< [m] the points' mean
+  std::array<float, 3> surface_normal{};  ///< unit, towards the side the scanner saw
+  bool surface_both_sides = false;        ///< seen from both sides: drawn two-sided
 };
 
 struct VoxelSceneInput {
@@ -78,6 +83,14 @@ struct VoxelSceneInput {
   /// one, a crack between merged rectangles) read as missing texture. false: two-sided.
   bool one_sided_faces = true;
   /// 0 / 0 / false / false / false: the voxels' own faces, as before issue 8's landscape study.
+  ///
+  /// Surfaces inside voxels: each occupied voxel with a fitted surface (SceneVoxel::has_surface)
+  /// and an exposed face is drawn as its plane, through the mean of its points across the fitted
+  /// normal, clipped to the voxel grown by surface_overlap_voxels on every side (the overlap closes
+  /// the cracks between neighbouring planes of one noisy surface), instead of its cube faces;
+  /// voxels without one keep the cube path above. false: the cube path only, for comparison.
+  bool fitted_surfaces = false;
+  double surface_overlap_voxels = 0.15;  ///< in [0, 0.5]
 };
 inline constexpr int kMaxFreeDilation = 16;
 
@@ -101,6 +114,7 @@ struct VoxelSceneStats {
   std::size_t quads = 0;           ///< after merging
   std::size_t riser_faces = 0;     ///< unobserved exposed side faces of voxels on a horizontal surface (sample())
   std::size_t joined_faces = 0;    ///< exposed faces not drawn: they joined two layers of one surface
+  std::size_t fitted_surfaces = 0; ///< voxels drawn as their fitted plane (fitted_surfaces)
 };
 
 class VoxelScene {
@@ -128,12 +142,14 @@ class VoxelScene {
 
   TriangleScene scene_;
   double resolution_ = 0.05;
-  std::array<double, 5> depth_voxels_{};    ///< per material: how deep its faces are drawn [voxels]
+  std::array<double, 7> depth_voxels_{};    ///< per material: how deep its faces are drawn [voxels]
   VoxelIndex3 origin_{}, dims_{};           ///< dense state box (key of its first voxel, size)
   std::vector<std::uint8_t> states_;        ///< VoxelState per box voxel, x fastest
   std::vector<std::int32_t> occupied_index_;///< per box voxel: index into voxels_, -1 when none
   std::vector<SceneVoxel> voxels_;
   std::vector<std::uint8_t> horizontal_;    ///< per voxel: observed, exposed +z / -z faces (face_bit(2, ...))
+  std::size_t first_fitted_triangle_ = 0;   ///< the fitted planes' triangles come last, ...
+  std::vector<std::uint32_t> fitted_voxel_; ///< ... each with its voxel (index into voxels_)
   VoxelSceneStats stats_;
 };
 

@@ -7,3 +7,5 @@ add_dependencies(grid_build_cli_test texgrid)
 texgrid_test(grid_real_test grid_real_test.cpp LIBS texgrid::grid texgrid::register)
 # The simulated lab (small preset, true poses) against the world's true surfaces at 5 cm.
 texgrid_test(grid_lab_test grid_lab_test.cpp LIBS texgrid::grid texgrid::sim)
+# Surfaces inside voxels: position moments, plane fits, round trips, older files, bad sections.
+texgrid_test(grid_surface_test grid_surface_test.cpp LIBS texgrid::grid TBB::tbb)

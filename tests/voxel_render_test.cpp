@@ -140,6 +140,61 @@ TEST(VoxelScene, TwoLayerPatchworkIsOneSurfaceOnTheirBoundary) {
   EXPECT_NEAR(depth_below(lone, {0.125, 0.5, 0.8}) - depth_below(lone, {0.075, 0.5, 0.8}), 0.05, 1e-4);
 }
 
+/// The room with fitted surfaces: the floor's points 12 mm up its voxel, the table top's tilted
+/// 20 degrees about x through each voxel's centre.
+VoxelSceneInput fitted_room() {
+  auto in = test::camera_room();
+  in.fitted_surfaces = true;
+  const double tilt = 20.0 * M_PI / 180.0;
+  for (auto& v : in.occupied) {
+    const Vector3d centre = (Vector3d(v.key[0], v.key[1], v.key[2]) + Vector3d::Constant(0.5)) * test::kRoomRes;
+    if (v.key[2] == 0) {
+      v.has_surface = true;
+      v.surface_point = {float(centre.x()), float(centre.y()), 0.012f};
+      v.surface_normal = {0.0f, 0.0f, 1.0f};
+    } else if (test::in_table(v.key[0], v.key[1], v.key[2])) {
+      v.has_surface = true;
+      v.surface_point = {float(centre.x()), float(centre.y()), float(centre.z())};
+      v.surface_normal = {0.0f, float(-std::sin(tilt)), float(std::cos(tilt))};
+    }
+  }
+  return in;
+}
+
+TEST(VoxelScene, FittedSurfacesAreDrawnAtTheirPointsDepthAndTilt) {
+  auto in = fitted_room();
+  const auto scene = VoxelScene::build(in).value();
+  EXPECT_EQ(scene.stats().fitted_surfaces, 40u * 40u + 12u * 12u);  // the floor and the table top
+  EXPECT_NEAR(depth_below(scene, {0.3, 0.3, 0.8}), 0.8 - 0.012, 1e-4);  // cube path: 0.8 - 0.025
+  // The table top: each voxel's plane through its centre (y = 1.025 for row 20), rising along +y.
+  for (const double y : {1.015, 1.025, 1.035})
+    EXPECT_NEAR(depth_below(scene, {0.925, y, 0.8}), 0.8 - (0.425 + (y - 1.025) * std::tan(20.0 * M_PI / 180.0)), 2e-4) << y;
+  // Seen from above they are the voxels' texture; the floor is closed (no cracks between planes).
+  const Pinhole cam{64, 48, 40.0, 40.0, 32.0, 24.0};
+  const auto view = render_voxels(scene, cam, look({0.5, 0.5, 0.35}, {0, 0, -1}, {1, 0, 0}));
+  EXPECT_EQ(view.textured, view.pixels());
+  in.fitted_surfaces = false;  // the cube path, for comparison
+  EXPECT_NEAR(depth_below(VoxelScene::build(in).value(), {0.3, 0.3, 0.8}), 0.8 - 0.025, 1e-4);
+  for (const double overlap : {-0.1, 0.6}) {
+    in.fitted_surfaces = true, in.surface_overlap_voxels = overlap;
+    const auto bad = VoxelScene::build(in);
+    ASSERT_FALSE(bad) << overlap;
+    EXPECT_NE(bad.error().message.find("surface overlap"), std::string::npos);
+  }
+}
+
+TEST(VoxelRender, FittedSurfacesMetFromBehindArePassed) {
+  // From under the tilted table top (its normal turned up) the ray passes it on to the ceiling.
+  const auto scene = VoxelScene::build(fitted_room()).value();
+  const Pinhole cam{16, 12, 30.0, 30.0, 8.0, 6.0};
+  const auto up = render_voxels(scene, cam, look({1.01, 1.01, 0.2}, {0, 0, 1}, {1, 0, 0}));
+  EXPECT_EQ(up.textured, up.pixels());
+  const Ray ray{Eigen::Vector3f(1.01f, 1.01f, 0.2f), Eigen::Vector3f(0, 0, 1), 0.0f, 10.0f};
+  Hit hit;
+  scene.triangles().cast(std::span(&ray, 1), std::span(&hit, 1), CastOptions{false, true});
+  EXPECT_GT(hit.distance, 0.7f);  // the ceiling's face, not the table's plane at 0.42 m
+}
+
 TEST(VoxelRender, FacesMetFromBehindArePassed) {
   // A camera inside the table slab's voxel (on the voxels' own faces, top at 0.45 m) looking up
   // meets the top face from behind: one-sided faces let the ray on to the observed ceiling.

@@ -19,6 +19,10 @@ render::VoxelSceneInput scene_input(const pipeline::FrozenGrid& grid) {
     s.key = {v.key.x, v.key.y, v.key.z};
     if (const auto c = v.mean_color()) s.rgb = {c->r, c->g, c->b}, s.has_color = true;
     s.face_mask = v.texture.face_mask;
+    if (const auto patch = pipeline::fit_surface(v.surface, v.key, grid.resolution(), v.texture.face_mask)) {
+      s.has_surface = true, s.surface_both_sides = patch->both_sides;
+      for (int a = 0; a < 3; ++a) s.surface_point[a] = float(patch->point[a]), s.surface_normal[a] = float(patch->normal[a]);
+    }
     in.occupied.push_back(s);
   }
   in.free.reserve(grid.free().size());

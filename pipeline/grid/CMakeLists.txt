@@ -4,10 +4,12 @@ add_library(texgrid_grid
   frozen_grid.cpp
   scan_update.cpp
   textured_grid.cpp
+  voxel_surface.cpp
   map_dir.cpp
   octomap/textured_octree.cpp
   octomap/octomap_grid.cpp
   octomap/ot_file_check.cpp
+  octomap/ot_surface_section.cpp
   openvdb/openvdb_grid.cpp
   openvdb/vdb_file_check.cpp
 )

@@ -10,6 +10,7 @@
 
 #include "formats/color_cloud.hpp"
 #include "pipeline/grid/voxel_key.hpp"
+#include "pipeline/grid/voxel_surface.hpp"
 
 namespace texgrid::pipeline {
 
@@ -19,6 +20,7 @@ struct OccupiedVoxel {
   VoxelKey key;
   float log_odds = 0.0f;
   VoxelTexture texture;
+  VoxelSurface surface;  ///< its points' position moments (count 0: none kept, e.g. an older file)
 
   /// Mean RGB of the points in the voxel; nullopt when no colored point fell into it.
   std::optional<formats::Rgb> mean_color() const;

@@ -88,9 +88,11 @@ std::vector<HitVoxel> aggregate_hits(const Classified& c, const WorldPoints& wor
   std::vector<HitVoxel> hits;
   hits.reserve(c.hits.size());  // an upper bound; pages past the end are never touched
   for (const Endpoint& e : c.hits) {
-    if (hits.empty() || hits.back().key != e.key) hits.push_back({e.key, {}});
+    if (hits.empty() || hits.back().key != e.key) hits.push_back({e.key, {}, {}});
     VoxelTexture& t = hits.back().texture;
-    const Eigen::Vector3d ray = world(e.index) - world.origin;
+    const Eigen::Vector3d point = world(e.index);
+    hits.back().surface.add_point(VoxelSurface::offset_of(point, e.key, world.config.resolution));
+    const Eigen::Vector3d ray = point - world.origin;
     const double length = ray.norm();
     if (length > 0.0) t.face_mask |= faces_seen(ray / length, world.config.face_min_cosine);
     if (cloud.has_colors()) {

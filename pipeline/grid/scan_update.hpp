@@ -13,6 +13,7 @@ namespace texgrid::pipeline {
 struct HitVoxel {
   VoxelKey key;
   VoxelTexture texture;  ///< what this scan's points contribute (color sum, count, seen faces)
+  VoxelSurface surface;  ///< and their positions' moments
 };
 
 class ScanUpdate {

@@ -7,6 +7,7 @@
 
 #include "formats/atomic_file.hpp"
 #include "pipeline/grid/octomap/ot_file_check.hpp"
+#include "pipeline/grid/octomap/ot_surface_section.hpp"
 #include "pipeline/grid/octomap/textured_octree.hpp"
 #include "pipeline/grid/scan_update.hpp"
 
@@ -65,9 +66,9 @@ class OctomapGrid final : public TexturedGrid {
     configure(tree_, config);
   }
 
-  FrozenGrid freeze() const override { return freeze_tree(tree_, config_); }
+  FrozenGrid freeze() const override { return freeze_tree(tree_, config_, surfaces_); }
 
-  static FrozenGrid freeze_tree(const TexturedOcTree& tree, const GridConfig& config) {
+  static FrozenGrid freeze_tree(const TexturedOcTree& tree, const GridConfig& config, const SurfaceTable& surfaces) {
     const OccupancyModel model(config);
     std::vector<OccupiedVoxel> occupied;
     std::vector<FreeVoxel> free;
@@ -76,7 +77,8 @@ class OctomapGrid final : public TexturedGrid {
       const VoxelKey k = vkey(it.getKey());
       if (it.getDepth() == kDepth) {
         if (model.is_occupied(value)) {
-          occupied.push_back({k, value, it->texture()});
+          const auto s = surfaces.find(k);
+          occupied.push_back({k, value, it->texture(), s != surfaces.end() ? s->second : VoxelSurface{}});
         } else {
           free.push_back({k, value});
         }
@@ -90,7 +92,7 @@ class OctomapGrid final : public TexturedGrid {
           for (int dz = -half; dz < half; ++dz) {
             const VoxelKey v{k.x + dx, k.y + dy, k.z + dz};
             if (model.is_occupied(value)) {
-              occupied.push_back({v, value, it->texture()});
+              occupied.push_back({v, value, it->texture(), {}});  // untextured: never hit
             } else {
               free.push_back({v, value});
             }
@@ -105,7 +107,11 @@ class OctomapGrid final : public TexturedGrid {
     const auto failed = [](const std::filesystem::path& p) { return BadInput(p.string() + ": cannot write octree"); };
     const auto textured = mapdir / kOctomapTexturedFile;
     Status s = formats::write_path_atomic(textured, [&](const std::filesystem::path& temp) -> Status {
-      return tree_.write(temp.string()) ? Status() : failed(textured);
+      std::ofstream out(temp, std::ios::binary);
+      if (!tree_.write(out)) return failed(textured);
+      write_surface_section(out, surfaces_);  // after the tree: OctoMap's readers stop before it
+      out.close();
+      return out ? Status() : failed(textured);
     });
     if (!s.ok()) return s;
     const auto color = mapdir / kOctomapColorFile;
@@ -137,6 +143,7 @@ class OctomapGrid final : public TexturedGrid {
     for (const HitVoxel& h : update.hits) {
       TexturedOcTreeNode* node = tree_.updateNode(okey(h.key), model_.hit, true);
       node->texture().add(h.texture);  // a hit voxel is a full-depth leaf (never pruned)
+      surfaces_[h.key].add(h.surface);
     }
     tree_.updateInnerOccupancy();
     tree_.prune();
@@ -144,6 +151,7 @@ class OctomapGrid final : public TexturedGrid {
 
  private:
   TexturedOcTree tree_;
+  SurfaceTable surfaces_;  ///< per voxel ever hit (as the tree's textures, kept beside the nodes)
 };
 
 }  // namespace
@@ -165,9 +173,11 @@ Result<FrozenGrid> load_octomap_file(const std::filesystem::path& file, const Gr
     in.seekg(static_cast<std::streamoff>(layout.value().data_offset));
     if (!in || !tree.readData(in)) return BadInput(path + ": cannot read the tree data");
   }
+  auto surfaces = read_surface_section(file, layout.value());  // none in files before texgrid kept them
+  if (!surfaces.ok()) return surfaces.error();
   GridConfig loaded = config;
   loaded.resolution = tree.getResolution();
-  return OctomapGrid::freeze_tree(tree, loaded);
+  return OctomapGrid::freeze_tree(tree, loaded, *surfaces);
 }
 
 }  // namespace texgrid::pipeline

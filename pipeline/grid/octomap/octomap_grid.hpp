@@ -3,7 +3,8 @@
 // save() writes three files:
 //   grid_textured.ot  TexturedOcTree (own type id "TexturedOcTree": log-odds, color sum + count,
 //                     face mask per voxel) -- lossless; readable by texgrid and by any OctoMap
-//                     program linking texgrid_grid (registered with AbstractOcTree's factory).
+//                     program linking texgrid_grid (registered with AbstractOcTree's factory);
+//                     after the tree, the hit voxels' position moments (ot_surface_section.hpp).
 //   grid.ot           a stock octomap::ColorOcTree (occupancy + mean color) that Debian's
 //                     octomap-tools (convert_octree) and octovis open; voxels never colored are
 //                     white there, ColorOcTree's own convention.

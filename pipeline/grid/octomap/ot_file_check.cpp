@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/grid/octomap/ot_surface_section.hpp"
 #include "pipeline/grid/voxel_key.hpp"
 
 namespace texgrid::pipeline {
@@ -126,8 +127,23 @@ Result<OtFileLayout> check_textured_ot_file(const std::filesystem::path& file, s
       return BadInput(path + ": header says " + std::to_string(header.size) + " nodes, the data holds " + std::to_string(layout.nodes));
     }
   }
-  if (in.peek() != std::char_traits<char>::eof()) {
-    return BadInput(path + ": byte " + std::to_string(layout.data_offset + layout.nodes * kNodeBytes) + ": unexpected bytes after the tree");
+  if (in.peek() == std::char_traits<char>::eof()) return layout;  // no surface section (older files)
+  const std::uint64_t tree_end = layout.data_offset + layout.nodes * kNodeBytes;
+  const std::string where = path + ": byte " + std::to_string(tree_end) + ": ";
+  std::string line;
+  const std::string tag = std::string(kSurfaceSectionTag) + " ";
+  if (!read_line(in, line) || line.rfind(tag, 0) != 0 || !parse_uint(line.substr(tag.size()), max_voxels, layout.surfaces) ||
+      layout.surfaces == 0) {
+    return BadInput(where + "unexpected bytes after the tree (expected '" + tag + "N' with 0 < N <= " +
+                    std::to_string(max_voxels) + ")");
+  }
+  layout.surfaces_offset = static_cast<std::uint64_t>(in.tellg());
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(file, ec);
+  if (ec || size != layout.surfaces_offset + layout.surfaces * kSurfaceRecordBytes) {
+    return BadInput(where + "surface section of " + std::to_string(layout.surfaces) + " records is " +
+                    std::to_string(size - layout.surfaces_offset) + " bytes long, expected " +
+                    std::to_string(layout.surfaces * kSurfaceRecordBytes));
   }
   return layout;
 }

@@ -4,6 +4,8 @@
 #include <tbb/parallel_for.h>
 
 #include <mutex>
+#include <optional>
+#include <string>
 
 #include "formats/atomic_file.hpp"
 #include "pipeline/grid/openvdb/vdb_file_check.hpp"
@@ -26,12 +28,25 @@ struct VdbGrids {
   openvdb::Vec3IGrid::Ptr color_sum = openvdb::Vec3IGrid::create(openvdb::Vec3i(0, 0, 0));
   openvdb::Int32Grid::Ptr color_count = openvdb::Int32Grid::create(0);
   openvdb::Int32Grid::Ptr face_mask = openvdb::Int32Grid::create(0);
+  /// VoxelSurface's moments; files written before texgrid kept them have none (empty here).
+  openvdb::Int32Grid::Ptr point_count = openvdb::Int32Grid::create(0);
+  openvdb::Vec3IGrid::Ptr position_sum = openvdb::Vec3IGrid::create(openvdb::Vec3i(0, 0, 0));
+  openvdb::Vec3IGrid::Ptr position_square = openvdb::Vec3IGrid::create(openvdb::Vec3i(0, 0, 0));
+  openvdb::Vec3IGrid::Ptr position_cross = openvdb::Vec3IGrid::create(openvdb::Vec3i(0, 0, 0));
 };
 
-/// The read-only map from a log-odds grid and texture_at(coord) (nullptr: never hit).
-template <class TextureAt>
+openvdb::Vec3i to_vec(const std::array<std::uint32_t, 3>& a) {
+  return {static_cast<int>(a[0]), static_cast<int>(a[1]), static_cast<int>(a[2])};
+}
+std::array<std::uint32_t, 3> to_array(const openvdb::Vec3i& v) {
+  return {static_cast<std::uint32_t>(v.x()), static_cast<std::uint32_t>(v.y()), static_cast<std::uint32_t>(v.z())};
+}
+
+/// The read-only map from a log-odds grid, texture_at(coord) (nullptr: never hit) and
+/// surface_at(coord) (a VoxelSurface).
+template <class TextureAt, class SurfaceAt>
 FrozenGrid freeze_grids(const openvdb::FloatGrid& log_odds, const OccupancyModel& model, double resolution,
-                        TextureAt&& texture_at) {
+                        TextureAt&& texture_at, SurfaceAt&& surface_at) {
   std::vector<OccupiedVoxel> occupied;
   std::vector<FreeVoxel> free;
   for (auto it = log_odds.cbeginValueOn(); it; ++it) {
@@ -41,25 +56,46 @@ FrozenGrid freeze_grids(const openvdb::FloatGrid& log_odds, const OccupancyModel
       continue;
     }
     const VoxelTexture* t = texture_at(c);
-    occupied.push_back({key(c), *it, t != nullptr ? *t : VoxelTexture{}});
+    occupied.push_back({key(c), *it, t != nullptr ? *t : VoxelTexture{}, surface_at(c)});
   }
   return FrozenGrid(resolution, std::move(occupied), std::move(free));
 }
 
-/// The file's grids as a map (load_openvdb_file).
-FrozenGrid freeze_file_grids(const VdbGrids& grids, const GridConfig& config) {
+/// The file's grids as a map (load_openvdb_file); kBadInput for surface sums no points can give.
+Result<FrozenGrid> freeze_file_grids(const VdbGrids& grids, const GridConfig& config, const std::string& path) {
   auto sum = grids.color_sum->getConstAccessor();
   auto count = grids.color_count->getConstAccessor();
   auto faces = grids.face_mask->getConstAccessor();
+  auto points = grids.point_count->getConstAccessor();
+  auto position_sum = grids.position_sum->getConstAccessor();
+  auto position_square = grids.position_square->getConstAccessor();
+  auto position_cross = grids.position_cross->getConstAccessor();
   VoxelTexture scratch;
-  return freeze_grids(*grids.log_odds, OccupancyModel(config), config.resolution, [&](const openvdb::Coord& c) {
-    if (!count.isValueOn(c)) return static_cast<const VoxelTexture*>(nullptr);
-    const openvdb::Vec3i s = sum.getValue(c);
-    scratch = {{static_cast<std::uint32_t>(s.x()), static_cast<std::uint32_t>(s.y()), static_cast<std::uint32_t>(s.z())},
-               static_cast<std::uint32_t>(count.getValue(c)),
-               static_cast<std::uint8_t>(faces.getValue(c))};
-    return static_cast<const VoxelTexture*>(&scratch);
-  });
+  std::optional<openvdb::Coord> implausible;
+  FrozenGrid grid = freeze_grids(
+      *grids.log_odds, OccupancyModel(config), config.resolution,
+      [&](const openvdb::Coord& c) {
+        if (!count.isValueOn(c)) return static_cast<const VoxelTexture*>(nullptr);
+        const openvdb::Vec3i s = sum.getValue(c);
+        scratch = {to_array(s), static_cast<std::uint32_t>(count.getValue(c)), static_cast<std::uint8_t>(faces.getValue(c))};
+        return static_cast<const VoxelTexture*>(&scratch);
+      },
+      [&](const openvdb::Coord& c) {
+        VoxelSurface s;  // count 0 where the voxel has none (or the file no surface grids)
+        if (!points.isValueOn(c)) return s;
+        s.count = static_cast<std::uint32_t>(points.getValue(c));
+        s.sum = to_array(position_sum.getValue(c));
+        s.square = to_array(position_square.getValue(c));
+        s.cross = to_array(position_cross.getValue(c));
+        if (!s.plausible() && !implausible) implausible = c;
+        return s;
+      });
+  if (implausible) {
+    return BadInput(path + ": grid 'point_count' / 'position_*' at voxel (" + std::to_string(implausible->x()) + ", " +
+                    std::to_string(implausible->y()) + ", " + std::to_string(implausible->z()) +
+                    "): sums that no points give");
+  }
+  return grid;
 }
 
 /// While building, a hit voxel's texture lives in a table, found through an Int32 index grid
@@ -75,10 +111,16 @@ class OpenVdbGrid final : public TexturedGrid {
 
   FrozenGrid freeze() const override {
     auto index = texture_index_->getConstAccessor();
-    return freeze_grids(*log_odds_, model_, config_.resolution, [&](const openvdb::Coord& c) {
-      const int row = index.getValue(c);
-      return row > 0 ? &textures_[static_cast<std::size_t>(row - 1)] : nullptr;
-    });
+    return freeze_grids(
+        *log_odds_, model_, config_.resolution,
+        [&](const openvdb::Coord& c) {
+          const int row = index.getValue(c);
+          return row > 0 ? &textures_[static_cast<std::size_t>(row - 1)] : nullptr;
+        },
+        [&](const openvdb::Coord& c) {
+          const int row = index.getValue(c);
+          return row > 0 ? surfaces_[static_cast<std::size_t>(row - 1)] : VoxelSurface{};
+        });
   }
 
   Status save(const std::filesystem::path& mapdir) const override {
@@ -92,7 +134,8 @@ class OpenVdbGrid final : public TexturedGrid {
       meta.insertMeta("clamp_min", openvdb::DoubleMetadata(config_.clamp_min));
       meta.insertMeta("clamp_max", openvdb::DoubleMetadata(config_.clamp_max));
       meta.insertMeta("occupied_threshold", openvdb::DoubleMetadata(config_.occupied_threshold));
-      const openvdb::GridCPtrVec out{grids.log_odds, grids.color_sum, grids.color_count, grids.face_mask};
+      const openvdb::GridCPtrVec out{grids.log_odds,    grids.color_sum,    grids.color_count,     grids.face_mask,
+                                     grids.point_count, grids.position_sum, grids.position_square, grids.position_cross};
       try {
         openvdb::io::File file(temp.string());
         file.write(out, meta);
@@ -106,7 +149,8 @@ class OpenVdbGrid final : public TexturedGrid {
 
   std::vector<std::string> file_names() const override { return {kOpenVdbFile}; }
   std::size_t memory_bytes() const override {
-    return log_odds_->memUsage() + texture_index_->memUsage() + textures_.capacity() * sizeof(VoxelTexture);
+    return log_odds_->memUsage() + texture_index_->memUsage() + textures_.capacity() * sizeof(VoxelTexture) +
+           surfaces_.capacity() * sizeof(VoxelSurface);
   }
   Backend backend() const override { return Backend::kOpenVdb; }
 
@@ -121,10 +165,13 @@ class OpenVdbGrid final : public TexturedGrid {
       const int row = index.getValue(c);
       if (row > 0) {
         textures_[static_cast<std::size_t>(row - 1)].add(h.texture);
+        surfaces_[static_cast<std::size_t>(row - 1)].add(h.surface);
         continue;
       }
       textures_.push_back({});
       textures_.back().add(h.texture);
+      surfaces_.push_back({});
+      surfaces_.back().add(h.surface);
       index.setValueOn(c, static_cast<int>(textures_.size()));
     }
   }
@@ -144,6 +191,10 @@ class OpenVdbGrid final : public TexturedGrid {
     auto sum = g.color_sum->getAccessor();
     auto count = g.color_count->getAccessor();
     auto faces = g.face_mask->getAccessor();
+    auto points = g.point_count->getAccessor();
+    auto position_sum = g.position_sum->getAccessor();
+    auto position_square = g.position_square->getAccessor();
+    auto position_cross = g.position_cross->getAccessor();
     for (auto it = texture_index_->cbeginValueOn(); it; ++it) {
       const openvdb::Coord c = it.getCoord();
       const VoxelTexture& t = textures_[static_cast<std::size_t>(*it - 1)];
@@ -151,9 +202,17 @@ class OpenVdbGrid final : public TexturedGrid {
                                        static_cast<int>(t.color_sum[2])));
       count.setValueOn(c, static_cast<int>(t.color_count));
       faces.setValueOn(c, t.face_mask);
+      const VoxelSurface& s = surfaces_[static_cast<std::size_t>(*it - 1)];
+      if (s.count == 0) continue;
+      points.setValueOn(c, static_cast<int>(s.count));
+      position_sum.setValueOn(c, to_vec(s.sum));
+      position_square.setValueOn(c, to_vec(s.square));
+      position_cross.setValueOn(c, to_vec(s.cross));
     }
     const std::pair<openvdb::GridBase::Ptr, const char*> named[] = {
-        {g.color_sum, "color_sum"}, {g.color_count, "color_count"}, {g.face_mask, "face_mask"}};
+        {g.color_sum, "color_sum"},         {g.color_count, "color_count"},       {g.face_mask, "face_mask"},
+        {g.point_count, "point_count"},     {g.position_sum, "position_sum"},     {g.position_square, "position_square"},
+        {g.position_cross, "position_cross"}};
     for (const auto& [grid, name] : named) {
       grid->setName(name);
       grid->setTransform(transform());
@@ -186,6 +245,7 @@ class OpenVdbGrid final : public TexturedGrid {
   openvdb::FloatGrid::Ptr log_odds_ = openvdb::FloatGrid::create(0.0f);
   openvdb::Int32Grid::Ptr texture_index_ = openvdb::Int32Grid::create(0);
   std::vector<VoxelTexture> textures_;  ///< one row per voxel ever hit, in order of first hit
+  std::vector<VoxelSurface> surfaces_;  ///< the same rows' position moments
 };
 
 template <class GridT>
@@ -224,7 +284,6 @@ Result<FrozenGrid> load_openvdb_file(const std::filesystem::path& file_path, con
     loaded.clamp_min = meta_or(*meta, "clamp_min", config.clamp_min);
     loaded.clamp_max = meta_or(*meta, "clamp_max", config.clamp_max);
     loaded.occupied_threshold = meta_or(*meta, "occupied_threshold", config.occupied_threshold);
-    VdbGrids grids;
     auto lo = read_named<openvdb::FloatGrid>(file, "log_odds", path);
     auto sum = read_named<openvdb::Vec3IGrid>(file, "color_sum", path);
     auto count = read_named<openvdb::Int32Grid>(file, "color_count", path);
@@ -232,8 +291,21 @@ Result<FrozenGrid> load_openvdb_file(const std::filesystem::path& file_path, con
     for (const Status& s : {lo.status(), sum.status(), count.status(), faces.status()}) {
       if (!s.ok()) return s.error();
     }
+    VdbGrids grids;
+    grids.log_odds = *lo, grids.color_sum = *sum, grids.color_count = *count, grids.face_mask = *faces;
+    if (file.hasGrid("point_count")) {  // files before the surfaces have none: voxel centres
+      auto points = read_named<openvdb::Int32Grid>(file, "point_count", path);
+      auto position_sum = read_named<openvdb::Vec3IGrid>(file, "position_sum", path);
+      auto position_square = read_named<openvdb::Vec3IGrid>(file, "position_square", path);
+      auto position_cross = read_named<openvdb::Vec3IGrid>(file, "position_cross", path);
+      for (const Status& s : {points.status(), position_sum.status(), position_square.status(), position_cross.status()}) {
+        if (!s.ok()) return s.error();
+      }
+      grids.point_count = *points, grids.position_sum = *position_sum;
+      grids.position_square = *position_square, grids.position_cross = *position_cross;
+    }
     file.close();
-    return freeze_file_grids({*lo, *sum, *count, *faces}, loaded);
+    return freeze_file_grids(grids, loaded, path);
   } catch (const std::exception& e) {
     return BadInput(path + ": not a readable OpenVDB file: " + e.what());
   }
