@@ -7,3 +7,5 @@ texgrid_test(render_cli_test render_cli_test.cpp LIBS texgrid::grid texgrid::for
 add_dependencies(render_cli_test texgrid)
 texgrid_test(camera_floor_test camera_floor_test.cpp LIBS texgrid::camera_model texgrid::grid)
 texgrid_test(camera_sim_test camera_sim_test.cpp LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid)
+# Surfaces inside voxels: the fitted planes against the simulated lab's true surfaces.
+texgrid_test(camera_surfaces_lab_test camera_surfaces_lab_test.cpp LIBS texgrid::camera_model texgrid::sim texgrid::grid)

@@ -12,6 +12,7 @@
 #include "pipeline/grid/octomap/octomap_grid.hpp"
 #include "pipeline/grid/openvdb/openvdb_grid.hpp"
 #include "pipeline/grid/textured_grid.hpp"
+#include "pipeline/grid/surface_patch.hpp"
 #include "pipeline/grid/voxel_surface.hpp"
 #include "temp_dir.hpp"
 #include "tests/grid_scenes.hpp"
@@ -83,6 +84,36 @@ TEST(VoxelSurface, PlaneFitFindsTheTiltedPlaneInsideItsVoxel) {
   EXPECT_FALSE(fit_surface(two, key, res, 0));
   EXPECT_FALSE(fit_surface(line, key, res, 0));
   EXPECT_EQ(surface_point(VoxelSurface{}, key, res), center_of(key, res));
+}
+
+TEST(VoxelSurface, PooledFitTakesTheNormalFromTheNeighboursAndThePointFromTheVoxel) {
+  // A floor z = 0.012 over a 3 x 3 block of voxels; the middle voxel holds one point only.
+  const double res = 0.05;
+  const VoxelKey middle{0, 0, 0};
+  std::vector<VoxelKey> keys;
+  std::vector<VoxelSurface> sums;
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy) {
+      const VoxelKey k{dx, dy, 0};
+      VoxelSurface s;
+      const int n = k == middle ? 1 : 30;
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d p((dx + (i % 6 + 0.5) / 6.0) * res, (dy + (i / 6 + 0.5) / 5.0) * res, 0.012 + 0.0005 * (i % 3));
+        s.add_point(VoxelSurface::offset_of(p, k, res));
+      }
+      keys.push_back(k), sums.push_back(s);
+    }
+  std::vector<NeighbourSurface> neighbours;
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    if (keys[i] != middle) neighbours.push_back({keys[i], &sums[i]});
+  const VoxelSurface& own = sums[4];
+  ASSERT_EQ(own.count, 1u);
+  EXPECT_FALSE(fit_surface(own, middle, res, face_bit(Face::kPosZ)));  // one point spans no plane
+  const auto patch = fit_pooled_surface(own, middle, res, face_bit(Face::kPosZ), 3, neighbours);
+  ASSERT_TRUE(patch);
+  EXPECT_GT(patch->normal.z(), std::cos(2.0 * M_PI / 180.0));
+  EXPECT_NEAR(patch->point.z(), 0.012, 0.0003);  // its own point's height, not the voxel centre's 0.025
+  EXPECT_EQ(patch->point, surface_point(own, middle, res));
 }
 
 TEST(VoxelSurface, SumsStopAtTheirBoundLikeTheColors) {

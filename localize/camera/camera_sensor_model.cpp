@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "pipeline/grid/map_dir.hpp"
+#include "pipeline/grid/surface_patch.hpp"
 
 namespace texgrid::localize {
 
@@ -14,12 +15,13 @@ render::VoxelSceneInput scene_input(const pipeline::FrozenGrid& grid) {
   render::VoxelSceneInput in;
   in.resolution = grid.resolution();
   in.occupied.reserve(grid.occupied().size());
-  for (const auto& v : grid.occupied()) {
+  for (std::size_t i = 0; i < grid.occupied().size(); ++i) {
+    const auto& v = grid.occupied()[i];
     render::SceneVoxel s;
     s.key = {v.key.x, v.key.y, v.key.z};
     if (const auto c = v.mean_color()) s.rgb = {c->r, c->g, c->b}, s.has_color = true;
     s.face_mask = v.texture.face_mask;
-    if (const auto patch = pipeline::fit_surface(v.surface, v.key, grid.resolution(), v.texture.face_mask)) {
+    if (const auto patch = pipeline::surface_patch(grid, i)) {
       s.has_surface = true, s.surface_both_sides = patch->both_sides;
       for (int a = 0; a < 3; ++a) s.surface_point[a] = float(patch->point[a]), s.surface_normal[a] = float(patch->normal[a]);
     }

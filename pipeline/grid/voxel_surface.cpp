@@ -1,7 +1,10 @@
 #include "pipeline/grid/voxel_surface.hpp"
 
+#include "pipeline/grid/surface_patch.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace texgrid::pipeline {
@@ -34,15 +37,35 @@ Eigen::Vector3d surface_point(const VoxelSurface& s, const VoxelKey& key, double
 
 std::optional<SurfacePatch> fit_surface(const VoxelSurface& s, const VoxelKey& key, double resolution,
                                         std::uint8_t face_mask, std::uint32_t min_points) {
-  if (s.count < std::max<std::uint32_t>(min_points, 1)) return std::nullopt;
-  const double n = s.count;
-  Eigen::Vector3d mean;
-  for (int a = 0; a < 3; ++a) mean[a] = s.sum[a] / n;
-  Eigen::Matrix3d cov;  // in cells
-  for (int a = 0; a < 3; ++a) cov(a, a) = s.square[a] / n - mean[a] * mean[a];
-  cov(0, 1) = cov(1, 0) = s.cross[0] / n - mean[0] * mean[1];
-  cov(0, 2) = cov(2, 0) = s.cross[1] / n - mean[0] * mean[2];
-  cov(1, 2) = cov(2, 1) = s.cross[2] / n - mean[1] * mean[2];
+  return fit_pooled_surface(s, key, resolution, face_mask, min_points, {});
+}
+
+std::optional<SurfacePatch> fit_pooled_surface(const VoxelSurface& s, const VoxelKey& key, double resolution,
+                                               std::uint8_t face_mask, std::uint32_t min_points,
+                                               std::span<const NeighbourSurface> neighbours) {
+  if (s.count == 0) return std::nullopt;
+  // Pooled moments in cells of this voxel: a neighbour d voxels away has q' = q + kSteps d.
+  double n = 0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  const auto pool = [&](const VoxelSurface& m, const VoxelKey& at) {
+    if (m.count == 0) return;
+    Eigen::Vector3d d, sum;
+    Eigen::Matrix3d square;
+    for (int a = 0; a < 3; ++a) d[a] = double(at[a] - key[a]) * VoxelSurface::kSteps, sum[a] = m.sum[a], square(a, a) = m.square[a];
+    square(0, 1) = square(1, 0) = m.cross[0];
+    square(0, 2) = square(2, 0) = m.cross[1];
+    square(1, 2) = square(2, 1) = m.cross[2];
+    n += m.count;
+    first += sum + double(m.count) * d;
+    second += square + d * sum.transpose() + sum * d.transpose() + double(m.count) * d * d.transpose();
+  };
+  pool(s, key);
+  for (const NeighbourSurface& other : neighbours)
+    if (other.surface != nullptr) pool(*other.surface, other.key);
+  if (n < std::max<double>(min_points, 1)) return std::nullopt;
+  const Eigen::Vector3d mean = first / n;
+  const Eigen::Matrix3d cov = second / n - mean * mean.transpose();  // in cells
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // eigenvalues ascending
   const double min_spread = 0.05 * VoxelSurface::kSteps;
   if (eig.info() != Eigen::Success || !(eig.eigenvalues()[1] > min_spread * min_spread)) return std::nullopt;
@@ -62,6 +85,21 @@ std::optional<SurfacePatch> fit_surface(const VoxelSurface& s, const VoxelKey& k
     if (std::abs(patch.normal[a]) > std::abs(patch.normal[axis])) axis = a;
   patch.both_sides = (face_mask >> (2 * axis) & 3u) == 3u;
   return patch;
+}
+
+std::optional<SurfacePatch> surface_patch(const FrozenGrid& grid, std::size_t i) {
+  const OccupiedVoxel& v = grid.occupied()[i];
+  if (v.surface.count == 0) return std::nullopt;
+  std::array<NeighbourSurface, 26> neighbours;
+  std::size_t n = 0;
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const VoxelKey k{v.key.x + dx, v.key.y + dy, v.key.z + dz};
+        if (const auto j = grid.find(k)) neighbours[n++] = {k, &grid.occupied()[*j].surface};
+      }
+  return fit_pooled_surface(v.surface, v.key, grid.resolution(), v.texture.face_mask, 3, std::span(neighbours.data(), n));
 }
 
 }  // namespace texgrid::pipeline
