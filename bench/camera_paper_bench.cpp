@@ -58,7 +58,8 @@ std::unique_ptr<Filters> prepare(const std::string& map_world, double step, cons
   f->world = std::move(*w);
   auto in = localize::scene_input(f->world.grid);
   if (std::getenv("TEXGRID_VOXEL_FACES") != nullptr)  // the voxels' own faces, two-sided (before the landscape study)
-    in.surface_depth_voxels = in.double_layer_depth_voxels = 0.0, in.one_sided_faces = false;
+    in.surface_depth_voxels = in.double_layer_depth_voxels = 0.0, in.one_sided_faces = false, in.fitted_surfaces = false;
+  if (std::getenv("TEXGRID_CUBE_FACES") != nullptr) in.fitted_surfaces = false;  // the cube path (default depths)
   localize::CameraModelConfig config;
   if (const char* gaps = std::getenv("TEXGRID_CAMERA_GAPS"); gaps != nullptr && std::strcmp(gaps, "mask") == 0)
     config.score.gaps = localize::GapScoring::kMask;

@@ -16,7 +16,8 @@ namespace {
 
 constexpr SceneVariant kVariants[] = {{0.0, 0.0, false, false, false}, {0.0, 0.0, false, false, true},
                                       {0.5, 1.0, false, false, true},  {0.5, 1.0, true, true, true},
-                                      {0.5, 1.0, false, true, true},   {0.5, 1.0, true, false, true}};
+                                      {0.5, 1.0, false, true, true},   {0.5, 1.0, true, false, true},
+                                      {0.5, 1.0, false, false, true, true}};
 
 std::int64_t pack(const render::VoxelIndex3& k) {
   return (std::int64_t(k[0] + (1 << 20)) << 42) | (std::int64_t(k[1] + (1 << 20)) << 21) | std::int64_t(k[2] + (1 << 20));
@@ -30,10 +31,12 @@ render::VoxelScene build_scene(const pipeline::FrozenGrid& grid, const SceneVari
   auto in = localize::scene_input(grid);
   in.surface_depth_voxels = variant.single, in.double_layer_depth_voxels = variant.twofold;
   in.surface_steps = variant.steps, in.vertical_depths = variant.vertical, in.one_sided_faces = variant.one_sided;
+  in.fitted_surfaces = variant.fitted;
   return render::VoxelScene::build(in).value();
 }
 
 std::string variant_name(const SceneVariant& variant) {
+  if (variant.fitted) return "fitted";
   return fmt::format("d{:.1f}/{:.1f}{}{}{}", variant.single, variant.twofold, variant.steps ? "s" : "",
                      variant.vertical ? "v" : "", variant.one_sided ? "" : " 2-sided");
 }

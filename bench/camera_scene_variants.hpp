@@ -24,18 +24,19 @@ struct SceneVariant {
   bool steps = false;      ///< surface_steps
   bool vertical = false;   ///< vertical_depths
   bool one_sided = true;   ///< one_sided_faces
+  bool fitted = false;     ///< fitted_surfaces (the others: the cube path)
 };
 
 /// The variants side by side: before the landscape study; one-sided faces only; the default
 /// (floor, ceiling and tops drawn inside their voxels); the simulated lab's best (patchworks and
 /// vertical faces too: worse on the 4-station map of camera_sim_test); vertical depths only;
-/// patchworks only.
+/// patchworks only; each voxel's fitted plane (the default).
 std::span<const SceneVariant> scene_variants();
 
 /// The grid's scene drawn as `variant` says.
 render::VoxelScene build_scene(const pipeline::FrozenGrid& grid, const SceneVariant& variant);
 
-/// d<lone depth>/<two-layer depth>[s: patchworks][v: vertical faces too][ 2-sided].
+/// d<lone depth>/<two-layer depth>[s: patchworks][v: vertical faces too][ 2-sided], or "fitted".
 std::string variant_name(const SceneVariant& variant);
 
 /// l^2 of a BGR image at scoring size against the normalized camera image.

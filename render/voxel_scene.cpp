@@ -327,7 +327,7 @@ Result<VoxelScene> VoxelScene::build(const VoxelSceneInput& input) {
   materials[kFaceMaterial].name = "voxel face";
   materials[kFittedMaterial].name = "voxel's fitted surface";
   materials[kFittedTwoSidedMaterial].name = "voxel's fitted surface, seen from both sides";
-  for (const std::uint32_t m : {kSurfaceMaterial, kBackSurfaceMaterial, kFrontSurfaceMaterial, kFaceMaterial, kFittedMaterial})
+  for (const std::uint32_t m : {kSurfaceMaterial, kBackSurfaceMaterial, kFrontSurfaceMaterial, kFaceMaterial})
     materials[m].one_sided = input.one_sided_faces;  // VoxelSceneInput
   auto triangles = TriangleScene::build(std::move(mesh), std::move(materials));
   if (!triangles) return triangles.error();
@@ -361,10 +361,14 @@ PixelSample VoxelScene::sample(const Hit& hit, const Eigen::Vector3f& ray_direct
   PixelSample out;
   if (!hit.valid() || hit.material == kBoundaryMaterial) return out;
   if (hit.material == kFittedMaterial || hit.material == kFittedTwoSidedMaterial) {
-    // Met from its front (or a two-sided one from either side): the side the scanner saw.
+    // Observed from its front, the side the scanner saw (a two-sided one from either side); its
+    // back, like a cube face never seen (a table's underside), is missing texture.
     const SceneVoxel& voxel = voxels_[fitted_voxel_[hit.triangle - first_fitted_triangle_]];
-    out.cls = voxel.has_color ? PixelClass::kTextured : PixelClass::kMissingTexture;
-    if (voxel.has_color) out.rgb = voxel.rgb;
+    const bool front = outward_normal(hit).dot(ray_direction) < 0.0f || hit.material == kFittedTwoSidedMaterial;
+    out.cls = PixelClass::kMissingTexture;
+    if (!voxel.has_color || voxel.face_mask == 0 || !front) return out;
+    out.cls = PixelClass::kTextured;
+    out.rgb = voxel.rgb;
     return out;
   }
   // The hit lies on a face's plane, drawn `depth` voxels into the voxel: (0.5 - depth) voxels

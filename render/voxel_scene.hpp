@@ -88,8 +88,12 @@ struct VoxelSceneInput {
   /// and an exposed face is drawn as its plane, through the mean of its points across the fitted
   /// normal, clipped to the voxel grown by surface_overlap_voxels on every side (the overlap closes
   /// the cracks between neighbouring planes of one noisy surface), instead of its cube faces;
-  /// voxels without one keep the cube path above. false: the cube path only, for comparison.
-  bool fitted_surfaces = false;
+  /// voxels without one keep the cube path above. The planes are two-sided: met from behind (the
+  /// side the scanner never saw, e.g. a table's underside) they read as missing texture, unless
+  /// seen from both sides (SceneVoxel::surface_both_sides). On the simulated lab the surfaces drawn come
+  /// within 0.27 (floor), 0.42 (walls) and 1.2 cm (floor-wall line) of the truth instead of 2.95,
+  /// 4.34 and 7.7 cm (tests/camera_surfaces_lab_test.cpp). false: the cube path only, for comparison.
+  bool fitted_surfaces = true;
   double surface_overlap_voxels = 0.15;  ///< in [0, 0.5]
 };
 inline constexpr int kMaxFreeDilation = 16;

@@ -8,4 +8,4 @@ texgrid_test(grid_real_test grid_real_test.cpp LIBS texgrid::grid texgrid::regis
 # The simulated lab (small preset, true poses) against the world's true surfaces at 5 cm.
 texgrid_test(grid_lab_test grid_lab_test.cpp LIBS texgrid::grid texgrid::sim)
 # Surfaces inside voxels: position moments, plane fits, round trips, older files, bad sections.
-texgrid_test(grid_surface_test grid_surface_test.cpp LIBS texgrid::grid TBB::tbb)
+texgrid_test(grid_surface_test grid_surface_test.cpp LIBS texgrid::grid TBB::tbb OpenVDB::openvdb)

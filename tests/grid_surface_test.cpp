@@ -2,10 +2,12 @@
 // plane fit, both backends agreeing, lossless .vdb / .ot round trips, files written before the
 // moments existed, and bad surface data in either file.
 #include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <random>
 
@@ -241,6 +243,45 @@ TEST(GridSurfaces, BadSurfaceSectionsInOtFilesAreErrorsNamingFileAndByte) {
   const auto old = load(good.substr(0, tag));
   ASSERT_TRUE(old.ok()) << old.error().message;
   for (const OccupiedVoxel& v : old->occupied()) EXPECT_EQ(v.surface.count, 0u);
+}
+
+TEST(GridSurfaces, BadSurfaceGridsInVdbFilesAreErrorsNamingFileAndGrid) {
+  const testing::TempDir dir("grid_surface_bad_vdb");
+  auto grid = make_textured_grid(Backend::kOpenVdb, GridConfig{});
+  grid->insert_scan(testing::scan_room(offset_room(), kStations[0], 3000, 0.006, 9), at(kStations[0]));
+  ASSERT_TRUE(grid->save(dir).ok());
+  openvdb::initialize();
+  openvdb::io::File in((dir / kOpenVdbFile).string());
+  in.open();
+  const auto meta = in.getMetadata();
+  openvdb::GridPtrVec grids = *in.getGrids();
+  in.close();
+  // Rewrites grid.vdb as bad.vdb with `edit` applied to the grids.
+  const auto rewrite = [&](const std::function<void(openvdb::GridPtrVec&)>& edit) {
+    openvdb::GridPtrVec copy;
+    for (const auto& g : grids) copy.push_back(g->deepCopyGrid());
+    edit(copy);
+    openvdb::io::File out((dir / "bad.vdb").string());
+    out.write(copy, *meta);
+    out.close();
+    return load_grid_file(Backend::kOpenVdb, dir / "bad.vdb", GridConfig{});
+  };
+  const auto named = [](openvdb::GridPtrVec& g, const std::string& name) {
+    return *std::find_if(g.begin(), g.end(), [&](const auto& p) { return p->getName() == name; });
+  };
+  const auto negative = rewrite([&](openvdb::GridPtrVec& g) {
+    auto points = openvdb::gridPtrCast<openvdb::Int32Grid>(named(g, "point_count"));
+    points->tree().setValueOn(points->cbeginValueOn().getCoord(), -5);
+  });
+  ASSERT_FALSE(negative.ok());
+  EXPECT_NE(negative.error().message.find("bad.vdb"), std::string::npos) << negative.error().message;
+  EXPECT_NE(negative.error().message.find("point_count"), std::string::npos) << negative.error().message;
+  const auto missing = rewrite([&](openvdb::GridPtrVec& g) { std::erase(g, named(g, "position_cross")); });
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().message.find("no grid named 'position_cross'"), std::string::npos) << missing.error().message;
+  const auto unchanged = rewrite([](openvdb::GridPtrVec&) {});
+  ASSERT_TRUE(unchanged.ok()) << unchanged.error().message;
+  EXPECT_TRUE(*unchanged == grid->freeze());
 }
 
 }  // namespace

@@ -183,16 +183,20 @@ TEST(VoxelScene, FittedSurfacesAreDrawnAtTheirPointsDepthAndTilt) {
   }
 }
 
-TEST(VoxelRender, FittedSurfacesMetFromBehindArePassed) {
-  // From under the tilted table top (its normal turned up) the ray passes it on to the ceiling.
-  const auto scene = VoxelScene::build(fitted_room()).value();
+TEST(VoxelRender, FittedSurfacesMetFromBehindAreMissingTexture) {
+  // Under the table top (its plane's front turned up, the side the scanner saw) the camera sees
+  // the plane's back: missing texture, as the cube path's never-observed underside.
+  auto in = fitted_room();
   const Pinhole cam{16, 12, 30.0, 30.0, 8.0, 6.0};
-  const auto up = render_voxels(scene, cam, look({1.01, 1.01, 0.2}, {0, 0, 1}, {1, 0, 0}));
-  EXPECT_EQ(up.textured, up.pixels());
-  const Ray ray{Eigen::Vector3f(1.01f, 1.01f, 0.2f), Eigen::Vector3f(0, 0, 1), 0.0f, 10.0f};
-  Hit hit;
-  scene.triangles().cast(std::span(&ray, 1), std::span(&hit, 1), CastOptions{false, true});
-  EXPECT_GT(hit.distance, 0.7f);  // the ceiling's face, not the table's plane at 0.42 m
+  const auto pose = look({1.01, 1.01, 0.2}, {0, 0, 1}, {1, 0, 0});
+  const auto up = render_voxels(VoxelScene::build(in).value(), cam, pose);
+  EXPECT_EQ(up.missing_texture, up.pixels());
+  for (auto& v : in.occupied) v.surface_both_sides = v.has_surface;  // seen from both sides: textured
+  const auto both = render_voxels(VoxelScene::build(in).value(), cam, pose);
+  EXPECT_EQ(both.textured, both.pixels());
+  // A plane of a voxel seen from no face at all is never textured.
+  for (auto& v : in.occupied) v.face_mask = 0;
+  EXPECT_EQ(render_voxels(VoxelScene::build(in).value(), cam, look({0.5, 0.5, 0.35}, {0, 0, -1}, {1, 0, 0})).textured, 0u);
 }
 
 TEST(VoxelRender, FacesMetFromBehindArePassed) {
