@@ -9,6 +9,7 @@
 // Run by hand: build-*/bench/camera_paper_bench [--step DEG] [--seeds N]
 // (TEXGRID_SIGMA2_ONLY=1: the lab's sigma^2 from data only; TEXGRID_HALLWAY_ONLY=1: the hallway
 // rows only; TEXGRID_VOXEL_FACES=1: the map drawn on the voxels' own faces, two-sided, as before;
+// TEXGRID_FITTED_SURFACES=1: each voxel drawn as its fitted plane (VoxelSceneInput::fitted_surfaces);
 // TEXGRID_GLOBAL_CANDIDATES=K: the kidnapped runs start from 1,000 x K uniform poses, resampled to
 // 1,000 at the first update (default: the camera model's 40; 1 = the paper's 1,000 uniform poses); TEXGRID_KIDNAPPED_ONLY=N: only the hallway's kidnapped run, for seeds
 // 7, 1, 2, ... (N of them), with its convergence update per seed; TEXGRID_KIDNAPPED_DIAG=1: each
@@ -58,8 +59,8 @@ std::unique_ptr<Filters> prepare(const std::string& map_world, double step, cons
   f->world = std::move(*w);
   auto in = localize::scene_input(f->world.grid);
   if (std::getenv("TEXGRID_VOXEL_FACES") != nullptr)  // the voxels' own faces, two-sided (before the landscape study)
-    in.surface_depth_voxels = in.double_layer_depth_voxels = 0.0, in.one_sided_faces = false, in.fitted_surfaces = false;
-  if (std::getenv("TEXGRID_CUBE_FACES") != nullptr) in.fitted_surfaces = false;  // the cube path (default depths)
+    in.surface_depth_voxels = in.double_layer_depth_voxels = 0.0, in.one_sided_faces = false;
+  if (std::getenv("TEXGRID_FITTED_SURFACES") != nullptr) in.fitted_surfaces = true;
   localize::CameraModelConfig config;
   if (const char* gaps = std::getenv("TEXGRID_CAMERA_GAPS"); gaps != nullptr && std::strcmp(gaps, "mask") == 0)
     config.score.gaps = localize::GapScoring::kMask;

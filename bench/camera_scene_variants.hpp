@@ -30,7 +30,7 @@ struct SceneVariant {
 /// The variants side by side: before the landscape study; one-sided faces only; the default
 /// (floor, ceiling and tops drawn inside their voxels); the simulated lab's best (patchworks and
 /// vertical faces too: worse on the 4-station map of camera_sim_test); vertical depths only;
-/// patchworks only; each voxel's fitted plane (the default).
+/// patchworks only; each voxel's fitted plane (fitted_surfaces).
 std::span<const SceneVariant> scene_variants();
 
 /// The grid's scene drawn as `variant` says.

@@ -118,12 +118,11 @@ Errors depth_errors(const Lab& lab, const render::VoxelScene& scene, std::size_t
 void compare_on_seed(std::uint64_t seed) {
   SCOPED_TRACE("simulator seed " + std::to_string(seed));
   const Lab lab = build_lab(seed);
-  const render::VoxelSceneInput fitted = localize::scene_input(lab.grid);  // the camera model's default
-  render::VoxelSceneInput cube = fitted;  // the cube path at its default depths
-  cube.fitted_surfaces = false;
-  render::VoxelSceneInput own_faces = cube;
+  const render::VoxelSceneInput cube = localize::scene_input(lab.grid);  // the camera model's default faces
+  ASSERT_FALSE(cube.fitted_surfaces);
+  render::VoxelSceneInput own_faces = cube, fitted = cube;
   own_faces.surface_depth_voxels = own_faces.double_layer_depth_voxels = 0.0;
-  ASSERT_TRUE(fitted.fitted_surfaces);
+  fitted.fitted_surfaces = true;
   const std::pair<const char*, const render::VoxelSceneInput*> variants[] = {
       {"cube faces (voxels' own)", &own_faces}, {"cube faces (default depths)", &cube}, {"fitted surfaces", &fitted}};
   std::vector<Errors> errors;

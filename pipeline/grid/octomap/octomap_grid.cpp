@@ -131,7 +131,10 @@ class OctomapGrid final : public TexturedGrid {
   std::vector<std::string> file_names() const override {
     return {kOctomapTexturedFile, kOctomapColorFile, kOctomapBinaryFile};
   }
-  std::size_t memory_bytes() const override { return tree_.memoryUsage(); }
+  std::size_t memory_bytes() const override {
+    return tree_.memoryUsage() + surfaces_.size() * (sizeof(SurfaceTable::value_type) + 2 * sizeof(void*)) +
+           surfaces_.bucket_count() * sizeof(void*);  // the table's nodes and buckets
+  }
   Backend backend() const override { return Backend::kOctomap; }
 
  protected:
