@@ -42,7 +42,7 @@ struct SceneVoxel {
   bool has_surface = false;
   std::array<float, 3> surface_point{};   ///< [m] the points' mean
   std::array<float, 3> surface_normal{};  ///< unit, towards the side the scanner saw
-  bool surface_both_sides = false;        ///< seen from both sides: drawn two-sided
+  bool surface_both_sides = false;        ///< seen from both sides: its back is textured too
 };
 
 struct VoxelSceneInput {
