@@ -33,7 +33,7 @@ pipeline::FrozenGrid leaking_floor() {
       }
       for (int z = 0; z < 12; ++z) {
         if (crate(x, y) && z < 8) {
-          occupied.push_back({{x, y, z}, 2.0f, {{}, 4, 0}});
+          occupied.push_back({{x, y, z}, 2.0f, {{}, 4, 0}, {}});
         } else if (!(leak && z == 1)) {
           free.push_back({{x, y, z}, -2.0f});
         }
