@@ -1,4 +1,5 @@
 #include "localize/core/odometry_degradation.hpp"
+#include "localize/core/odometry_noise.hpp"
 
 #include <cmath>
 #include <random>
@@ -55,15 +56,7 @@ std::vector<formats::Pose2> degrade_odometry(const std::vector<formats::Pose2>& 
 }
 
 void degrade_scan_odometry(formats::RobotLog& log, const OdometryDegradationConfig& config, std::uint64_t seed) {
-  std::vector<formats::Pose2> poses;
-  for (const auto& s : log.scans) poses.push_back(s.robot_pose);
-  const auto noisy = degrade_odometry(poses, config, seed);
-  for (std::size_t i = 0; i < log.scans.size(); ++i) {
-    auto& s = log.scans[i];
-    const auto laser_in_robot = formats::between(s.laser_pose, s.robot_pose);
-    s.robot_pose = noisy[i];
-    s.laser_pose = formats::compose(noisy[i], laser_in_robot);
-  }
+  set_scan_odometry(log, degrade_odometry(scan_odometry(log), config, seed));
 }
 
 void thin_scans(formats::RobotLog& log, double min_translation, double min_rotation) {

@@ -24,14 +24,21 @@ std::vector<formats::Pose2> degrade_odometry(const std::vector<formats::Pose2>& 
 }
 
 void degrade_scan_odometry(formats::RobotLog& log, const OdometryNoiseConfig& config, std::uint64_t seed) {
+  set_scan_odometry(log, degrade_odometry(scan_odometry(log), config, seed));
+}
+
+std::vector<formats::Pose2> scan_odometry(const formats::RobotLog& log) {
   std::vector<formats::Pose2> poses;
   for (const auto& s : log.scans) poses.push_back(s.robot_pose);
-  const auto noisy = degrade_odometry(poses, config, seed);
+  return poses;
+}
+
+void set_scan_odometry(formats::RobotLog& log, const std::vector<formats::Pose2>& poses) {
   for (std::size_t i = 0; i < log.scans.size(); ++i) {
     auto& s = log.scans[i];
     const auto laser_in_robot = formats::between(s.laser_pose, s.robot_pose);
-    s.robot_pose = noisy[i];
-    s.laser_pose = formats::compose(noisy[i], laser_in_robot);
+    s.robot_pose = poses[i];
+    s.laser_pose = formats::compose(poses[i], laser_in_robot);
   }
 }
 

@@ -29,4 +29,9 @@ std::vector<formats::Pose2> degrade_odometry(const std::vector<formats::Pose2>& 
 /// odometry; the log's odometry readings are left as they are.
 void degrade_scan_odometry(formats::RobotLog& log, const OdometryNoiseConfig& config, std::uint64_t seed);
 
+/// The scans' robot poses, in log order.
+std::vector<formats::Pose2> scan_odometry(const formats::RobotLog& log);
+/// Sets scan i's robot pose to poses[i] and moves its laser pose with it (the mount stays).
+void set_scan_odometry(formats::RobotLog& log, const std::vector<formats::Pose2>& poses);
+
 }  // namespace texgrid::localize
