@@ -90,11 +90,8 @@ struct VoxelSceneInput {
   /// the cracks between neighbouring planes of one noisy surface), instead of its cube faces;
   /// voxels without one keep the cube path above. The planes are two-sided: met from behind (the
   /// side the scanner never saw, e.g. a table's underside) they read as missing texture, unless
-  /// seen from both sides (SceneVoxel::surface_both_sides). On the simulated lab the surfaces drawn come
-  /// within 0.27 (floor), 0.42 (walls) and 1.2 cm (floor-wall line) of the truth instead of 2.95,
-  /// 4.34 and 7.7 cm (tests/camera_surfaces_lab_test.cpp), and camera_sim_test passes with them.
-  /// Off by default: on SUN3D (camera_real_test) frame 116's best-scoring candidate moved 0.2 m
-  /// along the optical axis with them (its bound is 0.1 m; the cube path passes). false: the cube
+  /// seen from both sides (SceneVoxel::surface_both_sides). Off by default until it also holds on the
+  /// real-image tests (figures in docs/experiments.md, "Surfaces inside voxels"). false: the cube
   /// path only.
   bool fitted_surfaces = false;
   double surface_overlap_voxels = 0.15;  ///< in [0, 0.5]
