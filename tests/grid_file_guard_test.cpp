@@ -1,4 +1,4 @@
-// The grid loaders on damaged files (issue 10): texgrid checks a grid file's structure before
+// The grid loaders on damaged files: texgrid checks a grid file's structure before
 // OctoMap or OpenVDB parse it, so a truncated, corrupted or hostile file is a kBadInput naming the
 // file, never a crash, a hang or a stack overflow.
 #include <gtest/gtest.h>
@@ -10,6 +10,7 @@
 #include "pipeline/grid/octomap/octomap_grid.hpp"
 #include "pipeline/grid/octomap/ot_file_check.hpp"
 #include "pipeline/grid/openvdb/openvdb_grid.hpp"
+#include "pipeline/grid/openvdb/vdb_file_check.hpp"
 #include "pipeline/grid/textured_grid.hpp"
 #include "temp_dir.hpp"
 
@@ -120,6 +121,35 @@ TEST_F(GridFileGuard, DamagedOpenVdbFilesAreRefused) {
   for (std::size_t cut : {8u, 40u, 120u, static_cast<unsigned>(good.size() / 2), static_cast<unsigned>(good.size() - 1)}) {
     expect_bad(Backend::kOpenVdb, write("cut.vdb", good.substr(0, cut)), "truncated at " + std::to_string(cut));
   }
+}
+
+TEST_F(GridFileGuard, OpenVdbGridDataIsCheckedAgainstItsDigest) {
+  const auto grid = saved_line_grid(Backend::kOpenVdb);
+  const auto saved = dir_ / grid->file_names().front();
+  std::ifstream in(saved, std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto message = [](const std::filesystem::path& file) {
+    const auto loaded = load_grid_file(Backend::kOpenVdb, file, GridConfig{});
+    return loaded.ok() ? std::string() : loaded.error().message;
+  };
+  // One flipped bit in each of the last bytes (inside the grid trees): refused before OpenVDB reads it.
+  for (std::size_t back : {1u, 17u, 200u}) {
+    std::string damaged = good;
+    damaged[good.size() - back] ^= 0x10;
+    const auto file = write("flipped.vdb", damaged);
+    EXPECT_NE(message(file).find("does not match the file's digest"), std::string::npos) << message(file);
+  }
+  // Restamping an intact file changes nothing: it loads as saved.
+  const auto copy = write("copy.vdb", good);
+  ASSERT_TRUE(stamp_openvdb_digest(copy).ok());
+  EXPECT_EQ(message(copy), "");
+  EXPECT_TRUE(load_grid_file(Backend::kOpenVdb, copy, GridConfig{}).value() == grid->freeze());
+  // A file whose digest entry is gone (another writer) is refused and says why.
+  std::string unstamped = good;
+  const auto at = unstamped.find(kOpenVdbDigestName);
+  ASSERT_NE(at, std::string::npos);
+  unstamped[at] = 'X';
+  EXPECT_NE(message(write("unstamped.vdb", unstamped)).find("not a grid.vdb written by this texgrid"), std::string::npos);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 
 #include "pipeline/grid/octomap/octomap_grid.hpp"
 #include "pipeline/grid/openvdb/openvdb_grid.hpp"
+#include "pipeline/grid/openvdb/vdb_file_check.hpp"
 #include "pipeline/grid/textured_grid.hpp"
 #include "pipeline/grid/surface_patch.hpp"
 #include "pipeline/grid/voxel_surface.hpp"
@@ -189,18 +190,22 @@ TEST(GridSurfaces, RoundTripsKeepEverySurfaceBitForBit) {
   }
 }
 
-TEST(GridSurfaces, FilesWrittenBeforeSurfacesLoadWithVoxelCentres) {
+TEST(GridSurfaces, OctomapFilesWrittenBeforeSurfacesLoadWithVoxelCentres) {
   const std::filesystem::path dir = std::filesystem::path(TEXGRID_TEST_DATA_DIR) / "grid_before_surfaces";
-  const std::pair<Backend, const char*> files[] = {{Backend::kOctomap, "grid_textured.ot"}, {Backend::kOpenVdb, "grid.vdb"}};
-  for (const auto& [backend, name] : files) {
-    auto grid = load_grid_file(backend, dir / name, GridConfig{});
-    ASSERT_TRUE(grid.ok()) << grid.error().message;
-    ASSERT_FALSE(grid->occupied().empty()) << name;
-    for (const OccupiedVoxel& v : grid->occupied()) {
-      EXPECT_EQ(v.surface.count, 0u) << name;
-      EXPECT_EQ(surface_point(v.surface, v.key, grid->resolution()), grid->center(v.key)) << name;
-    }
+  auto grid = load_grid_file(Backend::kOctomap, dir / "grid_textured.ot", GridConfig{});
+  ASSERT_TRUE(grid.ok()) << grid.error().message;
+  ASSERT_FALSE(grid->occupied().empty());
+  for (const OccupiedVoxel& v : grid->occupied()) {
+    EXPECT_EQ(v.surface.count, 0u);
+    EXPECT_EQ(surface_point(v.surface, v.key, grid->resolution()), grid->center(v.key));
   }
+  // grid.vdb files of that time carry no digest of their grid data, so texgrid cannot check them
+  // before OpenVDB parses them: refused, naming the file and the way out.
+  const auto vdb = load_grid_file(Backend::kOpenVdb, dir / "grid.vdb", GridConfig{});
+  ASSERT_FALSE(vdb.ok());
+  EXPECT_EQ(vdb.error().code, ErrorCode::kBadInput);
+  EXPECT_NE(vdb.error().message.find("grid.vdb"), std::string::npos) << vdb.error().message;
+  EXPECT_NE(vdb.error().message.find("rebuild the map with `texgrid build`"), std::string::npos) << vdb.error().message;
 }
 
 std::string read_all(const std::filesystem::path& p) {
@@ -264,6 +269,7 @@ TEST(GridSurfaces, BadSurfaceGridsInVdbFilesAreErrorsNamingFileAndGrid) {
     openvdb::io::File out((dir / "bad.vdb").string());
     out.write(copy, *meta);
     out.close();
+    EXPECT_TRUE(stamp_openvdb_digest(dir / "bad.vdb").ok());
     return load_grid_file(Backend::kOpenVdb, dir / "bad.vdb", GridConfig{});
   };
   const auto named = [](openvdb::GridPtrVec& g, const std::string& name) {

@@ -134,6 +134,7 @@ class OpenVdbGrid final : public TexturedGrid {
       meta.insertMeta("clamp_min", openvdb::DoubleMetadata(config_.clamp_min));
       meta.insertMeta("clamp_max", openvdb::DoubleMetadata(config_.clamp_max));
       meta.insertMeta("occupied_threshold", openvdb::DoubleMetadata(config_.occupied_threshold));
+      meta.insertMeta(kOpenVdbDigestName, openvdb::StringMetadata(std::string(16, '0')));  // stamped below
       const openvdb::GridCPtrVec out{grids.log_odds,    grids.color_sum,    grids.color_count,     grids.face_mask,
                                      grids.point_count, grids.position_sum, grids.position_square, grids.position_cross};
       try {
@@ -143,7 +144,7 @@ class OpenVdbGrid final : public TexturedGrid {
       } catch (const std::exception& e) {
         return BadInput(path.string() + ": cannot write: " + e.what());
       }
-      return {};
+      return stamp_openvdb_digest(temp);
     });
   }
 

@@ -6,7 +6,11 @@
 #include <cctype>
 #include <cstdint>
 #include <fstream>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "formats/file_digest.hpp"
 
 namespace texgrid::pipeline {
 namespace {
@@ -46,6 +50,18 @@ class Reader {
     if (error_.empty()) error_ = path_ + ": byte " + std::to_string(at_) + ": " + why;
     return false;
   }
+  /// FNV-1a 64 of the bytes from here to the end of the file; the read position is kept.
+  std::uint64_t digest_rest() {
+    const auto here = in_.tellg();
+    std::vector<char> chunk(1 << 20);
+    std::uint64_t digest = formats::kFnv1a64Offset;
+    while (in_.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in_.gcount() > 0) {
+      digest = formats::fnv1a64({chunk.data(), static_cast<std::size_t>(in_.gcount())}, digest);
+    }
+    in_.clear();
+    in_.seekg(here);
+    return digest;
+  }
   std::uint64_t at() const { return at_; }
   std::uint64_t size() const { return size_; }
   Status status() const { return error_.empty() ? Status() : Status(BadInput(error_)); }
@@ -77,7 +93,13 @@ bool check_header(Reader& r) {
   return true;
 }
 
-bool check_metadata(Reader& r) {
+/// The file-level digest entry: where its 16 hex digits sit and what they say.
+struct DigestField {
+  std::uint64_t at = 0;
+  std::string hex;
+};
+
+bool check_metadata(Reader& r, std::optional<DigestField>& digest) {
   std::int32_t count = 0;
   if (!r.read(count)) return false;
   if (count < 0 || count > kMaxMetaEntries) return r.fail("metadata count " + std::to_string(count) + " out of range");
@@ -86,7 +108,31 @@ bool check_metadata(Reader& r) {
     std::uint32_t bytes = 0;
     if (!r.read_string(name, kMaxString) || !r.read_string(type, kMaxString) || !r.read(bytes)) return false;
     if (bytes > kMaxMetaValue) return r.fail("metadata '" + name + "' of " + std::to_string(bytes) + " bytes");
-    if (!r.skip(bytes)) return false;
+    if (name != kOpenVdbDigestName) {
+      if (!r.skip(bytes)) return false;
+      continue;
+    }
+    if (type != "string" || bytes != 16) return r.fail("metadata '" + name + "' is not 16 hex digits");
+    DigestField field{r.at(), std::string(16, '\0')};
+    for (char& c : field.hex) {
+      if (!r.read(c)) return false;
+      if (!std::isxdigit(static_cast<unsigned char>(c))) return r.fail("metadata '" + name + "' is not 16 hex digits");
+    }
+    digest = field;
+  }
+  return true;
+}
+
+/// The grid data (everything after the file metadata) against the digest texgrid wrote: a damaged
+/// file is refused here, before OpenVDB reads a byte of its trees (they trust every size they read).
+bool check_digest(Reader& r, const std::optional<DigestField>& digest) {
+  if (!digest) {
+    return r.fail("no '" + std::string(kOpenVdbDigestName) +
+                  "' metadata: not a grid.vdb written by this texgrid (rebuild the map with `texgrid build`)");
+  }
+  const std::uint64_t stored = std::stoull(digest->hex, nullptr, 16);
+  if (stored != r.digest_rest()) {
+    return r.fail("grid data does not match the file's digest (the file is damaged or was changed after texgrid wrote it)");
   }
   return true;
 }
@@ -123,8 +169,28 @@ Status check_openvdb_file(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return BadInput(path + ": cannot open");
   Reader r(in, size, path);
-  if (check_header(r) && check_metadata(r)) (void)check_grids(r);
+  std::optional<DigestField> digest;
+  if (check_header(r) && check_metadata(r, digest) && check_digest(r, digest)) (void)check_grids(r);
   return r.status();
+}
+
+Status stamp_openvdb_digest(const std::filesystem::path& file) {
+  const std::string path = file.string();
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(file, ec);
+  if (ec) return BadInput(path + ": cannot read: " + ec.message());
+  std::fstream io(file, std::ios::binary | std::ios::in | std::ios::out);
+  if (!io) return BadInput(path + ": cannot open for writing");
+  Reader r(io, size, path);
+  std::optional<DigestField> digest;
+  if (!check_header(r) || !check_metadata(r, digest)) return r.status();
+  if (!digest) return BadInput(path + ": no '" + std::string(kOpenVdbDigestName) + "' metadata to stamp");
+  const std::string hex = formats::digest_hex(r.digest_rest());
+  io.seekp(static_cast<std::streamoff>(digest->at));
+  io.write(hex.data(), static_cast<std::streamsize>(hex.size()));
+  io.flush();
+  if (!io) return BadInput(path + ": cannot write the digest");
+  return {};
 }
 
 }  // namespace texgrid::pipeline
