@@ -12,3 +12,6 @@ add_dependencies(cli_scanner_test texgrid)
 # A folder of scans without poses: ingest scans, register without a guess, --strict, build refused.
 texgrid_test(cli_unposed_test cli_unposed_test.cpp LIBS texgrid::formats)
 add_dependencies(cli_unposed_test texgrid)
+# The README's walk-through runs as written; its command reference names only real options.
+texgrid_test(readme_test readme_test.cpp)
+add_dependencies(readme_test texgrid)
