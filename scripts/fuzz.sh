@@ -18,7 +18,7 @@ set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds=""  # empty: the CI mode of fixed run counts
 if [ $# -gt 0 ] && [[ "$1" =~ ^[0-9]+$ ]]; then seconds=$1; shift; fi
-# CI run counts: about 25 s per target at the rates of the 2-core CI machine (README, Reliability).
+# CI run counts: about 25 s per target at the rates of the 2-core CI machine (docs/reliability.md).
 declare -A ci_runs=([ply]=90000 [pcd]=55000 [xyz]=4500 [tum]=600000 [kitti]=900000 [carmen]=650000
   [scan_set]=95000 [camera_yaml]=100000 [map_yaml]=100000 [map_pgm]=85000 [world]=70000 [grid_vdb]=3000
   [grid_ot]=170000 [e57]=30000 [las]=100000 [ptx]=7500 [motion_yaml]=100000
