@@ -87,7 +87,7 @@ int run_from_map(const FloorOptions& o) {
   // The floor stage adds its maps beside the 3D map's files (design.md), never over them.
   const std::string floor_files[] = {formats::kFloorYaml, "floor.pgm", "floor_prob.yaml", "floor_prob.pgm",
                                      "slice.yaml", "slice.pgm", "floor_color.png", "floor_height.png",
-                                     "floor_height.yaml"};
+                                     "floor_height.yaml", "floor_height_view.png", "floor_prob_view.png"};
   if (auto st = refuse_overwriting_inputs_in(o.map_dir, floor_files, map_dir_files(o.map_dir), "MAPDIR"); !st)
     return report(st);
   auto maps = pipeline::make_floor_maps(*grid, config);

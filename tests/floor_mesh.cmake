@@ -11,3 +11,5 @@ add_dependencies(floor_mesh_cli_test texgrid)
 texgrid_test(floor_mesh_lab_test floor_mesh_lab_test.cpp
   LIBS texgrid::sim texgrid::render texgrid::formats Eigen3::Eigen)
 add_dependencies(floor_mesh_lab_test texgrid)
+# The floor pictures for people (colour scales, legends).
+texgrid_test(floor_views_test floor_views_test.cpp LIBS texgrid::floor opencv_core opencv_imgproc)

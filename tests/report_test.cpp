@@ -1,5 +1,6 @@
-// report.html: self-contained (images and three.js inlined), and it really renders: headless
-// Chromium loads it, every image decodes and the 3D view reports success.
+// report.html: a small page linking the stage folders' images and report_files/ beside it (nothing
+// from the network), and it really renders: headless Chromium loads it, every image decodes and the
+// 3D view reports success.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -27,6 +28,7 @@ TempDir fake_run() {
   cv::imwrite((dir / "localize-laser" / "plots" / "compare_000.png").string(), img);
   cv::imwrite((dir / "sweep" / "disagreement.png").string(), img);
   fs::copy_file(fs::path(TEXGRID_TEST_DATA_DIR) / "report" / "triangle.glb", dir / "mesh-openvdb" / "map_blocks.glb");
+  std::ofstream(dir / "localize-laser" / "trajectory_best.tum") << "# t x y z qx qy qz qw\n0 1 2 0 0 0 0 1\n1 1.5 2.25 0 0 0 0 1\n";
   return dir;
 }
 
@@ -54,22 +56,29 @@ std::string run_capture(const std::string& command) {
 
 }  // namespace
 
-TEST(Report, IsSelfContained) {
+TEST(Report, LinksItsImagesAndKeepsMeshesBesideThePage) {
   const TempDir dir = fake_run();
   const auto assets = load_report_assets(TEXGRID_VENDOR_DIR);
-  const std::string html = render_report({run_of(dir)}, assets);
+  const ReportPage page = render_report({run_of(dir)}, assets, dir);
+  const std::string& html = page.html;
   EXPECT_NE(html.find("<h2>lab</h2>"), std::string::npos);
-  EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_NE(html.find("<img loading=lazy alt=\"floor-openvdb: top view"), std::string::npos) << "captioned, lazily loaded";
+  EXPECT_NE(html.find("src=\"floor-openvdb/floor_color.png\""), std::string::npos) << "linked relative to the page";
+  EXPECT_EQ(html.find("base64,"), std::string::npos) << "no image inlined";
   EXPECT_NE(html.find("Camera image / render / difference"), std::string::npos);
   EXPECT_NE(html.find("localize-laser"), std::string::npos);
   EXPECT_NE(html.find("(seed paper, Fig. 3)"), std::string::npos);
   EXPECT_NE(html.find("<td>camera</td><td>12</td><td>36</td><td>0.310</td>"), std::string::npos);
-  // nothing is fetched: no external script or image sources
-  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
-  EXPECT_EQ(html.find("<script src="), std::string::npos);
-  if (!assets.three_js.empty()) {
-    EXPECT_NE(html.find("id=viewer"), std::string::npos);
-  }
+  EXPECT_EQ(html.find("http"), std::string::npos) << "nothing from the network";
+  EXPECT_LT(html.size(), 20000u);
+  if (assets.three_js.empty()) return;
+  EXPECT_NE(html.find("class=viewer id=viewer0 data-mesh=\"report_files/mesh_0.js\""), std::string::npos);
+  ASSERT_FALSE(page.files.empty());
+  EXPECT_EQ(page.files.front().first, fs::path("report_files/mesh_0.js"));
+  const std::string& mesh = page.files.front().second;
+  EXPECT_EQ(mesh.rfind("texgridMesh(\"viewer0\",\"", 0), 0u);
+  EXPECT_NE(mesh.find("{\"name\":\"localize-laser\",\"points\":[[1.0,2.0,0.2],[1.5,2.25,0.2]]}"), std::string::npos)
+      << "the localized trajectory, 0.2 m above its height";
 }
 
 TEST(Report, RendersInHeadlessChromium) {
@@ -82,7 +91,7 @@ TEST(Report, RendersInHeadlessChromium) {
   const std::string dom = run_capture(
       "timeout 60 /usr/bin/chromium --headless --no-sandbox --disable-gpu --use-angle=swiftshader "
       "--enable-unsafe-swiftshader --disable-quic --no-first-run --disable-background-networking "
-      "--disable-component-update --disable-sync --user-data-dir=" + profile +
+      "--disable-component-update --disable-sync --window-size=1400,12000 --user-data-dir=" + profile +
       " --virtual-time-budget=10000 --dump-dom file://" + (dir / "report.html").string() + " 2>/dev/null");
   ASSERT_FALSE(dom.empty()) << "chromium printed no DOM";
   EXPECT_NE(dom.find("data-images=\"4/4\""), std::string::npos) << "not every image decoded";

@@ -66,10 +66,22 @@ std::vector<fs::path> pngs(const fs::path& dir, const std::string& filter = "") 
   return files;
 }
 
-std::string figure(const fs::path& png, const std::string& caption) {
-  return fmt::format("<figure><img alt=\"{0}\" src=\"data:image/png;base64,{1}\"><figcaption>{0}</figcaption></figure>\n",
-                     escape(caption), base64(read_file(png)));
+/// An image linked relative to the page, loaded when it scrolls into view.
+std::string figure(const fs::path& png, const std::string& caption, const fs::path& page_dir) {
+  const std::string src = fs::relative(png, page_dir).generic_string();
+  return fmt::format("<figure><img loading=lazy alt=\"{0}\" src=\"{1}\"><figcaption>{0}</figcaption></figure>\n",
+                     escape(caption), escape(src));
 }
+
+/// What each floor picture shows and what a good one looks like; data images (floor_height.png) are left out.
+const std::pair<const char*, const char*> kFloorPictures[] = {
+    {"floor_color.png", "top view: the colour of the topmost voxel, shaded by height. Good: walls, furniture and "
+                        "posters where a plan of the place has them"},
+    {"floor_height_view.png", "height of the topmost voxel (scale in metres). Good: one colour for the floor, walls "
+                              "at their height, no floor-coloured islands on top of furniture"},
+    {"floor_prob_view.png", "occupancy probability in the obstacle band (black occupied, white free, blue never "
+                            "seen). Good: thin dark walls, light corridors, blue only outside the building"},
+};
 
 std::string stage_table(const PipelineRun& run) {
   std::string html = "<table><tr><th>stage</th><th>status</th><th>time [s]</th><th>key figures</th></tr>\n";
@@ -116,10 +128,12 @@ std::string registration_table(const fs::path& scans_yaml) {
 }
 
 /// The seed paper's Fig. 3: the chart and its numbers.
-std::string sweep_section(const StageOutcome& s) {
+std::string sweep_section(const StageOutcome& s, const fs::path& page_dir) {
   std::string html = "<h3>Sensor disagreement over particle counts (seed paper, Fig. 3)</h3>\n";
   const fs::path chart = s.folder / "disagreement.png";
-  if (fs::exists(chart)) html += figure(chart, "X-Y disagreement with " + s.summary.value("reference", std::string("?")));
+  if (fs::exists(chart)) {
+    html += figure(chart, "X-Y disagreement with " + s.summary.value("reference", std::string("?")), page_dir);
+  }
   if (!s.summary.contains("sensors")) return html;
   html += "<table><tr><th>sensor</th><th>particles</th><th>run pairs</th><th>mean [m]</th><th>sd [m]</th><th>max [m]</th></tr>\n";
   for (const auto& [sensor, rows] : s.summary["sensors"].items())
@@ -130,13 +144,11 @@ std::string sweep_section(const StageOutcome& s) {
   return html + "</table>\n";
 }
 
-std::string run_section(const PipelineRun& run, std::string& glb_out) {
+std::string run_section(const PipelineRun& run, const fs::path& page_dir, ReportParts& parts) {
   std::string html = fmt::format("<section><h2>{}</h2>\n<h3>Stages</h3>\n{}", escape(run.name), stage_table(run));
   html += registration_table(run.workdir / "register" / "scans.yaml");
-  ReportParts parts;
-  parts.glb = std::move(glb_out);
+  parts.page_dir = page_dir;
   for (const auto& s : run.stages) stage_kind(s.kind).add_to_report(s, parts);
-  glb_out = std::move(parts.glb);
   if (!parts.floor_maps.empty()) html += "<h3>Floor maps</h3><div class=grid>" + parts.floor_maps + "</div>\n";
   if (!parts.plots.empty()) html += "<h3>Localization</h3><div class=grid>" + parts.plots + "</div>\n";
   if (!parts.triptychs.empty())
@@ -149,7 +161,7 @@ constexpr const char* kStyle = R"(<style>
 body{font-family:sans-serif;margin:2em;max-width:1400px;color:#222}
 table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #ccc;padding:.2em .6em;text-align:left}
 .grid{display:flex;flex-wrap:wrap;gap:1em}figure{margin:0}img{max-width:640px;border:1px solid #ddd}
-figcaption{font-size:.85em;color:#555}#viewer{width:100%;height:520px;background:#111}
+figcaption{font-size:.85em;color:#555;max-width:640px}.viewer{width:100%;height:520px;background:#111}
 </style>)";
 
 constexpr const char* kCheckScript = R"(<script>
@@ -161,53 +173,96 @@ constexpr const char* kCheckScript = R"(<script>
 })();
 </script>)";
 
+// Loads three.js and then each pipeline's mesh script (report_files/, after the page has loaded);
+// a mesh script calls texgridMesh(id, base64 glb, paths). data-viewer: "ok" once every view drew.
 constexpr const char* kViewerScript = R"(<script>
 (function(){
-  const el=document.getElementById('viewer'); const b64=document.getElementById('glb').textContent.trim();
-  try{
-    const bin=Uint8Array.from(atob(b64),c=>c.charCodeAt(0)).buffer;
-    const renderer=new THREE.WebGLRenderer({antialias:true}); renderer.setSize(el.clientWidth,el.clientHeight);
-    el.appendChild(renderer.domElement);
-    const scene=new THREE.Scene(); scene.add(new THREE.AmbientLight(0xffffff,1.0));
-    const camera=new THREE.PerspectiveCamera(50,el.clientWidth/el.clientHeight,0.05,500);
-    const controls=new THREE.OrbitControls(camera,renderer.domElement);
-    new THREE.GLTFLoader().parse(bin,'',function(gltf){
-      scene.add(gltf.scene); const box=new THREE.Box3().setFromObject(gltf.scene);
-      const c=box.getCenter(new THREE.Vector3()), s=box.getSize(new THREE.Vector3()).length();
-      camera.position.set(c.x+0.4*s,c.y+0.6*s,c.z+0.4*s); controls.target.copy(c); controls.update();
-      (function loop(){requestAnimationFrame(loop);renderer.render(scene,camera);})();
-      document.body.dataset.viewer='ok';
-    },function(e){document.body.dataset.viewer='error: '+e;});
-  }catch(e){document.body.dataset.viewer='error: '+e;}
+  const views=[...document.querySelectorAll('.viewer')]; let drawn=0;
+  function fail(e){document.body.dataset.viewer='error: '+e;}
+  window.texgridMesh=function(id,b64,paths){
+    const el=document.getElementById(id);
+    try{
+      const bin=Uint8Array.from(atob(b64),c=>c.charCodeAt(0)).buffer;
+      const renderer=new THREE.WebGLRenderer({antialias:true}); renderer.setSize(el.clientWidth,el.clientHeight);
+      el.appendChild(renderer.domElement);
+      const scene=new THREE.Scene(); scene.add(new THREE.AmbientLight(0xffffff,1.0));
+      const camera=new THREE.PerspectiveCamera(50,el.clientWidth/el.clientHeight,0.05,500); camera.up.set(0,0,1);
+      const controls=new THREE.OrbitControls(camera,renderer.domElement);
+      const colors=[0xe03030,0x2060e0,0xf09020,0x30a030,0xa040c0];
+      paths.forEach(function(p,i){
+        const g=new THREE.BufferGeometry().setFromPoints(p.points.map(q=>new THREE.Vector3(q[0],q[1],q[2])));
+        scene.add(new THREE.Line(g,new THREE.LineBasicMaterial({color:colors[i%colors.length]})));
+      });
+      new THREE.GLTFLoader().parse(bin,'',function(gltf){
+        scene.add(gltf.scene); const box=new THREE.Box3().setFromObject(gltf.scene);
+        const c=box.getCenter(new THREE.Vector3()), s=box.getSize(new THREE.Vector3()).length();
+        camera.position.set(c.x+0.4*s,c.y-0.4*s,c.z+0.6*s); controls.target.copy(c); controls.update();
+        (function loop(){requestAnimationFrame(loop);renderer.render(scene,camera);})();
+        if(++drawn===views.length) document.body.dataset.viewer='ok';
+      },fail);
+    }catch(e){fail(e);}
+  };
+  function load(srcs,then){
+    if(!srcs.length){then();return;}
+    const s=document.createElement('script'); s.src=srcs[0];
+    s.onload=function(){load(srcs.slice(1),then);}; s.onerror=function(){fail('cannot load '+srcs[0]);};
+    document.head.appendChild(s);
+  }
+  window.addEventListener('load',function(){
+    load(['report_files/three.min.js','report_files/GLTFLoader.js','report_files/OrbitControls.js'],function(){
+      load(views.map(v=>v.dataset.mesh),function(){});
+    });
+  });
 })();
 </script>)";
+
+/// The trajectory of a TUM file (x y z of each line), lifted `lift` metres so it shows above the floor.
+nlohmann::json tum_points(const fs::path& tum, double lift) {
+  nlohmann::json points = nlohmann::json::array();
+  std::ifstream in(tum);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    double t = 0, x = 0, y = 0, z = 0;
+    if (fields >> t >> x >> y >> z) points.push_back({x, y, z + lift});
+  }
+  return points;
+}
 
 }  // namespace
 
 void report_nothing(const StageOutcome&, ReportParts&) {}
 
 void report_floor(const StageOutcome& s, ReportParts& parts) {
-  for (const auto& p : pngs(s.folder, "floor")) parts.floor_maps += figure(p, s.name + ": " + p.filename().string());
+  for (const auto& [file, caption] : kFloorPictures) {
+    if (fs::exists(s.folder / file)) parts.floor_maps += figure(s.folder / file, s.name + ": " + caption, parts.page_dir);
+  }
 }
 
 void report_localize(const StageOutcome& s, ReportParts& parts) {
   for (const auto& p : pngs(s.folder / "plots")) {
     const bool triptych = p.filename().string().find("compare") != std::string::npos;
-    (triptych ? parts.triptychs : parts.plots) += figure(p, s.name + ": " + p.stem().string());
+    (triptych ? parts.triptychs : parts.plots) += figure(p, s.name + ": " + p.stem().string(), parts.page_dir);
   }
+  const fs::path best = s.folder / "trajectory_best.tum";
+  if (fs::exists(best)) parts.paths.push_back({{"name", s.name}, {"points", tum_points(best, 0.2)}});
 }
 
 void report_eval(const StageOutcome& s, ReportParts& parts) {
-  for (const auto& p : pngs(s.folder)) parts.plots += figure(p, p.stem().string());
+  for (const auto& p : pngs(s.folder)) parts.plots += figure(p, p.stem().string(), parts.page_dir);
 }
 
-void report_sweep(const StageOutcome& s, ReportParts& parts) { parts.sweep = sweep_section(s); }
+void report_sweep(const StageOutcome& s, ReportParts& parts) { parts.sweep = sweep_section(s, parts.page_dir); }
 
 void report_mesh(const StageOutcome& s, ReportParts& parts) {
-  if (!parts.glb.empty()) return;  // the 3D view shows the first mesh
+  if (!parts.mesh.empty()) return;  // the 3D view shows the pipeline's first mesh
+  std::vector<fs::path> meshes;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(s.folder, ec))
-    if (e.path().extension() == ".glb" && parts.glb.empty()) parts.glb = read_file(e.path());
+    if (e.path().extension() == ".glb") meshes.push_back(e.path());
+  std::sort(meshes.begin(), meshes.end());
+  if (!meshes.empty()) parts.mesh = meshes.front();
 }
 
 ReportAssets load_report_assets(const fs::path& vendor_dir) {
@@ -224,31 +279,56 @@ ReportAssets load_report_assets(const fs::path& vendor_dir) {
   return a;
 }
 
-std::string render_report(const std::vector<PipelineRun>& runs, const ReportAssets& assets) {
-  std::string body, glb;
-  for (const auto& run : runs) body += run_section(run, glb);
-  std::string html = fmt::format("<!doctype html><html><head><meta charset=utf-8><title>texgrid report</title>{}</head><body>\n"
-                                 "<h1>texgrid report</h1>\n", kStyle);
-  html += body;
-  html += "<section><h2>3D map</h2>\n";
-  if (glb.empty()) {
-    html += "<p>No .glb mesh was written by these runs.</p>\n";
-  } else if (assets.three_js.empty()) {
-    html += "<p>3D view unavailable: three.js was not vendored into this build (scripts/install_deps.sh installs it).</p>\n";
-  } else {
-    html += "<div id=viewer></div><script id=glb type=application/octet-stream>" + base64(glb) + "</script>\n";
-    html += "<script>" + assets.three_js + "</script>\n<script>" + assets.gltf_loader_js + "</script>\n<script>" +
-            assets.orbit_controls_js + "</script>\n" + kViewerScript;
+ReportPage render_report(const std::vector<PipelineRun>& runs, const ReportAssets& assets, const fs::path& page_dir) {
+  ReportPage page;
+  std::string body, views;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    ReportParts parts;
+    body += run_section(runs[i], page_dir, parts);
+    if (parts.mesh.empty()) continue;
+    const std::string id = fmt::format("viewer{}", i), script = fmt::format("report_files/mesh_{}.js", i);
+    views += fmt::format("<h3>{}: {} with the localized trajectories (0.2 m above their height)</h3>"
+                         "<div class=viewer id={} data-mesh=\"{}\"></div>\n",
+                         escape(runs[i].name), escape(parts.mesh.filename().string()), id, script);
+    page.files.emplace_back(script, fmt::format("texgridMesh({},{},{});\n", nlohmann::json(id).dump(),
+                                                nlohmann::json(base64(read_file(parts.mesh))).dump(), parts.paths.dump()));
   }
-  html += "</section>\n";
-  html += kCheckScript;
-  return html + "</body></html>\n";
+  page.html = fmt::format("<!doctype html><html><head><meta charset=utf-8><title>texgrid report</title>{}</head><body>\n"
+                          "<h1>texgrid report</h1>\n", kStyle);
+  page.html += body;
+  page.html += "<section><h2>3D maps</h2>\n";
+  if (views.empty()) {
+    page.html += "<p>No .glb mesh was written by these runs.</p>\n";
+  } else if (assets.three_js.empty()) {
+    page.html += "<p>3D view unavailable: three.js was not vendored into this build (scripts/install_deps.sh installs it).</p>\n";
+  } else {
+    page.html += views + kViewerScript;
+    page.files.emplace_back("report_files/three.min.js", assets.three_js);
+    page.files.emplace_back("report_files/GLTFLoader.js", assets.gltf_loader_js);
+    page.files.emplace_back("report_files/OrbitControls.js", assets.orbit_controls_js);
+  }
+  page.html += "</section>\n";
+  page.html += kCheckScript;
+  page.html += "</body></html>\n";
+  return page;
 }
 
 Status write_report(const fs::path& path, const std::vector<PipelineRun>& runs, const ReportAssets& assets) {
-  const std::string html = render_report(runs, assets);
+  const ReportPage page = render_report(runs, assets, path.parent_path().empty() ? fs::path(".") : path.parent_path());
+  std::error_code ec;
+  fs::create_directories(path.parent_path() / "report_files", ec);
+  if (ec) return BadInput(path.string() + ": cannot create report_files/: " + ec.message());
+  for (const auto& [name, bytes] : page.files) {
+    if (auto st = formats::write_file_atomic(path.parent_path() / name, [&](std::ostream& out) {
+          out << bytes;
+          return Status();
+        });
+        !st) {
+      return st;
+    }
+  }
   return formats::write_file_atomic(path, [&](std::ostream& out) {
-    out << html;
+    out << page.html;
     return Status();
   });
 }

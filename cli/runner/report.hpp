@@ -1,10 +1,13 @@
 #pragma once
-// report.html: one self-contained page (images inlined as data URIs, three.js inlined) that shows
-// what a pipeline run produced: floor maps, trajectories over the map, particle clouds, camera /
-// render / difference triptychs, the camera-vs-laser disagreement, registration and timing tables,
-// and an interactive 3D view of the map mesh.
+// report.html: what a pipeline run produced -- floor maps, trajectories over the map, particle
+// clouds, camera / render / difference triptychs, the camera-vs-laser disagreement, registration and
+// timing tables, and per pipeline an interactive 3D view of its mesh with the localized trajectories.
+// The page is small and opens at once: images are linked from the stage folders beside it and load
+// lazily; three.js and the meshes (as scripts, which browsers load from file:// where fetch is
+// refused) lie in report_files/ and load after the page. Nothing is fetched from the network.
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "formats/status.hpp"
@@ -28,10 +31,17 @@ struct ReportAssets {
 /// empty assets: the page then says the 3D view is unavailable instead of fetching anything.
 ReportAssets load_report_assets(const std::filesystem::path& vendor_dir);
 
-/// The page as a string (no file access besides reading the runs' artefacts).
-std::string render_report(const std::vector<PipelineRun>& runs, const ReportAssets& assets);
+/// The page and the files beside it (paths relative to the page's folder).
+struct ReportPage {
+  std::string html;
+  std::vector<std::pair<std::filesystem::path, std::string>> files;
+};
 
-/// Writes `path` atomically.
+/// The page for `page_dir`/report.html (no file access besides reading the runs' artefacts).
+ReportPage render_report(const std::vector<PipelineRun>& runs, const ReportAssets& assets,
+                         const std::filesystem::path& page_dir);
+
+/// Writes `path` and its report_files/, each file atomically.
 Status write_report(const std::filesystem::path& path, const std::vector<PipelineRun>& runs,
                     const ReportAssets& assets);
 

@@ -1,17 +1,22 @@
 #pragma once
 // The parts of report.html that stages contribute; each stage kind's add_to_report fills them.
+#include <filesystem>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace texgrid::pipeline {
 
 struct StageOutcome;
 
 struct ReportParts {
+  std::filesystem::path page_dir;  ///< the folder of report.html: images are linked relative to it
   std::string floor_maps;  ///< <figure>s: the floor maps
   std::string plots;       ///< <figure>s: trajectories, errors, particle clouds
   std::string triptychs;   ///< <figure>s: camera image / render / difference
   std::string sweep;       ///< the sensor-disagreement section (seed paper, Fig. 3)
-  std::string glb;         ///< bytes of the first .glb mesh, for the 3D view
+  std::filesystem::path mesh;  ///< the pipeline's first .glb mesh, for its 3D view
+  nlohmann::json paths = nlohmann::json::array();  ///< [{name, points: [[x, y, z], ...]}]: trajectories in the 3D view
 };
 
 void report_nothing(const StageOutcome& stage, ReportParts& parts);

@@ -4,6 +4,7 @@ add_library(texgrid_floor
   floor_map.cpp
   floor_refine.cpp
   floor_io.cpp
+  floor_views.cpp
 )
 add_library(texgrid::floor ALIAS texgrid_floor)
 target_include_directories(texgrid_floor PUBLIC ${PROJECT_SOURCE_DIR})

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "formats/atomic_file.hpp"
+#include "pipeline/floor/floor_views.hpp"
 
 namespace texgrid::pipeline {
 namespace fs = std::filesystem;
@@ -132,6 +133,11 @@ Result<std::vector<std::string>> write_floor_maps(const fs::path& mapdir, const 
   if (auto st = write_png(mapdir / "floor_height.png", render_height(maps.occupancy, maps.top, enc)); !st) return st.error();
   if (auto st = write_height_yaml(mapdir / "floor_height.yaml", maps.occupancy, enc, maps.floor_z); !st) return st.error();
   written.push_back("floor_height.png"), written.push_back("floor_height.yaml");
+  if (auto st = write_png(mapdir / "floor_height_view.png", render_height_view(maps.occupancy, maps.top, maps.floor_z)); !st) {
+    return st.error();
+  }
+  if (auto st = write_png(mapdir / "floor_prob_view.png", render_probability_view(maps.occupancy)); !st) return st.error();
+  written.push_back("floor_height_view.png"), written.push_back("floor_prob_view.png");
   return written;
 }
 

@@ -6,6 +6,7 @@
 //   slice.yaml + slice.pgm            the horizontal slice (only when FloorMaps has one)
 //   floor_color.png                   top-down view: topmost voxel color shaded by height, scale bar
 //   floor_height.png + .yaml          16-bit heights of the topmost voxels and the metres they encode
+//   floor_height_view.png, floor_prob_view.png   the same for people, with colour scales (floor_views.hpp)
 #include <filesystem>
 #include <string>
 #include <vector>
