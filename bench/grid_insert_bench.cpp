@@ -1,10 +1,17 @@
-// Scan insertion, side by side (issue 5): the plain OctoMap call a user writes today
-// (ColorOcTree::insertPointCloud + averageNodeColor per point) against texgrid's OctoMap and
-// OpenVDB backends, on the same synthetic lab scans (12 x 15 x 2.5 m box room, 200k points per scan,
-// 5 cm, 8 m max range). Each contender runs in its own forked child so peak memory (VmHWM) is its own.
-#include <octomap/ColorOcTree.h>
+// Scan insertion, side by side: OctoMap at its best settings against texgrid's OpenVDB and OctoMap
+// backends, on the same scans at the same resolution and max range, in one run.
+// Inputs: `grid_insert_bench [small|demo|sun3d|all]` (default all): the simulated lab at the
+// small and demo presets (true poses) and the real SUN3D study room (skipped when absent).
+// OctoMap (Debian's liboctomap, built without OpenMP: one thread) is timed from its point cloud to
+// one updateInnerOccupancy after lazy insertion, colour averaging per point included; texgrid from
+// its cloud to freeze() (the read-only map: occupied and free voxels, colours, faces), with its TBB
+// thread count and with one thread. Both rays per distinct end voxel: OctoMap's discretize = true
+// is texgrid's own merging. Each contender runs in a forked child: wall, CPU (user + system, all
+// threads) and peak memory growth are its own. TEXGRID_GRID_PLAIN=1 adds the call without
+// discretize / lazy evaluation; TEXGRID_GRID_NO_RAYS=1 leaves out insertPointCloudRays.
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <tbb/info.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -15,24 +22,19 @@
 #include <string>
 #include <vector>
 
+#include "bench/grid_insert_bench_inputs.hpp"
 #include "pipeline/grid/textured_grid.hpp"
-#include "tests/grid_scenes.hpp"
 
 namespace {
 
-using texgrid::formats::ColorCloud;
-using texgrid::formats::Pose3;
-
-struct Scan {
-  ColorCloud cloud;  ///< sensor frame
-  Pose3 T_world_sensor;
-};
+using namespace texgrid::bench;
 
 struct Measured {
   double seconds = 0.0;      ///< wall clock
-  double cpu_seconds = 0.0;  ///< user + system, all threads (robust when the machine is shared)
-  double peak_mib = 0.0;    ///< VmHWM growth during the run
-  double voxels = 0.0;      ///< occupied voxels at the end (sanity: all three should be close)
+  double cpu_seconds = 0.0;  ///< user + system, all threads
+  double peak_mib = 0.0;     ///< VmHWM growth during the run
+  double voxels = 0.0;       ///< occupied voxels at the end (the same work: these should agree)
+  bool ok = false;
 };
 
 double cpu_seconds() {
@@ -56,7 +58,14 @@ double proc_status_mib(const char* field) {
   return 0.0;
 }
 
-/// Runs `body` in a child process. The body calls `done()` once the scans are in: time and peak
+std::string load() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+/// Runs `body` in a child process. The body calls `done()` when its map is complete: time and peak
 /// memory growth are taken there; what follows (counting occupied voxels) is not measured.
 using Done = std::function<void()>;
 Measured in_child(const std::function<double(const Done& done)>& body) {
@@ -75,6 +84,7 @@ Measured in_child(const std::function<double(const Done& done)>& body) {
       m.cpu_seconds = cpu_seconds() - cpu_start;
       m.peak_mib = proc_status_mib("VmHWM:") - rss_before;
     });
+    m.ok = true;
     if (write(fds[1], &m, sizeof(m)) != sizeof(m)) _exit(1);
     _exit(0);
   }
@@ -86,81 +96,89 @@ Measured in_child(const std::function<double(const Done& done)>& body) {
   return m;
 }
 
-double plain_octomap(const std::vector<Scan>& scans, double resolution, double max_range, const Done& done) {
-  octomap::ColorOcTree tree(resolution);
-  for (const Scan& scan : scans) {
-    octomap::Pointcloud pc;
-    pc.reserve(scan.cloud.size());
-    std::vector<Eigen::Vector3d> world;
-    for (const auto& p : scan.cloud.points) {
-      const Eigen::Vector3d w = scan.T_world_sensor * p.cast<double>();
-      pc.push_back(static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z()));
-      world.push_back(w);
-    }
-    const Eigen::Vector3d o = scan.T_world_sensor.translation();
-    tree.insertPointCloud(pc, octomap::point3d(float(o.x()), float(o.y()), float(o.z())), max_range);
-    for (std::size_t i = 0; i < world.size(); ++i) {
-      if ((world[i] - o).norm() > max_range) continue;
-      const auto& c = scan.cloud.colors[i];
-      tree.averageNodeColor(float(world[i].x()), float(world[i].y()), float(world[i].z()), c.r, c.g, c.b);
-    }
-  }
-  tree.updateInnerOccupancy();
+template <class Tree>
+double octomap_run(const GridInput& in, OctomapCall call, const Done& done) {
+  Tree tree(in.resolution);
+  octomap_insert(tree, in.scans, in.max_range, call);
   done();
-  double occupied = 0;
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    if (tree.isNodeOccupied(*it)) occupied += std::pow(8.0, tree.getTreeDepth() - it.getDepth());
-  }
-  return occupied;
+  return octomap_occupied_voxels(tree);
 }
 
-double texgrid_backend(texgrid::pipeline::Backend backend, const std::vector<Scan>& scans, double resolution,
-                       double max_range, const Done& done) {
+double texgrid_run(const GridInput& in, texgrid::pipeline::Backend backend, int threads, const Done& done) {
   texgrid::pipeline::GridConfig config;
-  config.resolution = resolution;
-  config.max_range = max_range;
+  config.resolution = in.resolution;
+  config.max_range = in.max_range;
+  config.threads = threads;
   auto grid = texgrid::pipeline::make_textured_grid(backend, config);
-  for (const Scan& scan : scans) (void)grid->insert_scan(scan.cloud, scan.T_world_sensor);
+  for (const Scan& scan : in.scans) (void)grid->insert_scan(scan.cloud, scan.T_world_sensor);
+  const texgrid::pipeline::FrozenGrid frozen = grid->freeze();
   done();
-  return static_cast<double>(grid->freeze().occupied().size());
+  return static_cast<double>(frozen.occupied().size());
+}
+
+void run_input(const GridInput& in) {
+  using texgrid::pipeline::Backend;
+  const int threads = tbb::info::default_concurrency();
+  std::printf("\n%s: %zu scan(s), %zu points, %.2f m voxels, %.1f m max range; load at start %s\n", in.name.c_str(),
+              in.scans.size(), in.points(), in.resolution, in.max_range, load().c_str());
+  struct Row {
+    std::string name;
+    Measured m;
+  };
+  std::vector<Row> rows;
+  const auto add = [&](std::string name, const std::function<double(const Done&)>& body) {
+    rows.push_back({std::move(name), in_child(body)});
+    std::fprintf(stderr, "  %s: %.2f s wall, %.2f s CPU\n", rows.back().name.c_str(), rows.back().m.seconds,
+                 rows.back().m.cpu_seconds);
+  };
+  add("octomap ColorOcTree discretize+lazy, 1 thr", [&](const Done& d) {
+    return octomap_run<octomap::ColorOcTree>(in, OctomapCall::kDiscretize, d);
+  });
+  if (!std::getenv("TEXGRID_GRID_NO_RAYS"))
+    add("octomap ColorOcTree insertPointCloudRays, 1 thr",
+        [&](const Done& d) { return octomap_run<octomap::ColorOcTree>(in, OctomapCall::kRays, d); });
+  if (std::getenv("TEXGRID_GRID_PLAIN"))
+    add("octomap ColorOcTree plain (no discretize/lazy)", [&](const Done& d) {
+      return octomap_run<octomap::ColorOcTree>(in, OctomapCall::kPlain, d);
+    });
+  add("octomap OcTree no colour discretize+lazy, 1 thr",
+      [&](const Done& d) { return octomap_run<octomap::OcTree>(in, OctomapCall::kDiscretize, d); });
+  add("texgrid openvdb + freeze, " + std::to_string(threads) + " thr",
+      [&](const Done& d) { return texgrid_run(in, Backend::kOpenVdb, 0, d); });
+  add("texgrid openvdb + freeze, 1 thr", [&](const Done& d) { return texgrid_run(in, Backend::kOpenVdb, 1, d); });
+  add("texgrid octomap backend + freeze, " + std::to_string(threads) + " thr",
+      [&](const Done& d) { return texgrid_run(in, Backend::kOctomap, 0, d); });
+  const Measured& peer = rows.front().m;  // OctoMap's best colour call is the reference of the ratios
+  std::printf("%-50s %8s %8s %11s %9s %9s %8s %9s\n", "contender", "wall s", "cpu s", "points/s", "wall x", "cpu x",
+              "peak MiB", "occupied");
+  for (const Row& r : rows) {
+    if (!r.m.ok) {
+      std::printf("%-50s failed\n", r.name.c_str());
+      continue;
+    }
+    std::printf("%-50s %8.3f %8.3f %11.0f %8.2fx %8.2fx %8.1f %9.0f\n", r.name.c_str(), r.m.seconds, r.m.cpu_seconds,
+                double(in.points()) / r.m.seconds, peer.seconds / r.m.seconds, peer.cpu_seconds / r.m.cpu_seconds,
+                r.m.peak_mib, r.m.voxels);
+  }
+  std::printf("ratios: against the first row (x = faster); load at end %s\n", load().c_str());
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::size_t points = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 200000;
-  const int scan_count = argc > 2 ? std::atoi(argv[2]) : 2;
-  const double resolution = 0.05, max_range = 8.0;
-  texgrid::testing::BoxRoom lab;  // the seed paper's lab: roughly 12 x 15 x 2.5 m
-  lab.min = {-6.0, -7.5, 0.0};
-  lab.max = {6.0, 7.5, 2.5};
-  const Eigen::Vector3d stations[] = {{-1.0, -1.5, 1.5}, {1.5, 2.0, 1.5}, {0.0, 0.0, 1.5}};
-  std::vector<Scan> scans;
-  std::size_t total = 0;
-  for (int i = 0; i < scan_count; ++i) {
-    const Eigen::Vector3d& s = stations[i % 3];
-    scans.push_back({texgrid::testing::scan_room(lab, s, points, 0.006, 100 + i), texgrid::testing::at(s)});
-    total += points;
+  const std::string which = argc > 1 ? argv[1] : "all";
+  if (which != "all" && which != "small" && which != "demo" && which != "sun3d") {
+    std::fprintf(stderr, "usage: grid_insert_bench [small|demo|sun3d|all]\n");
+    return 1;
   }
-  std::printf("grid insertion: %d scan(s) x %zu points, %.2f m voxels, %.1f m max range, %ld cores\n", scan_count,
-              points, resolution, max_range, sysconf(_SC_NPROCESSORS_ONLN));
-  const Measured plain = in_child([&](const Done& done) { return plain_octomap(scans, resolution, max_range, done); });
-  const Measured oct = in_child([&](const Done& done) {
-    return texgrid_backend(texgrid::pipeline::Backend::kOctomap, scans, resolution, max_range, done);
-  });
-  const Measured vdb = in_child([&](const Done& done) {
-    return texgrid_backend(texgrid::pipeline::Backend::kOpenVdb, scans, resolution, max_range, done);
-  });
-  std::printf("%-44s %9s %12s %8s %9s %10s %8s %9s\n", "contender", "wall s", "points/s", "speedup", "cpu s",
-              "cpu ratio", "peak MiB", "occupied");
-  const auto row = [&](const char* name, const Measured& m) {
-    std::printf("%-44s %9.3f %12.0f %7.1fx %9.3f %9.1fx %8.1f %9.0f\n", name, m.seconds, total / m.seconds,
-                plain.seconds / m.seconds, m.cpu_seconds, plain.cpu_seconds / m.cpu_seconds, m.peak_mib, m.voxels);
-  };
-  row("octomap ColorOcTree insertPointCloud+avgColor", plain);
-  row("texgrid octomap backend", oct);
-  row("texgrid openvdb backend", vdb);
-  std::printf("openvdb / plain octomap: %.1fx faster, memory %.2fx; texgrid octomap / plain: %.1fx faster\n",
-              plain.seconds / vdb.seconds, vdb.peak_mib / plain.peak_mib, plain.seconds / oct.seconds);
+  std::printf("grid insertion: %ld cores online; texgrid's TBB default %d threads; OctoMap %s\n",
+              sysconf(_SC_NPROCESSORS_ONLN), tbb::info::default_concurrency(),
+              "single-threaded (Debian's liboctomap has no OpenMP)");
+  if (which == "all" || which == "small") run_input(lab_input("small"));
+  if (which == "all" || which == "demo") run_input(lab_input("demo"));
+  if (which == "all" || which == "sun3d") {
+    if (auto sun3d = sun3d_input()) run_input(*sun3d);
+    else std::printf("\nsun3d_studyroom: skipped (%s/real/sun3d_mit76_studyroom absent)\n", TEXGRID_SHARED_DATA);
+  }
   return 0;
 }
