@@ -3,16 +3,20 @@
 // Cases: the simulated lab (sample_data/worlds/lab.yaml, `register_bench [full|small]`, default
 // full: nine stations at 0.06 deg) from `texgrid simulate`'s hand-placement errors (+-0.3 m,
 // +-5 deg yaw, +-1 deg tilt) and from larger ones (+-0.5 m, +-10 deg yaw); PCL's two real room scans
-// (from the tutorial's guess and from a worse one; no ground truth, so the reference is texgrid's
-// result from the tutorial guess and fitness is shown for both tools); a synthetic ring of six
+// (from the tutorial's guess and from a worse one; no ground truth: the reference is the PCL NDT
+// tutorial's own procedure run here with PCL, independent of both tools, from the tutorial's guess
+// with its parameters; fitness is shown for both tools); a synthetic ring of six
 // stations with known poses; 17 real 7-Scenes kitchen frames, SUN3D frames 0-2 and MRPT's four
 // Kinect views from their published poses moved 5 cm / 3 deg and 15 cm / 8 deg (the reference: the
-// published poses), and the room pair likewise about the pose both tools reach from the tutorial's.
-// Open3D gets texgrid's preprocessed clouds (voxels, outliers) and only its ICP is timed (its
-// per-level voxels and normals included); texgrid is timed from the raw scans ("all") and without
-// its preprocessing ("align", the work Open3D's time covers: the per-level voxels and covariances
-// included; register_scans reports the preprocessing's wall time). The ratio is on "align", of each
-// tool's median over alternating rounds.
+// published poses), and the room pair likewise about the NDT reference.
+// Open3D gets texgrid's preprocessed clouds (voxels, outliers): bench/open3d_icp.py prepares each
+// scan once per level (voxels, normals), timed apart ("prep"), then aligns to the prepared clouds
+// of the scans before it ("icp"). texgrid is timed from the raw scans ("all") and without its
+// preprocessing ("align": from the same preprocessed clouds, its per-level voxels and covariances
+// included; register_scans reports the preprocessing's wall time). Wall and CPU seconds (all
+// threads; texgrid TBB, Open3D OpenMP, both at their default = all cores) for both; ratios of each
+// tool's median round over alternating rounds: with Open3D's preparation (prep + icp against
+// align) and without it (icp alone against align, which still holds texgrid's per-level work).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -26,6 +30,10 @@
 
 #include <random>
 #include <tuple>
+
+#include <pcl/filters/approximate_voxel_grid.h>
+#include <pcl/registration/ndt.h>
+#include <sys/resource.h>
 
 #include "formats/cloud_io.hpp"
 #include "pipeline/register/registration.hpp"
@@ -42,7 +50,7 @@ using formats::Pose3;
 struct Case {
   std::string name;
   std::vector<pipeline::ScanInput> scans;
-  std::vector<Pose3> reference;  ///< ground truth, or empty (then texgrid's result from `reference_case`)
+  std::vector<Pose3> reference;  ///< ground truth, published poses, or the PCL NDT tutorial's result
   double voxel_m = 0.05;
   std::vector<double> levels_m;
   double overlap_radius_m = 0.5;
@@ -50,9 +58,18 @@ struct Case {
 
 struct Run {
   std::vector<Pose3> poses;
-  double seconds = 0.0;
-  double preprocess_seconds = 0.0;  ///< texgrid: preprocessing alone (voxels, outliers), within the run
+  double seconds = 0.0;             ///< wall; Open3D: its ICP alone
+  double cpu_seconds = 0.0;         ///< user + system, all threads; Open3D: its ICP alone
+  double preprocess_seconds = 0.0;  ///< texgrid: preprocessing alone (voxels, outliers), within the run; Open3D: prep
+  double preprocess_cpu = 0.0;      ///< Open3D: prep's CPU seconds
 };
+
+double process_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -71,8 +88,10 @@ pipeline::RegistrationConfig config_for(const Case& c) {
 Run run_texgrid(const Case& c) {
   Run run;
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = process_cpu_seconds();
   auto report = pipeline::register_scans(c.scans, config_for(c));
   run.seconds = seconds_since(start);
+  run.cpu_seconds = process_cpu_seconds() - cpu_start;
   if (report) run.preprocess_seconds = report->preprocess_seconds;  // measured inside the same run
   if (!report) {  // reported in the table as the initial poses, with the reason here
     fmt::print("texgrid FAILED on {}: {}\n", c.name, report.error().message);
@@ -102,7 +121,6 @@ std::map<std::string, Run> run_open3d(const std::vector<Case>& cases, const fs::
       job["scans"].push_back({{"file", file.string()}, {"init", matrix(s.T_world_scanner)}});
     }
     job["levels"] = c.levels_m;
-    job["map_voxel"] = c.voxel_m;
     spec["jobs"].push_back(job);
   }
   std::ofstream(dir / "job.json") << spec.dump();
@@ -113,7 +131,10 @@ std::map<std::string, Run> run_open3d(const std::vector<Case>& cases, const fs::
   std::map<std::string, Run> out;
   for (const auto& c : cases) {
     Run run;
-    run.seconds = result[c.name]["seconds"];
+    run.seconds = result[c.name]["icp_seconds"];
+    run.cpu_seconds = result[c.name]["icp_cpu"];
+    run.preprocess_seconds = result[c.name]["prepare_seconds"];
+    run.preprocess_cpu = result[c.name]["prepare_cpu"];
     for (const auto& m : result[c.name]["poses"]) {
       Eigen::Matrix4d M;
       for (int r = 0; r < 4; ++r)
@@ -166,6 +187,42 @@ std::vector<std::tuple<std::string, double, double>> seeded_starts() {
   return {{"5cm_3deg", 0.05, 3.0}, {"15cm_8deg", 0.15, 8.0}};
 }
 
+/// PCL's NDT tutorial (normal_distributions_transform.cpp): the source scan through
+/// ApproximateVoxelGrid at 0.2 m, NDT resolution 1 m, step 0.1, 35 iterations, from its guess,
+/// against the whole target scan; transformation epsilon 1e-4 instead of the tutorial's 0.01, at
+/// which PCL 1.13 stops after its first step (9.5 cm from the guess, converged in 18 at 1e-4; PCL's
+/// GICP from the same guess ends 1.2 cm from it). Returns T_target_source.
+Pose3 pcl_tutorial_ndt(const formats::ColorCloud& target, const formats::ColorCloud& source, const Pose3& guess) {
+  const auto to_pcl = [](const formats::ColorCloud& c) {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr out(new pcl::PointCloud<pcl::PointXYZ>);
+    for (const auto& p : c.points)
+      if (p.allFinite()) out->push_back({p.x(), p.y(), p.z()});
+    return out;
+  };
+  auto target_pcl = to_pcl(target), source_pcl = to_pcl(source);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr filtered(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::ApproximateVoxelGrid<pcl::PointXYZ> grid;
+  grid.setLeafSize(0.2F, 0.2F, 0.2F);
+  grid.setInputCloud(source_pcl);
+  grid.filter(*filtered);
+  pcl::NormalDistributionsTransform<pcl::PointXYZ, pcl::PointXYZ> ndt;
+  ndt.setTransformationEpsilon(1e-4);
+  ndt.setStepSize(0.1);
+  ndt.setResolution(1.0F);
+  ndt.setMaximumIterations(35);
+  ndt.setInputSource(filtered);
+  ndt.setInputTarget(target_pcl);
+  pcl::PointCloud<pcl::PointXYZ> aligned;
+  ndt.align(aligned, guess.matrix().cast<float>());
+  const Pose3 result(ndt.getFinalTransformation().cast<double>());
+  fmt::print("room reference: PCL NDT tutorial, converged {}, fitness {:.4f}, {} iterations, {:.3f} m / {:.2f} deg "
+             "from the tutorial's guess\n",
+             ndt.hasConverged(), ndt.getFitnessScore(), ndt.getFinalNumIteration(),
+             (result.translation() - guess.translation()).norm(),
+             Eigen::AngleAxisd(result.linear() * guess.linear().transpose()).angle() * 180 / M_PI);
+  return result;
+}
+
 std::vector<Case> room_cases() {
   const fs::path dir = fs::path(TEXGRID_SHARED_DATA) / "real" / "pcl_room_scans";
   if (!fs::exists(dir)) return {};
@@ -179,15 +236,13 @@ std::vector<Case> room_cases() {
   Case w = t;
   w.name = "room_worse_guess";
   w.scans[1].T_world_scanner = worse;
+  const Pose3 reference = pcl_tutorial_ndt(a->cloud, b->cloud, tutorial);
+  t.reference = w.reference = {Pose3::Identity(), reference};
   std::vector<Case> out = {t, w};
-  // The seeded starts about the pose texgrid and Open3D both reach from the tutorial guess (no
-  // published pose; the tutorial's is 0.7 m from it): texgrid's, which is also the reference.
-  auto answer = pipeline::register_scans(t.scans, config_for(t));
-  if (!answer) return out;
+  // The seeded starts about the NDT reference.
   for (const auto& [name, shift_m, turn_deg] : seeded_starts()) {
     Case s = t;
     s.name = "room_" + name;
-    s.reference = {Pose3::Identity(), answer->scans[1].T_world_scanner};
     s.scans[1].T_world_scanner = s.reference[1] * test::seeded_error(1, shift_m, turn_deg * M_PI / 180.0);
     out.push_back(std::move(s));
   }
@@ -244,7 +299,7 @@ int main(int argc, char** argv) {
   if (const char* only = std::getenv("TEXGRID_REGISTER_ONLY")) {  // cases, e.g. "lab_full,sun3d_5cm_3deg", while tuning
     const std::string list = std::string(",") + only + ",";
     std::erase_if(cases, [&](const Case& c) {
-      return list.find("," + c.name + ",") == std::string::npos && c.name != "room_tutorial_guess";
+      return list.find("," + c.name + ",") == std::string::npos;
     });
   }
   // Rounds of texgrid then Open3D, alternating, so that a slower spell of the machine falls on
@@ -254,12 +309,10 @@ int main(int argc, char** argv) {
   std::map<std::string, std::vector<Run>> ours_runs, theirs_runs;
   for (int r = 0; r < rounds; ++r) {
     for (const auto& c : cases) ours_runs[c.name].push_back(run_texgrid(c));
-    for (auto& c : cases)
-      if (c.reference.empty()) c.reference = ours_runs["room_tutorial_guess"].front().poses;  // no ground truth
     for (auto& [name, run] : run_open3d(cases, dir)) theirs_runs[name].push_back(std::move(run));
   }
   const auto median = [](std::vector<Run> runs, bool align_only) {
-    const auto key = [&](const Run& r) { return align_only ? r.seconds - r.preprocess_seconds : r.seconds; };
+    const auto key = [&](const Run& r) { return align_only ? r.seconds - r.preprocess_seconds : r.seconds + r.preprocess_seconds; };
     std::sort(runs.begin(), runs.end(), [&](const Run& a, const Run& b) { return key(a) < key(b); });
     return runs[runs.size() / 2];
   };
@@ -270,8 +323,8 @@ int main(int argc, char** argv) {
     std::string each;
     for (std::size_t r = 0; r < ours_runs[c.name].size(); ++r)
       each += fmt::format(" {:.2f}/{:.2f}", ours_runs[c.name][r].seconds - ours_runs[c.name][r].preprocess_seconds,
-                          theirs_runs[c.name][r].seconds);
-    fmt::print("{:<24} rounds (texgrid align / open3d s):{}\n", c.name, each);
+                          theirs_runs[c.name][r].seconds + theirs_runs[c.name][r].preprocess_seconds);
+    fmt::print("{:<24} rounds (texgrid align / open3d prep+icp s):{}\n", c.name, each);
   }
   fmt::print("{:<24} {:<8} {:>14} {:>14} {:>9} {:>9}\n", "case", "scan", "texgrid cm/deg", "open3d cm/deg",
              "fit tg", "fit o3d");
@@ -293,13 +346,21 @@ int main(int argc, char** argv) {
     fmt::print("{:<24} {:<8} {:>6.2f}/{:<7.3f} {:>6.2f}/{:<7.3f}\n", c.name, "worst", worst[0], worst[1], worst[2],
                worst[3]);
   }
-  fmt::print("\n{:<24} {:>9} {:>13} {:>11} {:>24} {:>10}\n", "case", "texgrid s", "(align only)", "open3d s",
-             "open3d/texgrid (align)", "(all)");
+  fmt::print("\nthreads: texgrid TBB default, Open3D OpenMP default (both all {} cores); s = wall, cpu = user + "
+             "system of all threads\n", sysconf(_SC_NPROCESSORS_ONLN));
+  fmt::print("{:<24} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>15} {:>15}\n", "case", "tg all", "tg align",
+             "cpu~", "o3d prep", "cpu", "o3d icp", "cpu", "", "with prep x", "icp alone x");
   for (const auto& c : cases) {
     const auto& t = ours[c.name];
+    const auto& o = theirs[c.name];
     const double align = std::max(t.seconds - t.preprocess_seconds, 1e-6);
-    fmt::print("{:<24} {:>9.3f} {:>13.3f} {:>11.3f} {:>24.2f} {:>10.2f}\n", c.name, t.seconds, align,
-               theirs[c.name].seconds, theirs[c.name].seconds / align, theirs[c.name].seconds / t.seconds);
+    // texgrid's CPU for "align" (cpu~): its run's CPU scaled by align's share of the wall time.
+    const double align_cpu = t.cpu_seconds * align / std::max(t.seconds, 1e-6);
+    fmt::print("{:<24} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8} {:>6.2f}/{:<6.2f}cpu "
+               "{:>6.2f}/{:<6.2f}cpu\n",
+               c.name, t.seconds, align, align_cpu, o.preprocess_seconds, o.preprocess_cpu, o.seconds, o.cpu_seconds,
+               "", (o.seconds + o.preprocess_seconds) / align, (o.cpu_seconds + o.preprocess_cpu) / align_cpu,
+               o.seconds / align, o.cpu_seconds / align_cpu);
   }
   fmt::print("load average at end: {}\n", load());
   fs::remove_all(dir);
