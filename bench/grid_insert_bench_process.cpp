@@ -3,7 +3,7 @@
 // inserts them with OctoMap's best settings (ColorOcTree, insertPointCloud with discretize = true and
 // lazy evaluation, averageNodeColor per point, one updateInnerOccupancy) and writes grid.ot (with
 // colours) and grid.bt. Each process is timed by wait4: wall, user + system CPU, peak RSS.
-//   grid_insert_bench_process [demo|small|SCANS.yaml]   (default demo; rounds: TEXGRID_GRID_ROUNDS, 1)
+//   grid_insert_bench_process [demo|small|SCANS.yaml]   (default demo; rounds: TEXGRID_GRID_ROUNDS, 3)
 //   grid_insert_bench_process octomap SCANS.yaml OUTDIR RESOLUTION MAX_RANGE
 // A preset's scans (simulated lab, true poses) are written as binary PLY first, not timed.
 #include <fmt/format.h>
@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
   fs::create_directories(dir);
   const fs::path scans = input == "demo" || input == "small" ? write_preset(input, dir) : fs::path(input);
   const char* rounds_env = std::getenv("TEXGRID_GRID_ROUNDS");
-  const int rounds = std::max(1, rounds_env ? std::atoi(rounds_env) : 1);
+  const int rounds = std::max(1, rounds_env ? std::atoi(rounds_env) : 3);
   const std::string res = fmt::format("{}", kResolution), range = fmt::format("{}", kMaxRange);
   const std::string self = fs::read_symlink("/proc/self/exe").string();
   struct Contender {
@@ -147,17 +147,19 @@ int main(int argc, char** argv) {
       const ProcessTime& t = c.times.back();
       std::fprintf(stderr, "  %s: exit %d, %.2f s wall, %.2f s CPU\n", c.name.c_str(), t.status, t.wall, t.cpu);
     }
-  const auto median = [](std::vector<ProcessTime> v) {
+  // Best round by CPU (the least disturbed by the other processes on the machine), and the range.
+  const auto by_cpu = [](std::vector<ProcessTime> v) {
     std::sort(v.begin(), v.end(), [](const ProcessTime& a, const ProcessTime& b) { return a.cpu < b.cpu; });
-    return v[v.size() / 2];
+    return v;
   };
-  const ProcessTime peer = median(contenders.front().times);
-  std::printf("%-56s %5s %8s %8s %8s %8s %9s\n", "process (median CPU of rounds)", "exit", "wall s", "cpu s",
-              "wall x", "cpu x", "peak MiB");
+  const ProcessTime peer = by_cpu(contenders.front().times).front();
+  std::printf("%-56s %5s %8s %8s %8s %8s %9s %15s\n", "process (best round by CPU)", "exit", "wall s", "cpu s",
+              "wall x", "cpu x", "peak MiB", "cpu s range");
   for (const auto& c : contenders) {
-    const ProcessTime t = median(c.times);
-    std::printf("%-56s %5d %8.2f %8.2f %7.2fx %7.2fx %9.1f\n", c.name.c_str(), t.status, t.wall, t.cpu,
-                peer.wall / t.wall, peer.cpu / t.cpu, t.peak_mib);
+    const auto sorted = by_cpu(c.times);
+    const ProcessTime& t = sorted.front();
+    std::printf("%-56s %5d %8.2f %8.2f %7.2fx %7.2fx %9.1f %7.2f-%-7.2f\n", c.name.c_str(), t.status, t.wall, t.cpu,
+                peer.wall / t.wall, peer.cpu / t.cpu, t.peak_mib, t.cpu, sorted.back().cpu);
   }
   std::printf("ratios against the OctoMap program (x = faster); load at end %s\n", load().c_str());
   fs::remove_all(dir);
