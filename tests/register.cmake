@@ -18,3 +18,5 @@ texgrid_test(register_real_sets_test register_real_sets_test.cpp LIBS texgrid::r
 texgrid_test(register_prior_test register_prior_test.cpp LIBS texgrid::register)
 # Color agreement of an aligned pair (registration without poses drops look-alike matches).
 texgrid_test(color_agreement_test color_agreement_test.cpp LIBS texgrid::register)
+# A scans.yaml mixing known poses (priors) and unknown ones; a wrong known pose is flagged.
+texgrid_test(register_mixed_priors_test register_mixed_priors_test.cpp LIBS texgrid::register)
