@@ -1,7 +1,8 @@
 // texgrid register SCANS.yaml -o REGISTERED.yaml [--method gicp|ndt|icp] [--targets T.yaml]
 //   [--targets-only] [--allow-partial]: scans aligned into one frame, with a registration report.
 //   Scans without a pose (or all, with --ignore-poses) are registered without a guess
-//   [--upright] [--strict] (pipeline/register/global/unposed_registration.hpp).
+//   [--upright] [--strict] (pipeline/register/global/unposed_registration.hpp); a scan placed by
+//   targets counts as posed (its pose a prior of the targets' uncertainty).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -57,9 +58,28 @@ Result<std::vector<pipeline::ScanInput>> read_scans(const formats::ScanSet& set,
   return inputs;
 }
 
+/// The scan whose pose ties the targets to the world: the first scan of known pose with targets,
+/// or, when no scan's pose is known, the first with targets (its frame becomes the world's).
+Result<std::size_t> target_anchor(const formats::ScanSet& set, const std::vector<pipeline::ScanTargets>& targets,
+                                  const std::string& targets_path) {
+  const auto has = [&](std::size_t k) { return !targets[k].empty(); };
+  bool any_known = false;
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    any_known = any_known || set.scans[k].pose_known;
+    if (set.scans[k].pose_known && has(k)) return k;
+  }
+  if (any_known)
+    return BadInput(fmt::format("{}: no scan of known pose has targets: nothing ties them to the scans.yaml frame",
+                                targets_path));
+  for (std::size_t k = 0; k < targets.size(); ++k)
+    if (has(k)) return k;
+  return BadInput(fmt::format("{}: names none of the scans", targets_path));
+}
+
 /// Initial poses from targets (in scanner coordinates, so each scan's folded origin is taken out
-/// and put back). With --targets-only, scans without three shared targets fail, or are dropped
-/// from `set`, `inputs` and `folded` with --allow-partial.
+/// and put back); a scan placed by them counts as of known pose (a prior of the targets' sigma,
+/// also where scans.yaml gave it no pose). With --targets-only, scans without three shared targets
+/// fail, or are dropped from `set`, `inputs` and `folded` with --allow-partial.
 Status apply_targets(const RegisterOptions& o, formats::ScanSet& set, std::vector<pipeline::ScanInput>& inputs,
                      std::vector<Eigen::Vector3d>& folded) {
   auto targets_file = formats::read_targets(o.targets);
@@ -71,22 +91,25 @@ Status apply_targets(const RegisterOptions& o, formats::ScanSet& set, std::vecto
     targets.push_back(it == targets_file->scans.end() ? pipeline::ScanTargets{} : it->second);
     initial.push_back(inputs[k].T_world_scanner * Eigen::Translation3d(-folded[k]));
   }
-  const auto aligned = pipeline::align_by_targets(targets, initial);
+  const auto anchor = target_anchor(set, targets, o.targets);
+  if (!anchor) return anchor.error();
+  const auto aligned = pipeline::align_by_targets(targets, initial, *anchor);
   for (std::size_t k = inputs.size(); k-- > 0;) {
     if (aligned.aligned[k]) {
       inputs[k].T_world_scanner = aligned.T_world_scanner[k] * Eigen::Translation3d(folded[k]);
+      set.scans[k].pose_known = true;
       // A pose from targets is known to about their residual: the trust region is that tight
       // unless scans.yaml states otherwise.
       if (inputs[k].sigma_m <= 0.0) inputs[k].sigma_m = std::max(kTargetSigmaM, 3.0 * aligned.rmse_m[k]);
       if (inputs[k].sigma_rad <= 0.0) inputs[k].sigma_rad = kTargetSigmaRad;
-      if (k > 0)
+      if (k != *anchor)
         spdlog::info("scan {}: aligned on {} targets, rmse {:.4f} m", inputs[k].id, aligned.shared_targets[k],
                      aligned.rmse_m[k]);
       continue;
     }
     const auto why = fmt::format("scan {}: shares fewer than 3 well-spread targets with the aligned scans", inputs[k].id);
     if (!o.targets_only) {
-      spdlog::info("{}; ICP starts from its initial pose", why);
+      spdlog::info("{}; {}", why, set.scans[k].pose_known ? "ICP starts from its initial pose" : "registered without a guess");
       continue;
     }
     if (!o.allow_partial) return StageFailed(why + " (--targets-only)");
@@ -178,9 +201,8 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
   if (!method) return report({ErrorCode::kUsage, fmt::format("--method: '{}' is not gicp, ndt or icp", o.method)});
   auto set = formats::read_scan_set(o.scans);
   if (!set) return report(set.error());
-  const bool unposed = o.ignore_poses || std::any_of(set->scans.begin(), set->scans.end(), [](const auto& e) { return !e.pose_known; });
-  if (unposed && !o.targets.empty())
-    return report({ErrorCode::kUsage, "--targets needs every scan's initial pose (scans without a pose are registered without targets)"});
+  if (o.ignore_poses && !o.targets.empty())
+    return report({ErrorCode::kUsage, "--targets and --ignore-poses: targets give poses, --ignore-poses discards them"});
   std::vector<fs::path> read_files = scan_set_files(o.scans, *set);
   if (!o.targets.empty()) read_files.push_back(o.targets);
   if (auto st = refuse_overwriting_inputs(o.out, read_files); !st) return report(st);
@@ -189,6 +211,7 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
   if (!inputs) return report(inputs.error());
   if (!o.targets.empty())
     if (auto st = apply_targets(o, *set, *inputs, folded); !st) return report(st);
+  const bool unposed = o.ignore_poses || std::any_of(set->scans.begin(), set->scans.end(), [](const auto& e) { return !e.pose_known; });
   pipeline::RegistrationConfig config;
   config.pair.method = *method;
   config.preprocess.voxel_m = o.voxel_m;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <random>
 
@@ -104,8 +105,75 @@ TEST_F(CliUnposedTest, IngestThenRegisterWithoutPoses) {
   const RunResult strict = texgrid("-q register " + p("scans.yaml") + " -o " + p("strict.yaml") + " --strict --upright");
   EXPECT_EQ(strict.exit_code, 3);
   EXPECT_THAT(strict.err, HasSubstr("1 of 3 scans left out (--strict)"));
-  const RunResult targets = texgrid("register " + p("scans.yaml") + " -o " + p("t.yaml") + " --targets " + p("scans.yaml"));
+  const RunResult targets = texgrid("register " + p("scans.yaml") + " -o " + p("t.yaml") + " --targets " + p("scans.yaml") +
+                                    " --ignore-poses");
   EXPECT_EQ(targets.exit_code, 1);
+}
+
+/// Scans without poses and a targets.yaml: the three scans that share targets are placed by them
+/// (the first one's frame is the world's) and held there as priors of the targets' uncertainty,
+/// the fourth, which sees no target, is found from its features; all end on the truth.
+TEST_F(CliUnposedTest, TargetsPlaceScansWithoutPosesAndTheRestAreFound) {
+  fs::create_directories(dir_ / "in");
+  const auto room = test::make_room(0.05F);
+  const std::vector<formats::Pose3> truth = {test::station(3.0, 3.0, 1.2, 0.0), test::station(6.0, 4.0, 1.0, 100 * kDeg),
+                                             test::station(7.5, 2.5, 1.3, 150 * kDeg),
+                                             test::station(5.5, 5.5, 1.0, -100 * kDeg)};
+  const std::vector<Eigen::Vector3d> centres = {{0.01, 2.0, 1.5}, {0.01, 5.0, 2.0}, {5.0, 0.01, 1.0},
+                                                {9.99, 3.0, 1.5}, {4.0, 6.99, 2.2}, {2.75, 2.0, 2.5}};
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> centre_noise(0.0, 0.005);  // target centres found to 5 mm
+  std::string yaml = "scans:\n";
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    const std::string id = std::string(1, static_cast<char>('a' + k));
+    ASSERT_TRUE(formats::write_cloud(dir_ / "in" / (id + ".ply"), test::view_from(room, truth[k], 12.0, 0.005, 30 + k)).ok());
+    if (k == 3) continue;  // d sees no target
+    yaml += "  " + id + ":\n";
+    for (std::size_t t = 0; t < centres.size(); ++t) {
+      const Eigen::Vector3d c = truth[k].inverse() * centres[t];
+      char line[96];
+      const double x = c.x() + centre_noise(rng), y = c.y() + centre_noise(rng), z = c.z() + centre_noise(rng);
+      std::snprintf(line, sizeof line, "    T%zu: [%.4f, %.4f, %.4f]\n", t, x, y, z);
+      yaml += line;
+    }
+  }
+  testing::write_text(dir_ / "targets.yaml", yaml);
+  ASSERT_EQ(texgrid("ingest scans " + p("in") + " -o " + p("scans.yaml")).exit_code, 0);
+
+  // The trivial baseline: the targets alone place a, b and c, and leave d out.
+  const RunResult only = texgrid("-q register " + p("scans.yaml") + " -o " + p("only.yaml") + " --targets " +
+                                 p("targets.yaml") + " --targets-only --allow-partial");
+  ASSERT_EQ(only.exit_code, 0) << only.err;
+  auto by_targets = formats::read_scan_set(dir_ / "only.yaml");
+  ASSERT_TRUE(by_targets) << by_targets.error().message;
+  ASSERT_EQ(by_targets->scans.size(), 3u);
+  const RunResult reg = texgrid("register " + p("scans.yaml") + " -o " + p("registered.yaml") + " --targets " +
+                                p("targets.yaml") + " --strict");
+  ASSERT_EQ(reg.exit_code, 0) << reg.err;
+  EXPECT_THAT(reg.err, HasSubstr("2 pose priors"));
+  auto out = formats::read_scan_set(dir_ / "registered.yaml");
+  ASSERT_TRUE(out) << out.error().message;
+  ASSERT_EQ(out->scans.size(), 4u);
+  EXPECT_LT(test::pose_error(formats::Pose3::Identity(), out->scans[0].T_world_scanner).translation_m, 0.02);  // a: the frame
+  const formats::Pose3 to_truth = truth[0];  // the world is a's frame
+  for (std::size_t k = 0; k < 4; ++k) {
+    const auto e = test::pose_error(truth[k], to_truth * out->scans[k].T_world_scanner);
+    EXPECT_LT(e.translation_m, 0.01) << out->scans[k].id;
+    EXPECT_LT(e.rotation_rad, 0.1 * kDeg) << out->scans[k].id;
+    if (k == 3) continue;
+    // Each placed by targets stays within their stated uncertainty (5 cm) of the targets' pose.
+    EXPECT_LT(test::pose_error(by_targets->scans[k].T_world_scanner, out->scans[k].T_world_scanner).translation_m, 0.05);
+  }
+  EXPECT_GT(test::pose_error(truth[3], to_truth).translation_m, 1.0);  // d from the identity: metres off
+
+  // Targets that no scan of known pose has cannot be tied to the given frame.
+  auto posed = formats::read_scan_set(dir_ / "scans.yaml");
+  ASSERT_TRUE(posed);
+  posed->scans[3].pose_known = true;
+  ASSERT_TRUE(formats::write_scan_set(dir_ / "posed.yaml", *posed).ok());
+  const RunResult untied = texgrid("register " + p("posed.yaml") + " -o " + p("u.yaml") + " --targets " + p("targets.yaml"));
+  EXPECT_EQ(untied.exit_code, 2);
+  EXPECT_THAT(untied.err, HasSubstr("no scan of known pose has targets"));
 }
 
 TEST_F(CliUnposedTest, BadFolderInputsAreNamed) {
