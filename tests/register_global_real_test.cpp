@@ -154,10 +154,11 @@ TEST(RegisterGlobalReal, SevenScenesEveryThirtiethFrameShuffledWithoutPoses) {
 }
 
 /// MRPT's four Kinect views from identity, order reversed. A mostly planar 1 m scene at 160 x 120:
-/// the default features match views 2 and 3 (and 1 only at other feature scales, where view 0's
-/// wrong matches also pass the fine alignment's fitness: docs/experiments.md). What is placed is
-/// where the published (approximate) poses put it; what is not is left out with its reason, never
-/// misplaced.
+/// the default 2 cm features match views 2 and 3; view 1's pairs fail there and are found with
+/// the retry's 3 cm features. View 0 is left out: no feature scale finds a consistent set of
+/// matches for it, and its pairs' alignments turned 180 deg fit the fine alignment as well as the
+/// published poses do (docs/experiments.md). What is placed is where the published (approximate)
+/// poses put it; what is not is left out with its reason, never misplaced.
 TEST(RegisterGlobalReal, MrptKinectViewsWithoutPoses) {
   const fs::path dir = real("mrpt_pbmap_kinect4");
   if (!fs::exists(dir)) GTEST_SKIP() << dir << " absent";
@@ -182,7 +183,7 @@ TEST(RegisterGlobalReal, MrptKinectViewsWithoutPoses) {
   for (const auto& p : report->candidates)
     std::cout << "  " << scans[p.source].id << " -> " << scans[p.target].id << ": " << p.estimate.inliers
               << " inliers, fitness " << p.refined.fitness << (p.kept ? " kept" : " dropped: " + p.why) << "\n";
-  EXPECT_GE(e.placed, 2u);
+  EXPECT_GE(e.placed, 3u);
   for (const auto& s : report->registration.scans)
     if (!s.registered) {
       EXPECT_FALSE(s.failure.empty()) << s.id;

@@ -126,12 +126,15 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
   std::vector<bool> usable(n);
   for (std::size_t k = 0; k < n; ++k) usable[k] = failed[k].empty();
   out.feature_voxel_m = site_voxel(pre, usable, unposed.features, config.preprocess.voxel_m);
-  std::vector<ScanFeatures> features(n);
+  const bool retry = unposed.retry_voxel_factor > 0.0;
+  std::vector<ScanFeatures> features(n), coarse_features(n);  // at the site's voxel, and at the retry's
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
     if (!usable[k]) return;
     formats::ColorCloud levelled_cloud;
     if (levelled) levelled_cloud.points = formats::transformed(pre[k], level[k]).points;
-    features[k] = scan_features(levelled ? levelled_cloud : pre[k], out.feature_voxel_m, features_config);
+    const auto& cloud = levelled ? levelled_cloud : pre[k];
+    features[k] = scan_features(cloud, out.feature_voxel_m, features_config);
+    if (retry) coarse_features[k] = scan_features(cloud, unposed.retry_voxel_factor * out.feature_voxel_m, features_config);
   });
   spdlog::info("registration without poses: features at {:.3f} m voxels ({} scans){}", out.feature_voxel_m, n,
                levelled ? ", verticals known: x, y, z, yaw search" : features_config.upright ? ", upright" : "");
@@ -144,14 +147,28 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
       p.refined = align_prepared(prepared[p.target], prepared[p.source], p.estimate.T_target_source, config.pair);
       return;
     }
-    p.estimate = estimate_from_features(features[p.target], features[p.source], features_config);
-    // From the levelled frames back to the scanners' (identity without levelling).
-    p.estimate.T_target_source = level[p.target].inverse() * p.estimate.T_target_source * level[p.source];
-    if (!p.estimate.ok()) {
-      p.refined.failure = "no estimate: " + p.estimate.failure;
-      return;
+    const auto attempt = [&](const std::vector<ScanFeatures>& f, GlobalEstimate& estimate, RegistrationResult& refined) {
+      estimate = estimate_from_features(f[p.target], f[p.source], features_config);
+      // From the levelled frames back to the scanners' (identity without levelling).
+      estimate.T_target_source = level[p.target].inverse() * estimate.T_target_source * level[p.source];
+      if (!estimate.ok()) {
+        refined.failure = "no estimate: " + estimate.failure;
+        return;
+      }
+      refined = align_prepared(prepared[p.target], prepared[p.source], estimate.T_target_source, config.pair);
+    };
+    attempt(features, p.estimate, p.refined);
+    if (p.refined.ok() || !retry) return;
+    GlobalEstimate estimate;
+    RegistrationResult refined;
+    attempt(coarse_features, estimate, refined);
+    if (refined.ok()) {
+      p.estimate = estimate;
+      p.refined = refined;
+    } else {
+      p.refined.failure += fmt::format("; with {:.3f} m features: {}", unposed.retry_voxel_factor * out.feature_voxel_m,
+                                       refined.failure);
     }
-    p.refined = align_prepared(prepared[p.target], prepared[p.source], p.estimate.T_target_source, config.pair);
   });
   if (progress) progress(0.5);
   drop_color_disagreeing(out.candidates, pre, config.pair, unposed);

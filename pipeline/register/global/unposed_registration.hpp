@@ -29,6 +29,11 @@ struct UnposedConfig {
   /// parts of a site fit in geometry, not in color. 0: off.
   double color_factor = 3.0;
   double color_floor = 2.0;  ///< [0, 255] luminance: below this a pair always agrees
+  /// A pair that fails at the site's feature voxel (no estimate, or its fine alignment fails) is
+  /// tried once more with features at this many times that voxel: a small, mostly planar scene
+  /// (RGB-D views of a desk) has too few distinct points at the finer scale. It is then verified
+  /// like any other pair. 0: no second try.
+  double retry_voxel_factor = 1.5;
 };
 
 /// One pair (i target, j source, i < j) as tried.
