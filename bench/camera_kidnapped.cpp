@@ -14,16 +14,18 @@ namespace {
 constexpr double kNearM = 0.5, kNearYaw = 15.0 * M_PI / 180.0, kFarM = 1.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// l^2 back from a log-likelihood -l^2 / (2 sigma^2) (infinite for a zero-weight pose).
-double l2_from_log_likelihood(const localize::CameraSensorModel& model, double log_lik) {
-  return std::isfinite(log_lik) ? -2.0 * model.config().score.sigma2 * log_lik : kInf;
-}
-
-/// l^2 of one pose for the observation at t.
+/// l^2 of one pose for the observation at t (infinite where it is not scored: zero weight), from
+/// the render itself: no temperature involved.
 double l2_at(const localize::CameraSensorModel& model, const formats::RobotLog& log, double t, const formats::Pose2& p) {
-  double out = 0.0;
-  model.log_likelihood(localize::Observation{t, nullptr, nullptr, &log}, std::span(&p, 1), std::span(&out, 1));
-  return l2_from_log_likelihood(model, out);
+  const localize::Observation z{t, nullptr, nullptr, &log};
+  const cv::Mat raw = model.camera_image(z);
+  if (raw.empty()) return kInf;
+  const cv::Mat image = localize::scoring_image(raw, model.config().score);
+  const auto camera = model.camera_for(z);
+  const auto view = model.render_view(model.camera_pose(p, camera), model.scoring_camera(camera));
+  localize::ParticleScore s = localize::classify(view, model.config().score);
+  localize::score(s, view, image, model.config().score);
+  return s.scored ? s.l2_squared : kInf;
 }
 
 double yaw_error(const formats::Pose2& a, const formats::Pose2& b) { return std::abs(formats::wrap_angle(a.yaw - b.yaw)); }
@@ -42,8 +44,13 @@ std::size_t occupied_bins(const std::vector<formats::Pose2>& poses) {
 std::optional<localize::BatchWeighing> RecordingSensor::weigh_all(const localize::Observation& z,
                                                                   std::span<const formats::Pose2> poses,
                                                                   std::span<double> out) const {
-  auto batch = model_.weigh_all(z, poses, out);
-  weighings_.push_back({z.t, {poses.begin(), poses.end()}, {out.begin(), out.end()}, batch && batch->skip_resampling});
+  const localize::CameraWeighing w = model_.weigh_all_scored(z, poses, out);
+  RecordedWeighing record{z.t, {poses.begin(), poses.end()}, {out.begin(), out.end()}, {}, w.sigma2, w.batch.skip_resampling};
+  record.l2.reserve(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    record.l2.push_back(i < w.scores.size() && w.scores[i].scored && !w.scores[i].zero_weight ? w.scores[i].l2_squared : kInf);
+  weighings_.push_back(std::move(record));
+  const std::optional<localize::BatchWeighing> batch = w.batch;
   if (exponent_ != 1.0)
     for (auto& v : out) v *= exponent_;
   return batch;
@@ -52,7 +59,7 @@ std::optional<localize::BatchWeighing> RecordingSensor::weigh_all(const localize
 void print_kidnapped_diagnosis(const localize::CameraSensorModel& model, const formats::RobotLog& log,
                                const RecordingSensor& recorded, const localize::LocalizationResult& result) {
   fmt::print("  update | truth x, y [m], yaw [deg] | within 0.5 m / and 15 deg | l2: truth pose, best near, best > 1 m "
-             "away (its pose) | particles scoring better than the truth pose | log-w gap near-far | N_eff | w near truth (0.5 m; 1 m: this update's likelihood share) | 1 m x 45 deg bins\n");
+             "away (its pose) | particles scoring better than the truth pose | log-w gap near-far | sigma^2 | N_eff | w near truth (0.5 m; 1 m: this update's likelihood share) | 1 m x 45 deg bins\n");
   const auto& w = recorded.weighings();
   for (std::size_t k = 0; k < w.size(); ++k) {
     const auto truth = localize::pose_at(log.groundtruth, w[k].t, 0.05);
@@ -64,7 +71,7 @@ void print_kidnapped_diagnosis(const localize::CameraSensorModel& model, const f
     formats::Pose2 far_pose;
     for (std::size_t i = 0; i < w[k].poses.size(); ++i) {
       const auto& p = w[k].poses[i];
-      const double d = std::hypot(p.x - truth->x, p.y - truth->y), l2 = l2_from_log_likelihood(model, w[k].log_lik[i]);
+      const double d = std::hypot(p.x - truth->x, p.y - truth->y), l2 = w[k].l2[i];
       better += l2 < l2_truth ? 1 : 0;
       const double lik = std::isfinite(w[k].log_lik[i]) ? std::exp(recorded.exponent() * (w[k].log_lik[i] - max_ll)) : 0.0;
       sum += lik, within_1m += d <= 1.0 ? lik : 0.0;
@@ -75,13 +82,14 @@ void print_kidnapped_diagnosis(const localize::CameraSensorModel& model, const f
         best_far = l2, far_pose = p;
       }
     }
-    const double gap = (best_far - best_near) / (2.0 * model.config().score.sigma2);
+    // In log-weight units of this update's temperature (0 when delayed: all weights equal).
+    const double gap = w[k].sigma2 > 0.0 ? (best_far - best_near) / (2.0 * w[k].sigma2) : 0.0;
     const auto& s = k + 1 < result.steps.size() ? result.steps[k + 1] : result.steps.back();
     fmt::print("  {:>3} | {:5.2f} {:5.2f} {:5.0f} | {:>3} / {:>2} | {:6.0f} {:6.0f} {:6.0f} ({:5.2f} {:5.2f} {:5.0f}) | "
-               "{:>4} of {} | {:+6.1f} | {:6.1f}{} | {:.3f} {:.3f} | {}\n",
+               "{:>4} of {} | {:+6.1f} | {:6.0f} | {:6.1f}{} | {:.3f} {:.3f} | {}\n",
                k + 1, truth->x, truth->y, deg(truth->yaw), near_pos, near, l2_truth, best_near, best_far, far_pose.x,
                far_pose.y, deg(far_pose.yaw), better, w[k].poses.size(), std::isfinite(gap) ? gap : 0.0,
-               s.stats.n_eff, s.stats.resampled ? " r" : "  ", s.weight_near_truth.value_or(0.0), sum > 0 ? within_1m / sum : 0.0, occupied_bins(w[k].poses));
+               w[k].sigma2, s.stats.n_eff, s.stats.resampled ? " r" : "  ", s.weight_near_truth.value_or(0.0), sum > 0 ? within_1m / sum : 0.0, occupied_bins(w[k].poses));
   }
 }
 

@@ -11,11 +11,15 @@
 
 namespace texgrid::bench {
 
-/// One weighing the filter asked for: the poses (after the motion step) and their log-likelihoods.
+/// One weighing the filter asked for: the poses (after the motion step), their log-likelihoods,
+/// their l^2 (infinite where a pose was not scored: zero weight, or resampling delayed) and the
+/// temperature sigma^2 the weights used (the run's, when it comes from the data).
 struct RecordedWeighing {
   double t = 0.0;  ///< [s]
   std::vector<formats::Pose2> poses;
   std::vector<double> log_lik;
+  std::vector<double> l2;
+  double sigma2 = 0.0;
   bool delayed = false;
 };
 

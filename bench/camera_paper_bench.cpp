@@ -15,9 +15,9 @@
 // TEXGRID_GLOBAL_CANDIDATES=K: the kidnapped runs start from 1,000 x K uniform poses, resampled to
 // 1,000 at the first update (default: the camera model's 40; 1 = the paper's 1,000 uniform poses); TEXGRID_KIDNAPPED_ONLY=N: only the hallway's kidnapped run, for seeds
 // 7, 1, 2, ... (N of them), with its convergence update per seed; TEXGRID_KIDNAPPED_DIAG=1: each
-// kidnapped run taken apart per update (bench/camera_kidnapped.hpp) and the l^2 at the truth
-// against yaw and position offsets, l^2 read back from log-weights with the constant sigma^2, so
-// with TEXGRID_CONSTANT_SIGMA2=1 only; TEXGRID_GLOBAL_NEFF=f: the kidnapped runs resample only when
+// kidnapped run taken apart per update (bench/camera_kidnapped.hpp: l^2 as the model scored it,
+// log-weight gaps in the update's own temperature) and the l^2 at the truth against yaw and
+// position offsets; TEXGRID_GLOBAL_NEFF=f: the kidnapped runs resample only when
 // N_eff < f N (default 1: every update, as the paper); TEXGRID_GLOBAL_EXPONENT=b: the kidnapped runs
 // weigh with p^b, i.e. sigma^2 / b; TEXGRID_KIDNAPPED_TRACK=1: those runs start from the known pose;
 // TEXGRID_CAMERA_GAPS=mask: the camera scores its textured pixels only, GapScoring::kMask)

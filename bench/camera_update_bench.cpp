@@ -4,7 +4,7 @@
 // the goals (30/s and 3/s on 2 cores) and the share of time in rendering, inpainting and scoring;
 // then the same on the simulated lab's map as the sensor sees it (every station at 0.6 deg, the
 // robot's first image, particles around its true pose), with both gap scorings.
-// Run by hand: build-*/bench/camera_update_bench [repeats]
+// Run by hand: build-*/bench/camera_update_bench [repeats] (TEXGRID_LAB_ONLY=1: the lab rows only)
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
@@ -115,6 +115,7 @@ struct Timing {
 
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  if (std::getenv("TEXGRID_LAB_ONLY") != nullptr) return lab_rows(repeats), 0;
   const auto t_build = Clock::now();
   auto scene = render::VoxelScene::build(bench_room());
   if (!scene) return fmt::print(stderr, "{}\n", scene.error().message), 1;

@@ -23,14 +23,21 @@ struct CastContext {
 // Per-triangle see-through flags, plus a bit for one-sided triangles.
 constexpr std::uint8_t kOpaque = 0, kSeeThrough = 1, kSeeThroughStopsLaser = 2, kOneSided = 4;
 
+/// What a hit needs of its triangle, side by side: the filter's read of the flags brings the
+/// material into cache for fill_hit (on large voxel maps these reads are cache misses).
+struct TriangleRecord {
+  std::uint32_t material = 0;
+  std::uint8_t flags = kOpaque;
+};
+
 /// Rejects hits on transparent triangles, and on one-sided triangles from behind, so that
 /// traversal continues behind them.
 void transparent_filter(const RTCFilterFunctionNArguments* args) {
   const auto* context = reinterpret_cast<const CastContext*>(args->context);
-  const auto* flags = static_cast<const std::uint8_t*>(args->geometryUserPtr);
+  const auto* records = static_cast<const TriangleRecord*>(args->geometryUserPtr);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
-    const std::uint8_t f = flags[RTCHitN_primID(args->hit, args->N, i)];
+    const std::uint8_t f = records[RTCHitN_primID(args->hit, args->N, i)].flags;
     const std::uint8_t see = f & 3;
     bool passes = context->pass_transparent && (see == kSeeThrough || (see == kSeeThroughStopsLaser && !context->laser));
     if ((f & kOneSided) != 0) {
@@ -50,7 +57,7 @@ void transparent_filter(const RTCFilterFunctionNArguments* args) {
 struct TriangleScene::Impl {
   TriangleMesh mesh;
   std::vector<Material> materials;
-  std::vector<std::uint8_t> transparent;  // per triangle
+  std::vector<TriangleRecord> records;  // per triangle
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   ~Impl() {
@@ -58,7 +65,7 @@ struct TriangleScene::Impl {
     if (device) rtcReleaseDevice(device);
   }
   Status commit();
-  void fill_hit(const RTCRayHit& rh, Hit& hit) const;
+  void fill_hit(const RTCRayHit& rh, bool texture_coordinates, Hit& hit) const;
 };
 
 Status TriangleScene::Impl::commit() {
@@ -74,16 +81,17 @@ Status TriangleScene::Impl::commit() {
                                                              3 * sizeof(unsigned), mesh.triangles.size()));
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
     for (int k = 0; k < 3; ++k) idx[3 * i + k] = static_cast<unsigned>(mesh.triangles[i][k]);
-  transparent.resize(mesh.triangles.size());
+  records.resize(mesh.triangles.size());
   bool any_transparent = false;
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
     const Material& m = materials[mesh.material_ids[i]];
-    transparent[i] = !m.transparent ? kOpaque : (m.stops_laser ? kSeeThroughStopsLaser : kSeeThrough);
-    if (m.one_sided) transparent[i] |= kOneSided;
-    any_transparent = any_transparent || transparent[i];
+    records[i].material = mesh.material_ids[i];
+    records[i].flags = !m.transparent ? kOpaque : (m.stops_laser ? kSeeThroughStopsLaser : kSeeThrough);
+    if (m.one_sided) records[i].flags |= kOneSided;
+    any_transparent = any_transparent || records[i].flags != kOpaque;
   }
   if (any_transparent) {
-    rtcSetGeometryUserData(geom, transparent.data());
+    rtcSetGeometryUserData(geom, records.data());
     rtcSetGeometryIntersectFilterFunction(geom, transparent_filter);
   }
   rtcCommitGeometry(geom);
@@ -95,18 +103,19 @@ Status TriangleScene::Impl::commit() {
   return {};
 }
 
-void TriangleScene::Impl::fill_hit(const RTCRayHit& rh, Hit& hit) const {
+void TriangleScene::Impl::fill_hit(const RTCRayHit& rh, bool texture_coordinates, Hit& hit) const {
   hit = Hit{};
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return;
   hit.triangle = rh.hit.primID;
   hit.geometry = rh.hit.geomID;
-  hit.material = mesh.material_ids[rh.hit.primID];
+  hit.material = records[rh.hit.primID].material;
   hit.distance = rh.ray.tfar;
   const Eigen::Vector3f dir(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
   hit.position = Eigen::Vector3f(rh.ray.org_x, rh.ray.org_y, rh.ray.org_z) + rh.ray.tfar * dir;
   Eigen::Vector3f n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
   n.normalize();
   hit.normal = n.dot(dir) > 0.0f ? Eigen::Vector3f(-n) : n;
+  if (!texture_coordinates) return;
   const Eigen::Vector3i& tri = mesh.triangles[rh.hit.primID];
   const float u = rh.hit.u, w = rh.hit.v;
   hit.uv = (1.0f - u - w) * mesh.uvs[tri[0]] + u * mesh.uvs[tri[1]] + w * mesh.uvs[tri[2]];
@@ -166,7 +175,7 @@ void TriangleScene::cast(std::span<const Ray> rays, std::span<Hit> hits, const C
     context.pass_transparent = options.pass_transparent;
     context.laser = options.laser;
     rtcIntersect1M(impl.scene, &context.rtc, buffer.data(), static_cast<unsigned>(n), sizeof(RTCRayHit));
-    for (std::size_t i = 0; i < n; ++i) impl.fill_hit(buffer[i], hits[begin + i]);
+    for (std::size_t i = 0; i < n; ++i) impl.fill_hit(buffer[i], options.texture_coordinates, hits[begin + i]);
   });
 }
 

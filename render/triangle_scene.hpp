@@ -39,6 +39,7 @@ struct CastOptions {
   bool pass_transparent = true;  ///< rays go through `transparent` materials (glass)
   bool coherent = false;         ///< hint: neighbouring rays are similar (camera images)
   bool laser = false;            ///< a laser cast: transparent materials with `stops_laser` stop it
+  bool texture_coordinates = true;  ///< fill Hit::uv (false: left zero, two fewer mesh reads per hit)
 };
 
 /// Move-only owner of an Embree device and scene. Thread-safe for concurrent `cast` calls.

@@ -6,6 +6,8 @@
 namespace texgrid::render {
 namespace {
 constexpr int kMaxReentries = 4;  ///< boundary faces a ray may cross into known space before it counts as missing
+/// Opaque voxel faces, camera-coherent rays; sample() reads no texture coordinates.
+constexpr CastOptions kVoxelCast{.pass_transparent = false, .coherent = true, .texture_coordinates = false};
 }  // namespace
 
 Pinhole Pinhole::from_camera(const formats::CameraConfig& camera) {
@@ -35,7 +37,7 @@ VoxelView render_voxels(const VoxelScene& scene, const Pinhole& camera, const fo
     }
   }
   std::vector<Hit> hits(n);
-  scene.triangles().cast(rays, hits, CastOptions{false, true});
+  scene.triangles().cast(rays, hits, kVoxelCast);
   // Rays that entered known space from unknown space around the camera go on (voxel_scene.hpp).
   for (int pass = 0; pass < kMaxReentries; ++pass) {
     std::vector<std::size_t> again;
@@ -48,7 +50,7 @@ VoxelView render_voxels(const VoxelScene& scene, const Pinhole& camera, const fo
       next[k].t_near = hits[again[k]].distance + 1e-4f;
     }
     std::vector<Hit> next_hits(next.size());
-    scene.triangles().cast(next, next_hits, CastOptions{false, true});
+    scene.triangles().cast(next, next_hits, kVoxelCast);
     for (std::size_t k = 0; k < again.size(); ++k) rays[again[k]] = next[k], hits[again[k]] = next_hits[k];
   }
   VoxelView view;

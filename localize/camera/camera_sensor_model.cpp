@@ -135,22 +135,29 @@ double CameraSensorModel::run_sigma2(const Observation& z, double set_sigma2) co
   return sorted[sorted.size() / 2];
 }
 
-std::optional<BatchWeighing> CameraSensorModel::weigh_all(const Observation& z, std::span<const formats::Pose2> poses,
-                                                          std::span<double> out) const {
+CameraWeighing CameraSensorModel::weigh_all_scored(const Observation& z, std::span<const formats::Pose2> poses,
+                                                  std::span<double> out) const {
   const cv::Mat camera_normalized = scoring_image_for(z);
   if (camera_normalized.empty()) {
     std::fill(out.begin(), out.end(), 0.0);
-    return BatchWeighing{true, 0};
+    CameraWeighing none;
+    none.batch = BatchWeighing{true, 0};
+    return none;
   }
   const auto camera = camera_for(z);
   std::vector<formats::Pose3> T(poses.size());
   for (std::size_t i = 0; i < poses.size(); ++i) T[i] = camera_pose(poses[i], camera);
-  const CameraWeighing w = weigh_camera_poses(camera_normalized, scoring_camera(camera), T, out);
+  CameraWeighing w = weigh_camera_poses(camera_normalized, scoring_camera(camera), T, out);
   if (!w.batch.skip_resampling && config_.score.temperature == Temperature::kRunEffectiveSampleSize) {
-    const double sigma2 = run_sigma2(z, w.sigma2);  // the set's own sigma^2 -> the run's median
-    for (std::size_t i = 0; i < out.size(); ++i) out[i] = log_weight(w.scores[i], sigma2);
+    w.sigma2 = run_sigma2(z, w.sigma2);  // the set's own sigma^2 -> the run's median
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = log_weight(w.scores[i], w.sigma2);
   }
-  return w.batch;
+  return w;
+}
+
+std::optional<BatchWeighing> CameraSensorModel::weigh_all(const Observation& z, std::span<const formats::Pose2> poses,
+                                                          std::span<double> out) const {
+  return weigh_all_scored(z, poses, out).batch;
 }
 
 void CameraSensorModel::log_likelihood(const Observation& z, std::span<const formats::Pose2> poses,

@@ -61,6 +61,10 @@ class CameraSensorModel final : public SensorModel {
   std::size_t global_candidates() const override { return config_.global_candidates; }
   std::optional<BatchWeighing> weigh_all(const Observation& z, std::span<const formats::Pose2> poses,
                                          std::span<double> out) const override;
+  /// weigh_all with its per-pose scores and the temperature the weights used (the run's, with
+  /// Temperature::kRunEffectiveSampleSize): what a diagnosis reads l^2 back from.
+  CameraWeighing weigh_all_scored(const Observation& z, std::span<const formats::Pose2> poses,
+                                  std::span<double> out) const;
 
   /// Weighs camera poses against a normalized scoring image (scoring_image): renders all in
   /// parallel (TBB), decides delayed resampling, then inpaints and scores in parallel.
