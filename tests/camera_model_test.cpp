@@ -280,6 +280,39 @@ TEST(CameraModel, GlobalLocalizationWeighsItsCandidatesAtTheFirstUpdate) {
   EXPECT_EQ(stats.particles_after, 10u);
 }
 
+/// weigh_all_scored hands back what its log-weights were made of: each scored pose's weight is
+/// -l^2 / (2 sigma^2) with the sigma^2 it reports (the run's, from the data), the same weights as
+/// weigh_all's; with the constant temperature that sigma^2 is the configured one.
+TEST(CameraModel, ScoredWeighingReportsTheTemperatureItsWeightsUsed) {
+  CameraLog level(0.0);
+  const Observation z{1.0, nullptr, nullptr, &level.log};
+  std::vector<formats::Pose2> poses;
+  for (int i = 0; i < 12; ++i) poses.push_back({0.8 + 0.05 * i, 1.0 + 0.02 * (i % 3), 0.1 * (i % 5) - 0.2});
+  for (const auto temperature : {Temperature::kRunEffectiveSampleSize, Temperature::kConstant}) {
+    CameraModelConfig config;
+    config.score.temperature = temperature;
+    const CameraSensorModel model(room_scene(), config), plain(room_scene(), config);
+    std::vector<double> out(poses.size()), plain_out(poses.size());
+    const CameraWeighing w = model.weigh_all_scored(z, poses, out);
+    const auto batch = plain.weigh_all(z, poses, plain_out);
+    ASSERT_TRUE(batch);
+    ASSERT_FALSE(w.batch.skip_resampling);
+    EXPECT_EQ(batch->skip_resampling, w.batch.skip_resampling);
+    ASSERT_EQ(w.scores.size(), poses.size());
+    ASSERT_GT(w.sigma2, 0.0);
+    if (temperature == Temperature::kConstant) EXPECT_EQ(w.sigma2, config.score.sigma2);
+    else EXPECT_NE(w.sigma2, config.score.sigma2);  // from the spread of this set's l^2
+    std::size_t scored = 0;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      EXPECT_EQ(out[i], plain_out[i]) << i;
+      if (!w.scores[i].scored || w.scores[i].zero_weight) continue;
+      ++scored;
+      EXPECT_DOUBLE_EQ(out[i], -w.scores[i].l2_squared / (2.0 * w.sigma2)) << i;
+    }
+    EXPECT_GE(scored, 2u);
+  }
+}
+
 TEST(CameraModel, ObservationsWithoutAReadableImageAreNotAccepted) {
   const CameraSensorModel model(room_scene());
   CameraLog log(0.0);
