@@ -4,7 +4,7 @@ find_package(benchmark REQUIRED)
 function(texgrid_bench name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} texgrid::testing benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE
     TEXGRID_SHARED_DATA="${TEXGRID_SHARED_DATA}"
     TEXGRID_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/sample_data")

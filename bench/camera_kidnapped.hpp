@@ -1,5 +1,5 @@
 #pragma once
-// The kidnapped-robot run of camera_paper_bench taken apart (issue 8's global-localization
+// The kidnapped-robot run of camera_paper_bench taken apart (global-localization
 // target): a sensor wrapper that records every weighing (poses and log-likelihoods), and per-update
 // figures from it -- particles near the truth, their l^2 against the truth pose's own and the best
 // wrong pose's, where the robot is -- plus the render score's sensitivity to yaw and position

@@ -1,5 +1,5 @@
 #pragma once
-// The camera score's landscape around the true poses of the simulated lab (issue 8): per robot
+// The camera score's landscape around the true poses of the simulated lab: per robot
 // frame and variant, where l^2 over a grid of XY offsets (yaw true) and over yaw offsets (XY true)
 // is least, and how far the voxel render's surfaces lie from the world mesh's.
 #include <cstddef>
@@ -8,7 +8,7 @@
 
 #include "render/shading.hpp"
 #include "render/triangle_scene.hpp"
-#include "tests/camera_sim.hpp"
+#include "testing/camera_sim.hpp"
 
 namespace texgrid::bench {
 

@@ -1,4 +1,4 @@
-// The camera score's landscape around the true poses of the simulated lab (issue 8): for every
+// The camera score's landscape around the true poses of the simulated lab: for every
 // robot frame, l^2 over a grid of XY offsets (yaw true) and over yaw offsets (XY true); where the
 // minimum lies tells whether the model is biased and by what (camera_landscape.cpp). Variants side
 // by side:

@@ -1,4 +1,4 @@
-// The seed paper's camera-localization experiments (section VI, issue 8) on the simulated lab and
+// The seed paper's camera-localization experiments (section VI) on the simulated lab and
 // hallway, printed beside the paper's numbers: camera vs laser XY disagreement of the best-lineage
 // trajectories for 12, 25, 50 and 100 particles x six seeds (Fig. 3: mean over all poses of the six
 // runs, max over them), the smallest particle count that tracks the whole run in all six seeds,
@@ -34,7 +34,7 @@
 #include <vector>
 
 #include "bench/camera_kidnapped.hpp"
-#include "tests/camera_sim.hpp"
+#include "testing/camera_sim.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
 #pragma once
-// The particle filter on the simulated lab loop (issue 8) with each scene bench/camera_landscape_bench
+// The particle filter on the simulated lab loop with each scene bench/camera_landscape_bench
 // compares: the map's variants, the world's own mesh and the mixed scenes (camera_scene_variants.hpp).
 #include <cstddef>
 #include <optional>
@@ -8,7 +8,7 @@
 #include "localize/core/sensor_model.hpp"
 #include "render/shading.hpp"
 #include "render/triangle_scene.hpp"
-#include "tests/camera_sim.hpp"
+#include "testing/camera_sim.hpp"
 
 namespace texgrid::bench {
 

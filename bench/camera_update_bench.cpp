@@ -1,4 +1,4 @@
-// Camera sensor-model throughput (issue 8): one sensor update = render every particle's view of a
+// Camera sensor-model throughput: one sensor update = render every particle's view of a
 // textured voxel room at 64x48 (Embree, TBB over particles), inpaint what is missing, normalize
 // and compare with the camera image. Prints rays/s, updates/s for 100 and 1,000 particles against
 // the goals (30/s and 3/s on 2 cores) and the share of time in rendering, inpainting and scoring;
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "localize/camera/camera_sensor_model.hpp"
-#include "tests/camera_sim.hpp"
+#include "testing/camera_sim.hpp"
 
 namespace {
 

@@ -18,7 +18,7 @@
 #include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
 #include "localize/core/motion_fit.hpp"
-#include "tests/carmen_fixtures.hpp"
+#include "testing/carmen_fixtures.hpp"
 
 namespace texgrid::localize {
 namespace {

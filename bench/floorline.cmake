@@ -1,2 +1,2 @@
-# Floorline pseudo-laser throughput (issue 9): images per second through steps 1-5.
+# Floorline pseudo-laser throughput: images per second through steps 1-5.
 texgrid_bench(floorline_bench floorline_bench.cpp LIBS texgrid::floorline)

@@ -1,11 +1,11 @@
-// Images per second through the floorline steps 1-5 (issue 9) at 320x240 and 640x480, with each
+// Images per second through the floorline steps 1-5 at 320x240 and 640x480, with each
 // step alone beside the whole, on a synthetic floor/wall image with sensor noise.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core/utility.hpp>
 
 #include "localize/floorline/floorline.hpp"
-#include "tests/floorline_test_images.hpp"
+#include "testing/floorline_test_images.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Scan insertion, side by side (issue 5): the plain OctoMap call a user writes today
+// Scan insertion, side by side: the plain OctoMap call a user writes today
 // (ColorOcTree::insertPointCloud + averageNodeColor per point) against texgrid's OctoMap and
 // OpenVDB backends, on the same synthetic lab scans (12 x 15 x 2.5 m box room, 200k points per scan,
 // 5 cm, 8 m max range). Each contender runs in its own forked child so peak memory (VmHWM) is its own.
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "pipeline/grid/textured_grid.hpp"
-#include "tests/grid_scenes.hpp"
+#include "testing/grid_scenes.hpp"
 
 namespace {
 
@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
   const std::size_t points = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 200000;
   const int scan_count = argc > 2 ? std::atoi(argv[2]) : 2;
   const double resolution = 0.05, max_range = 8.0;
-  texgrid::testing::BoxRoom lab;  // the seed paper's lab: roughly 12 x 15 x 2.5 m
+  texgrid::testing::AnalyticBoxRoom lab;  // the seed paper's lab: roughly 12 x 15 x 2.5 m
   lab.min = {-6.0, -7.5, 0.0};
   lab.max = {6.0, 7.5, 2.5};
   const Eigen::Vector3d stations[] = {{-1.0, -1.5, 1.5}, {1.5, 2.0, 1.5}, {0.0, 0.0, 1.5}};

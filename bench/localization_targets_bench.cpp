@@ -10,7 +10,7 @@
 #include "localize/core/eval.hpp"
 #include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
-#include "tests/localize_sim_fixtures.hpp"
+#include "testing/localize_sim_fixtures.hpp"
 
 namespace texgrid::localize {
 namespace {

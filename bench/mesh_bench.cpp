@@ -11,7 +11,7 @@
 #include <functional>
 #include <vector>
 
-#include "../tests/floor_mesh_scanned_room.hpp"
+#include "testing/floor_mesh_scanned_room.hpp"
 #include "pipeline/floor/floor_map.hpp"
 #include "pipeline/grid/map_dir.hpp"
 #include "pipeline/grid/textured_grid.hpp"

@@ -29,10 +29,10 @@
 
 #include "formats/cloud_io.hpp"
 #include "pipeline/register/registration.hpp"
-#include "tests/register_fixtures.hpp"
-#include "tests/register_lab.hpp"
-#include "tests/register_real_sets.hpp"
-#include "tests/register_seven_scenes.hpp"
+#include "testing/register_fixtures.hpp"
+#include "testing/register_lab.hpp"
+#include "testing/register_real_sets.hpp"
+#include "testing/register_seven_scenes.hpp"
 
 namespace {
 namespace fs = std::filesystem;

@@ -26,8 +26,8 @@
 #include "pipeline/register/global/unposed_registration.hpp"
 #include "pipeline/register/registration.hpp"
 #include "pipeline/register/rgbd_ingest.hpp"
-#include "tests/register_fixtures.hpp"
-#include "tests/register_lab.hpp"
+#include "testing/register_fixtures.hpp"
+#include "testing/register_lab.hpp"
 
 namespace {
 namespace fs = std::filesystem;

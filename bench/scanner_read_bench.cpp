@@ -2,7 +2,7 @@
 // intensity, written by texgrid's own writers: E57 (single-precision floats, and 0.1 mm scaled
 // integers: 19-21-bit fields across packets), LAS 1.4 format 7, binary PLY. One thread each (the
 // readers are single-threaded). Prints best-of-N wall and CPU times, points/s and the ratio of
-// each format's speed to PLY's (issue target: E57 at least 0.5).
+// each format's speed to PLY's (target: E57 at least 0.5).
 //   build/bench/scanner_read_bench [POINTS] [RUNS]
 #include <fmt/format.h>
 #include <unistd.h>

@@ -1,5 +1,5 @@
 // Time per sensor update (the weighting of every particle) for each laser model, 1,000 and 10,000
-// particles x 60 beams, on 1 and 2 threads. Goal (issue 7): likelihood field, 10,000 x 60, < 5 ms
+// particles x 60 beams, on 1 and 2 threads. Goal: likelihood field, 10,000 x 60, < 5 ms
 // on 2 cores. On a loaded machine read the 1-thread CPU time: the work, which 2 idle cores halve.
 // The peer figure is ROS amcl's default load (5,000 particles x 30 beams at most), printed as the
 // ratio of our 10,000 x 60 work to it; the map is the tests' synthetic building, or a real CARMEN
@@ -13,7 +13,7 @@
 #include "localize/core/laser_models.hpp"
 #include "localize/core/log_map.hpp"
 #include "localize/core/particle_filter.hpp"
-#include "tests/localize_fixtures.hpp"
+#include "testing/localize_fixtures.hpp"
 
 namespace texgrid::localize {
 namespace {

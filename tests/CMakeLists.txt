@@ -8,7 +8,7 @@ set(TEXGRID_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 function(texgrid_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} texgrid::testing GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
     TEXGRID_TEST_DATA_DIR="${TEXGRID_TEST_DATA_DIR}"
     TEXGRID_SHARED_DATA="${TEXGRID_SHARED_DATA}"

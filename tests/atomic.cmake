@@ -1,7 +1,7 @@
 texgrid_test(atomic_file_test atomic_file_test.cpp LIBS texgrid::formats)
 texgrid_test(grid_file_guard_test grid_file_guard_test.cpp LIBS texgrid::grid)
 
-# Hardening (issue 10): each fuzz target replays its corpus -- seeds and the regression cases kept
+# Hardening: each fuzz target replays its corpus -- seeds and the regression cases kept
 # from fuzzing -- as a plain test, so a crash libFuzzer once found stays fixed in the Release and the
 # ASan/UBSan build alike (scripts/fuzz.sh does the fuzzing itself, with clang).
 add_library(texgrid_fuzz_replay_main OBJECT fuzz/replay_main.cpp)

@@ -8,18 +8,16 @@
 
 #include "formats/atomic_file.hpp"
 #include "formats/cloud_io.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/texgrid_cli.hpp"
 
 namespace fs = std::filesystem;
+using texgrid::testing::slurp;
 using texgrid::testing::TempDir;
 using namespace texgrid;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
 
 std::size_t entries(const fs::path& dir) {
   return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -17,16 +18,17 @@
 #include "localize/core/motion_noise.hpp"
 #include "sim/motion_noise.hpp"
 #include "sim/robot_sim.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/texgrid_cli.hpp"
 
 namespace texgrid::localize {
 namespace {
 
 namespace fs = std::filesystem;
 
+/// Exit code of `texgrid -q ARGS`, its stdout in `stdout_file`.
 int texgrid(const std::string& args, const fs::path& stdout_file = "/dev/null") {
-  const std::string command = std::string(TEXGRID_BINARY) + " -q " + args + " >" + stdout_file.string() + " 2>/dev/null";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return texgrid::testing::run_texgrid("-q " + args, stdout_file);
 }
 
 /// Scans every sixth step of a random waypoint path; the scans' odometry is the true scan-to-scan
@@ -58,11 +60,12 @@ formats::RobotLog simulated_log(const sim::MotionNoise& noise, std::uint64_t see
 class CalibrateMotionCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("texgrid_calibrate_cli_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
+    temp_ = std::make_unique<texgrid::testing::TempDir>("calibrate_cli");
+    dir_ = temp_->path();
     ASSERT_TRUE(formats::write_robot_log(dir_ / "run", simulated_log(noise_, 21)).ok());
   }
-  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static void TearDownTestSuite() { temp_.reset(); }
+  static inline std::unique_ptr<texgrid::testing::TempDir> temp_;
   static fs::path dir_;
   static const sim::MotionNoise noise_;
 };

@@ -13,21 +13,23 @@
 #include "formats/grid2d.hpp"
 #include "formats/robot_log.hpp"
 #include "localize/core/motion_model.hpp"
-#include "tests/localize_sim_fixtures.hpp"
+#include "testing/localize_sim_fixtures.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/texgrid_cli.hpp"
 
 namespace texgrid::localize {
 namespace {
 
 namespace fs = std::filesystem;
 
+/// Exit code of `texgrid -q ARGS`, its stdout in `stdout_file`.
 int texgrid(const std::string& args, const fs::path& stdout_file = "/dev/null") {
-  const std::string command = std::string(TEXGRID_BINARY) + " -q " + args + " >" + stdout_file.string() + " 2>/dev/null";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return texgrid::testing::run_texgrid("-q " + args, stdout_file);
 }
 
 TEST(CalibrateMotionEmCli, LearnsWithoutReferenceFromTheMap) {
-  const fs::path dir = fs::temp_directory_path() / ("texgrid_calibrate_em_cli_" + std::to_string(::getpid()));
+  const texgrid::testing::TempDir temp("calibrate_em_cli");
+  const fs::path& dir = temp.path();
   fs::create_directories(dir / "map");
   auto run = sim_fixtures::simulate_run("lab", 0, 11);
   run.log.groundtruth.clear();  // no reference: EM is the only way
@@ -53,7 +55,6 @@ TEST(CalibrateMotionEmCli, LearnsWithoutReferenceFromTheMap) {
                     refused.string()),
             2);
   EXPECT_FALSE(fs::exists(refused));
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "poses_fixtures.hpp"
+#include "testing/poses_fixtures.hpp"
 
 namespace texgrid::formats {
 namespace {

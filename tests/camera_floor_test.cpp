@@ -1,4 +1,4 @@
-// Missing texture on a fully scanned floor (issue 8): a floor plane at z = 0 (a voxel boundary, as
+// Missing texture on a fully scanned floor: a floor plane at z = 0 (a voxel boundary, as
 // in the simulated worlds) scanned from three stations 1.5 m high with 6 mm range noise, built into
 // a textured grid and rendered from the robot's camera 19 cm above it. Range noise splits the
 // floor into two patchy voxel layers whose one-voxel risers were seen by some stations only; they
@@ -10,7 +10,7 @@
 
 #include "localize/camera/camera_sensor_model.hpp"
 #include "pipeline/grid/textured_grid.hpp"
-#include "tests/camera_room.hpp"
+#include "testing/camera_room.hpp"
 
 namespace texgrid::localize {
 namespace {

@@ -13,8 +13,8 @@
 #include "localize/camera/camera_sensor_model.hpp"
 #include "localize/core/motion_model.hpp"
 #include "localize/core/particle_filter.hpp"
-#include "tests/camera_room.hpp"
-#include "tests/temp_dir.hpp"
+#include "testing/camera_room.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace texgrid::localize {
 namespace {

@@ -8,7 +8,7 @@
 
 #include <iostream>
 
-#include "tests/camera_sim.hpp"
+#include "testing/camera_sim.hpp"
 
 namespace texgrid::test {
 namespace {

@@ -1,7 +1,7 @@
 # End-to-end tests of the `texgrid` executable: exit codes, stdout/stderr, files it writes.
 texgrid_test(cli_test cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(cli_test texgrid)
-# Inputs are never overwritten (issue 10): the guard itself, and every writing subcommand.
+# Inputs are never overwritten: the guard itself, and every writing subcommand.
 texgrid_test(cli_output_guard_test cli_output_guard_test.cpp ${PROJECT_SOURCE_DIR}/cli/output_guard.cpp
   LIBS texgrid::grid texgrid::formats yaml-cpp fmt::fmt)
 texgrid_test(cli_inputs_kept_test cli_inputs_kept_test.cpp LIBS opencv_core opencv_imgcodecs)

@@ -1,5 +1,5 @@
 // Every `texgrid` subcommand that writes refuses an output that would replace one of its inputs:
-// exit 2, a message naming both paths, and the input byte-for-byte unchanged (issue 10).
+// exit 2, a message naming both paths, and the input byte-for-byte unchanged.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
 
-#include "poses_fixtures.hpp"
+#include "testing/poses_fixtures.hpp"
 
 namespace texgrid {
 namespace {

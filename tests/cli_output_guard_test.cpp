@@ -1,11 +1,11 @@
 // cli/output_guard: an output is refused exactly when writing it would replace one of the inputs,
-// however the two paths are spelled (issue 10, "no lost data").
+// however the two paths are spelled ("no lost data").
 #include "cli/output_guard.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "poses_fixtures.hpp"
+#include "testing/poses_fixtures.hpp"
 
 namespace texgrid::cli {
 namespace {

@@ -14,7 +14,7 @@
 #include "formats/e57.hpp"
 #include "formats/las.hpp"
 #include "formats/scan_set.hpp"
-#include "poses_fixtures.hpp"
+#include "testing/poses_fixtures.hpp"
 
 namespace texgrid {
 namespace {

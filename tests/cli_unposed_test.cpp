@@ -10,8 +10,8 @@
 
 #include "formats/cloud_io.hpp"
 #include "formats/scan_set.hpp"
-#include "poses_fixtures.hpp"
-#include "tests/register_fixtures.hpp"
+#include "testing/poses_fixtures.hpp"
+#include "testing/register_fixtures.hpp"
 
 namespace texgrid {
 namespace {

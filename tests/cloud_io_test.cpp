@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/cloud_test_util.hpp"
+#include "testing/cloud_test_util.hpp"
 
 namespace texgrid::formats {
 namespace {

@@ -8,7 +8,7 @@
 #include <map>
 #include <random>
 
-#include "tests/cloud_test_util.hpp"
+#include "testing/cloud_test_util.hpp"
 
 namespace texgrid::formats {
 namespace {

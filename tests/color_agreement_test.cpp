@@ -6,7 +6,7 @@
 #include <random>
 
 #include "pipeline/register/color_agreement.hpp"
-#include "tests/register_fixtures.hpp"
+#include "testing/register_fixtures.hpp"
 
 namespace texgrid {
 namespace {

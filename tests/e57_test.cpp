@@ -8,11 +8,11 @@
 #include <cmath>
 #include <sstream>
 
-#include "cloud_test_util.hpp"
-#include "e57_bytes.hpp"
+#include "testing/cloud_test_util.hpp"
+#include "testing/e57_bytes.hpp"
 #include "formats/crc32c.hpp"
 #include "formats/e57.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace texgrid::formats {
 namespace {

@@ -12,7 +12,7 @@
 #include "formats/trajectory.hpp"
 #include "localize/core/charts.hpp"
 #include "localize/core/disagreement.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using texgrid::testing::TempDir;

@@ -9,16 +9,16 @@
 #include <random>
 #include <string>
 
-#include "floor_mesh_room.hpp"
+#include "testing/floor_mesh_room.hpp"
 #include "pipeline/floor/floor_io.hpp"
 #include "pipeline/floor/floor_map.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace texgrid {
 namespace {
 namespace fs = std::filesystem;
 using texgrid::testing::TempDir;
-using test::BoxRoom;
+using test::FurnishedVoxelRoom;
 
 /// A PGM as map_server's loader sees it (binary P5, maxval 255); row 0 = top of the image.
 struct Pgm {
@@ -48,7 +48,7 @@ Pgm read_pgm(const fs::path& path) {
 }
 
 const pipeline::FrozenGrid& room() {
-  static const pipeline::FrozenGrid grid = BoxRoom::frozen_grid();
+  static const pipeline::FrozenGrid grid = FurnishedVoxelRoom::frozen_grid();
   return grid;
 }
 
@@ -57,7 +57,7 @@ TEST(FloorPlane, FindsTheFloorSurfaceOfTheRoom) {
   ASSERT_TRUE(plane) << plane.error().message;
   EXPECT_NEAR(plane->z, 0.0, 1e-9);  // floor voxels are layer -1: their top face is z = 0
   EXPECT_NEAR(plane->tilt_deg, 0.0, 1e-6);
-  EXPECT_EQ(plane->inliers, static_cast<std::size_t>((BoxRoom::kNx + 2) * (BoxRoom::kNy + 2)));
+  EXPECT_EQ(plane->inliers, static_cast<std::size_t>((FurnishedVoxelRoom::kNx + 2) * (FurnishedVoxelRoom::kNy + 2)));
 }
 
 TEST(FloorPlane, IgnoresSparseClutterBelowTheFloor) {
@@ -70,7 +70,7 @@ TEST(FloorPlane, IgnoresSparseClutterBelowTheFloor) {
   }
   std::sort(occupied.begin(), occupied.end(), [](auto& a, auto& b) { return a.key < b.key; });
   occupied.erase(std::unique(occupied.begin(), occupied.end(), [](auto& a, auto& b) { return a.key == b.key; }), occupied.end());
-  const pipeline::FrozenGrid grid(BoxRoom::kResolution, occupied, room().free());
+  const pipeline::FrozenGrid grid(FurnishedVoxelRoom::kResolution, occupied, room().free());
   const auto plane = pipeline::estimate_floor(grid);
   ASSERT_TRUE(plane) << plane.error().message;
   EXPECT_NEAR(plane->z, 0.0, 1e-9);
@@ -96,8 +96,8 @@ TEST(FloorMap, MapServerFilesMatchTheTrueFloorPlan) {
   EXPECT_EQ(yaml["mode"].as<std::string>(), "trinary");
 
   const Pgm pgm = read_pgm(dir / "floor.pgm");
-  ASSERT_EQ(pgm.width, BoxRoom::kNx + 2);
-  ASSERT_EQ(pgm.height, BoxRoom::kNy + 2);
+  ASSERT_EQ(pgm.width, FurnishedVoxelRoom::kNx + 2);
+  ASSERT_EQ(pgm.height, FurnishedVoxelRoom::kNy + 2);
   std::size_t occ_both = 0, occ_any = 0, free_both = 0, free_any = 0, under_table_unknown = 0;
   for (int row = 0; row < pgm.height; ++row) {
     for (int col = 0; col < pgm.width; ++col) {
@@ -106,10 +106,10 @@ TEST(FloorMap, MapServerFilesMatchTheTrueFloorPlan) {
       const double occ = (255.0 - p) / 255.0;  // map_server, negate 0
       const bool map_occ = occ > 0.65, map_free = occ < 0.196;
       const int x = col - 1, y = (pgm.height - 1 - row) - 1;  // image row 0 = max y
-      const bool true_occ = BoxRoom::truly_occupied(x, y);
+      const bool true_occ = FurnishedVoxelRoom::truly_occupied(x, y);
       occ_both += map_occ && true_occ, occ_any += map_occ || true_occ;
       free_both += map_free && !true_occ, free_any += map_free || !true_occ;
-      if (BoxRoom::under_table(x, y) && !BoxRoom::leg_column(x, y)) under_table_unknown += !map_occ && !map_free;
+      if (FurnishedVoxelRoom::under_table(x, y) && !FurnishedVoxelRoom::leg_column(x, y)) under_table_unknown += !map_occ && !map_free;
     }
   }
   EXPECT_GE(static_cast<double>(occ_both) / occ_any, 0.9);
@@ -125,7 +125,7 @@ TEST(FloorMap, HigherBandSeesTheTableTop) {
   const auto maps = pipeline::make_floor_maps(room(), config);
   ASSERT_TRUE(maps) << maps.error().message;
   const auto& g = maps->occupancy;
-  EXPECT_EQ(g.at(BoxRoom::kTableX0 + 5 + 1, BoxRoom::kTableY0 + 5 + 1), formats::Cell::kOccupied);
+  EXPECT_EQ(g.at(FurnishedVoxelRoom::kTableX0 + 5 + 1, FurnishedVoxelRoom::kTableY0 + 5 + 1), formats::Cell::kOccupied);
   EXPECT_EQ(g.at(10 + 1, 10 + 1), formats::Cell::kFree);
 }
 
@@ -149,8 +149,8 @@ TEST(FloorMap, SliceAtTableHeightShowsTheTop) {
   ASSERT_TRUE(maps) << maps.error().message;
   ASSERT_TRUE(maps->slice);
   const auto& s = *maps->slice;
-  EXPECT_EQ(s.at(BoxRoom::kTableX0 + 8 + 1, BoxRoom::kTableY0 + 6 + 1), formats::Cell::kOccupied);
-  EXPECT_EQ(s.at(BoxRoom::kCrateX0 + 2 + 1, BoxRoom::kCrateY0 + 2 + 1), formats::Cell::kFree);  // crate is lower
+  EXPECT_EQ(s.at(FurnishedVoxelRoom::kTableX0 + 8 + 1, FurnishedVoxelRoom::kTableY0 + 6 + 1), formats::Cell::kOccupied);
+  EXPECT_EQ(s.at(FurnishedVoxelRoom::kCrateX0 + 2 + 1, FurnishedVoxelRoom::kCrateY0 + 2 + 1), formats::Cell::kFree);  // crate is lower
   const TempDir dir("floor_test_slice");
   ASSERT_TRUE(pipeline::write_floor_maps(dir, *maps));
   const auto back = formats::read_map_server(dir / "slice.yaml");
@@ -182,17 +182,17 @@ TEST(FloorMap, ColorAndHeightViews) {
   ASSERT_TRUE(pipeline::write_floor_maps(dir, *maps));
   const cv::Mat color = cv::imread((dir / "floor_color.png").string(), cv::IMREAD_COLOR);
   ASSERT_FALSE(color.empty());
-  const int scale = color.cols / (BoxRoom::kNx + 2);
+  const int scale = color.cols / (FurnishedVoxelRoom::kNx + 2);
   ASSERT_GE(scale, 1);
   const auto pixel = [&](int x, int y) {  // centre of column (x, y)'s block, BGR
-    return color.at<cv::Vec3b>((BoxRoom::kNy - y) * scale + scale / 2, (x + 1) * scale + scale / 2);
+    return color.at<cv::Vec3b>((FurnishedVoxelRoom::kNy - y) * scale + scale / 2, (x + 1) * scale + scale / 2);
   };
-  const cv::Vec3b table = pixel(BoxRoom::kTableX0 + 4, BoxRoom::kTableY0 + 4);
+  const cv::Vec3b table = pixel(FurnishedVoxelRoom::kTableX0 + 4, FurnishedVoxelRoom::kTableY0 + 4);
   EXPECT_GT(table[2], 2 * table[1]);  // red table top, seen from above (ceiling left out)
   const cv::Vec3b floor = pixel(5, 5);
   EXPECT_GT(floor[2], floor[0]);  // brown floor
   // The scale bar: black pixels in the white strip below the map.
-  const cv::Mat strip = color.rowRange((BoxRoom::kNy + 2) * scale, color.rows);
+  const cv::Mat strip = color.rowRange((FurnishedVoxelRoom::kNy + 2) * scale, color.rows);
   cv::Mat gray;
   cv::extractChannel(strip, gray, 0);
   EXPECT_GT(cv::countNonZero(gray < 50), 20);
@@ -201,12 +201,12 @@ TEST(FloorMap, ColorAndHeightViews) {
   ASSERT_EQ(height.type(), CV_16UC1);
   const YAML::Node enc = YAML::LoadFile((dir / "floor_height.yaml").string());
   const auto metres = [&](int x, int y) {
-    const int v = height.at<std::uint16_t>(BoxRoom::kNy - y, x + 1);
+    const int v = height.at<std::uint16_t>(FurnishedVoxelRoom::kNy - y, x + 1);
     return enc["offset"].as<double>() + (v - 1) * enc["scale"].as<double>();
   };
   EXPECT_NEAR(metres(5, 5), 0.0, 1e-3);
-  EXPECT_NEAR(metres(BoxRoom::kTableX0 + 4, BoxRoom::kTableY0 + 4), 0.75, 1e-3);
-  EXPECT_NEAR(metres(BoxRoom::kCrateX0 + 1, BoxRoom::kCrateY0 + 1), 0.30, 1e-3);
+  EXPECT_NEAR(metres(FurnishedVoxelRoom::kTableX0 + 4, FurnishedVoxelRoom::kTableY0 + 4), 0.75, 1e-3);
+  EXPECT_NEAR(metres(FurnishedVoxelRoom::kCrateX0 + 1, FurnishedVoxelRoom::kCrateY0 + 1), 0.30, 1e-3);
   EXPECT_NEAR(enc["max_z"].as<double>(), 2.0, 0.06);  // walls up to view_z_max, not the ceiling
 }
 

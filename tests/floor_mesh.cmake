@@ -1,4 +1,4 @@
-# Floor maps and voxel meshes (issue 6).
+# Floor maps and voxel meshes.
 texgrid_test(floor_map_test floor_map_test.cpp
   LIBS texgrid::floor texgrid::grid texgrid::formats yaml-cpp opencv_core opencv_imgcodecs)
 texgrid_test(floor_refine_test floor_refine_test.cpp

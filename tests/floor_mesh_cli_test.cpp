@@ -9,12 +9,13 @@
 #include <filesystem>
 #include <string>
 
-#include "floor_mesh_scanned_room.hpp"
+#include "testing/floor_mesh_scanned_room.hpp"
 #include "formats/cloud_io.hpp"
 #include "formats/grid2d.hpp"
 #include "pipeline/grid/map_dir.hpp"
 #include "pipeline/grid/textured_grid.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/texgrid_cli.hpp"
 
 namespace texgrid {
 namespace {
@@ -23,11 +24,7 @@ using texgrid::testing::TempDir;
 using test::ScannedRoom;
 
 /// Runs the texgrid binary with `args`; returns its exit code (logs go to DIR/log.txt).
-int texgrid(const std::string& args, const fs::path& log) {
-  const std::string command = std::string(TEXGRID_BINARY) + " " + args + " >> " + log.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int texgrid(const std::string& args, const fs::path& log) { return testing::run_texgrid_logged(args, log); }
 
 /// MAPDIR of the scanned room in a temp folder, removed when the returned TempDir goes.
 TempDir build_map(pipeline::Backend backend, const std::string& name, std::size_t points_per_scan) {

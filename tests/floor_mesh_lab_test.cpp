@@ -10,7 +10,9 @@
 #include <fstream>
 #include <string>
 
-#include "floor_mesh_lab_truth.hpp"
+#include "testing/floor_mesh_lab_truth.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/texgrid_cli.hpp"
 #include "formats/grid2d.hpp"
 #include "formats/scan_set.hpp"
 #include "sim/simulate.hpp"
@@ -21,11 +23,7 @@ namespace texgrid {
 namespace {
 namespace fs = std::filesystem;
 
-int texgrid(const std::string& args, const fs::path& log) {
-  const std::string command = std::string(TEXGRID_BINARY) + " " + args + " >> " + log.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int texgrid(const std::string& args, const fs::path& log) { return testing::run_texgrid_logged(args, log); }
 
 struct Score {
   double occupied_iou = 0.0, free_iou = 0.0;
@@ -62,9 +60,8 @@ void write_pgm(const fs::path& path, const formats::Grid2D& map, const std::vect
 }
 
 TEST(FloorMeshLab, SimulatedLabEndToEnd) {
-  const fs::path dir = fs::temp_directory_path() / "texgrid_floor_lab";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const texgrid::testing::TempDir temp("floor_lab");
+  const fs::path& dir = temp.path();
   const fs::path log = dir / "log.txt";
   const std::string world_yaml = std::string(TEXGRID_SAMPLE_DATA) + "/worlds/lab.yaml";
   ASSERT_EQ(texgrid("simulate " + world_yaml + " -o " + (dir / "sim").string() + " --preset small --seed 1", log), 0) << log;

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "floorline_test_images.hpp"
+#include "testing/floorline_test_images.hpp"
 #include "localize/floorline/floor_projection.hpp"
 
 namespace texgrid::localize {

@@ -1,4 +1,4 @@
-# Floor-boundary pseudo-laser (issue 9): each image step, back-projection and eq. (7), the sensor
+# Floor-boundary pseudo-laser: each image step, back-projection and eq. (7), the sensor
 # model, agreement with the simulated laser, tracking in the simulated lab, and the CLI.
 texgrid_test(floor_projection_test floor_projection_test.cpp LIBS texgrid::floorline)
 texgrid_test(floorline_test floorline_test.cpp LIBS texgrid::floorline)

@@ -9,9 +9,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sys/wait.h>
 
-#include "floorline_test_images.hpp"
+#include "testing/floorline_test_images.hpp"
 #include "formats/robot_log.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace texgrid {
 namespace {
@@ -66,7 +66,7 @@ TEST_F(FloorlineCli, WritesEveryStageAndAgreesWithTheLaser) {
   const auto j = nlohmann::json::parse(in);
   EXPECT_GT(j["readings"].size(), 20u);
   EXPECT_GT(j["laser"]["compared_within_3m"].get<int>(), 20);
-  EXPECT_LT(j["laser"]["median_abs_relative_error"].get<double>(), 0.05);  // issue 9's target
+  EXPECT_LT(j["laser"]["median_abs_relative_error"].get<double>(), 0.05);  // the target
   for (const auto& r : j["readings"]) EXPECT_GT(r["sigma_range_m"].get<double>(), 0.0);
 }
 

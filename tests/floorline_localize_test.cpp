@@ -76,7 +76,7 @@ TEST(FloorlineLocalize, TracksTheLabWith100Particles) {
   std::cout << "floorline: mean " << best->mean_xy << " m, max " << best->max_xy << " m; dead reckoning: mean "
             << dead->mean_xy << " m, max " << dead->max_xy << " m; updates " << result.scans_used << "\n";
   EXPECT_GT(result.scans_used, 10u);
-  EXPECT_LE(best->mean_xy, 0.25);  // issue 9's targets
+  EXPECT_LE(best->mean_xy, 0.25);  // the target
   EXPECT_LE(best->max_xy, 0.6);
   EXPECT_LT(best->mean_xy, 0.5 * dead->mean_xy);  // the camera, not the odometry, keeps it on track
 }

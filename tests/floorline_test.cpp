@@ -1,11 +1,11 @@
-// The floorline steps (issue 9) on synthetic images with known answers.
+// The floorline steps on synthetic images with known answers.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "floorline_test_images.hpp"
+#include "testing/floorline_test_images.hpp"
 #include "localize/floorline/floor_projection.hpp"
 #include "localize/floorline/floorline.hpp"
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "pipeline/register/gicp.hpp"
-#include "tests/register_fixtures.hpp"
+#include "testing/register_fixtures.hpp"
 
 namespace texgrid {
 namespace {

@@ -1,4 +1,4 @@
-# Textured occupancy grid (issue 5): ray insertion, faces, both backends, MAPDIR files.
+# Textured occupancy grid: ray insertion, faces, both backends, MAPDIR files.
 texgrid_test(grid_test grid_test.cpp LIBS texgrid::grid TBB::tbb)
 texgrid_test(grid_backends_test grid_backends_test.cpp LIBS texgrid::grid TBB::tbb)
 texgrid_test(grid_build_cli_test grid_build_cli_test.cpp LIBS texgrid::grid yaml-cpp)

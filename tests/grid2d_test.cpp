@@ -7,7 +7,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "poses_fixtures.hpp"
+#include "testing/poses_fixtures.hpp"
 
 namespace texgrid::formats {
 namespace {

@@ -1,4 +1,4 @@
-// TexturedGrid on synthetic scenes (issue 5): faces, accuracy against an analytic room, the two
+// TexturedGrid on synthetic scenes: faces, accuracy against an analytic room, the two
 // backends agreeing, determinism, lossless .vdb / .ot round trips, bad files.
 #include <gtest/gtest.h>
 
@@ -9,14 +9,14 @@
 #include "pipeline/grid/octomap/octomap_grid.hpp"
 #include "pipeline/grid/openvdb/openvdb_grid.hpp"
 #include "pipeline/grid/textured_grid.hpp"
-#include "temp_dir.hpp"
-#include "tests/grid_scenes.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/grid_scenes.hpp"
 
 namespace texgrid::pipeline {
 namespace {
 
 using testing::at;
-using testing::BoxRoom;
+using testing::AnalyticBoxRoom;
 
 const Backend kBackends[] = {Backend::kOpenVdb, Backend::kOctomap};
 const Eigen::Vector3d kStations[] = {{-1.5, -1.0, 1.2}, {1.6, 1.1, 1.5}, {0.2, -0.3, 0.8}};
@@ -25,7 +25,7 @@ FrozenGrid build_room(Backend backend, const GridConfig& config, std::size_t poi
   auto grid = make_textured_grid(backend, config);
   std::uint64_t seed = 11;
   for (const Eigen::Vector3d& s : kStations) {
-    grid->insert_scan(testing::scan_room(BoxRoom{}, s, points_per_scan, 0.006, seed++), at(s));
+    grid->insert_scan(testing::scan_room(AnalyticBoxRoom{}, s, points_per_scan, 0.006, seed++), at(s));
   }
   return grid->freeze();
 }
@@ -79,7 +79,7 @@ TEST(GridFaces, TableUndersideSeenOnlyFromAboveIsUnobserved) {
 }
 
 TEST(GridAccuracy, PrecisionAndRecallAgainstAnalyticRoom) {
-  const BoxRoom room;
+  const AnalyticBoxRoom room;
   // The room's faces lie on voxel centres, so the true surface is the shell of keys below.
   const VoxelKey lo = key_of(room.min, 0.05), hi = key_of(room.max, 0.05);
   const auto on_shell = [&](const VoxelKey& k) {
@@ -139,7 +139,7 @@ TEST(GridFiles, RoundTripsAreLossless) {
     const testing::TempDir dir("grid_test_" + to_string(backend));
     auto grid = make_textured_grid(backend, GridConfig{});
     std::uint64_t seed = 3;
-    for (const Eigen::Vector3d& s : kStations) grid->insert_scan(testing::scan_room(BoxRoom{}, s, 20000, 0.006, seed++), at(s));
+    for (const Eigen::Vector3d& s : kStations) grid->insert_scan(testing::scan_room(AnalyticBoxRoom{}, s, 20000, 0.006, seed++), at(s));
     const FrozenGrid before = grid->freeze();
     ASSERT_TRUE(grid->save(dir).ok());
     for (const std::string& name : grid->file_names()) EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
@@ -153,7 +153,7 @@ TEST(GridFiles, StockOctomapToolsReadGridOtAndBt) {
   if (std::system("command -v convert_octree > /dev/null 2>&1") != 0) GTEST_SKIP() << "octomap-tools not installed";
   const testing::TempDir dir("grid_test_stock");
   auto grid = make_textured_grid(Backend::kOctomap, GridConfig{});
-  grid->insert_scan(testing::scan_room(BoxRoom{}, kStations[0], 20000, 0.006, 5), at(kStations[0]));
+  grid->insert_scan(testing::scan_room(AnalyticBoxRoom{}, kStations[0], 20000, 0.006, 5), at(kStations[0]));
   ASSERT_TRUE(grid->save(dir).ok());
   for (const char* name : {kOctomapColorFile, kOctomapBinaryFile}) {
     const auto out = dir / (std::string("converted_") + name + ".ot");

@@ -1,5 +1,5 @@
 // `texgrid build` end to end on scans made in the test: MAPDIR contents, both backends loading
-// to the same map, exit codes for bad input (issue 5).
+// to the same map, exit codes for bad input.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -11,8 +11,8 @@
 #include "formats/cloud_io.hpp"
 #include "formats/scan_set.hpp"
 #include "pipeline/grid/map_dir.hpp"
-#include "temp_dir.hpp"
-#include "tests/grid_scenes.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/grid_scenes.hpp"
 
 namespace texgrid::pipeline {
 namespace {
@@ -26,7 +26,7 @@ class BuildCommand : public ::testing::Test {
     const Eigen::Vector3d stations[] = {{-1.0, 0.5, 1.2}, {1.2, -0.4, 1.4}};
     for (int i = 0; i < 2; ++i) {
       const std::string id = "scan_0" + std::to_string(i);
-      const auto cloud = testing::scan_room(testing::BoxRoom{}, stations[i], 15000, 0.006, 40 + i);
+      const auto cloud = testing::scan_room(testing::AnalyticBoxRoom{}, stations[i], 15000, 0.006, 40 + i);
       ASSERT_TRUE(formats::write_cloud(dir_ / "scans" / (id + ".ply"), cloud).ok());
       set.scans.push_back({id, "scans/" + id + ".ply", testing::at(stations[i])});
     }

@@ -1,4 +1,4 @@
-// The grid loaders on damaged files (issue 10): texgrid checks a grid file's structure before
+// The grid loaders on damaged files: texgrid checks a grid file's structure before
 // OctoMap or OpenVDB parse it, so a truncated, corrupted or hostile file is a kBadInput naming the
 // file, never a crash, a hang or a stack overflow.
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include "pipeline/grid/octomap/ot_file_check.hpp"
 #include "pipeline/grid/openvdb/openvdb_grid.hpp"
 #include "pipeline/grid/textured_grid.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace texgrid::pipeline {
 namespace {

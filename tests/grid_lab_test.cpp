@@ -1,5 +1,5 @@
 // The textured grid of the simulated lab (small preset, ground-truth poses) against the world's
-// true surfaces at 5 cm (issue 5: precision and recall of occupied voxels >= 0.95):
+// true surfaces at 5 cm (precision and recall of occupied voxels >= 0.95):
 //   precision: occupied voxels whose cube, grown by 3 sigma of the scanner's range noise (a point
 //              lies within that of its surface along its beam, all but 0.3 % of them), meets a
 //              world triangle that returns laser light;
@@ -14,8 +14,8 @@
 #include <unordered_set>
 
 #include "pipeline/grid/textured_grid.hpp"
-#include "tests/grid_lab_truth.hpp"
-#include "tests/register_lab.hpp"
+#include "testing/grid_lab_truth.hpp"
+#include "testing/register_lab.hpp"
 
 namespace texgrid::pipeline {
 namespace {

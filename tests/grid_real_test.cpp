@@ -1,4 +1,4 @@
-// The textured grid on real data (issue 5): SUN3D frames 0-2 of a real study room (Xtion RGB-D,
+// The textured grid on real data: SUN3D frames 0-2 of a real study room (Xtion RGB-D,
 // ground-truth poses) through the RGB-D ingest, into both backends. Checked against frame 1's own
 // images: its depth points land on occupied voxels (also of a map of frames 0 and 2 only),
 // occupied voxels in its view sit on its depth surface, their colors match its pixels, the faces

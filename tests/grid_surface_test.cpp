@@ -16,35 +16,35 @@
 #include "pipeline/grid/textured_grid.hpp"
 #include "pipeline/grid/surface_patch.hpp"
 #include "pipeline/grid/voxel_surface.hpp"
-#include "temp_dir.hpp"
-#include "tests/grid_scenes.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/grid_scenes.hpp"
 
 namespace texgrid::pipeline {
 namespace {
 
 using testing::at;
-using testing::BoxRoom;
+using testing::AnalyticBoxRoom;
 
 const Backend kBackends[] = {Backend::kOpenVdb, Backend::kOctomap};
 const Eigen::Vector3d kStations[] = {{-1.5, -1.0, 1.2}, {1.6, 1.1, 1.5}, {0.2, -0.3, 0.8}};
 
 /// A room whose floor (z = 0) and walls x = -3.0, y = 2.5 lie on voxel boundaries (their points
 /// split over two layers, the voxels' centres 2.5 cm off), the other faces inside voxels.
-BoxRoom offset_room() {
-  BoxRoom room;
+AnalyticBoxRoom offset_room() {
+  AnalyticBoxRoom room;
   room.min = {-3.0, -2.512, 0.0};
   room.max = {3.013, 2.5, 2.537};
   return room;
 }
 
-FrozenGrid scan_room(Backend backend, const BoxRoom& room, std::uint64_t seed = 21) {
+FrozenGrid scan_room(Backend backend, const AnalyticBoxRoom& room, std::uint64_t seed = 21) {
   auto grid = make_textured_grid(backend, GridConfig{});
   for (const Eigen::Vector3d& s : kStations) grid->insert_scan(testing::scan_room(room, s, 80000, 0.006, seed++), at(s));
   return grid->freeze();
 }
 
 /// Distance from p to the nearest face of the room, and that face's axis.
-double to_room(const BoxRoom& room, const Eigen::Vector3d& p, int& axis) {
+double to_room(const AnalyticBoxRoom& room, const Eigen::Vector3d& p, int& axis) {
   double best = 1e9;
   for (int a = 0; a < 3; ++a)
     for (const double plane : {room.min[a], room.max[a]})
@@ -135,7 +135,7 @@ TEST(VoxelSurface, SumsStopAtTheirBoundLikeTheColors) {
 }
 
 TEST(GridSurfaces, MeanPositionsLieOnTheRoomsFacesWhereVoxelCentresDoNot) {
-  const BoxRoom room = offset_room();
+  const AnalyticBoxRoom room = offset_room();
   const FrozenGrid grids[] = {scan_room(Backend::kOpenVdb, room), scan_room(Backend::kOctomap, room)};
   EXPECT_TRUE(grids[0] == grids[1]);  // the backends agree, surfaces included
   double mean_error = 0, centre_error = 0;
@@ -172,7 +172,7 @@ TEST(GridSurfaces, MeanPositionsLieOnTheRoomsFacesWhereVoxelCentresDoNot) {
 }
 
 TEST(GridSurfaces, RoundTripsKeepEverySurfaceBitForBit) {
-  const BoxRoom room = offset_room();
+  const AnalyticBoxRoom room = offset_room();
   for (Backend backend : kBackends) {
     const testing::TempDir dir("grid_surface_" + to_string(backend));
     auto grid = make_textured_grid(backend, GridConfig{});

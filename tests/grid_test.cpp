@@ -1,4 +1,4 @@
-// TexturedGrid (issue 5): ray insertion, faces, clamping, colors, both backends.
+// TexturedGrid: ray insertion, faces, clamping, colors, both backends.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "pipeline/grid/ray_traversal.hpp"
 #include "pipeline/grid/scan_update.hpp"
 #include "pipeline/grid/textured_grid.hpp"
-#include "tests/grid_scenes.hpp"
+#include "testing/grid_scenes.hpp"
 
 namespace texgrid::pipeline {
 namespace {
@@ -129,7 +129,7 @@ TEST(ScanUpdate, HitsWinAndRepeatedEndVoxelsCastOneRay) {
 }
 
 TEST(TexturedGrid, NonFinitePointsAreIgnored) {
-  const testing::BoxRoom room;
+  const testing::AnalyticBoxRoom room;
   formats::ColorCloud clean = testing::scan_room(room, {0.3, 0.2, 1.2}, 4000, 0.006, 1);
   formats::ColorCloud dirty = clean;
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();

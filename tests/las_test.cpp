@@ -5,9 +5,9 @@
 
 #include <sstream>
 
-#include "cloud_test_util.hpp"
+#include "testing/cloud_test_util.hpp"
 #include "formats/las.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace texgrid::formats {
 namespace {

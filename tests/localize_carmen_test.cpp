@@ -15,7 +15,7 @@
 #include "localize/core/log_map.hpp"
 #include "localize/core/motion_em.hpp"
 #include "localize/core/odometry_degradation.hpp"
-#include "tests/carmen_fixtures.hpp"
+#include "testing/carmen_fixtures.hpp"
 
 namespace texgrid::localize {
 namespace {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,16 +13,18 @@
 #include "formats/robot_log.hpp"
 #include "formats/trajectory.hpp"
 #include "localize/core/eval.hpp"
-#include "localize_fixtures.hpp"
+#include "testing/localize_fixtures.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/texgrid_cli.hpp"
 
 namespace texgrid::localize {
 namespace {
 
 namespace fs = std::filesystem;
 
+/// Exit code of `texgrid -q ARGS` (stdout kept, stderr dropped).
 int texgrid(const std::string& args) {
-  const int status = std::system((std::string(TEXGRID_BINARY) + " -q " + args + " 2>/dev/null").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return texgrid::testing::run_shell(texgrid::testing::texgrid_binary() + " -q " + args + " 2>/dev/null");
 }
 
 nlohmann::json read_json(const fs::path& path) {
@@ -32,8 +35,8 @@ nlohmann::json read_json(const fs::path& path) {
 class LocalizeCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("texgrid_localize_cli_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
+    temp_ = std::make_unique<texgrid::testing::TempDir>("localize_cli");
+    dir_ = temp_->path();
     // A simulated run whose scans carry the true poses (the map is built from them); localize
     // then degrades the odometry itself.
     const auto world = fixtures::make_world();
@@ -45,7 +48,8 @@ class LocalizeCli : public ::testing::Test {
     }
     ASSERT_TRUE(formats::write_robot_log(dir_ / "run", log).ok());
   }
-  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static void TearDownTestSuite() { temp_.reset(); }
+  static inline std::unique_ptr<texgrid::testing::TempDir> temp_;
   static fs::path dir_;
 };
 fs::path LocalizeCli::dir_;

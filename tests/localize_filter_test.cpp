@@ -7,7 +7,7 @@
 #include "localize/core/eval.hpp"
 #include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
-#include "localize_fixtures.hpp"
+#include "testing/localize_fixtures.hpp"
 
 namespace texgrid::localize {
 namespace {

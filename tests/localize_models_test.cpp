@@ -10,7 +10,7 @@
 #include "localize/core/log_map.hpp"
 #include "localize/core/motion_model.hpp"
 #include "localize/core/resample.hpp"
-#include "localize_fixtures.hpp"
+#include "testing/localize_fixtures.hpp"
 
 namespace texgrid::localize {
 namespace {

@@ -8,7 +8,7 @@
 #include "localize/core/laser_models.hpp"
 #include "localize/core/motion_em.hpp"
 #include "sim/motion_noise.hpp"
-#include "tests/localize_sim_fixtures.hpp"
+#include "testing/localize_sim_fixtures.hpp"
 
 namespace texgrid::localize {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "formats/motion_yaml.hpp"
 #include "localize/core/motion_noise.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace texgrid::localize {
 namespace {

@@ -6,7 +6,7 @@
 #include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
 #include "localize/core/run_quality.hpp"
-#include "localize_fixtures.hpp"
+#include "testing/localize_fixtures.hpp"
 
 namespace texgrid::localize {
 namespace {

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "formats/lzf.hpp"
-#include "tests/cloud_test_util.hpp"
+#include "testing/cloud_test_util.hpp"
 
 namespace texgrid::formats {
 namespace {

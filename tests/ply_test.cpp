@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "tests/cloud_test_util.hpp"
+#include "testing/cloud_test_util.hpp"
 
 namespace texgrid::formats {
 namespace {

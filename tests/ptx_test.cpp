@@ -4,7 +4,7 @@
 
 #include <sstream>
 
-#include "cloud_test_util.hpp"
+#include "testing/cloud_test_util.hpp"
 #include "formats/ptx.hpp"
 
 namespace texgrid::formats {

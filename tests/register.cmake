@@ -1,4 +1,4 @@
-# Registration (issue 4): synthetic pairs, loops, targets and bad scans; real scans (skip without
+# Registration: synthetic pairs, loops, targets and bad scans; real scans (skip without
 # ../shared/data); RGB-D folders, targets.yaml and the `register` / `ingest rgbd` commands.
 texgrid_test(register_test register_test.cpp LIBS texgrid::register)
 texgrid_test(neighbor_grid_test neighbor_grid_test.cpp LIBS texgrid::register)

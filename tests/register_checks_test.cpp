@@ -12,8 +12,9 @@
 #include "pipeline/register/degeneracy.hpp"
 #include "pipeline/register/registration.hpp"
 #include "pipeline/register/robust_pose_graph.hpp"
-#include "tests/register_fixtures.hpp"
-#include "tests/temp_dir.hpp"
+#include "testing/register_fixtures.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/texgrid_cli.hpp"
 
 namespace texgrid {
 namespace {
@@ -21,6 +22,7 @@ namespace fs = std::filesystem;
 using formats::Pose3;
 using pipeline::detail::Matrix6d;
 using pipeline::detail::Vector6d;
+using testing::slurp;
 using testing::TempDir;
 
 /// Point-to-plane information sum J^T J of points with the given normals (right perturbation).
@@ -133,17 +135,8 @@ TEST(TrustRegion, AMoveWithoutOverwhelmingEvidenceIsRefused) {
   EXPECT_LT(test::pose_error(B, off->scans[1].T_world_scanner).translation_m, 0.01);
 }
 
-int run(const std::string& args, const fs::path& dir) {
-  const std::string cmd = std::string("'") + TEXGRID_BINARY + "' " + args + " > '" + (dir / "out.txt").string() +
-                          "' 2> '" + (dir / "err.txt").string() + "'";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+/// Exit code of `texgrid ARGS`, its stdout in DIR/out.txt and stderr in DIR/err.txt.
+int run(const std::string& args, const fs::path& dir) { return testing::run_texgrid(args, dir / "out.txt", dir / "err.txt"); }
 
 /// Two stations of the synthetic room, the second 0.2 m off. Stated 0.5 m, that is well within the
 /// trust region; stated 5 mm, the same correct move is 40 sigma: suspect, and --strict exits 3.

@@ -17,7 +17,7 @@
 #include "pipeline/register/global/unposed_registration.hpp"
 #include "pipeline/register/rgbd_ingest.hpp"
 #include "pipeline/register/registration.hpp"
-#include "tests/register_fixtures.hpp"
+#include "testing/register_fixtures.hpp"
 
 namespace texgrid {
 namespace {

@@ -11,7 +11,7 @@
 #include "pipeline/register/global/robust_estimate.hpp"
 #include "pipeline/register/global/scan_context.hpp"
 #include "pipeline/register/global/unposed_registration.hpp"
-#include "tests/register_fixtures.hpp"
+#include "testing/register_fixtures.hpp"
 
 namespace texgrid {
 namespace {

@@ -13,12 +13,14 @@
 #include "formats/scan_set.hpp"
 #include "formats/targets.hpp"
 #include "pipeline/register/rgbd_ingest.hpp"
-#include "temp_dir.hpp"
-#include "tests/register_fixtures.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/register_fixtures.hpp"
+#include "testing/texgrid_cli.hpp"
 
 namespace texgrid {
 namespace {
 namespace fs = std::filesystem;
+using texgrid::testing::slurp;
 using texgrid::testing::TempDir;
 
 void write_text(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
@@ -95,17 +97,8 @@ TEST(Targets, FileReadAndErrorsNamed) {
   EXPECT_NE(key.error().message.find("expected a plain key"), std::string::npos) << key.error().message;
 }
 
-int run(const std::string& args, const fs::path& dir) {
-  const std::string cmd = std::string("'") + TEXGRID_BINARY + "' " + args + " > '" + (dir / "out.txt").string() +
-                          "' 2> '" + (dir / "err.txt").string() + "'";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+/// Exit code of `texgrid ARGS`, its stdout in DIR/out.txt and stderr in DIR/err.txt.
+int run(const std::string& args, const fs::path& dir) { return testing::run_texgrid(args, dir / "out.txt", dir / "err.txt"); }
 
 /// Three stations of the synthetic room, the third far away from everything.
 void write_scan_set(const fs::path& dir, bool with_lost_scan) {

@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "pipeline/register/registration.hpp"
-#include "tests/register_fixtures.hpp"
-#include "tests/register_lab.hpp"
+#include "testing/register_fixtures.hpp"
+#include "testing/register_lab.hpp"
 
 namespace texgrid {
 namespace {

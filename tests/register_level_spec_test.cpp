@@ -6,7 +6,7 @@
 
 #include "cli/runner/pipeline_spec.hpp"
 #include "cli/runner/stage_plan.hpp"
-#include "tests/temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace texgrid {
 namespace {

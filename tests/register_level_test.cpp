@@ -9,8 +9,8 @@
 
 #include "formats/cloud_ops.hpp"
 #include "pipeline/register/level_frame.hpp"
-#include "tests/register_fixtures.hpp"
-#include "tests/register_seven_scenes.hpp"
+#include "testing/register_fixtures.hpp"
+#include "testing/register_seven_scenes.hpp"
 
 namespace texgrid {
 namespace {

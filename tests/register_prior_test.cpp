@@ -5,7 +5,7 @@
 
 #include "pipeline/register/pose_prior.hpp"
 #include "pipeline/register/robust_pose_graph.hpp"
-#include "tests/register_fixtures.hpp"
+#include "testing/register_fixtures.hpp"
 
 namespace texgrid {
 namespace {

@@ -12,8 +12,8 @@
 #include <string>
 
 #include "pipeline/register/registration.hpp"
-#include "tests/register_fixtures.hpp"
-#include "tests/register_real_sets.hpp"
+#include "testing/register_fixtures.hpp"
+#include "testing/register_real_sets.hpp"
 
 namespace texgrid {
 namespace {

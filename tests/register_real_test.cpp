@@ -9,7 +9,7 @@
 #include "formats/rgbd_frames.hpp"
 #include "pipeline/register/registration.hpp"
 #include "pipeline/register/rgbd_ingest.hpp"
-#include "tests/register_fixtures.hpp"
+#include "testing/register_fixtures.hpp"
 
 namespace texgrid {
 namespace {

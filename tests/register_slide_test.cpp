@@ -17,8 +17,8 @@
 #include <string>
 
 #include "pipeline/register/registration.hpp"
-#include "tests/register_fixtures.hpp"
-#include "tests/register_seven_scenes.hpp"
+#include "testing/register_fixtures.hpp"
+#include "testing/register_seven_scenes.hpp"
 
 namespace texgrid {
 namespace {

@@ -7,7 +7,7 @@
 #include "pipeline/register/pose_graph.hpp"
 #include "pipeline/register/registration.hpp"
 #include "pipeline/register/target_align.hpp"
-#include "tests/register_fixtures.hpp"
+#include "testing/register_fixtures.hpp"
 
 namespace texgrid {
 namespace {

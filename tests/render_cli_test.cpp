@@ -16,7 +16,8 @@
 #include "formats/robot_log.hpp"
 #include "pipeline/grid/map_dir.hpp"
 #include "pipeline/grid/textured_grid.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/texgrid_cli.hpp"
 
 namespace texgrid {
 namespace {
@@ -24,10 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 /// Exit code of `texgrid ARGS` (quiet).
-int texgrid(const std::string& args) {
-  const int status = std::system((std::string(TEXGRID_BINARY) + " -q " + args + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int texgrid(const std::string& args) { return testing::run_texgrid("-q " + args); }
 
 /// A 3 x 3 x 1.5 m room scanned from its centre at 0.5 m, walls colored by position.
 fs::path build_room_map(const fs::path& dir) {

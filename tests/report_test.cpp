@@ -9,7 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cli/runner/report.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using texgrid::testing::TempDir;

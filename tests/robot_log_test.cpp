@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <sstream>
 
-#include "poses_fixtures.hpp"
+#include "testing/poses_fixtures.hpp"
 
 namespace texgrid::formats {
 namespace {

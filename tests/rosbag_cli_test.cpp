@@ -13,17 +13,18 @@
 #include "formats/rosbag/bag.hpp"
 #include "formats/rosbag/log_bag.hpp"
 #include "formats/trajectory.hpp"
-#include "localize_fixtures.hpp"
-#include "poses_fixtures.hpp"
+#include "testing/localize_fixtures.hpp"
+#include "testing/poses_fixtures.hpp"
+#include "testing/texgrid_cli.hpp"
 
 namespace texgrid::localize {
 namespace {
 
 namespace fs = std::filesystem;
 
+/// Exit code of `texgrid -q ARGS` (stdout kept, stderr dropped).
 int texgrid(const std::string& args) {
-  const int status = std::system((std::string(TEXGRID_BINARY) + " -q " + args + " 2>/dev/null").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return texgrid::testing::run_shell(texgrid::testing::texgrid_binary() + " -q " + args + " 2>/dev/null");
 }
 
 class RosbagCli : public ::testing::Test {

@@ -9,8 +9,8 @@
 #include "formats/rosbag/decompress.hpp"
 #include "formats/rosbag/messages.hpp"
 #include "formats/rosbag/rosbag2_writer.hpp"
-#include "poses_fixtures.hpp"
-#include "rosbag_test_writers.hpp"
+#include "testing/poses_fixtures.hpp"
+#include "testing/rosbag_test_writers.hpp"
 
 namespace texgrid::formats::rosbag {
 namespace {

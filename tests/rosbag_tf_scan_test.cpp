@@ -13,7 +13,7 @@
 #include "formats/rosbag/rosbag2_writer.hpp"
 #include "formats/rosbag/scan_conversion.hpp"
 #include "formats/rosbag/tf_tree.hpp"
-#include "poses_fixtures.hpp"
+#include "testing/poses_fixtures.hpp"
 
 namespace texgrid::formats::rosbag {
 namespace {

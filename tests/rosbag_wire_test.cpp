@@ -7,7 +7,7 @@
 #include <cstring>
 
 #include "formats/rosbag/messages.hpp"
-#include "rosbag_test_writers.hpp"
+#include "testing/rosbag_test_writers.hpp"
 
 namespace texgrid::formats::rosbag {
 namespace {

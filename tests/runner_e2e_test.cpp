@@ -10,17 +10,15 @@
 #include <fstream>
 #include <thread>
 
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/texgrid_cli.hpp"
 
 namespace fs = std::filesystem;
+using texgrid::testing::slurp;
 using texgrid::testing::TempDir;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
 
 fs::path write_pipeline(const fs::path& dir) {
   const fs::path p = dir / "pipeline.yaml";

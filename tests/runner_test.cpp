@@ -10,7 +10,7 @@
 #include "cli/runner/stage_executor.hpp"
 #include "cli/runner/stage_kind.hpp"
 #include "cli/runner/stage_summary.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using texgrid::testing::TempDir;

@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "formats/e57.hpp"
-#include "poses_fixtures.hpp"
-#include "tests/cloud_test_util.hpp"
+#include "testing/poses_fixtures.hpp"
+#include "testing/cloud_test_util.hpp"
 
 namespace texgrid::formats {
 namespace {

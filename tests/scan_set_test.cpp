@@ -5,7 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "formats/e57.hpp"
-#include "poses_fixtures.hpp"
+#include "testing/poses_fixtures.hpp"
 
 namespace texgrid::formats {
 namespace {

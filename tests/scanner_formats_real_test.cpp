@@ -8,13 +8,13 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "cloud_test_util.hpp"
+#include "testing/cloud_test_util.hpp"
 #include "formats/cloud_io.hpp"
 #include "formats/e57.hpp"
 #include "formats/las.hpp"
 #include "formats/ptx.hpp"
 #include "formats/xyz.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace texgrid::formats {
 namespace {

@@ -11,7 +11,7 @@
 #include "sim/robot_sim.hpp"
 #include "sim/scanner_sim.hpp"
 #include "sim/world_mesh.hpp"
-#include "sim_fixtures.hpp"
+#include "testing/sim_fixtures.hpp"
 
 namespace texgrid::sim {
 namespace {

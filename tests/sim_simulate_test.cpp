@@ -10,21 +10,18 @@
 #include "formats/robot_log.hpp"
 #include "formats/scan_set.hpp"
 #include "sim/simulate.hpp"
-#include "sim_fixtures.hpp"
-#include "temp_dir.hpp"
+#include "testing/sim_fixtures.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/texgrid_cli.hpp"
 
 namespace texgrid::sim {
 namespace {
 
 namespace fs = std::filesystem;
+using texgrid::testing::slurp;
 using texgrid::testing::TempDir;
+using texgrid::testing::run_shell;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// Relative path -> contents of every file under dir.
 std::map<std::string, std::string> tree(const fs::path& dir) {
@@ -106,16 +103,12 @@ TEST(Simulate, UnknownPresetIsAUsageError) {
   EXPECT_EQ(c.error().code, ErrorCode::kUsage);
 }
 
-int run(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 TEST(SimulateCli, SmallPresetOnTheLab) {
   const TempDir dir("sim_test_cli_lab");
   const std::string cmd = std::string(TEXGRID_BINARY) + " simulate " + TEXGRID_SAMPLE_DATA +
                           "/worlds/lab.yaml -o " + dir.string() + " --seed 3 -q";
-  ASSERT_EQ(run(cmd), 0) << cmd;
+  ASSERT_EQ(run_shell(cmd), 0) << cmd;
   auto scans = formats::read_scan_set(dir / "scans.yaml");
   ASSERT_TRUE(scans.ok()) << scans.error().message;
   EXPECT_EQ(scans->scans.size(), 3u);
@@ -132,10 +125,10 @@ TEST(SimulateCli, BadWorldFileNamesFileLineAndField) {
   { std::ofstream(dir / "bad_world.yaml") << yaml; }
   const std::string cmd = std::string(TEXGRID_BINARY) + " simulate " + (dir / "bad_world.yaml").string() + " -o " +
                           (dir / "out").string() + " 2> " + (dir / "stderr.txt").string();
-  EXPECT_EQ(run(cmd), 2);
+  EXPECT_EQ(run_shell(cmd), 2);
   const std::string err = slurp(dir / "stderr.txt");
   EXPECT_NE(err.find("bad_world.yaml: line 11: walls[1].height: expected a number"), std::string::npos) << err;
-  EXPECT_EQ(run(std::string(TEXGRID_BINARY) + " simulate " + (dir / "bad_world.yaml").string() +
+  EXPECT_EQ(run_shell(std::string(TEXGRID_BINARY) + " simulate " + (dir / "bad_world.yaml").string() +
                 " -o x --preset huge 2>/dev/null"),
             1);
 }

@@ -8,7 +8,7 @@
 
 #include "sim/obstacles.hpp"
 #include "sim/world_mesh.hpp"
-#include "sim_fixtures.hpp"
+#include "testing/sim_fixtures.hpp"
 
 namespace texgrid::sim {
 namespace {

@@ -5,7 +5,7 @@
 
 #include <sstream>
 
-#include "poses_fixtures.hpp"
+#include "testing/poses_fixtures.hpp"
 
 namespace texgrid::formats {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "formats/file_digest.hpp"
 #include "formats/voxel_key.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace texgrid {
 namespace {

@@ -12,20 +12,20 @@
 #include <random>
 #include <set>
 
-#include "floor_mesh_room.hpp"
+#include "testing/floor_mesh_room.hpp"
 #include "pipeline/mesh/mesh_io.hpp"
 #include "pipeline/mesh/voxel_mesher.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace texgrid {
 namespace {
 namespace fs = std::filesystem;
 using texgrid::testing::TempDir;
 using pipeline::ColoredMesh;
-using test::BoxRoom;
+using test::FurnishedVoxelRoom;
 
 const pipeline::VoxelSet& room_voxels() {
-  static const pipeline::VoxelSet set = pipeline::voxel_set_of(BoxRoom::frozen_grid());
+  static const pipeline::VoxelSet set = pipeline::voxel_set_of(FurnishedVoxelRoom::frozen_grid());
   return set;
 }
 
@@ -147,7 +147,7 @@ TEST(SmoothMesh, EnclosesAboutTheVoxelVolumeWithNearbyColors) {
     const auto& v = result.mesh.vertices[i];
     if (std::abs(v.z() - 0.3f) < 0.02f && v.x() > 2.3f && v.x() < 2.5f && v.y() > 1.8f && v.y() < 2.0f) {
       ++crate_top;
-      EXPECT_EQ(result.mesh.colors[i], BoxRoom::kCrate);
+      EXPECT_EQ(result.mesh.colors[i], FurnishedVoxelRoom::kCrate);
     }
   }
   EXPECT_GT(crate_top, 0);

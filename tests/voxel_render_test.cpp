@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "render/voxel_render.hpp"
-#include "tests/camera_room.hpp"
+#include "testing/camera_room.hpp"
 
 namespace texgrid::render {
 namespace {

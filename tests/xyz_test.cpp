@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "formats/text_scanner.hpp"
-#include "tests/cloud_test_util.hpp"
+#include "testing/cloud_test_util.hpp"
 
 namespace texgrid::formats {
 namespace {

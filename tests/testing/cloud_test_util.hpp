@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "testing/data_paths.hpp"
 #include "formats/color_cloud.hpp"
 
 namespace texgrid::formats::testing {
@@ -55,7 +56,7 @@ std::string bytes_of(T v, bool big_endian = false) {
   return s;
 }
 
-inline std::string golden_path(const std::string& name) { return std::string(TEXGRID_TEST_DATA_DIR) + "/golden/" + name; }
+inline std::string golden_path(const std::string& name) { return texgrid::testing::test_data("golden/" + name).string(); }
 
 /// Error text contains every fragment (file, place, field).
 inline void expect_error_mentions(const std::string& message, std::initializer_list<const char*> fragments) {

@@ -1,5 +1,5 @@
 #pragma once
-// The seed paper's experiments on a simulated world, in memory (issue 8; used by camera_sim_test
+// The seed paper's experiments on a simulated world, in memory (used by camera_sim_test
 // and bench/camera_paper_bench): stations scanned with ground-truth poses into one textured grid,
 // its 2D floor map for the laser, a robot run with camera images, and camera / laser filters.
 #include <optional>

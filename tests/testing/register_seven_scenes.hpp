@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "testing/data_paths.hpp"
 #include "formats/pose.hpp"
 #include "formats/rgbd_frames.hpp"
 #include "pipeline/register/registration.hpp"
@@ -16,7 +17,7 @@
 namespace texgrid::test {
 
 inline std::filesystem::path seven_scenes_dir() {
-  return std::filesystem::path(TEXGRID_SHARED_DATA) / "real" / "7scenes_redkitchen_second_half";
+  return texgrid::testing::real_data("7scenes_redkitchen_second_half");
 }
 
 /// The k-th of a golden-angle sequence of unit vectors (evenly spread over the sphere, no RNG, so

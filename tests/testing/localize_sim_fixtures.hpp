@@ -1,5 +1,5 @@
 #pragma once
-// Simulated robot runs for the localization targets (issue 7): a sample world (lab, hallway)
+// Simulated robot runs for the localization targets: a sample world (lab, hallway)
 // driven by the simulator (sim/robot_sim: laser, noisy odometry, ground truth), and the floor map
 // the floor stage would make from perfect scans: the world mesh cut by horizontal planes through
 // the floor stage's obstacle band (0.05..0.5 m), surfaces the laser passes through (glass
@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "testing/data_paths.hpp"
 #include "formats/grid2d.hpp"
 #include "formats/robot_log.hpp"
 #include "localize/core/motion_model.hpp"
@@ -104,7 +105,7 @@ inline EliazarParrConfig robot_motion() {
 /// The world `name` (sample_data/worlds/NAME.yaml) driven for `frames` scans (0: the whole loop).
 /// Camera images are rendered at 8 x 6 pixels: the laser tests do not use them.
 inline SimRun simulate_run(const std::string& name, int frames, std::uint64_t seed) {
-  auto world = sim::load_world(std::string(TEXGRID_SAMPLE_DATA) + "/worlds/" + name + ".yaml");
+  auto world = sim::load_world(texgrid::testing::sample_data("worlds/" + name + ".yaml").string());
   if (!world.ok()) throw std::runtime_error(world.error().message);
   const render::TriangleMesh mesh = sim::build_world_mesh(*world);
   auto scene = render::TriangleScene::build(mesh, world->materials);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "testing/data_paths.hpp"
 #include "formats/pose.hpp"
 #include "pipeline/register/registration.hpp"
 #include "render/triangle_scene.hpp"
@@ -30,7 +31,7 @@ struct Lab {
 
 /// `preset`: "small" (3 stations at 0.6 deg) or "full" (all 9 at 0.06 deg), as `texgrid simulate`.
 inline Lab simulated_lab(const std::string& preset, const PoseNoise& noise, std::uint64_t seed) {
-  auto world = sim::load_world(std::string(TEXGRID_SAMPLE_DATA) + "/worlds/lab.yaml");
+  auto world = sim::load_world(texgrid::testing::sample_data("worlds/lab.yaml").string());
   auto config = sim::preset_config(preset);
   if (!world || !config) throw std::runtime_error("cannot load the lab world or preset " + preset);
   auto scene = render::TriangleScene::build(sim::build_world_mesh(*world), world->materials);

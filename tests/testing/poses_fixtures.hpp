@@ -4,7 +4,7 @@
 #include <fstream>
 #include <string>
 
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace texgrid::testing {
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "testing/data_paths.hpp"
 #include "formats/grid2d.hpp"
 #include "formats/robot_log.hpp"
 #include "formats/trajectory.hpp"
@@ -25,7 +26,7 @@ inline const char* const kBuildings[] = {"aces-corrected.log.gz", "csail-correct
 inline std::string building_name(const std::string& file) { return file.substr(0, file.find("-corrected")); }
 
 inline std::filesystem::path building_path(const std::string& file) {
-  return std::filesystem::path(TEXGRID_SHARED_DATA) / "real/carmen_corrected" / file;
+  return texgrid::testing::real_data("carmen_corrected") / file;
 }
 
 struct CarmenCase {

@@ -11,7 +11,8 @@
 
 namespace texgrid::test {
 
-struct BoxRoom {
+/// Given voxel by voxel (unlike the scanned AnalyticBoxRoom of grid_scenes.hpp).
+struct FurnishedVoxelRoom {
   static constexpr double kResolution = 0.05;
   static constexpr int kNx = 60, kNy = 50, kNz = 48;
   static constexpr int kTableX0 = 20, kTableX1 = 36, kTableY0 = 15, kTableY1 = 27, kTableTopZ = 14;

@@ -7,8 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "testing/data_paths.hpp"
 #include "formats/cloud_io.hpp"
-#include "tests/register_seven_scenes.hpp"
+#include "testing/register_seven_scenes.hpp"
 
 namespace texgrid::test {
 
@@ -21,7 +22,7 @@ struct RealSet {
 };
 
 inline std::filesystem::path real_data(const char* name) {
-  return std::filesystem::path(TEXGRID_SHARED_DATA) / "real" / name;
+  return texgrid::testing::real_data(name);
 }
 
 inline void add_seeded(RealSet& set, std::string id, formats::ColorCloud cloud, const formats::Pose3& published,

@@ -12,8 +12,9 @@
 
 namespace texgrid::testing {
 
-/// Interior of an axis-aligned room; walls, floor and ceiling are its faces.
-struct BoxRoom {
+/// An empty axis-aligned room with exact (analytic) faces and checkered walls, for ray-traced
+/// scans; FurnishedVoxelRoom (floor_mesh_room.hpp) is a different scene, given voxel by voxel.
+struct AnalyticBoxRoom {
   Eigen::Vector3d min{-3.025, -2.525, 0.025};
   Eigen::Vector3d max{3.025, 2.525, 2.525};
 
@@ -43,7 +44,7 @@ struct BoxRoom {
 
 /// A panoramic scan of `room` from `station` in the sensor frame (T_world_sensor = translation
 /// only): `n` directions on a Fibonacci sphere, range noise N(0, noise_m) along each ray.
-inline formats::ColorCloud scan_room(const BoxRoom& room, const Eigen::Vector3d& station, std::size_t n,
+inline formats::ColorCloud scan_room(const AnalyticBoxRoom& room, const Eigen::Vector3d& station, std::size_t n,
                                      double noise_m, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, noise_m);
@@ -59,7 +60,7 @@ inline formats::ColorCloud scan_room(const BoxRoom& room, const Eigen::Vector3d&
     const double t = room.hit_distance(station, dir, axis);
     const Eigen::Vector3d p = station + dir * (t + noise(rng));
     cloud.points.push_back((p - station).cast<float>());
-    cloud.colors.push_back(BoxRoom::color_at(station + dir * t, axis));
+    cloud.colors.push_back(AnalyticBoxRoom::color_at(station + dir * t, axis));
   }
   return cloud;
 }
