@@ -20,9 +20,7 @@ constexpr SceneVariant kVariants[] = {{0.0, 0.0, false, false, false}, {0.0, 0.0
                                       {0.5, 1.0, false, true, true},   {0.5, 1.0, true, false, true},
                                       {0.5, 1.0, false, false, true, true}};
 
-std::uint64_t pack(const render::VoxelIndex3& k) {
-  return formats::pack_voxel_key(k[0], k[1], k[2]);
-}
+std::uint64_t pack(const render::VoxelIndex3& k) { return formats::pack_voxel_key(k); }
 
 }  // namespace
 

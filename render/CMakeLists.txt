@@ -5,6 +5,7 @@ add_library(texgrid_render
   shading.cpp
   triangle_mesh.cpp
   triangle_scene.cpp
+  voxel_quads.cpp
   voxel_scene.cpp
   voxel_render.cpp
 )

@@ -1,5 +1,5 @@
 #pragma once
-// Where voxel_scene.cpp draws an occupied voxel's exposed face (issue 8, VoxelSceneInput's
+// Where voxel_scene.cpp draws an occupied voxel's exposed face (VoxelSceneInput's
 // depths): the face labels and the two-layer rules, on any `occupied(VoxelIndex3)` predicate.
 #include <cstdint>
 

@@ -3,7 +3,7 @@
 // section V-B): the exposed faces of the occupied voxels, coplanar neighbours merged into
 // rectangles (greedy meshing), plus the faces where known-free space meets unknown space.
 //
-// Unknown-space test (issue 8): instead of marching every camera ray through the voxels with a DDA
+// Unknown-space test: instead of marching every camera ray through the voxels with a DDA
 // up to its hit, the scene also holds the free|unknown boundary faces as a second material. A ray
 // starting in known space that would pass through an unknown voxel before reaching an occupied face
 // must first cross such a boundary face, so "the first hit is a boundary face" is the same test as
@@ -22,11 +22,12 @@
 #include <vector>
 
 #include "formats/status.hpp"
+#include "formats/voxel_key.hpp"
 #include "render/triangle_scene.hpp"
 
 namespace texgrid::render {
 
-using VoxelIndex3 = std::array<std::int32_t, 3>;  ///< voxel (x, y, z) spans [x, x + 1) * resolution
+using VoxelIndex3 = formats::VoxelKey;  ///< voxel (x, y, z) spans [x, x + 1) * resolution
 
 /// Face bits, the same order as pipeline::Face: +x, -x, +y, -y, +z, -z.
 inline constexpr std::uint8_t face_bit(int axis, bool positive) {
@@ -53,11 +54,10 @@ struct VoxelSceneInput {
   /// unknown-space test: scans mark free space along sparse rays, and the gaps between far rays
   /// would otherwise turn most of a view into missing occupancy. 0: the grid as it is.
   int free_dilation_voxels = 2;  ///< in [0, kMaxFreeDilation]
-  /// Where an exposed face is drawn, as a depth into its voxel [voxels], in [0, 1] (issue 8). A
-  /// voxel only says that a surface lies somewhere inside it, and drawn on the voxels' outer faces
-  /// the lab's surfaces came out 3.7 (floor) to 4.3 cm (walls) towards the viewer; for the floor
-  /// that is 20% of the 19 cm camera height, and it moved the score's minimum by 0.1-0.3 m. A lone
-  /// layer is drawn surface_depth_voxels deep (0.5: unbiased for a surface anywhere in its voxel).
+  /// Where an exposed face is drawn, as a depth into its voxel [voxels], in [0, 1]: a voxel only
+  /// says that a surface lies somewhere inside it, and its outer faces lie towards the viewer
+  /// (figures in docs/experiments.md, "Where a voxel's faces are drawn"). A lone layer is drawn
+  /// surface_depth_voxels deep (0.5: unbiased for a surface anywhere in its voxel).
   /// A surface near a voxel boundary (the lab's floor at z = 0) spreads its range noise over two
   /// layers: stacked, it lies about on their shared boundary, double_layer_depth_voxels deep into
   /// the outer one. With surface_steps, a patchwork of the two layers (one-voxel steps) counts as
@@ -65,16 +65,8 @@ struct VoxelSceneInput {
   /// them dropped. bench/camera_landscape_bench measures the variants.
   double surface_depth_voxels = 0.5;
   double double_layer_depth_voxels = 1.0;
-  /// Off by default. With both the simulated lab's surfaces come within 0.9 (floor) and 1.2 cm
-  /// (walls) of the truth instead of 2.3 and 4.1 cm, and tracking the whole lab loop with 50
-  /// particles improves in the mean (bench/camera_landscape_bench TEXGRID_LANDSCAPE_TRACK=8,
-  /// variant 3; best lineage / weighted mean, mean error 0.148 / 0.096 m against 0.186 / 0.121 m,
-  /// filter seeds 1-8; 0.147 / 0.103 against 0.170 / 0.125 m on seeds 9-16; 0.160 / 0.100 against
-  /// 0.170 / 0.114 m on another simulated world draw), not in the max (best lineage 0.46-0.54 m
-  /// against 0.48-0.52 m), with more updates delayed (15-19 against 10-12 of 95). But on the sparser 4-station map of
-  /// tests/camera_sim_test.cpp it is worse (mean 0.221 m, max 0.544 m against 0.173 / 0.426 m),
-  /// so it is not the default. (The SUN3D real-data test passes either way.) vertical_depths
-  /// without surface_steps is worse still: noisy walls read as missing texture (29 of 95 delayed).
+  /// Off by default: the surfaces come closer to the truth and the lab loop tracks better in the
+  /// mean, but a sparser map tracks worse (docs/experiments.md, "Where a voxel's faces are drawn").
   bool surface_steps = false;
   bool vertical_depths = false;  ///< the depths for vertical faces too (else floor, ceiling and tops only)
   /// Rays pass through a surface face met from behind. Faces drawn inside their voxels no longer
@@ -82,7 +74,7 @@ struct VoxelSceneInput {
   /// layer boundary); and on the voxels' own faces, rays that slipped into a voxel (the camera in
   /// one, a crack between merged rectangles) read as missing texture. false: two-sided.
   bool one_sided_faces = true;
-  /// 0 / 0 / false / false / false: the voxels' own faces, as before issue 8's landscape study.
+  /// 0 / 0 / false / false / false: the voxels' own faces.
   ///
   /// Surfaces inside voxels: each occupied voxel with a fitted surface (SceneVoxel::has_surface)
   /// and an exposed face is drawn as its plane, through the mean of its points across the fitted

@@ -40,7 +40,7 @@ std::vector<ExposedFace> exposed_faces(const mesh_detail::VoxelIndex& index, int
   const auto& voxels = index.set().voxels;
   std::vector<std::uint8_t> exposed(voxels.size(), 0);
   tbb::parallel_for(std::size_t{0}, voxels.size(), [&](std::size_t i) {
-    Eigen::Vector3i neighbour = voxels[i].key;
+    formats::VoxelKey neighbour = voxels[i].key;
     neighbour[axis] += sign;
     exposed[i] = index.occupied(neighbour) ? 0 : 1;
   });

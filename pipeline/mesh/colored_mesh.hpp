@@ -6,12 +6,13 @@
 #include <vector>
 
 #include "formats/color_cloud.hpp"
+#include "formats/voxel_key.hpp"
 
 namespace texgrid::pipeline {
 
 /// One occupied voxel: its integer key and its appearance (mean color of the points in it).
 struct ColoredVoxel {
-  Eigen::Vector3i key = Eigen::Vector3i::Zero();
+  formats::VoxelKey key;
   formats::Rgb color;
 };
 
@@ -22,8 +23,8 @@ struct VoxelSet {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< [m] world min corner of key (0, 0, 0)
   std::vector<ColoredVoxel> voxels;                  ///< no duplicate keys
 
-  Eigen::Vector3d center(const Eigen::Vector3i& key) const {
-    return origin + resolution * (key.cast<double>() + Eigen::Vector3d::Constant(0.5));
+  Eigen::Vector3d center(const formats::VoxelKey& key) const {
+    return origin + resolution * (Eigen::Vector3d(key.x, key.y, key.z) + Eigen::Vector3d::Constant(0.5));
   }
 };
 

@@ -17,7 +17,7 @@ VoxelSet voxel_set_of(const FrozenGrid& grid, formats::Rgb uncolored) {
   set.origin = Eigen::Vector3d::Zero();  // voxel_key.hpp: key k spans [k, k + 1) * resolution
   set.voxels.reserve(grid.occupied().size());
   for (const auto& v : grid.occupied()) {
-    set.voxels.push_back({Eigen::Vector3i(v.key.x, v.key.y, v.key.z), v.mean_color().value_or(uncolored)});
+    set.voxels.push_back({v.key, v.mean_color().value_or(uncolored)});
   }
   return set;
 }

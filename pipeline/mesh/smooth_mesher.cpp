@@ -22,11 +22,11 @@ namespace {
 openvdb::MaskGrid::Ptr make_mask(const VoxelSet& set) {
   auto mask = openvdb::MaskGrid::create(false);
   auto transform = openvdb::math::Transform::createLinearTransform(set.resolution);
-  const Eigen::Vector3d first_center = set.center(Eigen::Vector3i::Zero());
+  const Eigen::Vector3d first_center = set.center(formats::VoxelKey{});
   transform->postTranslate(openvdb::Vec3d(first_center.x(), first_center.y(), first_center.z()));
   mask->setTransform(transform);
   auto accessor = mask->getAccessor();
-  for (const auto& v : set.voxels) accessor.setValueOn(openvdb::Coord(v.key.x(), v.key.y(), v.key.z()));
+  for (const auto& v : set.voxels) accessor.setValueOn(openvdb::Coord(v.key.x, v.key.y, v.key.z));
   return mask;
 }
 
@@ -42,10 +42,10 @@ std::optional<formats::Rgb> nearest_color(const mesh_detail::VoxelIndex& index, 
       for (int dy = -r; dy <= r; ++dy) {
         for (int dx = -r; dx <= r; ++dx) {
           if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != r) continue;  // shell only
-          const Eigen::Vector3i key = base + Eigen::Vector3i(dx, dy, dz);
+          const formats::VoxelKey key{base.x() + dx, base.y() + dy, base.z() + dz};
           const auto found = index.find(key);
           if (!found) continue;
-          const double d = (key.cast<double>() - p_index).squaredNorm();
+          const double d = (Eigen::Vector3d(key.x, key.y, key.z) - p_index).squaredNorm();
           if (d < best) best = d, best_voxel = found;
         }
       }

@@ -20,8 +20,8 @@ class VoxelIndex {
     map_.reserve(set.voxels.size() * 2);
     for (std::size_t i = 0; i < set.voxels.size(); ++i) map_.emplace(set.voxels[i].key, i);
   }
-  bool occupied(const Eigen::Vector3i& key) const { return map_.count(key) != 0; }
-  std::optional<std::size_t> find(const Eigen::Vector3i& key) const {
+  bool occupied(const formats::VoxelKey& key) const { return map_.count(key) != 0; }
+  std::optional<std::size_t> find(const formats::VoxelKey& key) const {
     const auto it = map_.find(key);
     if (it == map_.end()) return std::nullopt;
     return it->second;
@@ -30,7 +30,7 @@ class VoxelIndex {
 
  private:
   const VoxelSet& set_;
-  std::unordered_map<Eigen::Vector3i, std::size_t, KeyHash> map_;
+  std::unordered_map<formats::VoxelKey, std::size_t, KeyHash> map_;
 };
 
 }  // namespace texgrid::pipeline::mesh_detail
