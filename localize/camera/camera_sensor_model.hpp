@@ -26,10 +26,9 @@ struct CameraModelConfig {
   double max_image_dt_s = 0.25;                 ///< [s] an observation uses the log's nearest frame within this
   /// Global localization: uniform draws per particle that the first update weighs, resampled to
   /// the particle count (SensorModel::global_candidates; the laser models' 40). A view matches
-  /// only within ~3 deg of yaw and ~0.25 m across a corridor (~1 m along it): in the simulated
-  /// hallway (~190 m^2 of free space) 1,000 uniform poses put ~0.1 particles there on average (in
-  /// camera_paper_bench's kidnapped run, seed 7, none came within 0.5 m and 15 deg of the truth
-  /// for 19 updates); 40,000 put 9 there. Costs one 40x update.
+  /// only within a few degrees of yaw and a fraction of a metre, so a building needs many draws
+  /// to put any near the truth (docs/experiments.md, "Camera score: temperature and gaps").
+  /// Costs one 40x update.
   std::size_t global_candidates = 40;
   /// Where a frame's image comes from (simulated runs held in memory); default: frame.file read
   /// from the log's folder.

@@ -41,11 +41,9 @@ struct CameraScoreConfig {
   int width = 64, height = 48;          ///< [px] scoring resolution (render and downsampled camera image)
   /// sigma^2 of p ∝ exp(-l^2 / 2 sigma^2). The paper only says "empirically chosen"; l^2 sums
   /// width·height·3 normalized values (0 for identical images, about 2 per value for unrelated ones).
-  /// From data (bench/camera_paper_bench, simulated lab, 24 frames): over a tracking cloud of 64
-  /// poses around the truth (0.1 m, 3 deg) the median sd(l^2) is ~1,580 (l^2 at the truth ~1,300);
-  /// sigma^2 = sd / 2 gives the cloud a log-weight spread of 1 (a pose one sd worse weighs 1/e),
-  /// informative without collapsing the set onto one particle. Per-pixel independence (sigma^2 =
-  /// l^2 at truth / 9216 ~ 0.14) would make every update pick a single particle.
+  /// sd(l^2) / 2 over a tracking cloud gives the cloud a log-weight spread of 1 (a pose one sd
+  /// worse weighs 1/e): informative without collapsing the set onto one particle (the figures in
+  /// docs/experiments.md, "Camera score: temperature and gaps").
   double sigma2 = 800.0;
   Temperature temperature = Temperature::kRunEffectiveSampleSize;  ///< sigma2 above: kConstant (and fallback)
   double target_ess_fraction = 0.5;     ///< kEffectiveSampleSize: N_eff / N the weights are given
@@ -55,9 +53,8 @@ struct CameraScoreConfig {
   double inpaint_radius_px = 3.0;       ///< [px] OpenCV Navier–Stokes inpainting radius
   /// The paper inpaints. An inpainted gap (a window, an unmapped ceiling or doorway) is colored
   /// from its surroundings, unlike what the camera sees there, and it moves with the pose, so
-  /// nearby poses differ by where their gaps fall rather than by their views: on the simulated lab
-  /// (bench/camera_landscape_bench, 50 particles, 2 x 8 seeds) masking takes the weighted mean's
-  /// max error from 0.51-0.58 m to 0.35-0.38 m.
+  /// nearby poses differ by where their gaps fall rather than by their views; masking compares the
+  /// views only (docs/experiments.md, "Camera score: temperature and gaps").
   GapScoring gaps = GapScoring::kInpaint;
 };
 

@@ -26,7 +26,7 @@ class ScanUpdate {
   std::vector<VoxelKey> miss_keys() const;
 };
 
-/// Steps of one scan (issue 5): each finite point is a hit at its voxel; each ray from the sensor
+/// Steps of one scan: each finite point is a hit at its voxel; each ray from the sensor
 /// origin to a hit voxel's centre (one ray per distinct end voxel) marks the voxels it crosses as
 /// misses; a point beyond max_range gives a clear-only ray cut at max_range. Parallel (TBB),
 /// deterministic. Fills `update` (its previous contents are dropped; vector capacity is reused).

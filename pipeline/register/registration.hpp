@@ -1,5 +1,5 @@
 #pragma once
-// Registration: colored scans aligned into one frame (issue 4).
+// Registration: colored scans aligned into one frame.
 //
 // Pipeline per run (register_scans):
 //   1. preprocess every scan: drop non-finite points, voxel downsample (mean color), statistical
@@ -106,7 +106,7 @@ struct RegistrationConfig {
   double map_voxel_m = 0.05;         ///< [m] voxel edge of the growing map
   bool global_refinement = true;     ///< pose graph over the overlapping pairs after the tree
   /// The pose graph's pairs: each scan with this many of its most overlapping others, or 0: every
-  /// overlapping pair (issue 4's global refinement, and every pair in the report). n scans that all
+  /// overlapping pair (the global refinement, and every pair in the report). n scans that all
   /// see each other are n² / 2 alignments; 3 halves that on the lab at the same accuracy.
   int graph_partners = 0;
   int graph_iterations = 20;         ///< Gauss-Newton iterations of the pose graph
