@@ -9,7 +9,7 @@
 
 #include "bench/grid_insert_bench_octomap.hpp"
 #include "pipeline/register/rgbd_ingest.hpp"
-#include "tests/register_lab.hpp"
+#include "testing/register_lab.hpp"
 
 namespace texgrid::bench {
 

@@ -12,7 +12,7 @@
 #include "pipeline/grid/openvdb/openvdb_grid.hpp"
 #include "pipeline/grid/openvdb/vdb_file_check.hpp"
 #include "pipeline/grid/textured_grid.hpp"
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
 
 namespace texgrid::pipeline {
 namespace {

@@ -2,10 +2,7 @@
 // example site, and every option on a `texgrid ...` line of any code block is one that
 // subcommand's --help lists.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -15,16 +12,15 @@
 #include <string>
 #include <vector>
 
-#include "temp_dir.hpp"
+#include "testing/data_paths.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/texgrid_cli.hpp"
 
 namespace {
 
-const std::filesystem::path kSource = std::filesystem::path(TEXGRID_SAMPLE_DATA).parent_path();
+using texgrid::testing::slurp;
 
-std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+const std::filesystem::path kSource = texgrid::testing::sample_data().parent_path();
 
 /// A fenced code block: its info string ("bash", "" ...), the heading above it, its lines.
 struct CodeBlock {
@@ -75,19 +71,9 @@ std::vector<std::string> texgrid_commands(const CodeBlock& block) {
   return commands;
 }
 
-/// Runs `command` through the shell; its exit code and stdout + stderr.
-std::pair<int, std::string> run(const std::string& command) {
-  std::array<char, 4096> buffer{};
-  std::string output;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return {-1, "popen failed"};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
-
 TEST(Readme, EveryOptionOfEveryTexgridLineIsOneItsSubcommandTakes) {
-  const auto blocks = code_blocks(read_file(kSource / "README.md"));
+  const auto blocks = code_blocks(slurp(kSource / "README.md"));
+  const texgrid::testing::TempDir dir("readme_help");
   std::map<std::string, std::string> help;  // subcommand -> its --help text
   std::size_t checked = 0;
   const std::regex option("--[a-z][a-z0-9-]*");
@@ -105,7 +91,8 @@ TEST(Readme, EveryOptionOfEveryTexgridLineIsOneItsSubcommandTakes) {
       }
       for (const std::string& s : subcommands) {
         if (!help.count(s)) {
-          const auto [code, text] = run("'" + std::string(TEXGRID_BINARY) + "' " + s + " --help");
+          const int code = texgrid::testing::run_texgrid(s + " --help", dir / "help.txt", dir / "help.txt");
+          const std::string text = slurp(dir / "help.txt");
           ASSERT_EQ(code, 0) << "README names `texgrid " << s << "`, which --help does not know:\n" << text;
           help[s] = text;
         }
@@ -124,7 +111,7 @@ TEST(Readme, EveryOptionOfEveryTexgridLineIsOneItsSubcommandTakes) {
 }
 
 TEST(Readme, TheWalkThroughRunsAsWritten) {
-  const auto blocks = code_blocks(read_file(kSource / "README.md"));
+  const auto blocks = code_blocks(slurp(kSource / "README.md"));
   const CodeBlock* walk = nullptr;
   for (const CodeBlock& block : blocks) {
     if (block.info == "bash" && block.heading.rfind("## Walk-through", 0) == 0) walk = &block;
@@ -136,10 +123,10 @@ TEST(Readme, TheWalkThroughRunsAsWritten) {
   script << "set -euo pipefail\n";
   for (const std::string& line : walk->lines) script << line << "\n";
   script.close();
-  const auto bin = std::filesystem::path(TEXGRID_BINARY).parent_path();
-  const auto [code, output] =
-      run("cd '" + dir.string() + "' && PATH='" + bin.string() + "':\"$PATH\" bash walk_through.sh");
-  ASSERT_EQ(code, 0) << output;
+  const auto bin = std::filesystem::path(texgrid::testing::texgrid_binary()).parent_path();
+  const int code = texgrid::testing::run_shell("cd '" + dir.string() + "' && PATH='" + bin.string() +
+                                               "':\"$PATH\" bash walk_through.sh > walk_through.log 2>&1");
+  ASSERT_EQ(code, 0) << slurp(dir / "walk_through.log");
   // What the text after the block says the walk-through leaves behind.
   for (const char* file : {"work/site/registered.yaml", "work/site/map/map.yaml", "work/site/map/floor.yaml",
                            "work/site/map/floor.pgm", "work/site/map.glb", "work/site/laser/summary.json",
@@ -147,7 +134,7 @@ TEST(Readme, TheWalkThroughRunsAsWritten) {
                            "work/site/paths.png", "work/site/errors.png"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(dir / file)) << file;
   }
-  const std::string summary = read_file(dir / "work/site/laser/summary.json");
+  const std::string summary = slurp(dir / "work/site/laser/summary.json");
   EXPECT_NE(summary.find("\"dead_reckoning\""), std::string::npos) << "errors against ground truth and dead reckoning";
 }
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "pipeline/register/global/unposed_registration.hpp"
-#include "tests/register_fixtures.hpp"
+#include "testing/register_fixtures.hpp"
 
 namespace texgrid {
 namespace {
