@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
 #include "formats/cloud_io.hpp"
@@ -91,7 +92,7 @@ int run_build(const BuildOptions& opts, const GlobalOptions& global) {
 }  // namespace
 
 Command add_build_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("build", "Integrate registered colored scans into a textured occupancy grid (MAPDIR)");
+  auto* sub = app.add_subcommand("build", describe_command("build"));
   auto opts = std::make_shared<BuildOptions>();
   sub->add_option("SCANS", opts->scans, "scans.yaml (scan files and scanner -> world poses)")->required();
   sub->add_option("-o,--output", opts->mapdir, "Map folder to write (map.yaml, grid files, voxels.ply)")->required();

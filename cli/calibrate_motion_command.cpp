@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/localize_options.hpp"
 #include "cli/output_guard.hpp"
 #include "formats/motion_yaml.hpp"
@@ -203,8 +204,7 @@ int run_calibrate(const CalibrateOptions& o, const GlobalOptions& global) {
 }  // namespace
 
 Command add_calibrate_motion_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("calibrate-motion",
-                                 "Fit a motion model's noise parameters to a log's odometry against reference poses");
+  auto* sub = app.add_subcommand("calibrate-motion", describe_command("calibrate-motion"));
   auto o = std::make_shared<CalibrateOptions>();
   sub->add_option("LOGDIR", o->log, "Robot log folder or CARMEN log file")->required();
   sub->add_option("-o,--output", o->output, "motion.yaml to write (localize reads it beside a log or a map)")->required();

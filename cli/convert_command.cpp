@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
 #include "formats/cloud_io.hpp"
@@ -102,7 +103,7 @@ int run_convert(const ConvertOptions& o, const GlobalOptions& global) {
 }  // namespace
 
 Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("convert", "Convert a point cloud between formats, optionally cropped and downsampled");
+  auto* sub = app.add_subcommand("convert", describe_command("convert"));
   auto opts = std::make_shared<ConvertOptions>();
   sub->add_option("IN", opts->in, "Input cloud (.ply .pcd .xyz .txt .pts .csv .e57 .las .ptx)")->required();
   sub->add_option("OUT", opts->out, "Output cloud (.ply .pcd .xyz .e57 .las), format by extension")->required();

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/pipeline_table.hpp"
 #include "cli/subprocess.hpp"
@@ -46,7 +47,7 @@ Result<std::vector<pipeline::PipelineSpec>> read_specs(const fs::path& samples, 
 }  // namespace
 
 Command add_demo_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("demo", "Simulate the lab and hallway, run the whole pipeline, write report.html");
+  auto* sub = app.add_subcommand("demo", describe_command("demo"));
   struct Options {
     std::string out = "texgrid_demo";
     std::string sample_data;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "formats/trajectory.hpp"
 #include "localize/core/charts.hpp"
@@ -70,7 +71,7 @@ cv::Mat fig3_chart(const std::vector<std::pair<std::string, std::vector<localize
 }  // namespace
 
 Command add_disagreement_command(CLI::App& app, const GlobalOptions& /*global*/) {
-  auto* sub = app.add_subcommand("disagreement", "Fig. 3 of the seed paper: sensor vs reference X-Y disagreement per particle count");
+  auto* sub = app.add_subcommand("disagreement", describe_command("disagreement"));
   struct Options {
     std::vector<std::string> runs;
     std::vector<std::string> sensors = {"camera"};

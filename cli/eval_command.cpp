@@ -5,13 +5,14 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "formats/trajectory.hpp"
 #include "localize/core/eval.hpp"
 
 namespace texgrid::cli {
 
 Command add_eval_command(CLI::App& app, const GlobalOptions& /*global*/) {
-  auto* sub = app.add_subcommand("eval", "Compare a TUM trajectory with a reference: XY disagreement, ATE, heading");
+  auto* sub = app.add_subcommand("eval", describe_command("eval"));
   struct Options {
     std::string estimate, reference;
     bool json = false;

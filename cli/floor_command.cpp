@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "formats/grid2d.hpp"
 #include "formats/robot_log.hpp"
@@ -119,7 +120,7 @@ int run_from_map(const FloorOptions& o) {
 }  // namespace
 
 Command add_floor_command(CLI::App& app, const GlobalOptions& /*global*/) {
-  auto* sub = app.add_subcommand("floor", "2D floor map (map_server floor.yaml + floor.pgm, floor_color.png)");
+  auto* sub = app.add_subcommand("floor", describe_command("floor"));
   auto opts = std::make_shared<FloorOptions>();
   sub->add_option("MAPDIR", opts->map_dir, "3D map folder (map.yaml) to cut the floor map from");
   sub->add_option("--from-log", opts->from_log, "Laser log with known poses (log dir, .clf, .log, .gz)");

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "formats/atomic_file.hpp"
 #include "formats/camera_config.hpp"
@@ -123,7 +124,7 @@ int run(const Options& o) {
 }  // namespace
 
 Command add_floorline_command(CLI::App& app, const GlobalOptions& /*global*/) {
-  auto* sub = app.add_subcommand("floorline", "Floor-boundary pseudo-laser from one image; writes every stage");
+  auto* sub = app.add_subcommand("floorline", describe_command("floorline"));
   auto opts = std::make_shared<Options>();
   auto& c = opts->config;
   sub->add_option("IMAGE", opts->image, "Color image (.png .jpg)")->required()->check(CLI::ExistingFile);

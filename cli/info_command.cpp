@@ -7,6 +7,7 @@
 
 #include "cli/bag_input.hpp"
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/progress.hpp"
 #include "cli/scanner_info.hpp"
 #include "formats/cloud_io.hpp"
@@ -14,8 +15,7 @@
 namespace texgrid::cli {
 
 Command add_info_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("info", "Format, point count, fields, color, bounds and centroid of a cloud "
-                                         "(E57: scans, poses, images; LAS: header, offset, CRS); ROS bags: topics, counts, duration, frames");
+  auto* sub = app.add_subcommand("info", describe_command("info"));
   struct Options {
     std::string file;
     bool json = false;

@@ -10,6 +10,7 @@
 
 #include "cli/bag_input.hpp"
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/ingest_scans.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
@@ -98,7 +99,7 @@ int run_ingest_folder(const std::string& dir, const std::string& out, const Glob
 }  // namespace
 
 Command add_ingest_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("ingest", "Turn sensor recordings into a scan set (or a ROS bag into a robot log)");
+  auto* sub = app.add_subcommand("ingest", describe_command("ingest"));
   sub->require_subcommand(1);
   auto* rgbd = sub->add_subcommand("rgbd", "Folder of color + 16-bit depth frames (SUN3D layout) -> scans.yaml");
   auto o = std::make_shared<IngestOptions>();

@@ -11,6 +11,7 @@
 
 #include "cli/bag_input.hpp"
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/localize_options.hpp"
 #include "cli/localize_outputs.hpp"
 #include "cli/output_guard.hpp"
@@ -197,7 +198,7 @@ int run_localize(LocalizeOptions o, const GlobalOptions& global) {
 }  // namespace
 
 Command add_localize_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("localize", "Monte Carlo localization of a robot log in a floor map");
+  auto* sub = app.add_subcommand("localize", describe_command("localize"));
   auto o = std::make_shared<LocalizeOptions>();
   add_localize_options(*sub, *o);
   return {sub, [o, sub, &global] {

@@ -1,78 +1,46 @@
 // texgrid: colored 3D scans -> registered poses -> textured occupancy grid -> floor maps, meshes
 // -> localization. Logs go to stderr, results to files or stdout.
-#include <spdlog/sinks/stdout_color_sinks.h>
-#include <spdlog/spdlog.h>
-
-#include <exception>
+//
+// This front program only parses the command line: it runs `--help`, `--version` and the light
+// subcommands (command_table.cpp) itself, and replaces itself (execv, argv unchanged) with the
+// subcommand's own executable for the rest, so a quick question never loads PCL, OpenVDB or Embree.
+#include <map>
+#include <string_view>
 #include <vector>
 
-#include "cli/command.hpp"
+#include "cli/app.hpp"
+#include "cli/command_table.hpp"
+#include "cli/subcommand_exec.hpp"
 
 namespace texgrid::cli {
-
-int report(const Error& error) {
-  spdlog::error("{}", error.message);
-  return static_cast<int>(error.code);
-}
-
 namespace {
 
-int run_main(int argc, char** argv) {
-  CLI::App app{"texgrid: textured occupancy grids from colored scans, and localization in them"};
-  app.require_subcommand(1);
-  app.fallthrough();  // global flags may follow the subcommand
+using Adder = Command (*)(CLI::App&, const GlobalOptions&);
+
+int run_front(int argc, char** argv) {
+  CLI::App app;
   GlobalOptions global;
-  app.add_flag("-q,--quiet", global.quiet, "Only warnings and errors on stderr; no progress");
-  app.add_flag("-v,--verbose", global.verbose, "Debug logs on stderr");
-  app.set_version_flag("--version", std::string(TEXGRID_VERSION));
-
-  const std::vector<Command> commands = {
-      add_build_command(app, global),
-      add_calibrate_motion_command(app, global),
-      add_convert_command(app, global),
-      add_demo_command(app, global),
-      add_disagreement_command(app, global),
-      add_eval_command(app, global),
-      add_floor_command(app, global),
-      add_floorline_command(app, global),
-      add_info_command(app, global),
-      add_ingest_command(app, global),
-      add_localize_command(app, global),
-      add_mesh_command(app, global),
-      add_plot_command(app, global),
-      add_register_command(app, global),
-      add_render_command(app, global),
-      add_run_command(app, global),
-      add_simulate_command(app, global),
-  };
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);  // prints help or the parse error
-    return code == 0 ? 0 : static_cast<int>(ErrorCode::kUsage);
+  configure_app(app, global);
+  const std::map<std::string_view, Adder> front_adders = {{"info", add_info_command}};
+  std::vector<Command> commands;
+  for (const auto& info : command_table()) {
+    if (info.in_front) {
+      commands.push_back(front_adders.at(info.name)(app, global));
+      continue;
+    }
+    // Listed for the top-level help; should one be parsed here after all, its executable runs it.
+    auto* sub = app.add_subcommand(std::string(info.name), std::string(info.description));
+    sub->allow_extras();
+    commands.push_back({sub, [name = info.name, argc, argv] { return exec_subcommand(name, argc, argv); }});
   }
-
-  spdlog::set_default_logger(spdlog::stderr_color_mt("texgrid"));
-  spdlog::set_pattern("%^[%l]%$ %v");
-  spdlog::set_level(global.quiet ? spdlog::level::warn
-                                 : (global.verbose ? spdlog::level::debug : spdlog::level::info));
-
-  for (const auto& command : commands) {
-    if (command.app->parsed()) return command.run();
-  }
-  return static_cast<int>(ErrorCode::kUsage);
+  return parse_and_run(app, global, commands, argc, argv);
 }
 
 }  // namespace
 }  // namespace texgrid::cli
 
 int main(int argc, char** argv) {
-  try {
-    return texgrid::cli::run_main(argc, argv);
-  } catch (const std::exception& e) {
-    // Programmer errors and library exceptions must not crash the process without a word.
-    spdlog::critical("internal error: {}", e.what());
-    return static_cast<int>(texgrid::ErrorCode::kStageFailed);
-  }
+  using namespace texgrid::cli;
+  if (const CommandInfo* command = subcommand_to_exec(argc, argv)) return exec_subcommand(command->name, argc, argv);
+  return run_guarded([&] { return run_front(argc, argv); });
 }

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "formats/cloud_io.hpp"
 #include "pipeline/grid/map_dir.hpp"
@@ -17,7 +18,7 @@ namespace texgrid::cli {
 namespace fs = std::filesystem;
 
 Command add_mesh_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("mesh", "Mesh of a map's occupied voxels (.ply .obj .glb .stl), or their centres as a cloud");
+  auto* sub = app.add_subcommand("mesh", describe_command("mesh"));
   struct Options {
     std::string mapdir, output, style = "blocks";
     bool points = false, no_merge = false;

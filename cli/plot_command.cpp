@@ -8,6 +8,7 @@
 #include <map>
 
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "formats/grid2d.hpp"
 #include "formats/trajectory.hpp"
@@ -48,7 +49,7 @@ Result<NamedPath> read_named(const std::string& spec) {
 }  // namespace
 
 Command add_plot_command(CLI::App& app, const GlobalOptions& /*global*/) {
-  auto* sub = app.add_subcommand("plot", "Trajectories of several runs over the floor map, and their errors over time");
+  auto* sub = app.add_subcommand("plot", describe_command("plot"));
   struct Options {
     std::string map, truth, reference, out, errors;
     std::vector<std::string> paths;

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
 #include "formats/cloud_io.hpp"
@@ -239,7 +240,7 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
 }  // namespace
 
 Command add_register_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("register", "Align scans into one frame (GICP/NDT/ICP, pose graph, targets)");
+  auto* sub = app.add_subcommand("register", describe_command("register"));
   auto o = std::make_shared<RegisterOptions>();
   sub->add_option("SCANS", o->scans, "Input scans.yaml with initial poses")->required();
   sub->add_option("-o,--output", o->out, "Registered scans.yaml to write")->required();

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "localize/camera/camera_compare.hpp"
 #include "localize/camera/camera_sensor_model.hpp"
@@ -156,7 +157,7 @@ int run_render(const RenderOptions& o) {
 }  // namespace
 
 Command add_render_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("render", "The textured map as the robot's camera sees it from a pose");
+  auto* sub = app.add_subcommand("render", describe_command("render"));
   auto o = std::make_shared<RenderOptions>();
   sub->add_option("MAPDIR", o->mapdir, "Map folder written by `texgrid build`")->required();
   sub->add_option("--pose", o->pose, "Robot pose x,y,yaw [m, m, rad] (the camera mounted as camera.yaml says)");

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/pipeline_table.hpp"
 #include "cli/subprocess.hpp"
@@ -39,7 +40,7 @@ int run_pipeline_file(const std::filesystem::path& pipeline, const std::filesyst
 }
 
 Command add_run_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("run", "Run a staged pipeline: ingest, register, build, floor, mesh, localize, eval");
+  auto* sub = app.add_subcommand("run", describe_command("run"));
   struct Options {
     std::string pipeline, workdir;
     std::string from;

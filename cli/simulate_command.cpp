@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "cli/command.hpp"
+#include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
 #include "formats/robot_log.hpp"
@@ -22,8 +23,7 @@ const std::string kWritten[] = {"scans/scan_*.ply",     "scans.yaml",          "
                                 "robot/groundtruth.tum", "robot/images/*.png", "world.glb", "robot_bag/"};
 
 Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("simulate", "Colored terrestrial scans, a robot run (laser, camera, odometry) "
-                                             "and a mesh of a world described in YAML, with ground truth");
+  auto* sub = app.add_subcommand("simulate", describe_command("simulate"));
   struct Options {
     std::string world;
     std::string out;

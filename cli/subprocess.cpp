@@ -9,13 +9,15 @@
 #include <cerrno>
 #include <cstdio>
 
+#include "cli/subcommand_exec.hpp"
+
 namespace texgrid::cli {
 namespace fs = std::filesystem;
 
 int run_self(const std::vector<std::string>& args, const fs::path& stdout_file) {
   std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) return 127;
+  const fs::path self = front_executable();
+  if (self.empty()) return 127;
   const fs::path temp = stdout_file.empty() ? fs::path() : fs::path(stdout_file.string() + ".partial");
   std::vector<std::string> argv_storage;
   argv_storage.push_back(self.string());

@@ -1,5 +1,5 @@
 #pragma once
-// Runs this same `texgrid` executable as a child process (the pipeline runner's stages).
+// Runs the `texgrid` front program as a child process (the pipeline runner's stages).
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -80,3 +80,11 @@ target_link_libraries(texgrid_rosbag
   PRIVATE SQLite::SQLite3 BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB yaml-cpp fmt::fmt
           opencv_core opencv_imgproc opencv_imgcodecs)
 texgrid_warnings(texgrid_rosbag)
+
+# The same objects as one static archive for the `texgrid` front program: linked --as-needed, it
+# takes only the readers `info` uses, so OpenCV's image codecs (~140 libraries with GDAL) stay out.
+add_library(texgrid_formats_static STATIC $<TARGET_OBJECTS:texgrid_formats> $<TARGET_OBJECTS:texgrid_rosbag>)
+target_include_directories(texgrid_formats_static PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(texgrid_formats_static
+  PUBLIC Eigen3::Eigen yaml-cpp ZLIB::ZLIB pugixml::pugixml opencv_core opencv_imgproc opencv_imgcodecs spdlog::spdlog
+         fmt::fmt SQLite::SQLite3 BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)

@@ -12,3 +12,6 @@ add_dependencies(cli_scanner_test texgrid)
 # A folder of scans without poses: ingest scans, register without a guess, --strict, build refused.
 texgrid_test(cli_unposed_test cli_unposed_test.cpp LIBS texgrid::formats)
 add_dependencies(cli_unposed_test texgrid)
+# The front program: --help, --version, info without heavy libraries; the subcommand programs.
+texgrid_test(cli_startup_test cli_startup_test.cpp)
+add_dependencies(cli_startup_test texgrid)

@@ -1,0 +1,111 @@
+// The `texgrid` front program: --help, --version and info run in it without loading PCL, VTK,
+// OpenVDB, Embree, TBB or OpenCV's image codecs; every other subcommand runs from its own program
+// in libexec/texgrid/ with the same help, and a missing one is reported, not a crash.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "temp_dir.hpp"
+
+namespace texgrid {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string read_all(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Runs `env BINARY ARGS` with stdout and stderr captured in `dir`.
+RunResult run(const fs::path& dir, const std::string& binary, const std::string& args, const std::string& env = "") {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = env + " '" + binary + "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_all(out), read_all(err)};
+}
+
+/// The shared objects ld.so maps for `texgrid ARGS` (its LD_DEBUG=files trace), one per line.
+std::string loaded_objects(const fs::path& dir, const std::string& args) {
+  const fs::path trace = dir / "ld";
+  run(dir, TEXGRID_BINARY, args, "LD_DEBUG=files LD_DEBUG_OUTPUT='" + trace.string() + "'");
+  std::string objects;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().filename().string().rfind("ld.", 0) != 0) continue;
+    std::ifstream in(entry.path());
+    for (std::string line; std::getline(in, line);)
+      if (line.find("generating link map") != std::string::npos) objects += line + "\n";
+  }
+  return objects;
+}
+
+void expect_light(const std::string& objects) {
+  EXPECT_THAT(objects, HasSubstr("libc.so"));  // the trace itself worked
+  for (const char* heavy : {"libpcl", "libvtk", "libopenvdb", "libembree", "libtbb", "libopencv_imgcodecs", "libgdal",
+                            "libmpi", "libQt", "texgrid_grid", "texgrid_register"})
+    EXPECT_THAT(objects, Not(HasSubstr(heavy)));
+}
+
+TEST(CliStartup, HelpVersionAndInfoLoadNoHeavyLibrary) {
+  testing::TempDir dir("startup");
+  expect_light(loaded_objects(dir.path(), "--help"));
+  expect_light(loaded_objects(dir.path(), "--version"));
+  std::ofstream(dir.path() / "a.ply") << "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                                         "property float z\nend_header\n0 0 0\n1 2 3\n";
+  expect_light(loaded_objects(dir.path(), "info '" + (dir.path() / "a.ply").string() + "'"));
+  const RunResult info = run(dir.path(), TEXGRID_BINARY, "info --json '" + (dir.path() / "a.ply").string() + "'");
+  EXPECT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_THAT(info.out, HasSubstr("\"points\":2"));
+}
+
+TEST(CliStartup, TopLevelHelpListsEverySubcommand) {
+  testing::TempDir dir("startup");
+  const RunResult r = run(dir.path(), TEXGRID_BINARY, "--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* name : {"build", "calibrate-motion", "convert", "demo", "disagreement", "eval", "floor", "floorline",
+                           "info", "ingest", "localize", "mesh", "plot", "register", "render", "run", "simulate"})
+    EXPECT_THAT(r.out, HasSubstr(std::string("\n  ") + name + " ")) << name;
+}
+
+TEST(CliStartup, SubcommandHelpComesFromItsProgramWhereverHelpIsGiven) {
+  testing::TempDir dir("startup");
+  for (const char* args : {"build --help", "--help build", "-q build --help"}) {
+    const RunResult r = run(dir.path(), TEXGRID_BINARY, args);
+    EXPECT_EQ(r.exit_code, 0) << args;
+    EXPECT_THAT(r.out, HasSubstr("build [OPTIONS] SCANS")) << args;
+    EXPECT_THAT(r.out, HasSubstr("--resolution")) << args;
+  }
+  const RunResult bad = run(dir.path(), TEXGRID_BINARY, "build s.yaml -o out --no-such-option");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.err, HasSubstr("not expected: --no-such-option"));
+}
+
+TEST(CliStartup, MissingSubcommandProgramIsReportedWithExitCode3) {
+  testing::TempDir dir("startup");
+  const fs::path lone = dir.path() / "bin" / "texgrid";  // a front without libexec/ beside it
+  fs::create_directories(lone.parent_path());
+  fs::copy_file(TEXGRID_BINARY, lone);
+  const RunResult r = run(dir.path(), lone.string(), "mesh m -o x.ply");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.err, HasSubstr("cannot run the mesh subcommand"));
+  EXPECT_THAT(r.err, HasSubstr("libexec/texgrid/texgrid-mesh"));
+  EXPECT_EQ(run(dir.path(), lone.string(), "--version").exit_code, 0);  // the front alone still answers
+}
+
+}  // namespace
+}  // namespace texgrid
