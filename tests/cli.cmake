@@ -15,3 +15,6 @@ add_dependencies(cli_unposed_test texgrid)
 # The README's walk-through runs as written; its command reference names only real options.
 texgrid_test(readme_test readme_test.cpp)
 add_dependencies(readme_test texgrid)
+# The front program: --help, --version, info without heavy libraries; the subcommand programs.
+texgrid_test(cli_startup_test cli_startup_test.cpp)
+add_dependencies(cli_startup_test texgrid)
