@@ -11,7 +11,8 @@
 #include <sstream>
 #include <string>
 
-#include "temp_dir.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/texgrid_cli.hpp"
 
 namespace texgrid {
 namespace {
@@ -25,19 +26,12 @@ struct RunResult {
   std::string out, err;
 };
 
-std::string read_all(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 /// Runs `env BINARY ARGS` with stdout and stderr captured in `dir`.
 RunResult run(const fs::path& dir, const std::string& binary, const std::string& args, const std::string& env = "") {
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
   const std::string cmd = env + " '" + binary + "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_all(out), read_all(err)};
+  const int code = testing::run_shell(cmd);
+  return {code, testing::slurp(out), testing::slurp(err)};
 }
 
 /// The shared objects ld.so maps for `texgrid ARGS` (its LD_DEBUG=files trace), one per line.
