@@ -20,7 +20,7 @@ namespace {
 
 using texgrid::testing::slurp;
 
-const std::filesystem::path kSource = texgrid::testing::sample_data().parent_path();
+const std::filesystem::path kSource = (texgrid::testing::sample_data() / "..").lexically_normal();
 
 /// A fenced code block: its info string ("bash", "" ...), the heading above it, its lines.
 struct CodeBlock {
