@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "testing/fibonacci_sphere.hpp"
 #include "formats/color_cloud.hpp"
 #include "formats/pose.hpp"
 
@@ -81,11 +82,8 @@ struct ScannedRoom {
     formats::ColorCloud cloud;
     cloud.reserve(n);
     cloud.colors.reserve(n);
-    const double golden = M_PI * (3.0 - std::sqrt(5.0));
-    for (std::size_t i = 0; i < n; ++i) {
-      const double z = 1.0 - 2.0 * (static_cast<double>(i) + 0.5) / static_cast<double>(n);
-      const double r = std::sqrt(1.0 - z * z), phi = golden * static_cast<double>(i);
-      const Eigen::Vector3d dir(r * std::cos(phi), r * std::sin(phi), z);
+      for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d dir = testing::fibonacci_direction(i, n);
       const auto [p, color] = cast(station, dir);
       cloud.points.push_back((p + dir * noise(rng) - station).cast<float>());
       cloud.colors.push_back(color);

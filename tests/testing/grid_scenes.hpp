@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 
+#include "testing/fibonacci_sphere.hpp"
 #include "formats/color_cloud.hpp"
 #include "formats/pose.hpp"
 
@@ -51,11 +52,8 @@ inline formats::ColorCloud scan_room(const AnalyticBoxRoom& room, const Eigen::V
   formats::ColorCloud cloud;
   cloud.reserve(n);
   cloud.colors.reserve(n);
-  const double golden = M_PI * (3.0 - std::sqrt(5.0));
   for (std::size_t i = 0; i < n; ++i) {
-    const double z = 1.0 - 2.0 * (static_cast<double>(i) + 0.5) / static_cast<double>(n);
-    const double r = std::sqrt(1.0 - z * z), phi = golden * static_cast<double>(i);
-    const Eigen::Vector3d dir(r * std::cos(phi), r * std::sin(phi), z);
+    const Eigen::Vector3d dir = fibonacci_direction(i, n);
     int axis = 0;
     const double t = room.hit_distance(station, dir, axis);
     const Eigen::Vector3d p = station + dir * (t + noise(rng));
