@@ -19,7 +19,7 @@ using testing::at;
 using testing::AnalyticBoxRoom;
 
 const Backend kBackends[] = {Backend::kOpenVdb, Backend::kOctomap};
-const Eigen::Vector3d kStations[] = {{-1.5, -1.0, 1.2}, {1.6, 1.1, 1.5}, {0.2, -0.3, 0.8}};
+const auto& kStations = testing::kRoomStations;
 
 FrozenGrid build_room(Backend backend, const GridConfig& config, std::size_t points_per_scan) {
   auto grid = make_textured_grid(backend, config);

@@ -27,7 +27,7 @@ using testing::at;
 using testing::AnalyticBoxRoom;
 
 const Backend kBackends[] = {Backend::kOpenVdb, Backend::kOctomap};
-const Eigen::Vector3d kStations[] = {{-1.5, -1.0, 1.2}, {1.6, 1.1, 1.5}, {0.2, -0.3, 0.8}};
+const auto& kStations = testing::kRoomStations;
 
 /// A room whose floor (z = 0) and walls x = -3.0, y = 2.5 lie on voxel boundaries (their points
 /// split over two layers, the voxels' centres 2.5 cm off), the other faces inside voxels.

@@ -43,6 +43,9 @@ struct AnalyticBoxRoom {
   }
 };
 
+/// Three scanner stations inside the default AnalyticBoxRoom, shared by the grid tests.
+inline const Eigen::Vector3d kRoomStations[] = {{-1.5, -1.0, 1.2}, {1.6, 1.1, 1.5}, {0.2, -0.3, 0.8}};
+
 /// A panoramic scan of `room` from `station` in the sensor frame (T_world_sensor = translation
 /// only): `n` directions on a Fibonacci sphere, range noise N(0, noise_m) along each ray.
 inline formats::ColorCloud scan_room(const AnalyticBoxRoom& room, const Eigen::Vector3d& station, std::size_t n,
