@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
+#include <utility>
 #include <vector>
 
-#include "testing/fibonacci_sphere.hpp"
+#include "testing/panoramic_scan.hpp"
 #include "formats/color_cloud.hpp"
 #include "formats/pose.hpp"
 
@@ -46,8 +46,8 @@ struct ScannedRoom {
     }
   }
 
-  /// World point and color where the ray from `origin` along unit `dir` first meets a surface.
-  std::pair<Eigen::Vector3d, formats::Rgb> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) const {
+  /// Distance and color where the ray from `origin` along unit `dir` first meets a surface.
+  std::pair<double, formats::Rgb> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) const {
     double best = std::numeric_limits<double>::infinity();
     int axis = 2;
     for (int a = 0; a < 3; ++a) {  // the room, from inside
@@ -72,23 +72,13 @@ struct ScannedRoom {
       }
       if (entry_axis >= 0 && t_in <= t_out && t_in > 0.0 && t_in < best) best = t_in, color = box.color;
     }
-    return {origin + best * dir, color};
+    return {best, color};
   }
 
   /// Panoramic scan from `station` (sensor frame = world axes at the station), `n` directions.
   formats::ColorCloud scan(const Eigen::Vector3d& station, std::size_t n, double noise_m, std::uint64_t seed) const {
-    std::mt19937_64 rng(seed);
-    std::normal_distribution<double> noise(0.0, noise_m);
-    formats::ColorCloud cloud;
-    cloud.reserve(n);
-    cloud.colors.reserve(n);
-      for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3d dir = testing::fibonacci_direction(i, n);
-      const auto [p, color] = cast(station, dir);
-      cloud.points.push_back((p + dir * noise(rng) - station).cast<float>());
-      cloud.colors.push_back(color);
-    }
-    return cloud;
+    return testing::panoramic_scan(station, n, noise_m, seed,
+                                   [this](const Eigen::Vector3d& o, const Eigen::Vector3d& d) { return cast(o, d); });
   }
 
   /// Scanner stations at 1.5 m: one per 3 m x 2.5 m bay, both sides of its table.

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <random>
+#include <utility>
 
-#include "testing/fibonacci_sphere.hpp"
+#include "testing/panoramic_scan.hpp"
 #include "formats/color_cloud.hpp"
 #include "formats/pose.hpp"
 
@@ -50,20 +50,11 @@ inline const Eigen::Vector3d kRoomStations[] = {{-1.5, -1.0, 1.2}, {1.6, 1.1, 1.
 /// only): `n` directions on a Fibonacci sphere, range noise N(0, noise_m) along each ray.
 inline formats::ColorCloud scan_room(const AnalyticBoxRoom& room, const Eigen::Vector3d& station, std::size_t n,
                                      double noise_m, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, noise_m);
-  formats::ColorCloud cloud;
-  cloud.reserve(n);
-  cloud.colors.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d dir = fibonacci_direction(i, n);
+  return panoramic_scan(station, n, noise_m, seed, [&room](const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
     int axis = 0;
-    const double t = room.hit_distance(station, dir, axis);
-    const Eigen::Vector3d p = station + dir * (t + noise(rng));
-    cloud.points.push_back((p - station).cast<float>());
-    cloud.colors.push_back(AnalyticBoxRoom::color_at(station + dir * t, axis));
-  }
-  return cloud;
+    const double t = room.hit_distance(o, d, axis);
+    return std::pair{t, AnalyticBoxRoom::color_at(o + d * t, axis)};
+  });
 }
 
 inline formats::Pose3 at(const Eigen::Vector3d& station) {
