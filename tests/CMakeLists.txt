@@ -15,7 +15,7 @@ function(texgrid_test name)
     TEXGRID_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/sample_data"
     TEXGRID_BINARY="$<TARGET_FILE:texgrid>")
   texgrid_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
 endfunction()
 
 # One file per area, so that parallel work on areas never edits the same list.
