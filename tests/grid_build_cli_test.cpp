@@ -74,7 +74,7 @@ std::string read_text(const std::filesystem::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// Each scan's bar runs to 100 % (stderr is a file here: a line per 10 %), nothing with -q.
+// Each scan's bar runs to 100 % (stderr is a file here: a line per 10 %), nothing at all with -q.
 TEST_F(BuildCommand, ProgressPerScanUnlessQuiet) {
   const auto scans = (dir_ / "scans.yaml").string();
   ASSERT_EQ(build(scans + " -o " + (dir_ / "m1").string(), false), 0);
@@ -84,6 +84,10 @@ TEST_F(BuildCommand, ProgressPerScanUnlessQuiet) {
   }
   ASSERT_EQ(build(scans + " -o " + (dir_ / "m2").string(), true), 0);
   EXPECT_EQ(read_text(dir_ / "log.txt").find("scan 1/2"), std::string::npos);
+  // Quiet means silent on both streams, on both backends (OctoMap's binary writer prints " done.").
+  EXPECT_EQ(read_text(dir_ / "log.txt"), "");
+  ASSERT_EQ(build(scans + " -o " + (dir_ / "m3").string() + " --backend octomap", true), 0);
+  EXPECT_EQ(read_text(dir_ / "log.txt"), "");
 }
 
 TEST_F(BuildCommand, BadInputsGiveTheDesignExitCodes) {

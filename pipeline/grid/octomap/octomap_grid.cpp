@@ -44,6 +44,19 @@ class Export : public Tree {
     copy(source, source.getRoot(), this->root);
   }
 
+  /// writeBinary(filename) without OctoMap's debug line on stderr: the same maximum-likelihood
+  /// conversion, pruning, header and data (AbstractOccupancyOcTree::writeBinaryConst's layout).
+  bool write_binary(const std::filesystem::path& file) {
+    std::ofstream out(file, std::ios::binary);
+    this->toMaxLikelihood();
+    this->prune();
+    out << Tree::binaryFileHeader << "\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+        << "id " << this->getTreeType() << "\nsize " << this->size() << "\nres " << this->getResolution() << "\ndata\n";
+    this->writeBinaryData(out);
+    out.close();
+    return static_cast<bool>(out);
+  }
+
  private:
   void copy(const TexturedOcTree& source, const TexturedOcTreeNode* from, Node* to) {
     to->setLogOdds(from->getLogOdds());
@@ -124,7 +137,7 @@ class OctomapGrid final : public TexturedGrid {
     const auto binary = mapdir / kOctomapBinaryFile;
     return formats::write_path_atomic(binary, [&](const std::filesystem::path& temp) -> Status {
       Export<octomap::OcTree> tree(tree_, config_);
-      return tree.writeBinary(temp.string()) ? Status() : failed(binary);
+      return tree.write_binary(temp) ? Status() : failed(binary);
     });
   }
 
