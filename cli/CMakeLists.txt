@@ -33,7 +33,7 @@ add_library(texgrid_cli_parts STATIC
 )
 target_link_libraries(texgrid_cli_parts
   PUBLIC texgrid_cli_base texgrid::formats texgrid::rosbag texgrid::runner texgrid::grid texgrid::localize
-         texgrid::camera_model texgrid::floorline
+         texgrid::camera_model texgrid::floorline texgrid::floor
          nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp)  # output_guard: the image a floor.yaml names
 texgrid_warnings(texgrid_cli_parts)

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <optional>
 
 #include "cli/command.hpp"
@@ -19,6 +20,7 @@
 #include "localize/core/plots.hpp"
 #include "pipeline/floor/floor_io.hpp"
 #include "pipeline/floor/floor_map.hpp"
+#include "pipeline/floor/storeys.hpp"
 #include "pipeline/grid/map_dir.hpp"
 
 namespace texgrid::cli {
@@ -38,7 +40,10 @@ struct FloorOptions {
   pipeline::FloorConfig floor;
   std::string floor_z = "auto";
   bool resolution_given = false;
+  bool band_by_hand = false;  ///< --z-min, --z-max or a --floor-z number: one map, no storeys
+  std::optional<int> storey;  ///< --storey N: one map, of that storey
   std::optional<double> slice_z;
+  pipeline::StoreyConfig storeys;
 };
 
 Status write_floor(const fs::path& dir, const formats::Grid2D& grid) {
@@ -75,7 +80,42 @@ Result<std::optional<double>> parse_floor_z(const std::string& text) {
   return std::optional<double>{value};
 }
 
-/// 3D mode: MAPDIR -> floor.yaml/.pgm, floor_prob, slice, floor_color.png, floor_height into MAPDIR.
+/// [m] A pose this far below a storey's floor (a robot's base on it, a floor estimate off by a
+/// voxel) still counts as on that storey.
+constexpr double kStoreyTolerance = 0.25;
+
+/// With two or more storeys: every storey's maps into MAPDIR/storey_K/ and MAPDIR/storeys.yaml.
+Status write_storey_maps(const fs::path& mapdir, const pipeline::FrozenGrid& grid, const pipeline::FloorConfig& base,
+                         const std::vector<pipeline::StoreyFloor>& storeys) {
+  std::vector<pipeline::StoreyEntry> entries;
+  for (std::size_t k = 0; k < storeys.size(); ++k) {
+    pipeline::FloorConfig config = base;
+    config.floor_z = storeys[k].floor_z;
+    auto maps = pipeline::make_floor_maps(grid, config);
+    if (!maps) return maps.error();
+    const std::string folder = fmt::format("storey_{}", k);
+    std::error_code ec;
+    fs::create_directories(mapdir / folder, ec);
+    if (ec) return BadInput(fmt::format("{}: cannot create the folder: {}", (mapdir / folder).string(), ec.message()));
+    auto written = pipeline::write_floor_maps(mapdir / folder, *maps);
+    if (!written) return written.error();
+    pipeline::StoreyEntry e;
+    e.elevation = storeys[k].floor_z;
+    e.band_min_z = maps->band_min_z, e.band_max_z = maps->band_max_z;
+    e.from_z = k == 0 ? -std::numeric_limits<double>::infinity() : storeys[k].floor_z - kStoreyTolerance;
+    e.to_z = k + 1 < storeys.size() ? storeys[k + 1].floor_z - kStoreyTolerance : std::numeric_limits<double>::infinity();
+    e.area_m2 = storeys[k].area_m2;
+    e.map = folder + "/" + formats::kFloorYaml;
+    entries.push_back(e);
+    spdlog::info("floor: storey {}: floor z = {:.3f} m ({:.1f} m^2), band z {:.3f}..{:.3f} m: {} occupied, {} free -> {}", k,
+                 e.elevation, e.area_m2, e.band_min_z, e.band_max_z, maps->stats.occupied_cells, maps->stats.free_cells,
+                 (mapdir / e.map).string());
+  }
+  return pipeline::write_storeys_yaml(mapdir / pipeline::kStoreysYaml, entries);
+}
+
+/// 3D mode: MAPDIR -> floor.yaml/.pgm, floor_prob, slice, floor_color.png, floor_height into MAPDIR
+/// (of the lowest floor, or of --storey N), plus storey_K/ and storeys.yaml for a building.
 int run_from_map(const FloorOptions& o) {
   auto floor_z = parse_floor_z(o.floor_z);
   if (!floor_z) return report(floor_z.error());
@@ -85,10 +125,19 @@ int run_from_map(const FloorOptions& o) {
   config.slice_z = o.slice_z;
   auto grid = pipeline::load_map(o.map_dir);
   if (!grid) return report(grid.error());
+  std::vector<pipeline::StoreyFloor> storeys;
+  if (o.storey || !o.band_by_hand) storeys = pipeline::find_storeys(*grid, o.storeys);
+  if (o.storey) {
+    if (*o.storey < 0 || *o.storey >= static_cast<int>(storeys.size()))
+      return report(Error{ErrorCode::kUsage, fmt::format("floor: --storey {}: the map has {} storey(s), 0..{}", *o.storey,
+                                                         storeys.size(), static_cast<int>(storeys.size()) - 1)});
+    config.floor_z = storeys[static_cast<std::size_t>(*o.storey)].floor_z;
+  }
   // The floor stage adds its maps beside the 3D map's files (design.md), never over them.
   const std::string floor_files[] = {formats::kFloorYaml, "floor.pgm", "floor_prob.yaml", "floor_prob.pgm",
                                      "slice.yaml", "slice.pgm", "floor_color.png", "floor_height.png",
-                                     "floor_height.yaml", "floor_height_view.png", "floor_prob_view.png"};
+                                     "floor_height.yaml", "floor_height_view.png", "floor_prob_view.png",
+                                     pipeline::kStoreysYaml};
   if (auto st = refuse_overwriting_inputs_in(o.map_dir, floor_files, map_dir_files(o.map_dir), "MAPDIR"); !st)
     return report(st);
   auto maps = pipeline::make_floor_maps(*grid, config);
@@ -110,6 +159,10 @@ int run_from_map(const FloorOptions& o) {
   const auto& st = maps->stats;
   spdlog::info("floor: clean-up: {} spill cells freed, {} wall-hole cells closed, {} streak cells filled; {} tiles with a raised local floor",
                st.spill_cells, st.closed_cells, st.filled_free_cells, st.raised_floor_tiles);
+  if (!o.storey && storeys.size() >= 2) {
+    if (auto st2 = write_storey_maps(o.map_dir, *grid, config, storeys); !st2) return report(st2);
+    written->push_back(pipeline::kStoreysYaml);
+  }
   const auto& g = maps->occupancy;
   spdlog::info("floor: {} x {} cells at {} m, band z {:.3f}..{:.3f} m: {} occupied, {} free, {} unknown -> {} in {}",
                g.width, g.height, g.resolution, maps->band_min_z, maps->band_max_z, maps->stats.occupied_cells,
@@ -141,13 +194,16 @@ Command add_floor_command(CLI::App& app, const GlobalOptions& /*global*/) {
   sub->add_option("--fill-gap", opts->floor.fill_free_gap_m,
                   "MAPDIR: unknown streaks up to this wide between free cells become free [m]; 0: off")
       ->capture_default_str();
+  sub->add_option("--storey", opts->storey,
+                  "MAPDIR: only the map of storey N (0 = lowest; default: every storey found, see storeys.yaml)");
   sub->add_option("--slice-z", opts->slice_z, "MAPDIR: also write slice.yaml/.pgm, the horizontal slice this high above the floor [m]");
   sub->add_option("--max-range", opts->log_map.max_range, "Readings at or beyond are no return [m]; 0: the log's");
   sub->add_option("--max-scans", opts->log_map.max_scans, "Use only the first N scans; 0: all");
-  return {sub, [opts, resolution] {
+  return {sub, [opts, resolution, sub] {
             if (!opts->from_log.empty()) return run_from_log(*opts);
             if (opts->map_dir.empty()) return report(Error{ErrorCode::kUsage, "floor: give MAPDIR or --from-log LOG"});
             opts->resolution_given = resolution->count() > 0;
+            opts->band_by_hand = sub->count("--z-min") > 0 || sub->count("--z-max") > 0 || opts->floor_z != "auto";
             return run_from_map(*opts);
           }};
 }

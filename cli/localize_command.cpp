@@ -203,6 +203,7 @@ Command add_localize_command(CLI::App& app, const GlobalOptions& global) {
   add_localize_options(*sub, *o);
   return {sub, [o, sub, &global] {
             finish_localize_options(*sub, *o);
+            if (auto st = select_storey_map(*o); !st) return report(st);
             return run_localize(*o, global);
           }};
 }

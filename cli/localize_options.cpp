@@ -3,8 +3,13 @@
 #include "cli/bag_input.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
+#include <filesystem>
 #include <sstream>
+
+#include "formats/trajectory.hpp"
+#include "pipeline/floor/floor_io.hpp"
 
 namespace texgrid::cli {
 
@@ -70,6 +75,8 @@ void add_localize_options(CLI::App& sub, LocalizeOptions& o) {
   sub.add_option("--floorline-z-rand", o.floorline.z_rand, "Floorline: weight of a random reading")->capture_default_str();
   sub.add_option("--threads", o.config.filter.threads, "Weighting threads; 0: all");
   add_bag_options(&sub, o.bag, /*with_image=*/false);
+  sub.add_option("--storey", o.storey,
+                 "MAPDIR with storeys.yaml: localize on storey N's map (default: the storey holding the start pose)");
   sub.add_option("--bag-out", o.bag_out,
                  "Also write the estimate as a rosbag2 folder: /amcl_pose (PoseWithCovarianceStamped) per update, "
                  "/particlecloud (PoseArray) at the plotted steps");
@@ -85,6 +92,51 @@ void finish_localize_options(const CLI::App& sub, LocalizeOptions& o) {
   if (o.global_candidates > 0) o.config.global_candidates = o.global_candidates;
   o.config.filter.kld.max_particles = std::max(o.config.filter.kld.max_particles, o.config.particles);
   o.config.filter.kld.min_particles = std::min(o.config.filter.kld.min_particles, o.config.particles);
+}
+
+namespace {
+
+/// z of the first pose of the reference trajectory, or of LOGDIR/groundtruth.tum, when there is one.
+std::optional<double> start_height(const LocalizeOptions& o) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path tum = o.reference;
+  if (tum.empty() && fs::is_directory(o.log, ec)) tum = fs::path(o.log) / "groundtruth.tum";
+  if (tum.empty() || !fs::exists(tum, ec)) return std::nullopt;
+  auto trajectory = formats::read_tum(tum);
+  if (!trajectory || trajectory->empty()) return std::nullopt;
+  return trajectory->front().pose.translation().z();
+}
+
+}  // namespace
+
+Status select_storey_map(LocalizeOptions& o) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path yaml = fs::path(o.map_dir) / pipeline::kStoreysYaml;
+  const bool has_storeys = fs::is_directory(o.map_dir, ec) && fs::exists(yaml, ec);
+  if (!has_storeys) {
+    if (o.storey) return Error{ErrorCode::kUsage, fmt::format("localize: --storey: {} has no {}", o.map_dir, pipeline::kStoreysYaml)};
+    return {};
+  }
+  if (o.sensor == "camera") return {};  // the camera renders the whole 3D map
+  auto storeys = pipeline::read_storeys_yaml(yaml);
+  if (!storeys) return storeys.error();
+  std::size_t pick = 0;
+  if (o.storey) {
+    if (*o.storey < 0 || *o.storey >= static_cast<int>(storeys->size()))
+      return Error{ErrorCode::kUsage, fmt::format("localize: --storey {}: {} lists {} storey(s), 0..{}", *o.storey, yaml.string(),
+                                                  storeys->size(), static_cast<int>(storeys->size()) - 1)};
+    pick = static_cast<std::size_t>(*o.storey);
+  } else if (const auto z = start_height(o)) {
+    for (std::size_t k = 0; k < storeys->size(); ++k)
+      if (*z >= (*storeys)[k].from_z && *z < (*storeys)[k].to_z) pick = k;
+  } else {
+    spdlog::info("localize: the start height is unknown: storey 0 of {} (--storey N picks another)", yaml.string());
+  }
+  o.map_dir = (fs::path(o.map_dir) / (*storeys)[pick].map).string();
+  spdlog::info("localize: storey {} (floor z {:.2f} m): {}", pick, (*storeys)[pick].elevation, o.map_dir);
+  return {};
 }
 
 }  // namespace texgrid::cli

@@ -36,6 +36,7 @@ struct LocalizeOptions {
   localize::FloorlineModelConfig floorline;
   formats::rosbag::BagLogConfig bag;  ///< how a ROS bag given as LOGDIR is read
   std::string bag_out;                ///< --bag-out: the estimate as a rosbag2 folder; "" none
+  std::optional<int> storey;          ///< --storey N of a MAPDIR with storeys.yaml; default: the start pose's
 };
 
 /// --odom-noise: nullopt for "none"; "default" is OdometryNoiseConfig{}; "T,R,D" sets its sigmas.
@@ -46,5 +47,11 @@ void add_localize_options(CLI::App& sub, LocalizeOptions& o);
 
 /// Applies what parsing leaves to be combined (e.g. --particles alone also fixes the largest set).
 void finish_localize_options(const CLI::App& sub, LocalizeOptions& o);
+
+/// A MAPDIR with storeys.yaml (texgrid floor on a building): points the laser and floorline sensors
+/// at the map of --storey N, or of the storey whose heights hold the start pose (the reference's
+/// or the log's ground truth's first z; storey 0 when neither is known). kUsage for an N it lacks,
+/// kBadInput for a malformed storeys.yaml. Nothing to do for other maps.
+Status select_storey_map(LocalizeOptions& o);
 
 }  // namespace texgrid::cli

@@ -1,4 +1,4 @@
-// texgrid simulate WORLD.yaml -o DIR [--seed N] [--preset small|demo|full] [--bag]: synthetic scans, a
+// texgrid simulate WORLD.yaml -o DIR [--seed N] [--preset small|demo|building|full] [--bag]: synthetic scans, a
 // robot run (also as a rosbag2 folder with --bag) and a world mesh with ground truth (sim/).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -35,8 +35,9 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("WORLD", opts->world, "World file (sample_data/worlds/*.yaml)")->required();
   sub->add_option("-o,--output", opts->out, "Output folder")->required();
   sub->add_option("--seed", opts->seed, "Random seed: same seed, same files")->capture_default_str();
-  sub->add_option("--preset", opts->preset, "small (seconds, for tests), demo (whole loop, coarse scans) or full (paper scale)")
-      ->check(CLI::IsMember({"small", "demo", "full"}))
+  sub->add_option("--preset", opts->preset, "small (seconds, for tests), demo (whole loop, coarse scans), building (every station of a "
+                 "storeyed world, coarse) or full (paper scale)")
+      ->check(CLI::IsMember({"small", "demo", "building", "full"}))
       ->capture_default_str();
   sub->add_flag("--bag", opts->bag,
                 "Also write the robot run as a rosbag2 folder DIR/robot_bag (/scan, /odom, /tf, /tf_static, /ground_truth)");
@@ -55,9 +56,17 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
             if (!summary) return report(summary.error());
             if (opts->bag) {  // the run as written, so the bag and the log folder hold the same numbers
               const std::filesystem::path out(opts->out);
-              auto log = formats::read_robot_log(out / "robot");
-              if (!log) return report(log.error());
-              if (auto st = formats::rosbag::write_robot_log_bag(out / "robot_bag", *log); !st) return report(st);
+              std::vector<std::string> runs = {""};  // one run, or one per storey: robot[_bag]/storey_K
+              if (!world->storeys.empty()) runs.clear();
+              for (std::size_t k = 0; k < world->storeys.size(); ++k) runs.push_back(fmt::format("storey_{}", k));
+              for (const std::string& run : runs) {
+                auto log = formats::read_robot_log(out / "robot" / run);
+                if (!log) return report(log.error());
+                std::error_code ec;
+                if (!run.empty()) std::filesystem::create_directories(out / "robot_bag", ec);
+                const auto bag_dir = run.empty() ? out / "robot_bag" : out / "robot_bag" / run;
+                if (auto st = formats::rosbag::write_robot_log_bag(bag_dir, *log); !st) return report(st);
+              }
             }
             const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             const std::size_t points =

@@ -31,7 +31,8 @@ void add_noise(cv::Mat& image, double sigma, std::uint64_t seed, std::uint64_t s
 
 /// One laser scan and one camera image at the true pose, logged with the odometry pose.
 void capture_frame(const render::TriangleScene& scene, const render::Lighting& lighting, const RobotConfig& config,
-                   std::uint64_t seed, double t, const Pose2& truth, const Pose2& odometry, RobotRun& run) {
+                   std::uint64_t seed, double floor_z, double t, const Pose2& truth, const Pose2& odometry,
+                   RobotRun& run) {
   const std::size_t frame = run.log.scans.size();
   const double fov = config.laser.fov_deg * M_PI / 180.0;
   formats::LaserScan scan;
@@ -39,16 +40,18 @@ void capture_frame(const render::TriangleScene& scene, const render::Lighting& l
   scan.start_angle = -0.5 * fov;
   scan.angular_resolution = fov / std::max(1, config.laser.beams - 1);
   scan.max_range = config.laser.max_range_m;
-  scan.ranges = simulate_laser(scene, truth, config.laser, seed, kLaserStream + frame);
+  scan.ranges = simulate_laser(scene, truth, config.laser, seed, kLaserStream + frame, floor_z);
   scan.robot_pose = odometry;
   scan.laser_pose = formats::compose(odometry, {config.laser.x_m, 0.0, 0.0});
   run.log.scans.push_back(std::move(scan));
-  const formats::Pose3 T_world_camera = formats::to_pose3(truth) * config.camera.T_base_camera();
+  formats::Pose3 T_world_base = formats::to_pose3(truth);
+  T_world_base.translation().z() += floor_z;
+  const formats::Pose3 T_world_camera = T_world_base * config.camera.T_base_camera();
   cv::Mat image = render::render_image(scene, lighting, config.camera, T_world_camera);
   add_noise(image, config.image_noise_sigma, seed, kImageStream + frame);
   run.images.push_back(image);
   run.log.images.push_back({t, fmt::format("images/frame_{:04d}.png", frame), odometry});
-  run.log.groundtruth.push_back({t, formats::to_pose3(truth)});
+  run.log.groundtruth.push_back({t, T_world_base});
 }
 
 }  // namespace
@@ -83,13 +86,14 @@ std::vector<Pose2> waypoint_path(const std::vector<Eigen::Vector2d>& waypoints, 
 }
 
 std::vector<float> simulate_laser(const render::TriangleScene& scene, const Pose2& T_world_base,
-                                  const LaserConfig& laser, std::uint64_t seed, std::uint64_t stream) {
+                                  const LaserConfig& laser, std::uint64_t seed, std::uint64_t stream,
+                                  double floor_z_m) {
   const Pose2 at = formats::compose(T_world_base, {laser.x_m, 0.0, 0.0});
   const double fov = laser.fov_deg * M_PI / 180.0;
   std::vector<render::Ray> rays(static_cast<std::size_t>(laser.beams));
   for (int i = 0; i < laser.beams; ++i) {
     const double bearing = at.yaw - 0.5 * fov + fov * i / std::max(1, laser.beams - 1);
-    rays[i] = {Eigen::Vector3f(static_cast<float>(at.x), static_cast<float>(at.y), static_cast<float>(laser.height_m)),
+    rays[i] = {Eigen::Vector3f(static_cast<float>(at.x), static_cast<float>(at.y), static_cast<float>(floor_z_m + laser.height_m)),
                Eigen::Vector3f(static_cast<float>(std::cos(bearing)), static_cast<float>(std::sin(bearing)), 0.0f),
                0.0f, static_cast<float>(laser.max_range_m)};
   }
@@ -107,7 +111,7 @@ std::vector<float> simulate_laser(const render::TriangleScene& scene, const Pose
 
 RobotRun simulate_robot(const render::TriangleScene& scene, const render::Lighting& lighting,
                         const std::vector<Eigen::Vector2d>& waypoints, const RobotConfig& config, std::uint64_t seed,
-                        const std::function<void(double)>& progress) {
+                        const std::function<void(double)>& progress, double floor_z_m) {
   RobotRun run;
   std::mt19937_64 rng(seed ^ 0x0D0E7E7ull);
   const std::vector<Pose2> truth = waypoint_path(waypoints, config);
@@ -131,7 +135,7 @@ RobotRun simulate_robot(const render::TriangleScene& scene, const render::Lighti
                            since_turn >= config.frame_turn_deg * M_PI / 180.0 - 1e-9;
     if (!frame_due) continue;
     since_distance = since_turn = 0.0;
-    capture_frame(scene, lighting, config, seed, t, truth[i], odometry[i], run);
+    capture_frame(scene, lighting, config, seed, floor_z_m, t, truth[i], odometry[i], run);
     if (progress) progress(double(i + 1) / truth.size());
     if (config.max_frames > 0 && static_cast<int>(run.log.scans.size()) >= config.max_frames) break;
   }

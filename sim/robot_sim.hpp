@@ -51,13 +51,16 @@ struct RobotRun {
 /// drive straight to it, closing the loop at waypoint 0. Steps of at most step_m / step_deg.
 std::vector<formats::Pose2> waypoint_path(const std::vector<Eigen::Vector2d>& waypoints, const RobotConfig& config);
 
-/// Laser ranges from a true pose (glass passed through, no_return surfaces read max range).
+/// Laser ranges from a true pose on the floor at world z `floor_z_m` (glass passed through,
+/// no_return surfaces read max range).
 std::vector<float> simulate_laser(const render::TriangleScene& scene, const formats::Pose2& T_world_base,
-                                  const LaserConfig& laser, std::uint64_t seed, std::uint64_t stream);
+                                  const LaserConfig& laser, std::uint64_t seed, std::uint64_t stream,
+                                  double floor_z_m = 0.0);
 
-/// The whole run. Deterministic in `seed`. `progress` gets the fraction of frames done.
+/// The whole run on the floor at world z `floor_z_m` (a building's storey; the ground truth poses
+/// carry it as their z). Deterministic in `seed`. `progress` gets the fraction of frames done.
 RobotRun simulate_robot(const render::TriangleScene& scene, const render::Lighting& lighting,
                         const std::vector<Eigen::Vector2d>& waypoints, const RobotConfig& config, std::uint64_t seed,
-                        const std::function<void(double)>& progress = {});
+                        const std::function<void(double)>& progress = {}, double floor_z_m = 0.0);
 
 }  // namespace texgrid::sim

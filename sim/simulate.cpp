@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <opencv2/imgcodecs.hpp>
+#include <map>
 #include <random>
 
 #include "formats/atomic_file.hpp"
@@ -21,7 +22,7 @@ using ProgressFn = std::function<void(double)>;
 
 formats::Pose3 station_pose(const ScannerStation& s) {
   formats::Pose3 T = formats::Pose3::Identity();
-  T.translation() = Eigen::Vector3d(s.position.x(), s.position.y(), s.height_m);
+  T.translation() = Eigen::Vector3d(s.position.x(), s.position.y(), s.floor_z_m + s.height_m);
   T.linear() = Eigen::AngleAxisd(s.yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return T;
 }
@@ -42,18 +43,29 @@ formats::Pose3 perturb(const formats::Pose3& T, const SimConfig& c, std::mt19937
   return out;
 }
 
+/// Indices of the stations to scan: the first `max_per_floor` of each storey (0 = all).
+std::vector<std::size_t> scanned_stations(const World& world, int max_per_floor) {
+  std::vector<std::size_t> chosen;
+  std::map<std::size_t, int> taken;
+  for (std::size_t i = 0; i < world.stations.size(); ++i) {
+    if (max_per_floor > 0 && taken[world.stations[i].storey]++ >= max_per_floor) continue;
+    chosen.push_back(i);
+  }
+  return chosen;
+}
+
 Status write_scans(const render::TriangleScene& scene, const World& world, const SimConfig& config,
                    const fs::path& out, SimSummary& summary, const ProgressFn& progress) {
   std::error_code ec;
   fs::create_directories(out / "scans", ec);
   if (ec) return BadInput(fmt::format("{}: cannot create the folder: {}", (out / "scans").string(), ec.message()));
-  const std::size_t n = config.max_stations > 0 ? std::min<std::size_t>(config.max_stations, world.stations.size())
-                                                : world.stations.size();
+  const std::vector<std::size_t> chosen = scanned_stations(world, config.max_stations);
+  const std::size_t n = chosen.size();
   formats::ScanSet truth, initial;
   truth.base_dir = initial.base_dir = out;
   std::mt19937_64 rng(config.seed ^ 0x5CA115ull);
   for (std::size_t i = 0; i < n; ++i) {
-    const formats::Pose3 T = station_pose(world.stations[i]);
+    const formats::Pose3 T = station_pose(world.stations[chosen[i]]);
     const formats::ColorCloud cloud = simulate_scan(scene, world.lighting, T, config.scanner, config.seed, i);
     const std::string id = fmt::format("scan_{:02d}", i);
     const fs::path file = fs::path("scans") / (id + ".ply");
@@ -74,13 +86,14 @@ Status write_scans(const render::TriangleScene& scene, const World& world, const
   return {};
 }
 
-Status write_robot(const render::TriangleScene& scene, const World& world, const SimConfig& config,
-                   const fs::path& out, SimSummary& summary, const ProgressFn& progress) {
-  const fs::path dir = out / "robot";
+/// One robot run on the floor at `floor_z` into `dir` (the robot log folder format).
+Status write_robot_run(const render::TriangleScene& scene, const World& world, const std::vector<Eigen::Vector2d>& waypoints,
+                       double floor_z, const SimConfig& config, std::uint64_t seed, const fs::path& dir,
+                       SimSummary& summary, const ProgressFn& progress) {
   std::error_code ec;
   fs::create_directories(dir / "images", ec);
   if (ec) return BadInput(fmt::format("{}: cannot create the folder: {}", (dir / "images").string(), ec.message()));
-  const RobotRun run = simulate_robot(scene, world.lighting, world.waypoints, config.robot, config.seed, progress);
+  const RobotRun run = simulate_robot(scene, world.lighting, waypoints, config.robot, seed, progress, floor_z);
   for (std::size_t i = 0; i < run.images.size(); ++i) {
     const fs::path file = dir / run.log.images[i].file;
     Status s = formats::write_path_atomic(file, [&](const fs::path& temp) -> Status {
@@ -90,10 +103,28 @@ Status write_robot(const render::TriangleScene& scene, const World& world, const
     if (!s.ok()) return s;
   }
   if (Status s = formats::write_robot_log(dir, run.log); !s.ok()) return s;
-  summary.robot_frames = run.log.scans.size();
+  summary.robot_frames += run.log.scans.size();
   for (std::size_t i = 1; i < run.path.size(); ++i)
     summary.robot_distance_m += std::hypot(run.path[i].x - run.path[i - 1].x, run.path[i].y - run.path[i - 1].y);
   summary.files.push_back(dir / "log.clf");
+  return {};
+}
+
+/// DIR/robot, or with storeys one run per storey in DIR/robot/storey_K (K from 0, bottom up).
+Status write_robot(const render::TriangleScene& scene, const World& world, const SimConfig& config,
+                   const fs::path& out, SimSummary& summary, const ProgressFn& progress) {
+  if (world.storeys.empty())
+    return write_robot_run(scene, world, world.waypoints, 0.0, config, config.seed, out / "robot", summary, progress);
+  const std::size_t n = world.storeys.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto part = [&progress, k, n](double f) {
+      if (progress) progress((k + f) / n);
+    };
+    if (Status s = write_robot_run(scene, world, world.storeys[k].waypoints, world.storeys[k].elevation_m, config,
+                                   config.seed + k, out / "robot" / fmt::format("storey_{}", k), summary, part);
+        !s.ok())
+      return s;
+  }
   return {};
 }
 
@@ -108,10 +139,13 @@ Result<SimConfig> preset_config(const std::string& preset) {
   } else if (preset == "demo") {
     // The README's first run: every station at a coarse step and the whole robot loop, in minutes.
     c.scanner.angular_step_deg = 0.3;
+  } else if (preset == "building") {
+    // Every station of a building at a coarse step and each storey's whole robot loop, in minutes.
+    c.scanner.angular_step_deg = 0.5;
   } else if (preset == "full") {
     c.scanner.angular_step_deg = 0.06;
   } else {
-    return Error{ErrorCode::kUsage, fmt::format("--preset: expected small, demo or full, got '{}'", preset)};
+    return Error{ErrorCode::kUsage, fmt::format("--preset: expected small, demo, building or full, got '{}'", preset)};
   }
   return c;
 }

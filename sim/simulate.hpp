@@ -17,7 +17,7 @@ namespace texgrid::sim {
 struct SimConfig {
   ScannerConfig scanner;
   RobotConfig robot;
-  int max_stations = 0;               ///< scan only the first N stations (0 = all)
+  int max_stations = 0;               ///< scan only the first N stations of each storey (0 = all)
   // Initial poses of every station but the first (the reference that defines the frame):
   double pose_noise_xy_m = 0.3;       ///< uniform +- this in x and y [m]
   double pose_noise_z_m = 0.05;       ///< ... in z [m]
@@ -26,8 +26,10 @@ struct SimConfig {
   std::uint64_t seed = 1;
 };
 
-/// "small" (tests: 3 scans at 0.6 deg, 12 robot frames; seconds) or "full" (paper scale:
-/// every station at 0.06 deg, millions of points per scan, the whole loop). kUsage otherwise.
+/// "small" (tests: 3 scans per storey at 0.6 deg, 12 robot frames per run; seconds), "demo" (every
+/// station at 0.3 deg, whole loops), "building" (every station at 0.5 deg, whole loops: a building's
+/// scores of stations in minutes) or "full" (paper scale: every station at 0.06 deg, millions of
+/// points per scan, the whole loop). kUsage otherwise.
 Result<SimConfig> preset_config(const std::string& preset);
 
 struct SimSummary {
@@ -38,7 +40,8 @@ struct SimSummary {
 };
 
 /// Writes DIR/scans/scan_NN.ply, DIR/scans.yaml (perturbed poses), DIR/scans_groundtruth.yaml,
-/// DIR/robot/{log.clf, camera.yaml, images.csv, images/*.png, groundtruth.tum}, DIR/world.glb.
+/// DIR/robot/{log.clf, camera.yaml, images.csv, images/*.png, groundtruth.tum}, DIR/world.glb; a
+/// world with storeys gets one robot log folder per storey, DIR/robot/storey_K/ (K = 0 bottom up).
 /// Deterministic in config.seed. Fails (kBadInput) when a file cannot be written.
 Result<SimSummary> simulate_world(const World& world, const SimConfig& config, const std::filesystem::path& out_dir,
                                   const std::function<void(double)>& progress = {});

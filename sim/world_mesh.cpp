@@ -26,7 +26,8 @@ void add_wall(const World& world, const Wall& wall, render::TriangleMesh& mesh) 
   const double length = d.norm();
   if (length <= 0.0) return;
   const Eigen::Matrix3f R = yaw_frame(std::atan2(d.y(), d.x()));
-  const Vector3f from(static_cast<float>(wall.from.x()), static_cast<float>(wall.from.y()), 0.0f);
+  const Vector3f from(static_cast<float>(wall.from.x()), static_cast<float>(wall.from.y()),
+                      static_cast<float>(wall.base_m));
   const float half_t = 0.5f * static_cast<float>(wall.thickness_m);
   for (const WallPiece& p : wall_pieces(wall)) {
     // Solid pieces at the wall's ends reach half a thickness beyond them so that corners close.
@@ -43,7 +44,7 @@ void add_wall(const World& world, const Wall& wall, render::TriangleMesh& mesh) 
 void add_furniture(const World& world, const Furniture& f, render::TriangleMesh& mesh) {
   const Eigen::Matrix3f R = yaw_frame(f.yaw_deg * M_PI / 180.0);
   const Vector3f size = f.size.cast<float>();
-  const Vector3f base(static_cast<float>(f.center.x()), static_cast<float>(f.center.y()), 0.0f);
+  const Vector3f base(static_cast<float>(f.center.x()), static_cast<float>(f.center.y()), static_cast<float>(f.base_m));
   const std::uint32_t body = world.material(f.material);
   if (f.kind == FurnitureKind::kTable) {
     const std::uint32_t top = world.material(f.top_material), under = world.material(f.underside_material);
@@ -78,6 +79,36 @@ void add_poster(const World& world, const Poster& poster, render::TriangleMesh& 
                 {Vector2f(0, 0), Vector2f(w, 0), Vector2f(w, h), Vector2f(0, h)}, world.material(poster.material));
 }
 
+/// The slab as boxes: its outline cut along every hole edge into cells, the cells outside holes kept.
+void add_slab(const World& world, const Slab& slab, render::TriangleMesh& mesh) {
+  std::vector<double> xs = {slab.outline.min.x(), slab.outline.max.x()}, ys = {slab.outline.min.y(), slab.outline.max.y()};
+  for (const Rect& h : slab.holes) {
+    for (const double x : {h.min.x(), h.max.x()})
+      if (x > xs[0] && x < xs[1]) xs.push_back(x);
+    for (const double y : {h.min.y(), h.max.y()})
+      if (y > ys[0] && y < ys[1]) ys.push_back(y);
+  }
+  std::sort(xs.begin(), xs.end());
+  std::sort(ys.begin(), ys.end());
+  const std::uint32_t top = world.material(world.floor_material);
+  const std::uint32_t under = world.ceiling_material.empty() ? top : world.material(world.ceiling_material);
+  const float z = static_cast<float>(slab.top_m - 0.5 * slab.thickness_m);
+  for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
+    for (std::size_t j = 0; j + 1 < ys.size(); ++j) {
+      if (xs[i + 1] - xs[i] < 1e-9 || ys[j + 1] - ys[j] < 1e-9) continue;
+      const Eigen::Vector2d mid(0.5 * (xs[i] + xs[i + 1]), 0.5 * (ys[j] + ys[j + 1]));
+      const bool in_hole = std::any_of(slab.holes.begin(), slab.holes.end(), [&](const Rect& h) {
+        return mid.x() > h.min.x() && mid.x() < h.max.x() && mid.y() > h.min.y() && mid.y() < h.max.y();
+      });
+      if (in_hole) continue;
+      const Vector3f half(static_cast<float>(0.5 * (xs[i + 1] - xs[i])), static_cast<float>(0.5 * (ys[j + 1] - ys[j])),
+                          static_cast<float>(0.5 * slab.thickness_m));
+      mesh.add_box(Vector3f(static_cast<float>(mid.x()), static_cast<float>(mid.y()), z), half,
+                   Eigen::Matrix3f::Identity(), {top, top, top, top, under, top}, Vector3f::Zero());
+    }
+  }
+}
+
 }  // namespace
 
 Eigen::Vector4d floor_bounds(const World& world) {
@@ -95,12 +126,15 @@ Eigen::Vector4d floor_bounds(const World& world) {
 
 render::TriangleMesh build_world_mesh(const World& world) {
   render::TriangleMesh mesh;
+  for (const Slab& slab : world.slabs) add_slab(world, slab, mesh);
   const Eigen::Vector4f b = floor_bounds(world).cast<float>();
   const std::array<Vector2f, 4> uv = {Vector2f(b[0], b[1]), Vector2f(b[2], b[1]), Vector2f(b[2], b[3]),
                                       Vector2f(b[0], b[3])};
-  mesh.add_quad({Vector3f(b[0], b[1], 0), Vector3f(b[2], b[1], 0), Vector3f(b[2], b[3], 0), Vector3f(b[0], b[3], 0)},
-                uv, world.material(world.floor_material));
-  if (!world.ceiling_material.empty()) {
+  if (world.slabs.empty()) {
+    mesh.add_quad({Vector3f(b[0], b[1], 0), Vector3f(b[2], b[1], 0), Vector3f(b[2], b[3], 0), Vector3f(b[0], b[3], 0)},
+                  uv, world.material(world.floor_material));
+  }
+  if (world.slabs.empty() && !world.ceiling_material.empty()) {
     float z = 0.0f;
     for (const Wall& w : world.walls) z = std::max(z, static_cast<float>(w.height_m));
     mesh.add_quad({Vector3f(b[0], b[1], z), Vector3f(b[0], b[3], z), Vector3f(b[2], b[3], z), Vector3f(b[2], b[1], z)},

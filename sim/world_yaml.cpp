@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "sim/obstacles.hpp"
+#include "sim/world_mesh.hpp"
 
 namespace texgrid::sim {
 namespace {
@@ -91,6 +92,12 @@ class Parser {
   Furniture furniture(const YAML::Node& n, const std::string& field) const;
   void lighting(const YAML::Node& n);
   void robot_and_scanner(const YAML::Node& root, double robot_radius_m);
+  std::vector<ScannerStation> stations(const YAML::Node& scanner, const std::string& field, double floor_z) const;
+  std::vector<Eigen::Vector2d> waypoints(const YAML::Node& owner, const std::string& field, const World& obstacles,
+                                         double robot_radius_m) const;
+  Rect rect(const YAML::Node& n, const std::string& field) const;
+  void content(const YAML::Node& n, const std::string& prefix, double base_m);
+  void storeys(const YAML::Node& root, double robot_radius_m);
 
   std::string source_;
   std::filesystem::path base_;
@@ -193,32 +200,122 @@ void Parser::lighting(const YAML::Node& n) {
   }
 }
 
-void Parser::robot_and_scanner(const YAML::Node& root, double robot_radius_m) {
-  const YAML::Node scanner = root["scanner"];
-  if (scanner) {
-    const double height = number_or(scanner, "height", "scanner", 1.5);
-    const YAML::Node stations = need(scanner, "stations", "scanner");
-    for (std::size_t i = 0; i < stations.size(); ++i) {
-      const std::string f = fmt::format("scanner.stations[{}]", i);
-      ScannerStation s;
-      s.height_m = height;
-      s.position = vec2(need(stations[i], "position", f), f + ".position");
-      s.yaw_deg = number_or(stations[i], "yaw", f, 0.0);
-      world_.stations.push_back(s);
-    }
+std::vector<ScannerStation> Parser::stations(const YAML::Node& scanner, const std::string& field, double floor_z) const {
+  std::vector<ScannerStation> out;
+  if (!scanner) return out;
+  const double height = number_or(scanner, "height", field, 1.5);
+  const YAML::Node list = need(scanner, "stations", field);
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string f = fmt::format("{}.stations[{}]", field, i);
+    ScannerStation s;
+    s.height_m = height;
+    s.floor_z_m = floor_z;
+    s.position = vec2(need(list[i], "position", f), f + ".position");
+    s.yaw_deg = number_or(list[i], "yaw", f, 0.0);
+    out.push_back(s);
   }
-  const YAML::Node waypoints = need(need(root, "robot", ""), "waypoints", "robot");
-  if (!waypoints.IsSequence() || waypoints.size() < 2) fail(waypoints, "robot.waypoints", "expected at least 2 points");
-  for (std::size_t i = 0; i < waypoints.size(); ++i)
-    world_.waypoints.push_back(vec2(waypoints[i], fmt::format("robot.waypoints[{}]", i)));
-  const auto obstacles = obstacle_footprints(world_);
-  for (std::size_t i = 0; i < world_.waypoints.size(); ++i) {
-    const std::size_t j = (i + 1) % world_.waypoints.size();
-    if (auto hit = first_collision(obstacles, world_.waypoints[i], world_.waypoints[j], robot_radius_m))
-      fail(waypoints[i], fmt::format("robot.waypoints[{}]", i),
+  return out;
+}
+
+/// owner.robot.waypoints, checked against the walls and furniture of `obstacles`.
+std::vector<Eigen::Vector2d> Parser::waypoints(const YAML::Node& owner, const std::string& field, const World& obstacles,
+                                               double robot_radius_m) const {
+  const std::string robot = field.empty() ? "robot" : field + ".robot";
+  const YAML::Node list = need(need(owner, "robot", field), "waypoints", robot);
+  if (!list.IsSequence() || list.size() < 2) fail(list, robot + ".waypoints", "expected at least 2 points");
+  std::vector<Eigen::Vector2d> out;
+  for (std::size_t i = 0; i < list.size(); ++i) out.push_back(vec2(list[i], fmt::format("{}.waypoints[{}]", robot, i)));
+  const auto footprints = obstacle_footprints(obstacles);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const std::size_t j = (i + 1) % out.size();
+    if (auto hit = first_collision(footprints, out[i], out[j], robot_radius_m))
+      fail(list[i], fmt::format("{}.waypoints[{}]", robot, i),
            fmt::format("the path to waypoint {} passes within the robot radius ({} m) of {}", j, robot_radius_m,
                        hit->what));
   }
+  return out;
+}
+
+void Parser::robot_and_scanner(const YAML::Node& root, double robot_radius_m) {
+  world_.stations = stations(root["scanner"], "scanner", 0.0);
+  world_.waypoints = waypoints(root, "", world_, robot_radius_m);
+}
+
+Rect Parser::rect(const YAML::Node& n, const std::string& field) const {
+  Rect r{vec2(need(n, "min", field), field + ".min"), vec2(need(n, "max", field), field + ".max")};
+  if (!(r.max.array() > r.min.array()).all()) fail(n, field, "needs max > min in x and y");
+  return r;
+}
+
+/// Walls, furniture and posters of one floor (the world's, or a storey's standing at `base_m`).
+void Parser::content(const YAML::Node& n, const std::string& prefix, double base_m) {
+  const YAML::Node walls = n["walls"];
+  for (std::size_t i = 0; walls && i < walls.size(); ++i) {
+    Wall w = wall(walls[i], fmt::format("{}walls[{}]", prefix, i));
+    w.base_m = base_m;
+    world_.walls.push_back(w);
+  }
+  const YAML::Node furniture_list = n["furniture"];
+  for (std::size_t i = 0; furniture_list && i < furniture_list.size(); ++i) {
+    Furniture f = furniture(furniture_list[i], fmt::format("{}furniture[{}]", prefix, i));
+    f.base_m = base_m;
+    world_.furniture.push_back(f);
+  }
+  const YAML::Node posters = n["posters"];
+  for (std::size_t i = 0; posters && i < posters.size(); ++i) {
+    const std::string f = fmt::format("{}posters[{}]", prefix, i);
+    Poster p;
+    p.center = vec3(need(posters[i], "center", f), f + ".center") + Eigen::Vector3d(0, 0, base_m);
+    p.size = vec2(need(posters[i], "size", f), f + ".size");
+    p.yaw_deg = number_or(posters[i], "yaw", f, 0.0);
+    p.material = material_ref(posters[i], "material", f, true);
+    world_.posters.push_back(p);
+  }
+}
+
+/// storeys: [{elevation, height, walls, furniture, posters, slab_holes, scanner, robot}], bottom up.
+/// Each storey stands on a slab (top = its elevation) with its holes; a roof slab caps the top one.
+void Parser::storeys(const YAML::Node& root, double robot_radius_m) {
+  const YAML::Node list = root["storeys"];
+  if (!list.IsSequence() || list.size() == 0) fail(list, "storeys", "expected a list of storeys");
+  const double thickness = number_or(root, "slab_thickness", "", 0.2);
+  if (thickness <= 0.0) fail(root["slab_thickness"], "slab_thickness", "must be > 0");
+  std::vector<std::vector<Rect>> holes;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string field = fmt::format("storeys[{}]", k);
+    const YAML::Node n = list[k];
+    Storey storey;
+    storey.elevation_m = number(need(n, "elevation", field), field + ".elevation");
+    storey.height_m = number_or(n, "height", field, storey.height_m);
+    if (storey.height_m <= thickness) fail(n, field + ".height", "must exceed the slab thickness");
+    if (k > 0 && storey.elevation_m < world_.storeys.back().elevation_m + world_.storeys.back().height_m - 1e-9)
+      fail(n, field + ".elevation", "must be at or above the storey below plus its height");
+    const std::size_t first_wall = world_.walls.size(), first_furniture = world_.furniture.size();
+    content(n, field + ".", storey.elevation_m);
+    for (std::size_t i = first_wall; i < world_.walls.size(); ++i) {
+      if (!n["walls"][i - first_wall]["height"]) world_.walls[i].height_m = storey.height_m - thickness;
+    }
+    World on_storey;  // this storey's obstacles only, for the robot path check
+    on_storey.walls.assign(world_.walls.begin() + first_wall, world_.walls.end());
+    on_storey.furniture.assign(world_.furniture.begin() + first_furniture, world_.furniture.end());
+    for (ScannerStation s : stations(n["scanner"], field + ".scanner", storey.elevation_m)) {
+      s.storey = k;
+      world_.stations.push_back(s);
+    }
+    storey.waypoints = waypoints(n, field, on_storey, robot_radius_m);
+    std::vector<Rect> storey_holes;
+    const YAML::Node hole_list = n["slab_holes"];
+    for (std::size_t i = 0; hole_list && i < hole_list.size(); ++i)
+      storey_holes.push_back(rect(hole_list[i], fmt::format("{}.slab_holes[{}]", field, i)));
+    holes.push_back(storey_holes);
+    world_.storeys.push_back(storey);
+  }
+  if (world_.walls.empty()) fail(list, "storeys", "no walls on any storey");
+  const Eigen::Vector4d b = floor_bounds(world_);
+  const Rect outline{b.head<2>(), b.tail<2>()};
+  for (std::size_t k = 0; k < world_.storeys.size(); ++k)
+    world_.slabs.push_back({outline, world_.storeys[k].elevation_m, thickness, holes[k]});
+  world_.slabs.push_back({outline, world_.storeys.back().elevation_m + world_.storeys.back().height_m, thickness, {}});
 }
 
 World Parser::parse(const YAML::Node& root, double robot_radius_m) {
@@ -233,22 +330,13 @@ World Parser::parse(const YAML::Node& root, double robot_radius_m) {
   }
   world_.floor_material = material_ref(root, "floor", "", true);
   world_.ceiling_material = material_ref(root, "ceiling", "", false);
-  const YAML::Node walls = need(root, "walls", "");
-  for (std::size_t i = 0; i < walls.size(); ++i) world_.walls.push_back(wall(walls[i], fmt::format("walls[{}]", i)));
-  const YAML::Node furniture_list = root["furniture"];
-  for (std::size_t i = 0; furniture_list && i < furniture_list.size(); ++i)
-    world_.furniture.push_back(furniture(furniture_list[i], fmt::format("furniture[{}]", i)));
-  const YAML::Node posters = root["posters"];
-  for (std::size_t i = 0; posters && i < posters.size(); ++i) {
-    const std::string f = fmt::format("posters[{}]", i);
-    Poster p;
-    p.center = vec3(need(posters[i], "center", f), f + ".center");
-    p.size = vec2(need(posters[i], "size", f), f + ".size");
-    p.yaw_deg = number_or(posters[i], "yaw", f, 0.0);
-    p.material = material_ref(posters[i], "material", f, true);
-    world_.posters.push_back(p);
-  }
   lighting(root["lighting"]);
+  if (root["storeys"]) {
+    storeys(root, robot_radius_m);
+    return std::move(world_);
+  }
+  need(root, "walls", "");
+  content(root, "", 0.0);
   robot_and_scanner(root, robot_radius_m);
   return std::move(world_);
 }

@@ -5,10 +5,11 @@ add_library(texgrid_floor
   floor_refine.cpp
   floor_io.cpp
   floor_views.cpp
+  storeys.cpp
 )
 add_library(texgrid::floor ALIAS texgrid_floor)
 target_include_directories(texgrid_floor PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(texgrid_floor
   PUBLIC texgrid::grid texgrid::formats Eigen3::Eigen
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs fmt::fmt spdlog::spdlog)
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp fmt::fmt spdlog::spdlog)
 texgrid_warnings(texgrid_floor)

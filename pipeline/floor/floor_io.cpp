@@ -8,6 +8,7 @@
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "formats/atomic_file.hpp"
 #include "pipeline/floor/floor_views.hpp"
@@ -96,6 +97,12 @@ Status write_height_yaml(const fs::path& path, const formats::Grid2D& frame, con
   });
 }
 
+/// A number as YAML writes it: .inf and -.inf for the unbounded ends.
+std::string yaml_number(double v) {
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  return fmt::format("{:.4f}", v);
+}
+
 }  // namespace
 
 HeightEncoding height_encoding(const TopView& top) {
@@ -139,6 +146,61 @@ Result<std::vector<std::string>> write_floor_maps(const fs::path& mapdir, const 
   if (auto st = write_png(mapdir / "floor_prob_view.png", render_probability_view(maps.occupancy)); !st) return st.error();
   written.push_back("floor_height_view.png"), written.push_back("floor_prob_view.png");
   return written;
+}
+
+Status write_storeys_yaml(const fs::path& path, const std::vector<StoreyEntry>& storeys) {
+  return formats::write_file_atomic(path, [&](std::ostream& out) {
+    out << "# The storeys of the map, bottom up: floor elevation, the obstacle band of its floor map and the\n"
+        << "# heights it owns (a robot pose with z in [from, to) is on it), world z in metres.\n"
+        << "storeys:\n";
+    for (std::size_t k = 0; k < storeys.size(); ++k) {
+      const StoreyEntry& s = storeys[k];
+      out << fmt::format("  - index: {}\n    elevation: {:.4f}\n    band: [{:.4f}, {:.4f}]\n    from: {}\n    to: {}\n", k,
+                         s.elevation, s.band_min_z, s.band_max_z, yaml_number(s.from_z), yaml_number(s.to_z))
+          << fmt::format("    floor_area: {:.2f}\n    map: {}\n", s.area_m2, s.map);
+    }
+    return Status{};
+  });
+}
+
+Result<std::vector<StoreyEntry>> read_storeys_yaml(const fs::path& path) {
+  const std::string where = path.string();
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(where);
+  } catch (const YAML::BadFile&) {
+    return BadInput(fmt::format("{}: cannot open", where));
+  } catch (const YAML::Exception& e) {
+    return BadInput(fmt::format("{}: line {}: {}", where, e.mark.line + 1, e.msg));
+  }
+  const YAML::Node list = root.IsMap() ? root["storeys"] : YAML::Node();
+  if (!list || !list.IsSequence() || list.size() == 0)
+    return BadInput(fmt::format("{}: storeys: expected a non-empty list", where));
+  std::vector<StoreyEntry> out;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const YAML::Node n = list[k];
+    const auto bad = [&](const std::string& field) {
+      return BadInput(fmt::format("{}: line {}: storeys[{}].{}: missing or not a number", where, n.Mark().line + 1, k, field));
+    };
+    StoreyEntry s;
+    try {
+      if (!n.IsMap() || !n["elevation"]) return bad("elevation");
+      s.elevation = n["elevation"].as<double>();
+      if (!n["band"] || !n["band"].IsSequence() || n["band"].size() != 2) return bad("band");
+      s.band_min_z = n["band"][0].as<double>(), s.band_max_z = n["band"][1].as<double>();
+      if (!n["from"]) return bad("from");
+      s.from_z = n["from"].as<double>();
+      if (!n["to"]) return bad("to");
+      s.to_z = n["to"].as<double>();
+      s.area_m2 = n["floor_area"] ? n["floor_area"].as<double>() : 0.0;
+      if (!n["map"] || !n["map"].IsScalar()) return BadInput(fmt::format("{}: line {}: storeys[{}].map: missing", where, n.Mark().line + 1, k));
+      s.map = n["map"].as<std::string>();
+    } catch (const YAML::Exception& e) {
+      return BadInput(fmt::format("{}: line {}: storeys[{}]: {}", where, e.mark.line + 1, k, e.msg));
+    }
+    out.push_back(s);
+  }
+  return out;
 }
 
 }  // namespace texgrid::pipeline
