@@ -40,6 +40,7 @@ TEST(FloorMeshLab, SimulatedLabEndToEnd) {
   ASSERT_EQ(texgrid("simulate " + world_yaml + " -o " + (dir / "sim").string() + " --preset small --seed 1", log), 0) << log;
   ASSERT_EQ(texgrid("build " + (dir / "sim" / "scans_groundtruth.yaml").string() + " -o " + (dir / "map").string(), log), 0) << log;
   ASSERT_EQ(texgrid("floor " + (dir / "map").string(), log), 0) << log;
+  EXPECT_FALSE(fs::exists(dir / "map" / "storeys.yaml")) << "one floor: today's outputs only";
   const auto map = formats::read_map_server(dir / "map" / "floor.yaml");
   ASSERT_TRUE(map) << map.error().message;
 
