@@ -5,7 +5,10 @@
 // degradation, and dead reckoning; errors of the weighted-mean trajectory against the corrected
 // poses. Usage: carmen_degradation_bench [SCANS per building after thinning, default
 // 0: all] [THREADS, default 0: all] [SEED of the measured degradation, default 2; calibration: seed 1]
-// [WIDENING max_scale, default MotionWideningConfig's; 1: off].
+// [WIDENING max_scale, default MotionWideningConfig's; 1: off] [ESTIMATE cluster (default) | mean]
+// [BUILDING, e.g. aces; default all] [LEVEL, e.g. realistic; default all]. The last column is the
+// default run's worst update: its error, the clusters of the set, the heaviest one's weight and the
+// weight within 0.5 m of the corrected pose.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -31,6 +34,9 @@ struct Row {
   double seconds = 0.0;
   std::size_t widened = 0;  ///< updates with the motion noise widened by over 5%
   double max_scale = 1.0;
+  std::size_t worst_step = 0;
+  double worst_error = 0.0;
+  StepRecord worst;
 };
 
 Row track(const cf::CarmenCase& c, const LocalizerConfig& config, const char* motion_name) {
@@ -43,9 +49,14 @@ Row track(const cf::CarmenCase& c, const LocalizerConfig& config, const char* mo
   Row row;
   row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (auto e = compare_trajectories(r.mean, c.reference)) row.errors = *e;
-  for (const auto& step : r.steps) {
+  for (std::size_t k = 0; k < r.steps.size(); ++k) {
+    const auto& step = r.steps[k];
     if (step.stats.motion_scale > 1.05) ++row.widened;
     row.max_scale = std::max(row.max_scale, step.stats.motion_scale);
+    const auto truth = pose_at(c.reference, step.t, 0.05);
+    if (!truth) continue;
+    const double error = std::hypot(step.mean.x - truth->x, step.mean.y - truth->y);
+    if (error > row.worst_error) row.worst_error = error, row.worst_step = k, row.worst = step;
   }
   return row;
 }
@@ -80,16 +91,22 @@ int main(int argc, char** argv) {
   const int threads = argc > 2 ? std::atoi(argv[2]) : 0;
   const std::uint64_t kMeasureSeed = argc > 3 ? std::uint64_t(std::atoll(argv[3])) : 2;
   const double widening = argc > 4 ? std::atof(argv[4]) : MotionWideningConfig{}.max_scale;
+  const std::string estimate = argc > 5 ? argv[5] : "cluster";
+  const std::string only_building = argc > 6 ? argv[6] : "";
+  const std::string only_level = argc > 7 ? argv[7] : "";
   std::printf("Independent maps (even scans), odd scans tracked; first %zu scans (0: all) after thinning to 0.3 m / 0.2 rad;\n"
               "default LocalizerConfig (eliazar-parr, likelihood field, %s threads); calibrated on degradation seed %llu,\n"
-              "all runs on seed %llu; motion widening up to %.2f. Errors of the weighted mean vs the corrected poses, mean / max [m].\n",
+              "all runs on seed %llu; motion widening up to %.2f. Errors of the estimate (%s) vs the corrected poses, mean / max [m].\n",
               scans, threads > 0 ? std::to_string(threads).c_str() : "all", (unsigned long long)kCalibrationSeed,
-              (unsigned long long)kMeasureSeed, widening);
+              (unsigned long long)kMeasureSeed, widening,
+              estimate == "mean" ? "weighted mean of all particles" : "heaviest cluster's mean");
   std::printf("| building | level | scans tracked | default | calibrated | dead reckoning | default s | calibrated s | "
-              "widened updates (max scale) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+              "widened updates (max scale) | worst update: error, clusters, heaviest, near truth |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const char* file : carmen_fixtures::kBuildings) {
+    if (!only_building.empty() && carmen_fixtures::building_name(file) != only_building) continue;
     for (const auto level : odometry_degradation_levels()) {
+      if (!only_level.empty() && level != only_level) continue;
       const auto measure = carmen_fixtures::load_case(file, scans, std::string(level), kMeasureSeed);
       if (!measure) {
         std::printf("| %s | absent |\n", file);
@@ -99,6 +116,7 @@ int main(int argc, char** argv) {
       LocalizerConfig config;
       config.filter.threads = threads;
       config.filter.widening.max_scale = widening;
+      if (estimate == "mean") config.estimate = PoseEstimate::weighted_mean;
       const auto base = track(*measure, config, "eliazar-parr");
       LocalizerConfig calibrated = config;
       calibrated.motion = calibrate(*calibration, config);
@@ -109,11 +127,14 @@ int main(int argc, char** argv) {
       const auto to_map = formats::compose(measure->start(), formats::between({}, first.robot_pose));
       for (const auto& s : measure->track.scans) odom.push_back({s.t, formats::to_pose3(formats::compose(to_map, s.robot_pose))});
       const auto dr = compare_trajectories(odom, measure->reference);
-      std::printf("| %s | %s | %zu | %.3f / %.2f | %.3f / %.2f | %.2f / %.2f | %.1f | %.1f | %zu (%.2f) |\n",
+      const auto& w = base.worst;
+      std::printf("| %s | %s | %zu | %.3f / %.2f | %.3f / %.2f | %.2f / %.2f | %.1f | %.1f | %zu (%.2f) | "
+                  "#%zu: %.2f m, %zu, %.2f, %.2f |\n",
                   carmen_fixtures::building_name(file).c_str(), std::string(level).c_str(), measure->track.scans.size(),
                   base.errors.mean_xy, base.errors.max_xy, fitted.errors.mean_xy, fitted.errors.max_xy,
                   dr ? dr->mean_xy : 0.0, dr ? dr->max_xy : 0.0, base.seconds, fitted.seconds, base.widened,
-                  base.max_scale);
+                  base.max_scale, base.worst_step, base.worst_error, w.clusters, w.cluster_weight,
+                  w.weight_near_truth.value_or(-1.0));
       std::fflush(stdout);
     }
   }

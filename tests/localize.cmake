@@ -2,6 +2,7 @@
 texgrid_test(localize_models_test localize_models_test.cpp LIBS texgrid::localize)
 texgrid_test(localize_filter_test localize_filter_test.cpp LIBS texgrid::localize)
 texgrid_test(localize_quality_test localize_quality_test.cpp LIBS texgrid::localize)
+texgrid_test(localize_particle_clusters_test localize_particle_clusters_test.cpp LIBS texgrid::localize)
 texgrid_test(localize_motion_noise_test localize_motion_noise_test.cpp LIBS texgrid::localize)
 texgrid_test(localize_motion_fit_test localize_motion_fit_test.cpp LIBS texgrid::localize texgrid::sim)
 texgrid_test(localize_carmen_test localize_carmen_test.cpp LIBS texgrid::localize)

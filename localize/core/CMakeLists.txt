@@ -16,6 +16,7 @@ add_library(texgrid_localize
   propagation_model.cpp
   localization_run.cpp
   particle_spread.cpp
+  particle_clusters.cpp
   run_quality.cpp
   run_quality_plot.cpp
   odometry_noise.cpp

@@ -15,7 +15,10 @@ struct KldConfig {
   double delta = 0.01;               ///< 1 - delta is the confidence (z_{1-delta} = 2.326)
   double bin_xy = 0.5;               ///< [m] histogram bin size in x and y
   double bin_yaw = 10.0 * M_PI / 180.0;  ///< [rad] histogram bin size in yaw
-  std::size_t min_particles = 100;
+  /// The floor a concentrated belief shrinks to. 500, not ROS amcl's 100: on the CARMEN buildings a
+  /// 100-particle set weighed by one scan kept an effective sample size of 1-10, too few to hold the
+  /// true pose through a wheel slip or a poorly fitting scan (docs/experiments.md).
+  std::size_t min_particles = 500;
   std::size_t max_particles = 5000;
 };
 

@@ -62,7 +62,11 @@ std::array<double, 9> particle_covariance(const ParticleFilter& filter, const fo
 
 void record(LocalizationResult& result, const ParticleFilter& filter, const LocalizerConfig& config,
             const formats::RobotLog& log, StepRecord step, const std::vector<std::size_t>& snapshots) {
-  step.mean = filter.mean();
+  const auto clusters = particle_clusters(filter.poses(), filter.weights(), config.clusters);
+  step.clusters = clusters.size();
+  step.cluster_weight = clusters.empty() ? 0.0 : clusters.front().weight;
+  step.mean = config.estimate == PoseEstimate::heaviest_cluster && !clusters.empty() ? clusters.front().mean
+                                                                                     : filter.mean();
   step.covariance = particle_covariance(filter, step.mean);
   step.weight_near_mean = filter.weight_within(step.mean, config.converged_radius);
   step.spread = particle_spread(filter.poses(), filter.weights(), step.mean, config.converged_radius,

@@ -11,6 +11,7 @@
 #include "formats/robot_log.hpp"
 #include "formats/trajectory.hpp"
 #include "localize/core/motion_noise.hpp"
+#include "localize/core/particle_clusters.hpp"
 #include "localize/core/particle_filter.hpp"
 #include "localize/core/particle_spread.hpp"
 
@@ -18,8 +19,16 @@ namespace texgrid::localize {
 
 using ProgressFn = std::function<void(double)>;
 
+/// What a step reports as the robot's pose.
+enum class PoseEstimate {
+  heaviest_cluster,  ///< weighted mean of the heaviest particle cluster (ROS amcl; ParticleClusterConfig)
+  weighted_mean,     ///< weighted mean of all particles
+};
+
 struct LocalizerConfig {
   ParticleFilterConfig filter;
+  PoseEstimate estimate = PoseEstimate::heaviest_cluster;
+  ParticleClusterConfig clusters;  ///< bins of the clusters the estimate picks from
   /// Both motion models' noise parameters (make_motion_model builds the chosen one from them).
   MotionNoiseConfig motion;
   std::size_t particles = 2000;            ///< initial particle count (KLD adapts it within [min, max])
@@ -41,7 +50,9 @@ struct LocalizerConfig {
 struct StepRecord {
   double t = 0.0;                ///< [s]
   formats::Pose2 odometry;       ///< the log's odometry at t (dead reckoning)
-  formats::Pose2 mean;           ///< weighted mean of the particles after the update
+  formats::Pose2 mean;           ///< the estimate (LocalizerConfig::estimate) after the update
+  std::size_t clusters = 0;      ///< particle clusters (ParticleClusterConfig)
+  double cluster_weight = 0.0;   ///< share of the weight in the heaviest cluster
   std::array<double, 9> covariance{};  ///< (x, y, yaw) covariance of the particles about `mean`, row-major
   UpdateStats stats;
   double update_ms = 0.0;        ///< wall time of the update
@@ -60,7 +71,7 @@ struct ParticleSnapshot {
 struct LocalizationResult {
   std::vector<StepRecord> steps;         ///< step 0 is the initial set (no update)
   formats::Trajectory best;              ///< ancestry of the highest-weight particle at the end
-  formats::Trajectory mean;              ///< weighted mean per step
+  formats::Trajectory mean;              ///< the estimate per step (StepRecord::mean)
   formats::Trajectory dead_reckoning;    ///< odometry, moved into the map frame at the start pose
   std::optional<std::size_t> convergence_step;  ///< first step converged (vs truth if known, else mean)
   bool stays_converged = false;          ///< converged at every step from convergence_step on
