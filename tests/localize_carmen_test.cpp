@@ -94,7 +94,7 @@ TEST(CarmenMotionEm, LearnsFromAcesWithoutReferenceAndTracksAnotherDraw) {
 
 struct GlobalCase {
   const char* file;
-  bool converges;  ///< within 10 updates (95% of the weight within 0.5 m of the truth)
+  bool converges;  ///< within 10 updates (LocalizerConfig::converged_*: the estimate within 0.5 m of the truth)
   bool stays;      ///< ... and at every update after (docs/experiments.md: where this holds)
 };
 
@@ -126,11 +126,11 @@ TEST_P(CarmenGlobal, ConvergesFromAUniformStart) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Real, CarmenGlobal,
-                         ::testing::Values(GlobalCase{"aces-corrected.log.gz", true, false},
-                                           GlobalCase{"csail-corrected.log.gz", true, false},
-                                           GlobalCase{"freiburg-079-corrected.log.gz", false, false},
+                         ::testing::Values(GlobalCase{"aces-corrected.log.gz", true, true},
+                                           GlobalCase{"csail-corrected.log.gz", true, true},
+                                           GlobalCase{"freiburg-079-corrected.log.gz", true, true},
                                            GlobalCase{"freiburg-101-corrected.log.gz", true, true},
-                                           GlobalCase{"orebro-corrected.log.gz", false, false}),
+                                           GlobalCase{"orebro-corrected.log.gz", false, true}),
                          [](const auto& p) {
                            std::string name = cf::building_name(p.param.file);
                            std::replace(name.begin(), name.end(), '-', '_');

@@ -73,7 +73,10 @@ void record(LocalizationResult& result, const ParticleFilter& filter, const Loca
                                 config.converged_heading);
   if (const auto truth = pose_at(log.groundtruth, step.t, 0.05)) {
     step.weight_near_truth = filter.weight_within(*truth, config.converged_radius);
+    step.truth_error = std::hypot(step.mean.x - truth->x, step.mean.y - truth->y);
   }
+  step.converged = step.spread.xy <= config.converged_radius && step.spread.yaw <= config.converged_heading &&
+                   step.truth_error.value_or(0.0) <= config.converged_radius;
   const std::size_t index = result.steps.size();
   if (std::find(snapshots.begin(), snapshots.end(), index) != snapshots.end()) {
     result.snapshots.push_back({index, filter.poses(), filter.weights()});
@@ -82,7 +85,7 @@ void record(LocalizationResult& result, const ParticleFilter& filter, const Loca
   result.steps.push_back(step);
 }
 
-void finish(LocalizationResult& result, const ParticleFilter& filter, const LocalizerConfig& config) {
+void finish(LocalizationResult& result, const ParticleFilter& filter) {
   const auto lineage = filter.best_lineage();
   for (std::size_t k = 0; k < result.steps.size(); ++k) {
     // Steps before the best particle's ancestor was injected by recovery have no ancestry.
@@ -90,9 +93,7 @@ void finish(LocalizationResult& result, const ParticleFilter& filter, const Loca
     result.best.push_back(stamped(result.steps[k].t, p));
   }
   for (std::size_t k = 0; k < result.steps.size(); ++k) {
-    const auto& s = result.steps[k];
-    const double w = s.weight_near_truth.value_or(s.weight_near_mean);
-    if (w >= config.converged_weight) {
+    if (result.steps[k].converged) {
       if (!result.convergence_step) result.convergence_step = k, result.stays_converged = true;
     } else if (result.convergence_step) {
       result.stays_converged = false;
@@ -113,7 +114,10 @@ LocalizationResult run_localization(const formats::RobotLog& log, const formats:
   if (config.global && !free_space) throw std::invalid_argument("run_localization: global mode on a map without free cells");
   ParticleFilter filter(config.filter, free_space.get(), seed);
   if (config.global) {
-    filter.init_uniform(config.particles, config.global_candidates.value_or(sensor.global_candidates()));
+    // As ROS amcl: a global start draws KLD's largest set; KLD shrinks it once the belief concentrates.
+    const std::size_t n = config.filter.kld.enabled ? std::max(config.particles, config.filter.kld.max_particles)
+                                                    : config.particles;
+    filter.init_uniform(n, config.global_candidates.value_or(sensor.global_candidates()));
   } else {
     filter.init_gaussian(initial, config.initial_sigma, config.particles);
   }
@@ -144,7 +148,7 @@ LocalizationResult run_localization(const formats::RobotLog& log, const formats:
     record(result, filter, config, log, step, snapshots);
     if (progress) progress(double(i + 1) / double(n_scans));
   }
-  finish(result, filter, config);
+  finish(result, filter);
   return result;
 }
 

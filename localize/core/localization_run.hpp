@@ -32,16 +32,21 @@ struct LocalizerConfig {
   /// Both motion models' noise parameters (make_motion_model builds the chosen one from them).
   MotionNoiseConfig motion;
   std::size_t particles = 2000;            ///< initial particle count (KLD adapts it within [min, max])
-  bool global = false;                     ///< kidnapped robot: start uniform over the free space
+  /// Kidnapped robot: start uniform over the free space, with KLD's max_particles (or `particles`
+  /// if larger, or without KLD) times global_candidates draws.
+  bool global = false;
   /// Global: uniform draws per particle weighed by the first update; empty: the sensor model's
   /// SensorModel::global_candidates() (40 for the laser models and the camera's).
   std::optional<std::size_t> global_candidates;
   formats::Pose2 initial_sigma{0.2, 0.2, 0.1};  ///< [m, m, rad] tracking: spread of the initial set
   double update_min_translation = 0.2;     ///< [m] filter updates after this travel (ROS amcl update_min_d)
   double update_min_rotation = 0.5;        ///< [rad] ... or this turn (ROS amcl update_min_a)
-  double converged_radius = 0.5;           ///< [m] converged: converged_weight of the weight within this
-  double converged_weight = 0.95;
-  double converged_heading = 10.0 * M_PI / 180.0;  ///< [rad] spread: near the mean also in heading
+  /// Converged (StepRecord::converged), as a user sees it: the particles concentrated around the
+  /// estimate (weighted RMS distance to it <= converged_radius, circular heading spread <=
+  /// converged_heading) and, when the log has ground truth, the estimate within converged_radius of it.
+  double converged_radius = 0.5;           ///< [m]
+  double converged_heading = 10.0 * M_PI / 180.0;  ///< [rad]
+  double converged_weight = 0.95;          ///< run quality: this much weight near the estimate (run_quality.hpp)
   std::size_t snapshot_count = 4;          ///< particle clouds kept for plots (evenly spaced steps)
   std::size_t max_scans = 0;               ///< use only the first N scans; 0: all
 };
@@ -60,6 +65,8 @@ struct StepRecord {
   double weight_near_mean = 0.0; ///< fraction of the weight within converged_radius of the mean
   ParticleSpread spread;         ///< around the mean; near: converged_radius and converged_heading
   std::optional<double> weight_near_truth;  ///< ... of the ground truth, when the log has it
+  std::optional<double> truth_error;        ///< [m] the estimate's distance to the ground truth, when known
+  bool converged = false;                   ///< LocalizerConfig::converged_*
 };
 
 struct ParticleSnapshot {
@@ -73,7 +80,7 @@ struct LocalizationResult {
   formats::Trajectory best;              ///< ancestry of the highest-weight particle at the end
   formats::Trajectory mean;              ///< the estimate per step (StepRecord::mean)
   formats::Trajectory dead_reckoning;    ///< odometry, moved into the map frame at the start pose
-  std::optional<std::size_t> convergence_step;  ///< first step converged (vs truth if known, else mean)
+  std::optional<std::size_t> convergence_step;  ///< first step converged (StepRecord::converged)
   bool stays_converged = false;          ///< converged at every step from convergence_step on
   std::vector<ParticleSnapshot> snapshots;
   std::size_t scans_used = 0, scans_skipped = 0;  ///< scans gated out or without a usable reading
