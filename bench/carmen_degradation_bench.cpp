@@ -5,7 +5,7 @@
 // degradation, and dead reckoning; errors of the weighted-mean trajectory against the corrected
 // poses. Usage: carmen_degradation_bench [SCANS per building after thinning, default
 // 0: all] [THREADS, default 0: all] [SEED of the measured degradation, default 2; calibration: seed 1]
-// [WIDENING max_scale, default MotionWideningConfig's; 1: off] [ESTIMATE cluster (default) | mean]
+// [WIDENING max_scale; default 1: off, as LocalizerConfig's default] [ESTIMATE cluster (default) | mean]
 // [BUILDING, e.g. aces; default all] [LEVEL, e.g. realistic; default all]. The last column is the
 // default run's worst update: its error, the clusters of the set, the heaviest one's weight and the
 // weight within 0.5 m of the corrected pose.
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   const std::size_t scans = argc > 1 ? std::size_t(std::atol(argv[1])) : 0;
   const int threads = argc > 2 ? std::atoi(argv[2]) : 0;
   const std::uint64_t kMeasureSeed = argc > 3 ? std::uint64_t(std::atoll(argv[3])) : 2;
-  const double widening = argc > 4 ? std::atof(argv[4]) : MotionWideningConfig{}.max_scale;
+  const double widening = argc > 4 ? std::atof(argv[4]) : 1.0;
   const std::string estimate = argc > 5 ? argv[5] : "cluster";
   const std::string only_building = argc > 6 ? argv[6] : "";
   const std::string only_level = argc > 7 ? argv[7] : "";
@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
       const auto calibration = carmen_fixtures::load_case(file, scans, std::string(level), kCalibrationSeed);
       LocalizerConfig config;
       config.filter.threads = threads;
+      config.filter.widening.enabled = widening > 1.0;
       config.filter.widening.max_scale = widening;
       if (estimate == "mean") config.estimate = PoseEstimate::weighted_mean;
       const auto base = track(*measure, config, "eliazar-parr");
