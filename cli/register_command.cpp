@@ -59,16 +59,20 @@ Result<std::vector<pipeline::ScanInput>> read_scans(const formats::ScanSet& set,
   return inputs;
 }
 
-/// The scan whose pose ties the targets to the world: the first scan of known pose with targets,
-/// or, when no scan's pose is known, the first with targets (its frame becomes the world's).
+/// The scan whose pose ties the targets to the world: of the scans of known pose with targets, the
+/// one whose pose the targets carry to the most other known poses (the first on a tie: a wrong
+/// first known pose does not move the frame), or, when no scan's pose is known, the first with
+/// targets (its frame becomes the world's).
 Result<std::size_t> target_anchor(const formats::ScanSet& set, const std::vector<pipeline::ScanTargets>& targets,
-                                  const std::string& targets_path) {
+                                  const std::vector<formats::Pose3>& initial, const std::string& targets_path) {
   const auto has = [&](std::size_t k) { return !targets[k].empty(); };
   bool any_known = false;
+  std::vector<std::size_t> posed;
   for (std::size_t k = 0; k < targets.size(); ++k) {
     any_known = any_known || set.scans[k].pose_known;
-    if (set.scans[k].pose_known && has(k)) return k;
+    if (set.scans[k].pose_known && has(k)) posed.push_back(k);
   }
+  if (!posed.empty()) return pipeline::consensus_target_anchor(targets, initial, posed);
   if (any_known)
     return BadInput(fmt::format("{}: no scan of known pose has targets: nothing ties them to the scans.yaml frame",
                                 targets_path));
@@ -92,11 +96,18 @@ Status apply_targets(const RegisterOptions& o, formats::ScanSet& set, std::vecto
     targets.push_back(it == targets_file->scans.end() ? pipeline::ScanTargets{} : it->second);
     initial.push_back(inputs[k].T_world_scanner * Eigen::Translation3d(-folded[k]));
   }
-  const auto anchor = target_anchor(set, targets, o.targets);
+  const auto anchor = target_anchor(set, targets, initial, o.targets);
   if (!anchor) return anchor.error();
   const auto aligned = pipeline::align_by_targets(targets, initial, *anchor);
   for (std::size_t k = inputs.size(); k-- > 0;) {
     if (aligned.aligned[k]) {
+      if (set.scans[k].pose_known && k != *anchor) {
+        const formats::Pose3 d = initial[k].inverse() * aligned.T_world_scanner[k];
+        const double moved_deg = Eigen::AngleAxisd(d.linear()).angle() * 180.0 / M_PI;
+        if (d.translation().norm() >= 0.25 || moved_deg >= 3.0)
+          spdlog::warn("scan {}: its pose in {} is {:.2f} m / {:.1f} deg from where the targets put it; the targets' pose is used",
+                       inputs[k].id, o.scans, d.translation().norm(), moved_deg);
+      }
       inputs[k].T_world_scanner = aligned.T_world_scanner[k] * Eigen::Translation3d(folded[k]);
       set.scans[k].pose_known = true;
       // A pose from targets is known to about their residual: the trust region is that tight

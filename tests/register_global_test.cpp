@@ -231,6 +231,34 @@ TEST(PairGraph, AnOpenTriangleKeepsTheHeavierOfTwoUnclosedEdges) {
   EXPECT_LT(pose_error(truth[3], *placed.T_world_scanner[3]).translation_m, 1e-9);
 }
 
+/// Three known scans and one unknown, every pair right; the FIRST known pose is 1 m / 10 deg off.
+/// The frame comes from the two known poses that agree (the group is placed from scan 1): scans 2
+/// and 3 land on the truth, scan 0 is overruled and placed by its pairs, on the truth too. The
+/// baseline (the first known pose as the frame) would put scan 3 1 m off. With only two known
+/// poses, which disagree, there is no consensus: the first is the frame, nothing is overruled.
+TEST(PairGraph, TheFrameIsTheOneMostKnownPosesAgreeOn) {
+  std::vector<Pose3> truth = {Pose3::Identity(), test::station(2, 0, 0, 0.3), test::station(4, 1, 0, 0.8),
+                              test::station(6, 1, 0.2, 1.5)};
+  std::vector<pipeline::global::PairEdge> edges;
+  for (std::size_t i = 0; i < 4; ++i)
+    for (std::size_t j = i + 1; j < 4; ++j) edges.push_back(edge(i, j, truth[i].inverse() * truth[j], i == 0 ? 0.9 : 0.8));
+  const Pose3 wrong = test::station(1.0, 0, 0, 10 * kDeg) * truth[0];
+  const auto placed = pipeline::global::place_scans(edges, {wrong, truth[1], truth[2], std::nullopt});
+  ASSERT_EQ(placed.order.size(), 4u);
+  EXPECT_EQ(placed.order.front(), 1u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    ASSERT_TRUE(placed.T_world_scanner[k].has_value()) << k;
+    EXPECT_LT(pose_error(truth[k], *placed.T_world_scanner[k]).translation_m, 1e-9) << k;
+    EXPECT_EQ(placed.overruled[k], k == 0) << k;
+  }
+  EXPECT_NE(placed.why_overruled[0].find("1.00 m / 10.0 deg"), std::string::npos) << placed.why_overruled[0];
+  const auto two = pipeline::global::place_scans(edges, {wrong, truth[1], std::nullopt, std::nullopt});
+  EXPECT_EQ(two.order.front(), 0u);
+  EXPECT_FALSE(two.overruled[1]);
+  EXPECT_LT(pose_error(truth[1], *two.T_world_scanner[1]).translation_m, 1e-9);  // its stated pose, kept
+  EXPECT_GT(pose_error(truth[3], *two.T_world_scanner[3]).translation_m, 0.9);    // the frame moved with scan 0
+}
+
 }  // namespace
 }  // namespace texgrid
 

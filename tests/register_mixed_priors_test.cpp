@@ -1,7 +1,8 @@
 // A site whose scans.yaml mixes scans with known poses (stated sigma) and scans without: the known
 // ones are priors (pose_prior.hpp) and the frame, the others are found without a guess
 // (unposed_registration.hpp). Known scans stay within their stated sigma, unknown ones land on the
-// truth; a known pose that is wrong (1 m off, sigma 2 cm) is flagged, not followed.
+// truth; a known pose that is wrong (1 m off, sigma 2 cm) is flagged, not followed, also when it
+// is the first known scan (the frame is the one most known poses agree on).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -116,6 +117,54 @@ TEST(MixedPriors, AWrongKnownPoseIsFlaggedAndDragsNoNeighbour) {
     EXPECT_FALSE(s.suspect) << s.id << ": " << s.suspect_reason;
   }
   expect_unknown_on_truth(*report, site);
+}
+
+/// The FIRST known pose 1 m / 10 deg off (sigma 2 cm / 1 deg): the map frame is not taken from it
+/// but from the two known poses that agree (their priors hold it). Those stay within their sigma
+/// of their stated poses, the unknown ones land on the truth, and the first is flagged suspect
+/// and ends near the truth (its stated pose is the baseline: 1 m off).
+TEST(MixedPriors, AWrongFirstKnownPoseDoesNotMoveTheFrame) {
+  auto site = mixed_site();
+  const Pose3 wrong = site.truth[0] * test::station(1.0, 0.0, 0.0, 10.0 * kDeg);
+  site.scans[0].T_world_scanner = wrong;
+  site.known[0] = wrong;
+  // The two right known poses err in opposite senses (independent errors): the frame they agree
+  // on is near the truth.
+  const Pose3 opposite = site.truth[2] * test::station(0.008, -0.006, 0.0, 0.3 * kDeg).inverse();
+  site.scans[2].T_world_scanner = opposite;
+  site.known[2] = opposite;
+  const auto report = pipeline::global::register_without_poses(site.scans, site.known, pipeline::RegistrationConfig{}, {});
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  print(*report, site.truth);
+  const auto& flagged = report->registration.scans[0];
+  ASSERT_TRUE(flagged.registered) << flagged.failure;
+  EXPECT_TRUE(flagged.suspect);
+  EXPECT_NE(flagged.suspect_reason.find("sigma from its initial pose"), std::string::npos) << flagged.suspect_reason;
+  EXPECT_GT(flagged.move_sigmas, 10.0);
+  EXPECT_GT(pose_error(site.truth[0], wrong).translation_m, 0.9);
+  for (std::size_t k = 1; k < 3; ++k) {
+    const auto& s = report->registration.scans[k];
+    ASSERT_TRUE(s.registered) << s.id << ": " << s.failure;
+    const auto moved = pose_error(*site.known[k], s.T_world_scanner);
+    EXPECT_LE(moved.translation_m, kSigmaM) << s.id;
+    EXPECT_LE(moved.rotation_rad, kSigmaRad) << s.id;
+    EXPECT_FALSE(s.suspect) << s.id << ": " << s.suspect_reason;
+  }
+  // The frame is the two right known poses' (each 1 cm / 0.3 deg off): every scan, the wrong one
+  // included, within 2.5 cm / 0.25 deg of the truth, and within 2 mm / 0.02 deg of it relative to
+  // scan s1 (the frame's own error taken out). From the first known pose they would be 1 m off.
+  for (std::size_t k = 0; k < site.truth.size(); ++k) {
+    const auto& s = report->registration.scans[k];
+    ASSERT_TRUE(s.registered) << s.id << ": " << s.failure;
+    const auto e = pose_error(site.truth[k], s.T_world_scanner);
+    EXPECT_LT(e.translation_m, 0.025) << s.id;
+    EXPECT_LT(e.rotation_rad, 0.25 * kDeg) << s.id;
+    const auto& s1 = report->registration.scans[1];
+    const auto relative = pose_error(site.truth[1].inverse() * site.truth[k], s1.T_world_scanner.inverse() * s.T_world_scanner);
+    EXPECT_LT(relative.translation_m, 0.002) << s.id;
+    EXPECT_LT(relative.rotation_rad, 0.02 * kDeg) << s.id;
+    if (k >= 3) EXPECT_FALSE(s.suspect) << s.id << ": " << s.suspect_reason;
+  }
 }
 
 }  // namespace

@@ -276,5 +276,27 @@ TEST(Targets, NoiseFreeTargetsAlignExactly) {
   EXPECT_LT(pose_error(initial[2], short_of_targets.T_world_scanner[2]).translation_m, 1e-12);
 }
 
+/// Three scans of known pose share the targets; the FIRST known pose is 1 m / 10 deg off. The
+/// anchor is the scan whose pose the targets carry to the most other known poses (scan 1, not 0),
+/// so the frame is the right poses' and scan 0 is fitted onto the truth; from scan 0 (the baseline
+/// rule: the first known scan with targets) every other scan would be 1 m off.
+TEST(Targets, TheAnchorIsTheKnownPoseTheOthersAgreeWith) {
+  const std::vector<Pose3> truth = {station(1, 1, 1.2, 0.1), station(4, 2, 1.1, 1.3), station(7, 5, 1.3, -2.2)};
+  const std::vector<Eigen::Vector3d> world = {{0, 0, 1}, {10, 0, 2}, {10, 7, 1.5}, {0, 7, 2.5}, {5, 3.5, 0.2}};
+  std::vector<pipeline::ScanTargets> targets(truth.size());
+  for (std::size_t k = 0; k < truth.size(); ++k)
+    for (std::size_t t = 0; t < world.size(); ++t) targets[k]["T" + std::to_string(t)] = truth[k].inverse() * world[t];
+  std::vector<Pose3> initial = truth;
+  initial[0] = station(1.0, 0, 0, 10 * M_PI / 180.0) * truth[0];
+  const auto anchor = pipeline::consensus_target_anchor(targets, initial, {0, 1, 2});
+  EXPECT_EQ(anchor, 1u);
+  const auto aligned = pipeline::align_by_targets(targets, initial, anchor);
+  for (std::size_t k = 0; k < truth.size(); ++k) EXPECT_LT(pose_error(truth[k], aligned.T_world_scanner[k]).translation_m, 1e-9) << k;
+  const auto baseline = pipeline::align_by_targets(targets, initial, 0);
+  EXPECT_GT(pose_error(truth[2], baseline.T_world_scanner[2]).translation_m, 0.9);
+  // All poses right: the first stays the anchor.
+  EXPECT_EQ(pipeline::consensus_target_anchor(targets, truth, {0, 1, 2}), 0u);
+}
+
 }  // namespace
 }  // namespace texgrid

@@ -140,10 +140,13 @@ void refine_globally(Stage& s) {
   }
   std::vector<Pose3> poses;
   std::vector<bool> fixed;
+  const std::size_t anchor = s.report.order.front();
+  const auto& anchor_in = s.inputs[anchor];
+  const bool by_priors = s.config.anchor_by_priors && s.config.pose_priors && (anchor_in.sigma_m > 0.0 || anchor_in.sigma_rad > 0.0);
   for (std::size_t k = 0; k < s.inputs.size(); ++k) {
     poses.push_back(s.report.scans[k].T_world_scanner);
     // A refused scan keeps its initial pose: the pairs that would drag it are what was refused.
-    fixed.push_back(!s.report.scans[k].registered || k == s.report.order.front() || s.report.scans[k].refused);
+    fixed.push_back(!s.report.scans[k].registered || (k == anchor && !by_priors) || s.report.scans[k].refused);
   }
   const double length_m = scene_length_m(s);
   for (std::size_t e = 0; e < edges.size(); ++e)
@@ -151,6 +154,7 @@ void refine_globally(Stage& s) {
   s.report.pairs = std::move(pairs);
   if (edges.empty() || !s.config.global_refinement) return;
   const std::vector<PoseGraphEdge> priors = prior_edges(s, edges, poses, fixed);
+  if (by_priors && priors.empty()) fixed[anchor] = true;  // nothing else holds the frame
   RobustGraphConfig robust;
   const auto& levels = s.config.pair.levels_m;
   robust.scale_m = s.config.graph_robust_scale_m > 0.0

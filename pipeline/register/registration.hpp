@@ -128,6 +128,11 @@ struct RegistrationConfig {
   /// also a prior factor in the pose graph (pose_prior.hpp): held at its given pose with
   /// information 1 / sigma², so that the pairs move it only where they constrain it better.
   bool pose_priors = true;
+  /// The pose graph holds the frame by the pose priors instead of the first scan (the anchor
+  /// stays free, held by its own prior like the others): the frame is then the consensus of the
+  /// known poses, not one of them. Set by register_without_poses when the first known pose
+  /// disagreed with the others; without priors the anchor is held as before.
+  bool anchor_by_priors = false;
 
   bool allow_partial = false;        ///< a failed scan is left out instead of failing the run
   bool refine = true;                ///< false: keep the initial poses (e.g. from targets), only report

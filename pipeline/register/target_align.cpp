@@ -75,4 +75,21 @@ TargetAlignment align_by_targets(const std::vector<ScanTargets>& targets, const 
   return out;
 }
 
+std::size_t consensus_target_anchor(const std::vector<ScanTargets>& targets, const std::vector<formats::Pose3>& initial,
+                                    const std::vector<std::size_t>& posed, double shift_m, double turn_rad) {
+  std::size_t best = posed.empty() ? 0 : posed.front();
+  int best_agreeing = -1;
+  for (const auto a : posed) {
+    const auto aligned = align_by_targets(targets, initial, a);
+    int agreeing = 0;
+    for (const auto b : posed) {
+      if (b == a || !aligned.aligned[b]) continue;
+      const formats::Pose3 d = initial[b].inverse() * aligned.T_world_scanner[b];
+      if (d.translation().norm() < shift_m && Eigen::AngleAxisd(d.linear()).angle() < turn_rad) ++agreeing;
+    }
+    if (agreeing > best_agreeing) best_agreeing = agreeing, best = a;
+  }
+  return best;
+}
+
 }  // namespace texgrid::pipeline

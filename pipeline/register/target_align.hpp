@@ -2,6 +2,7 @@
 // Scans aligned by surveyed targets: scans sharing at least three named target centres with the
 // targets already placed in the world are fitted in closed form (Umeyama, no scale).
 #include <Eigen/Core>
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -24,5 +25,13 @@ struct TargetAlignment {
 /// on the running mean of every target's world position. Collinear targets are not used.
 TargetAlignment align_by_targets(const std::vector<ScanTargets>& targets,
                                  const std::vector<formats::Pose3>& initial, std::size_t anchor = 0);
+
+/// The anchor among `posed` (scans whose initial pose is known, with targets): the one from which
+/// align_by_targets puts the most other posed scans within shift_m / turn_rad of their initial
+/// poses, the first of them on a tie. One wrong known pose among right ones then neither moves the
+/// frame nor goes unnoticed (its fitted pose is far from its initial one). `posed` not empty.
+std::size_t consensus_target_anchor(const std::vector<ScanTargets>& targets, const std::vector<formats::Pose3>& initial,
+                                    const std::vector<std::size_t>& posed, double shift_m = 0.25,
+                                    double turn_rad = 3.0 * M_PI / 180.0);
 
 }  // namespace texgrid::pipeline

@@ -76,11 +76,44 @@ void reject_inconsistent_cycles(std::vector<PairEdge>& edges, std::size_t scans,
   }
 }
 
-Placement place_scans(const std::vector<PairEdge>& edges, const std::vector<std::optional<Pose3>>& known) {
+namespace {
+
+/// T_start_x for every scan x of start's group, through the spanning tree (nullopt elsewhere).
+std::vector<std::optional<Pose3>> tree_poses_from(std::size_t start, const std::vector<PairEdge>& edges,
+                                                  const std::vector<std::vector<std::size_t>>& tree) {
+  std::vector<std::optional<Pose3>> T(tree.size());
+  T[start] = Pose3::Identity();
+  std::queue<std::size_t> todo;
+  todo.push(start);
+  while (!todo.empty()) {
+    const auto s = todo.front();
+    todo.pop();
+    for (const auto k : tree[s]) {
+      const auto c = other(edges[k], s);
+      if (T[c]) continue;
+      T[c] = Pose3(*T[s] * relative(edges[k], s));
+      todo.push(c);
+    }
+  }
+  return T;
+}
+
+/// How far apart two poses of one scan are, as (m, rad).
+std::pair<double, double> apart(const Pose3& a, const Pose3& b) {
+  const Pose3 d = a.inverse() * b;
+  return {d.translation().norm(), Eigen::AngleAxisd(d.linear()).angle()};
+}
+
+}  // namespace
+
+Placement place_scans(const std::vector<PairEdge>& edges, const std::vector<std::optional<Pose3>>& known,
+                      const KnownPoseAgreement& agreement) {
   const std::size_t n = known.size();
   Placement out;
   out.T_world_scanner.assign(n, std::nullopt);
   out.why_not.assign(n, {});
+  out.overruled.assign(n, false);
+  out.why_overruled.assign(n, {});
   // Kruskal: heaviest kept edges first.
   std::vector<std::size_t> by_weight;
   for (std::size_t k = 0; k < edges.size(); ++k)
@@ -105,11 +138,40 @@ Placement place_scans(const std::vector<PairEdge>& edges, const std::vector<std:
   if (!any_known)
     for (const auto& [root, members] : groups)
       if (largest == n || members.size() > groups[largest].size()) largest = root;
-  std::vector<std::pair<std::size_t, std::size_t>> roots;  // (first member, group root) of the placed groups
+  const auto agree = [&](const Pose3& a, const Pose3& b) {
+    const auto [m, rad] = apart(a, b);
+    return m < agreement.shift_m && rad < agreement.turn_rad;
+  };
+  std::vector<std::pair<std::size_t, std::size_t>> roots;  // (anchor, group root) of the placed groups
   for (const auto& [root, members] : groups) {
-    const auto first_known = std::find_if(members.begin(), members.end(), [&](std::size_t s) { return known[s].has_value(); });
-    if (first_known != members.end()) roots.push_back({*first_known, root});
-    else if (root == largest) roots.push_back({members.front(), root});
+    // The known scan whose stated pose, carried through the tree, agrees with the most other known poses.
+    std::size_t anchor = n;
+    int best = -1;
+    for (const auto a : members) {
+      if (!known[a]) continue;
+      const auto T_a = tree_poses_from(a, edges, tree);
+      int agreeing = 0;
+      for (const auto b : members)
+        if (b != a && known[b] && agree(*known[a] * *T_a[b], *known[b])) ++agreeing;
+      if (agreeing > best) best = agreeing, anchor = a;
+    }
+    if (anchor != n) {
+      roots.push_back({anchor, root});
+      if (best < 1) continue;  // no two known poses agree: nothing to overrule on
+      const auto T_anchor = tree_poses_from(anchor, edges, tree);
+      for (const auto b : members) {
+        if (b == anchor || !known[b]) continue;
+        const Pose3 by_pairs = *known[anchor] * *T_anchor[b];
+        if (agree(by_pairs, *known[b])) continue;
+        out.overruled[b] = true;
+        const auto [m, rad] = apart(by_pairs, *known[b]);
+        out.why_overruled[b] = fmt::format("its stated pose is {:.2f} m / {:.1f} deg from where its pairs put it in the frame "
+                                           "that {} of the known poses agree on",
+                                           m, rad * 180.0 / M_PI, best + 1);
+      }
+    } else if (root == largest) {
+      roots.push_back({members.front(), root});
+    }
   }
   std::sort(roots.begin(), roots.end());
   for (const auto& [start, root] : roots) {
@@ -123,7 +185,8 @@ Placement place_scans(const std::vector<PairEdge>& edges, const std::vector<std:
       for (const auto k : tree[s]) {
         const auto c = other(edges[k], s);
         if (out.T_world_scanner[c]) continue;
-        out.T_world_scanner[c] = known[c] ? *known[c] : Pose3(*out.T_world_scanner[s] * relative(edges[k], s));
+        out.T_world_scanner[c] =
+            known[c] && !out.overruled[c] ? *known[c] : Pose3(*out.T_world_scanner[s] * relative(edges[k], s));
         todo.push(c);
       }
     }

@@ -89,6 +89,23 @@ void drop_color_disagreeing(std::vector<CandidatePair>& candidates, const std::v
   }
 }
 
+/// A known scan placed by its pairs because its stated pose disagrees with the other known poses:
+/// its move is measured from the stated pose, and it is suspect.
+void flag_overruled(ScanOutcome& out, const Pose3& stated, const ScanInput& in, const RegistrationConfig& config,
+                    const std::string& why) {
+  const Pose3 d = stated.inverse() * out.T_world_scanner;
+  out.moved_m = d.translation().norm();
+  out.moved_rad = Eigen::AngleAxisd(d.linear()).angle();
+  const double sigma_m = in.sigma_m > 0.0 ? in.sigma_m : config.default_sigma_m;
+  const double sigma_rad = in.sigma_rad > 0.0 ? in.sigma_rad : config.default_sigma_rad;
+  out.move_sigmas = std::max(out.moved_m / std::max(sigma_m, 1e-9), out.moved_rad / std::max(sigma_rad, 1e-12));
+  const std::string reason = fmt::format("{}: placed there; moved {:.2f} m / {:.1f} deg = {:.1f} sigma from its initial pose",
+                                         why, out.moved_m, out.moved_rad * 180.0 / M_PI, out.move_sigmas);
+  out.suspect_reason = out.suspect ? reason + "; " + out.suspect_reason : reason;
+  out.suspect = true;
+  spdlog::warn("scan {} is suspect: {}", out.id, out.suspect_reason);
+}
+
 }  // namespace
 
 Eigen::Matrix3d levelling_of(const Pose3& T_world_scanner) {
@@ -145,7 +162,7 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
     if (known[p.target] && known[p.source]) {  // both given: their poses are the guess
       p.estimate.T_target_source = known[p.target]->inverse() * *known[p.source];
       p.refined = align_prepared(prepared[p.target], prepared[p.source], p.estimate.T_target_source, config.pair);
-      return;
+      if (p.refined.ok()) return;  // else one of the poses may be wrong: the features may still find the pair
     }
     const auto attempt = [&](const std::vector<ScanFeatures>& f, GlobalEstimate& estimate, RegistrationResult& refined) {
       estimate = estimate_from_features(f[p.target], f[p.source], features_config);
@@ -157,7 +174,9 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
       }
       refined = align_prepared(prepared[p.target], prepared[p.source], estimate.T_target_source, config.pair);
     };
+    const std::string from_poses = p.refined.failure.empty() ? "" : "from the known poses: " + p.refined.failure + "; ";
     attempt(features, p.estimate, p.refined);
+    if (!p.refined.ok()) p.refined.failure = from_poses + p.refined.failure;
     if (p.refined.ok() || !retry) return;
     GlobalEstimate estimate;
     RegistrationResult refined;
@@ -187,13 +206,17 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
   std::vector<std::optional<Pose3>> known_usable = known;
   for (std::size_t k = 0; k < n; ++k)
     if (!usable[k]) known_usable[k].reset();
-  const Placement placement = place_scans(edges, known_usable);
+  const Placement placement = place_scans(edges, known_usable, {unposed.cycle_shift_m, unposed.cycle_turn_rad});
   // register_scans over the placed scans, in placement order (the first is the anchor).
   std::vector<ScanInput> placed;
+  // A known pose keeps its stated uncertainty (the trust region's and the pose graph prior's),
+  // unless it was overruled by the other known poses: then it is placed by its pairs, no prior.
   for (const auto k : placement.order)
-    if (usable[k])  // a known pose keeps its stated uncertainty: the trust region's and the pose graph prior's
-      placed.push_back({scans[k].id, scans[k].cloud, *placement.T_world_scanner[k], known[k] ? scans[k].sigma_m : 0.0,
-                        known[k] ? scans[k].sigma_rad : 0.0});
+    if (usable[k]) {
+      const bool prior = known[k] && !placement.overruled[k];
+      placed.push_back({scans[k].id, scans[k].cloud, *placement.T_world_scanner[k], prior ? scans[k].sigma_m : 0.0,
+                        prior ? scans[k].sigma_rad : 0.0});
+    }
   auto& report = out.registration;
   report.method = config.pair.method;
   for (std::size_t k = 0; k < n; ++k) {
@@ -206,6 +229,13 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
   if (placed.empty()) return StageFailed("registration without poses: no scan could be placed");
   RegistrationConfig refine = config;
   refine.allow_partial = true;  // a placed scan the map rejects is left out, as unplaced ones are
+  // The first known scan is the frame, as with poses given; when the other known poses overruled
+  // it, the frame is held by the priors of those that agree, not by one of them.
+  for (std::size_t k = 0; k < n; ++k)
+    if (known_usable[k]) {
+      refine.anchor_by_priors = refine.anchor_by_priors || placement.overruled[k];
+      break;
+    }
   auto result = register_scans(placed, refine, [&](double f) {
     if (progress) progress(0.5 + 0.5 * f);
   });
@@ -221,6 +251,9 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
     report.pairs.push_back(pair);
   }
   report.preprocess_seconds = result->preprocess_seconds;
+  for (std::size_t k = 0; k < n; ++k)
+    if (placement.overruled[k] && report.scans[k].registered) flag_overruled(report.scans[k], *known[k], scans[k], config,
+                                                                             placement.why_overruled[k]);
   for (const auto& s : report.scans)
     if (!s.registered) spdlog::warn("scan {}: not placed: {}", s.id, s.failure);
   return out;
