@@ -176,6 +176,58 @@ TEST_F(CliUnposedTest, TargetsPlaceScansWithoutPosesAndTheRestAreFound) {
   EXPECT_THAT(untied.err, HasSubstr("no scan of known pose has targets"));
 }
 
+/// Three scans of known pose sharing six targets, the FIRST pose 1 m / 10 deg off: the targets'
+/// frame is that of the two known poses that agree, so b and c keep their poses and a is fitted
+/// onto the truth, with a warning naming it. (The baseline rule, the first known scan with
+/// targets as the anchor, would move b and c about 1 m.)
+TEST_F(CliUnposedTest, TargetsKeepTheFrameOfTheKnownPosesThatAgree) {
+  fs::create_directories(dir_ / "in");
+  const auto room = test::make_room(0.05F);
+  const std::vector<formats::Pose3> truth = {test::station(3.0, 3.0, 1.2, 0.0), test::station(6.0, 4.0, 1.0, 100 * kDeg),
+                                             test::station(7.5, 2.5, 1.3, 150 * kDeg)};
+  const std::vector<Eigen::Vector3d> centres = {{0.01, 2.0, 1.5}, {0.01, 5.0, 2.0}, {5.0, 0.01, 1.0},
+                                                {9.99, 3.0, 1.5}, {4.0, 6.99, 2.2}, {2.75, 2.0, 2.5}};
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> centre_noise(0.0, 0.005);
+  std::string yaml = "scans:\n";
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    const std::string id = std::string(1, static_cast<char>('a' + k));
+    ASSERT_TRUE(formats::write_cloud(dir_ / "in" / (id + ".ply"), test::view_from(room, truth[k], 8.0, 0.01, 40 + k)).ok());
+    yaml += "  " + id + ":\n";
+    for (std::size_t t = 0; t < centres.size(); ++t) {
+      const Eigen::Vector3d c = truth[k].inverse() * centres[t];
+      char line[96];
+      std::snprintf(line, sizeof line, "    T%zu: [%.4f, %.4f, %.4f]\n", t, c.x() + centre_noise(rng),
+                    c.y() + centre_noise(rng), c.z() + centre_noise(rng));
+      yaml += line;
+    }
+  }
+  testing::write_text(dir_ / "targets.yaml", yaml);
+  ASSERT_EQ(texgrid("ingest scans " + p("in") + " -o " + p("scans.yaml")).exit_code, 0);
+  auto set = formats::read_scan_set(dir_ / "scans.yaml");
+  ASSERT_TRUE(set) << set.error().message;
+  const formats::Pose3 wrong = truth[0] * test::station(1.0, 0.0, 0.0, 10 * kDeg);
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    set->scans[k].pose_known = true;
+    set->scans[k].T_world_scanner = k == 0 ? wrong : truth[k];
+  }
+  ASSERT_TRUE(formats::write_scan_set(dir_ / "posed.yaml", *set).ok());
+  const RunResult reg = texgrid("register " + p("posed.yaml") + " -o " + p("out.yaml") + " --targets " + p("targets.yaml") +
+                                " --targets-only");
+  ASSERT_EQ(reg.exit_code, 0) << reg.err;
+  EXPECT_THAT(reg.err, HasSubstr("scan a: its pose in"));
+  EXPECT_THAT(reg.err, HasSubstr("from where the targets put it"));
+  auto out = formats::read_scan_set(dir_ / "out.yaml");
+  ASSERT_TRUE(out) << out.error().message;
+  ASSERT_EQ(out->scans.size(), 3u);
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    const auto e = test::pose_error(truth[k], out->scans[k].T_world_scanner);
+    EXPECT_LT(e.translation_m, 0.03) << out->scans[k].id;
+    EXPECT_LT(e.rotation_rad, 0.5 * kDeg) << out->scans[k].id;
+  }
+  EXPECT_GT(test::pose_error(truth[0], wrong).translation_m, 0.9);
+}
+
 TEST_F(CliUnposedTest, BadFolderInputsAreNamed) {
   fs::create_directories(dir_ / "in");
   const RunResult empty = texgrid("ingest scans " + p("in") + " -o " + p("scans.yaml"));
