@@ -67,6 +67,15 @@ TEST(FloorStoreys, BadYamlNamesFileLineAndField) {
   EXPECT_FALSE(pipeline::read_storeys_yaml(temp.path() / "missing.yaml"));
 }
 
+TEST(FloorStoreys, LocalizeRefusesAMalformedStoreysYaml) {
+  const texgrid::testing::TempDir temp("storeys_localize_bad");
+  const fs::path log = temp.path() / "log.txt";
+  std::ofstream(temp.path() / "storeys.yaml") << "storeys:\n  - index: 0\n    band: [0.05, 0.5]\n";
+  EXPECT_EQ(texgrid("localize " + temp.path().string() + " " + temp.path().string() + " -o " + (temp.path() / "out").string(), log), 2);
+  EXPECT_NE(slurp(log).find("storeys.yaml: line 2: storeys[0].elevation"), std::string::npos) << slurp(log);
+  EXPECT_FALSE(fs::exists(temp.path() / "out"));
+}
+
 TEST(FloorStoreys, SimulatedBuildingEndToEnd) {
   const texgrid::testing::TempDir temp("storeys_building");
   const fs::path& dir = temp.path();
