@@ -11,6 +11,7 @@
 #include "cli/subprocess.hpp"
 #include "cli/runner/pipeline_spec.hpp"
 #include "cli/runner/stage_executor.hpp"
+#include "cli/runner/work_folder_lock.hpp"
 
 namespace texgrid::cli {
 
@@ -21,6 +22,8 @@ int run_pipeline_file(const std::filesystem::path& pipeline, const std::filesyst
   const auto stages = pipeline::plan_pipeline(*spec, workdir);
   if (auto st = refuse_overwriting_inputs_in(workdir, pipeline_written(stages), pipeline_input_files(*spec)); !st)
     return report(st);
+  auto lock = pipeline::lock_work_folder(workdir);  // held until this run ends, however it ends
+  if (!lock) return report(lock.error());
   std::size_t done = 0;
   auto runner = [&](const std::vector<std::string>& args, const std::filesystem::path& out) {
     std::vector<std::string> a = args;

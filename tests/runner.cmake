@@ -3,3 +3,6 @@ texgrid_test(runner_e2e_test runner_e2e_test.cpp)
 add_dependencies(runner_e2e_test texgrid)
 texgrid_test(figures_test figures_test.cpp LIBS texgrid::localize opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
 add_dependencies(figures_test texgrid)
+# The work-folder lock: held, stale, two `texgrid run`s on one folder.
+texgrid_test(runner_lock_test runner_lock_test.cpp LIBS texgrid::runner)
+add_dependencies(runner_lock_test texgrid)

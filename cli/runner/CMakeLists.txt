@@ -9,6 +9,7 @@ add_library(texgrid_runner
   stage_kind.cpp
   stage_plan.cpp
   stage_summary.cpp
+  work_folder_lock.cpp
 )
 add_library(texgrid::runner ALIAS texgrid_runner)
 target_include_directories(texgrid_runner PUBLIC ${PROJECT_SOURCE_DIR})
