@@ -71,6 +71,7 @@ texgrid_subcommand(floorline add_floorline_command SOURCES floorline_command.cpp
 texgrid_subcommand(ingest add_ingest_command SOURCES ingest_command.cpp LIBS texgrid::register texgrid::rosbag)
 texgrid_subcommand(localize add_localize_command SOURCES localize_command.cpp
   LIBS texgrid::localize texgrid::camera_model texgrid::floorline)
+texgrid_subcommand(merge add_merge_command SOURCES merge_command.cpp LIBS texgrid::grid)
 texgrid_subcommand(mesh add_mesh_command SOURCES mesh_command.cpp LIBS texgrid::grid texgrid::mesh)
 texgrid_subcommand(plot add_plot_command SOURCES plot_command.cpp LIBS texgrid::localize)
 texgrid_subcommand(register add_register_command SOURCES register_command.cpp LIBS texgrid::register)

@@ -21,6 +21,7 @@ constexpr std::array kCommands = {
                 true},
     CommandInfo{"ingest", "Turn sensor recordings into a scan set (or a ROS bag into a robot log)"},
     CommandInfo{"localize", "Monte Carlo localization of a robot log in a floor map"},
+    CommandInfo{"merge", "Combine the part files of a sharded build (build --shard) into the map one build gives"},
     CommandInfo{"mesh", "Mesh of a map's occupied voxels (.ply .obj .glb .stl), or their centres as a cloud"},
     CommandInfo{"plot", "Trajectories of several runs over the floor map, and their errors over time"},
     CommandInfo{"register", "Align scans into one frame (GICP/NDT/ICP, pose graph, targets)"},

@@ -4,6 +4,10 @@
 
 #include "cli/app.hpp"
 
+namespace texgrid::cli {
+Command TEXGRID_COMMAND_ADDER(CLI::App& app, const GlobalOptions& global);  // cli/NAME_command.cpp
+}  // namespace texgrid::cli
+
 int main(int argc, char** argv) {
   using namespace texgrid::cli;
   return run_guarded([&] {

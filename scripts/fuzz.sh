@@ -21,11 +21,11 @@ if [ $# -gt 0 ] && [[ "$1" =~ ^[0-9]+$ ]]; then seconds=$1; shift; fi
 # CI run counts: about 25 s per target at the rates of the 2-core CI machine (docs/reliability.md).
 declare -A ci_runs=([ply]=90000 [pcd]=55000 [xyz]=4500 [tum]=600000 [kitti]=900000 [carmen]=650000
   [scan_set]=95000 [camera_yaml]=100000 [map_yaml]=100000 [map_pgm]=85000 [world]=70000 [grid_vdb]=3000
-  [grid_ot]=170000 [e57]=30000 [las]=100000 [ptx]=7500 [motion_yaml]=100000
+  [grid_ot]=170000 [grid_part]=50000 [e57]=30000 [las]=100000 [ptx]=7500 [motion_yaml]=100000
   [mcap]=200000 [ros1_bag]=55000 [rosbag2_sqlite]=18000 [ros_messages]=1000000)
 build="${TEXGRID_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 artifacts_root="${TEXGRID_FUZZ_ARTIFACTS:-$build/artifacts}"
-targets=(ply pcd xyz tum kitti carmen scan_set camera_yaml map_yaml map_pgm world grid_vdb grid_ot e57 las ptx motion_yaml
+targets=(ply pcd xyz tum kitti carmen scan_set camera_yaml map_yaml map_pgm world grid_vdb grid_ot grid_part e57 las ptx motion_yaml
   mcap ros1_bag rosbag2_sqlite ros_messages)
 [ $# -gt 0 ] && targets=("$@")
 

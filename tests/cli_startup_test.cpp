@@ -72,7 +72,7 @@ TEST(CliStartup, TopLevelHelpListsEverySubcommand) {
   const RunResult r = run(dir.path(), TEXGRID_BINARY, "--help");
   EXPECT_EQ(r.exit_code, 0);
   for (const char* name : {"build", "calibrate-motion", "convert", "demo", "disagreement", "eval", "floor", "floorline",
-                           "info", "ingest", "localize", "mesh", "plot", "register", "render", "run", "simulate"})
+                           "info", "ingest", "localize", "merge", "mesh", "plot", "register", "render", "run", "simulate"})
     EXPECT_THAT(r.out, HasSubstr(std::string("\n  ") + name + " ")) << name;
 }
 

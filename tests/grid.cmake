@@ -9,3 +9,6 @@ texgrid_test(grid_real_test grid_real_test.cpp LIBS texgrid::grid texgrid::regis
 texgrid_test(grid_lab_test grid_lab_test.cpp LIBS texgrid::grid texgrid::sim)
 # Surfaces inside voxels: position moments, plane fits, round trips, older files, bad sections.
 texgrid_test(grid_surface_test grid_surface_test.cpp LIBS texgrid::grid TBB::tbb OpenVDB::openvdb)
+# Sharded builds: parts merged equal the whole build byte for byte (both backends, tiles), bad parts.
+texgrid_test(grid_shard_test grid_shard_test.cpp LIBS texgrid::grid TBB::tbb fmt::fmt)
+add_dependencies(grid_shard_test texgrid)

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 
 #include "pipeline/grid/map_dir.hpp"
 #include "pipeline/grid/octomap/octomap_grid.hpp"
@@ -162,10 +163,13 @@ TEST(GridFiles, StockOctomapToolsReadGridOtAndBt) {
     EXPECT_GT(std::filesystem::file_size(out), 1000u) << name;
   }
   // The lossless textured tree is its own type: stock tools cannot create it (documented).
+  // (convert_octree then falls back to guessing a legacy format and writes whatever that gives.)
   const std::string cmd = "convert_octree " + (dir / kOctomapTexturedFile).string() + " " +
-                          (dir / "textured_copy.ot").string() + " > /dev/null 2>&1";
+                          (dir / "textured_copy.ot").string() + " > " + (dir / "convert.log").string() + " 2>&1";
   std::system(cmd.c_str());
-  EXPECT_FALSE(std::filesystem::exists(dir / "textured_copy.ot") && std::filesystem::file_size(dir / "textured_copy.ot") > 1000);
+  std::ifstream log(dir / "convert.log");
+  const std::string text{std::istreambuf_iterator<char>(log), std::istreambuf_iterator<char>()};
+  EXPECT_NE(text.find("Could not create octree of type TexturedOcTree"), std::string::npos) << text;
 }
 
 TEST(GridFiles, BadFilesAreErrorsNamingTheFile) {

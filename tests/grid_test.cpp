@@ -159,8 +159,9 @@ TEST(TexturedGrid, ClampingHolds) {
     grid->insert_scan(cloud, at({0.025, 0.025, 0.025}));
     FrozenGrid once = grid->freeze();
     ASSERT_EQ(once.occupied().size(), 1u);
-    EXPECT_FLOAT_EQ(once.occupied()[0].log_odds, log_odds(0.7));
-    EXPECT_FLOAT_EQ(*once.log_odds({5, 0, 0}), log_odds(0.4));
+    EXPECT_EQ(once.occupied()[0].log_odds, model.hit);  // log_odds(0.7), rounded to a multiple of 2^-16
+    EXPECT_EQ(*once.log_odds({5, 0, 0}), model.miss);
+    EXPECT_NEAR(model.hit, log_odds(0.7), 1.0 / 131072.0);
     for (int i = 0; i < 30; ++i) grid->insert_scan(cloud, at({0.025, 0.025, 0.025}));
     const FrozenGrid many = grid->freeze();
     EXPECT_EQ(many.occupied()[0].log_odds, model.clamp_max) << to_string(backend);

@@ -2,6 +2,8 @@
 # backends compiled in. OctoMap and OpenVDB stay PRIVATE: no user of texgrid::grid sees them.
 add_library(texgrid_grid
   frozen_grid.cpp
+  grid_part.cpp
+  grid_part_file.cpp
   scan_update.cpp
   textured_grid.cpp
   voxel_surface.cpp

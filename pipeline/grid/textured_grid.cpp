@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "pipeline/grid/clamped_shift.hpp"
+#include "pipeline/grid/grid_from_voxels.hpp"
 #include "pipeline/grid/octomap/octomap_grid.hpp"
 #include "pipeline/grid/openvdb/openvdb_grid.hpp"
 #include "pipeline/grid/scan_update.hpp"
@@ -22,11 +24,18 @@ Result<Backend> parse_backend(const std::string& name) {
 // Same expression as octomap::logodds(), so both backends and OctoMap's own tools agree bit for bit.
 float log_odds(double probability) { return static_cast<float>(std::log(probability / (1.0 - probability))); }
 
+namespace {
+/// log_odds(probability) rounded to the nearest multiple of 2^-16 (clamped_shift.hpp).
+float quantized_log_odds(double probability) { return log_odds_of_units(log_odds_units(log_odds(probability))); }
+}  // namespace
+
+// The update and clamp values are multiples of 2^-16, so that every sum is exact and sharded
+// builds merge bit for bit (clamped_shift.hpp); beliefs move by less than 2^-16 against unrounded ones.
 OccupancyModel::OccupancyModel(const GridConfig& config)
-    : hit(log_odds(config.prob_hit)),
-      miss(log_odds(config.prob_miss)),
-      clamp_min(log_odds(config.clamp_min)),
-      clamp_max(log_odds(config.clamp_max)),
+    : hit(quantized_log_odds(config.prob_hit)),
+      miss(quantized_log_odds(config.prob_miss)),
+      clamp_min(quantized_log_odds(config.clamp_min)),
+      clamp_max(quantized_log_odds(config.clamp_max)),
       occupied(log_odds(config.occupied_threshold)) {}
 
 TexturedGrid::TexturedGrid(const GridConfig& config) : config_(config), model_(config) {}
@@ -48,6 +57,12 @@ InsertStats TexturedGrid::insert_scan(const formats::ColorCloud& cloud_in_sensor
 std::unique_ptr<TexturedGrid> make_textured_grid(Backend backend, const GridConfig& config) {
   if (backend == Backend::kOpenVdb) return make_openvdb_grid(config);
   return make_octomap_grid(config);
+}
+
+std::unique_ptr<TexturedGrid> make_textured_grid_from(Backend backend, const GridConfig& config,
+                                                      const std::vector<GridVoxel>& voxels) {
+  if (backend == Backend::kOpenVdb) return make_openvdb_grid_from(config, voxels);
+  return make_octomap_grid_from(config, voxels);
 }
 
 Result<FrozenGrid> load_grid_file(Backend backend, const std::filesystem::path& file, const GridConfig& config) {

@@ -9,6 +9,7 @@
 #include "pipeline/grid/octomap/ot_file_check.hpp"
 #include "pipeline/grid/octomap/ot_surface_section.hpp"
 #include "pipeline/grid/octomap/textured_octree.hpp"
+#include "pipeline/grid/grid_from_voxels.hpp"
 #include "pipeline/grid/scan_update.hpp"
 
 namespace texgrid::pipeline {
@@ -64,6 +65,7 @@ class OctomapGrid final : public TexturedGrid {
  public:
   explicit OctomapGrid(const GridConfig& config) : TexturedGrid(config), tree_(config.resolution) {
     configure(tree_, config);
+    tree_.set_clamping_log_odds(model_.clamp_min, model_.clamp_max);
   }
 
   FrozenGrid freeze() const override { return freeze_tree(tree_, config_, surfaces_); }
@@ -137,6 +139,21 @@ class OctomapGrid final : public TexturedGrid {
   }
   Backend backend() const override { return Backend::kOctomap; }
 
+  // The tree insert_scan leaves is the fully pruned tree of its leaf values (every scan ends with
+  // updateInnerOccupancy and prune), so setting the leaves and pruning once gives the same tree.
+  void assign(const std::vector<GridVoxel>& voxels) {
+    tree_.clear();
+    surfaces_.clear();
+    for (const GridVoxel& v : voxels) {
+      TexturedOcTreeNode* node = tree_.setNodeValue(okey(v.key), v.log_odds, true);
+      if (!v.hit) continue;
+      node->texture() = v.texture;
+      surfaces_[v.key] = v.surface;
+    }
+    tree_.updateInnerOccupancy();
+    tree_.prune();
+  }
+
  protected:
   void apply(const ScanUpdate& update) override {
     // Lazy updates (no inner-node bookkeeping per voxel); inner nodes and pruning once per scan.
@@ -161,6 +178,12 @@ class OctomapGrid final : public TexturedGrid {
 
 std::unique_ptr<TexturedGrid> make_octomap_grid(const GridConfig& config) {
   return std::make_unique<OctomapGrid>(config);
+}
+
+std::unique_ptr<TexturedGrid> make_octomap_grid_from(const GridConfig& config, const std::vector<GridVoxel>& voxels) {
+  auto grid = std::make_unique<OctomapGrid>(config);
+  grid->assign(voxels);
+  return grid;
 }
 
 Result<FrozenGrid> load_octomap_file(const std::filesystem::path& file, const GridConfig& config) {

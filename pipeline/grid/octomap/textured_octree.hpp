@@ -45,6 +45,11 @@ class TexturedOcTree : public octomap::OccupancyOcTreeBase<TexturedOcTreeNode> {
   /// Only untextured voxels (free space) merge: a voxel that was ever hit stays a leaf at full
   /// depth, so its texture is never shared by a pruned parent.
   bool isNodeCollapsible(const TexturedOcTreeNode* node) const override;
+  /// Clamping bounds as log-odds (OccupancyModel's rounded ones; OctoMap's setters take probabilities).
+  void set_clamping_log_odds(float min, float max) {
+    clamping_thres_min = min;
+    clamping_thres_max = max;
+  }
 
  protected:
   /// Puts this tree's prototype into AbstractOcTree's class map once (OctoMap's idiom).

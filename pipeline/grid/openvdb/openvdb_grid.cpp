@@ -9,6 +9,7 @@
 
 #include "formats/atomic_file.hpp"
 #include "pipeline/grid/openvdb/vdb_file_check.hpp"
+#include "pipeline/grid/grid_from_voxels.hpp"
 #include "pipeline/grid/scan_update.hpp"
 
 namespace texgrid::pipeline {
@@ -155,6 +156,25 @@ class OpenVdbGrid final : public TexturedGrid {
   }
   Backend backend() const override { return Backend::kOpenVdb; }
 
+  // insert_scan only ever creates leaves it sets voxels on and never prunes, so setting the same
+  // voxels gives the same tree.
+  void assign(const std::vector<GridVoxel>& voxels) {
+    log_odds_->clear();
+    texture_index_->clear();
+    textures_.clear();
+    surfaces_.clear();
+    auto lo = log_odds_->getAccessor();
+    auto index = texture_index_->getAccessor();
+    for (const GridVoxel& v : voxels) {
+      const openvdb::Coord c = coord(v.key);
+      lo.setValueOn(c, v.log_odds);
+      if (!v.hit) continue;
+      textures_.push_back(v.texture);
+      surfaces_.push_back(v.surface);
+      index.setValueOn(c, static_cast<int>(textures_.size()));
+    }
+  }
+
  protected:
   void apply(const ScanUpdate& update) override {
     apply_misses(update.misses);
@@ -266,6 +286,12 @@ double meta_or(const openvdb::MetaMap& meta, const std::string& name, double fal
 
 std::unique_ptr<TexturedGrid> make_openvdb_grid(const GridConfig& config) {
   return std::make_unique<OpenVdbGrid>(config);
+}
+
+std::unique_ptr<TexturedGrid> make_openvdb_grid_from(const GridConfig& config, const std::vector<GridVoxel>& voxels) {
+  auto grid = std::make_unique<OpenVdbGrid>(config);
+  grid->assign(voxels);
+  return grid;
 }
 
 Result<FrozenGrid> load_openvdb_file(const std::filesystem::path& file_path, const GridConfig& config) {

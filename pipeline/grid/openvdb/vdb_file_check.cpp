@@ -19,6 +19,8 @@ constexpr std::uint32_t kMaxString = 4096;      // names, type names: texgrid's 
 constexpr std::uint32_t kMaxMetaValue = 1 << 20;
 constexpr std::int32_t kMaxMetaEntries = 1024;
 constexpr std::int32_t kMaxGrids = 64;
+/// The header's UUID (36 characters) follows magic, file version, library version and the offsets flag.
+constexpr std::uint64_t kUuidOffset = 8 + 4 + 4 + 4 + 1;
 
 /// Little-endian records read with bounds: every length is checked against the bytes left.
 class Reader {
@@ -185,9 +187,17 @@ Status stamp_openvdb_digest(const std::filesystem::path& file) {
   std::optional<DigestField> digest;
   if (!check_header(r) || !check_metadata(r, digest)) return r.status();
   if (!digest) return BadInput(path + ": no '" + std::string(kOpenVdbDigestName) + "' metadata to stamp");
-  const std::string hex = formats::digest_hex(r.digest_rest());
+  const std::uint64_t grids_digest = r.digest_rest();
+  const std::string hex = formats::digest_hex(grids_digest);
   io.seekp(static_cast<std::streamoff>(digest->at));
   io.write(hex.data(), static_cast<std::streamsize>(hex.size()));
+  // OpenVDB writes a random UUID into the header; one made from the grid data instead makes
+  // equal maps equal files (a sharded build's merge, a rebuild).
+  const std::string digits = hex + formats::digest_hex(formats::fnv1a64(hex, grids_digest));
+  const std::string uuid = digits.substr(0, 8) + "-" + digits.substr(8, 4) + "-" + digits.substr(12, 4) + "-" +
+                           digits.substr(16, 4) + "-" + digits.substr(20, 12);
+  io.seekp(static_cast<std::streamoff>(kUuidOffset));
+  io.write(uuid.data(), static_cast<std::streamsize>(uuid.size()));
   io.flush();
   if (!io) return BadInput(path + ": cannot write the digest");
   return {};

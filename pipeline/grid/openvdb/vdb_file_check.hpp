@@ -21,6 +21,7 @@ Status check_openvdb_file(const std::filesystem::path& file);
 
 /// Writes the digest of `file`'s grid data into its digest entry, in place. OpenVDB writes the
 /// metadata before the grids, so the writer stores 16 placeholder digits and stamps them after.
+/// The header's UUID becomes one made from the same digest, so equal grids give equal files.
 Status stamp_openvdb_digest(const std::filesystem::path& file);
 
 }  // namespace texgrid::pipeline
