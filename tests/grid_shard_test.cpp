@@ -104,56 +104,66 @@ TEST(OccupancyModel, UpdatesAndClampsAreMultiplesOf2ToTheMinus16) {
   EXPECT_NEAR(model.clamp_min, log_odds(0.12), 1.0 / 131072.0);
 }
 
-/// Builds the scans whole and as parts (shards of the scans, optionally tile groups), through the
-/// part files, and compares the merged map's files with the whole build's byte for byte.
-void expect_merge_equals_whole(Backend backend, const GridConfig& config, const std::vector<Scan>& scans,
-                               std::uint32_t shards, std::int32_t tile_voxels, std::uint32_t tile_groups) {
-  const std::string what = fmt::format("{} {} shards, {} tile groups of {} voxels", to_string(backend), shards,
-                                       tile_groups, tile_voxels);
+/// How a build is split: shards of the scans, each in tile groups of tiles `tile_voxels` a side.
+struct Split {
+  std::uint32_t shards = 1;
+  std::int32_t tile_voxels = 0;
+  std::uint32_t tile_groups = 1;
+};
+
+/// Builds the scans whole and split each way (through the part files), and compares every merged
+/// map's files with the whole build's byte for byte.
+void expect_merges_equal_whole(Backend backend, const GridConfig& config, const std::vector<Scan>& scans,
+                               const std::vector<Split>& splits) {
   const testing::TempDir dir("grid_shard");
   auto whole = make_textured_grid(backend, config);
   for (const Scan& s : scans) whole->insert_scan(s.cloud, s.pose);
-  ASSERT_TRUE(write_map(dir / "whole", *whole, whole->freeze(), inputs_of(0, scans.size())).ok());
-
-  std::vector<GridPart> parts;
-  std::vector<std::string> names;
-  for (std::uint32_t t = 0; t < tile_groups; ++t) {
-    for (std::uint32_t i = 0; i < shards; ++i) {
-      const TileScope tiles{tile_voxels, t, tile_groups};
-      const auto [begin, end] = shard_scan_range(scans.size(), i, shards);
-      GridPartBuilder builder(config, tiles);
-      for (std::size_t k = begin; k < end; ++k) builder.insert_scan(scans[k].cloud, scans[k].pose);
-      GridPart part{config, begin, end, scans.size(), tiles, inputs_of(begin, end), builder.voxels()};
-      const fs::path file = dir / fmt::format("part_{}_{}.txgpart", t, i);
-      ASSERT_TRUE(write_grid_part(file, part).ok());
-      auto back = read_grid_part(file);
-      ASSERT_TRUE(back.ok()) << back.error().message;
-      parts.push_back(std::move(*back));
-      names.push_back(file.string());
+  const FrozenGrid whole_frozen = whole->freeze();
+  ASSERT_TRUE(write_map(dir / "whole", *whole, whole_frozen, inputs_of(0, scans.size())).ok());
+  for (const Split& split : splits) {
+    const std::string what = fmt::format("{}: {} shards, {} tile groups of {} voxels", to_string(backend),
+                                         split.shards, split.tile_groups, split.tile_voxels);
+    std::vector<GridPart> parts;
+    std::vector<std::string> names;
+    for (std::uint32_t t = 0; t < split.tile_groups; ++t) {
+      for (std::uint32_t i = 0; i < split.shards; ++i) {
+        const TileScope tiles{split.tile_voxels, t, split.tile_groups};
+        const auto [begin, end] = shard_scan_range(scans.size(), i, split.shards);
+        GridPartBuilder builder(config, tiles);
+        for (std::size_t k = begin; k < end; ++k) builder.insert_scan(scans[k].cloud, scans[k].pose);
+        GridPart part{config, begin, end, scans.size(), tiles, inputs_of(begin, end), builder.voxels()};
+        const fs::path file = dir / fmt::format("part_{}_{}.txgpart", t, i);
+        ASSERT_TRUE(write_grid_part(file, part).ok());
+        auto back = read_grid_part(file);
+        ASSERT_TRUE(back.ok()) << back.error().message;
+        parts.push_back(std::move(*back));
+        names.push_back(file.string());
+      }
     }
+    std::reverse(parts.begin(), parts.end());  // the order parts are given in does not matter
+    std::reverse(names.begin(), names.end());
+    auto merged = merge_grid_parts(parts, names);
+    ASSERT_TRUE(merged.ok()) << merged.error().message;
+    EXPECT_EQ(merged->capped, 0u);
+    auto grid = make_textured_grid_from(backend, merged->config, merged->voxels);
+    const FrozenGrid merged_frozen = grid->freeze();
+    ASSERT_TRUE(write_map(dir / "merged", *grid, merged_frozen, merged->inputs).ok());
+    EXPECT_TRUE(merged_frozen == whole_frozen) << what;
+    expect_same_files(dir / "whole", dir / "merged", map_files(*whole), what);
   }
-  std::reverse(parts.begin(), parts.end());  // the order parts are given in does not matter
-  std::reverse(names.begin(), names.end());
-  auto merged = merge_grid_parts(parts, names);
-  ASSERT_TRUE(merged.ok()) << merged.error().message;
-  EXPECT_EQ(merged->capped, 0u);
-  auto grid = make_textured_grid_from(backend, merged->config, merged->voxels);
-  ASSERT_TRUE(write_map(dir / "merged", *grid, grid->freeze(), merged->inputs).ok());
-  EXPECT_TRUE(grid->freeze() == whole->freeze()) << what;
-  expect_same_files(dir / "whole", dir / "merged", map_files(*whole), what);
 }
 
 TEST(ShardedBuild, MergedShardsEqualTheWholeBuildByteForByte) {
   const auto scans = room_scans(6000);
   for (Backend backend : kBackends) {
-    for (std::uint32_t shards : {1u, 2u, 3u}) expect_merge_equals_whole(backend, tight_clamps(), scans, shards, 0, 1);
-    expect_merge_equals_whole(backend, GridConfig{}, scans, 3, 0, 1);
+    expect_merges_equal_whole(backend, tight_clamps(), scans, {{1}, {2}, {3}});
+    expect_merges_equal_whole(backend, GridConfig{}, scans, {{3}});
   }
 }
 
 TEST(ShardedBuild, TiledShardsEqualTheWholeBuildAndKeepOnlyTheirTiles) {
   const auto scans = room_scans(6000);
-  for (Backend backend : kBackends) expect_merge_equals_whole(backend, tight_clamps(), scans, 2, 20, 3);
+  for (Backend backend : kBackends) expect_merges_equal_whole(backend, tight_clamps(), scans, {{2, 20, 3}, {1, 7, 2}});
   // A tile group holds about its share of the voxels.
   GridPartBuilder all(tight_clamps(), {}), one(tight_clamps(), {20, 1, 3});
   for (const Scan& s : scans) all.insert_scan(s.cloud, s.pose), one.insert_scan(s.cloud, s.pose);
