@@ -41,7 +41,9 @@ struct GridConfig {
 };
 
 /// GridConfig's probabilities as the float log-odds both backends compute with (OctoMap's
-/// arithmetic: add the update, then clamp), so both give bit-identical beliefs.
+/// arithmetic: add the update, then clamp), so both give bit-identical beliefs. hit, miss and the
+/// clamps are rounded to multiples of 2^-16, so every sum is exact and sharded builds merge bit for
+/// bit (clamped_shift.hpp); `occupied` is the unrounded threshold.
 struct OccupancyModel {
   float hit = 0, miss = 0, clamp_min = 0, clamp_max = 0, occupied = 0;  ///< log-odds
   explicit OccupancyModel(const GridConfig& config);
