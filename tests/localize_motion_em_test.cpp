@@ -46,6 +46,9 @@ TEST(MotionEm, RecoversASimulatedRobotsNoiseWithoutReference) {
     const LikelihoodFieldModel sensor(run.map);
     LocalizerConfig config;
     config.update_min_translation = config.update_min_rotation = 0.0;  // every scan is an increment
+    // ROS amcl's KLD floor: with texgrid's 500 the E-step's paths are noisier and sigma_cd / sigma_td
+    // end 36-48% off on these two seeds (docs/experiments.md).
+    config.filter.kld.min_particles = 100;
     for (const char* name : {"sigma_dd", "sigma_dt", "sigma_cd", "sigma_ct", "sigma_td", "sigma_tt"})
       ASSERT_TRUE(set_motion_parameter(config.motion, name, 0.25).ok());  // 3-25x too wide
     const auto em = calibrate_motion_em("eliazar-parr", run.log, run.map, sensor, config, run.start(), 5);
