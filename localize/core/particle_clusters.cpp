@@ -51,8 +51,9 @@ std::vector<ParticleCluster> particle_clusters(std::span<const formats::Pose2> p
   std::unordered_map<std::uint64_t, Cell> cells;
   double total = 0.0;
   for (std::size_t i = 0; i < std::min(poses.size(), weights.size()); ++i) {
-    if (!(weights[i] > 0.0)) continue;
     const auto& p = poses[i];
+    // Bins are 64-bit integers: a non-finite or astronomically far pose has none.
+    if (!(weights[i] > 0.0) || !(std::abs(p.x) < 1e12 && std::abs(p.y) < 1e12) || !std::isfinite(p.yaw)) continue;
     const double turn = formats::wrap_angle(p.yaw) + M_PI;  // [0, 2 pi]
     const Bin b{std::int64_t(std::floor(p.x / config.bin_xy)), std::int64_t(std::floor(p.y / config.bin_xy)),
                 std::min(yaw_bins - 1, std::int64_t(turn / yaw_step))};
