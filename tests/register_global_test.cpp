@@ -257,6 +257,12 @@ TEST(PairGraph, TheFrameIsTheOneMostKnownPosesAgreeOn) {
   EXPECT_FALSE(two.overruled[1]);
   EXPECT_LT(pose_error(truth[1], *two.T_world_scanner[1]).translation_m, 1e-9);  // its stated pose, kept
   EXPECT_GT(pose_error(truth[3], *two.T_world_scanner[3]).translation_m, 0.9);    // the frame moved with scan 0
+  // Stated to 0.5 m / 10 deg (rough poses), 1 m / 10 deg is within 3 sigma: nothing is overruled.
+  pipeline::global::KnownPoseAgreement rough;
+  rough.sigma_m.assign(4, 0.5);
+  rough.sigma_rad.assign(4, 10 * kDeg);
+  const auto loose = pipeline::global::place_scans(edges, {wrong, truth[1], truth[2], std::nullopt}, rough);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_FALSE(loose.overruled[k]) << k;
 }
 
 }  // namespace

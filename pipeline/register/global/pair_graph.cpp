@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 #include <numeric>
 #include <queue>
@@ -138,9 +139,14 @@ Placement place_scans(const std::vector<PairEdge>& edges, const std::vector<std:
   if (!any_known)
     for (const auto& [root, members] : groups)
       if (largest == n || members.size() > groups[largest].size()) largest = root;
-  const auto agree = [&](const Pose3& a, const Pose3& b) {
-    const auto [m, rad] = apart(a, b);
-    return m < agreement.shift_m && rad < agreement.turn_rad;
+  const auto bound = [&](const std::vector<double>& sigma, std::size_t a, std::size_t b, double floor) {
+    if (sigma.size() != n) return floor;
+    return std::max(floor, agreement.sigmas * std::hypot(sigma[a], sigma[b]));
+  };
+  // Known poses a, b: b where a's stated pose and the pairs put it (world_b) against b's stated one.
+  const auto agree = [&](std::size_t a, std::size_t b, const Pose3& world_b) {
+    const auto [m, rad] = apart(world_b, *known[b]);
+    return m < bound(agreement.sigma_m, a, b, agreement.shift_m) && rad < bound(agreement.sigma_rad, a, b, agreement.turn_rad);
   };
   std::vector<std::pair<std::size_t, std::size_t>> roots;  // (anchor, group root) of the placed groups
   for (const auto& [root, members] : groups) {
@@ -152,7 +158,7 @@ Placement place_scans(const std::vector<PairEdge>& edges, const std::vector<std:
       const auto T_a = tree_poses_from(a, edges, tree);
       int agreeing = 0;
       for (const auto b : members)
-        if (b != a && known[b] && agree(*known[a] * *T_a[b], *known[b])) ++agreeing;
+        if (b != a && known[b] && agree(a, b, *known[a] * *T_a[b])) ++agreeing;
       if (agreeing > best) best = agreeing, anchor = a;
     }
     if (anchor != n) {
@@ -162,7 +168,7 @@ Placement place_scans(const std::vector<PairEdge>& edges, const std::vector<std:
       for (const auto b : members) {
         if (b == anchor || !known[b]) continue;
         const Pose3 by_pairs = *known[anchor] * *T_anchor[b];
-        if (agree(by_pairs, *known[b])) continue;
+        if (agree(anchor, b, by_pairs)) continue;
         out.overruled[b] = true;
         const auto [m, rad] = apart(by_pairs, *known[b]);
         out.why_overruled[b] = fmt::format("its stated pose is {:.2f} m / {:.1f} deg from where its pairs put it in the frame "

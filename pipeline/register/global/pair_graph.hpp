@@ -26,11 +26,14 @@ struct PairEdge {
 /// when none of its three closes one, its lightest. Edges in no open triangle stay as they are.
 void reject_inconsistent_cycles(std::vector<PairEdge>& edges, std::size_t scans, double shift_m, double turn_rad);
 
-/// Two known poses agree when the relative pose the pairs give them and the stated one differ by
-/// less than this.
+/// Two known poses a, b agree when the relative pose the pairs give them and the stated one differ
+/// by less than shift_m / turn_rad, or, when larger, `sigmas` times their stated uncertainties
+/// combined (sqrt(sigma_a² + sigma_b²)): a rough pose is not overruled within its own sigma.
 struct KnownPoseAgreement {
   double shift_m = 0.25;
   double turn_rad = 3.0 * M_PI / 180.0;
+  double sigmas = 3.0;
+  std::vector<double> sigma_m, sigma_rad;  ///< per scan, or empty: the fixed bounds alone
 };
 
 struct Placement {

@@ -206,7 +206,12 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
   std::vector<std::optional<Pose3>> known_usable = known;
   for (std::size_t k = 0; k < n; ++k)
     if (!usable[k]) known_usable[k].reset();
-  const Placement placement = place_scans(edges, known_usable, {unposed.cycle_shift_m, unposed.cycle_turn_rad});
+  KnownPoseAgreement agreement{unposed.cycle_shift_m, unposed.cycle_turn_rad, config.trust_sigmas, {}, {}};
+  for (const auto& in : scans) {  // the trust region's sigmas: a pose is not overruled within them
+    agreement.sigma_m.push_back(in.sigma_m > 0.0 ? in.sigma_m : config.default_sigma_m);
+    agreement.sigma_rad.push_back(in.sigma_rad > 0.0 ? in.sigma_rad : config.default_sigma_rad);
+  }
+  const Placement placement = place_scans(edges, known_usable, agreement);
   // register_scans over the placed scans, in placement order (the first is the anchor).
   std::vector<ScanInput> placed;
   // A known pose keeps its stated uncertainty (the trust region's and the pose graph prior's),
