@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "localize/core/eval.hpp"
-#include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
 #include "localize/core/motion_fit.hpp"
+#include "localize/eval/eval.hpp"
+#include "localize/laser/laser_models.hpp"
 #include "testing/carmen_fixtures.hpp"
 
 namespace texgrid::localize {

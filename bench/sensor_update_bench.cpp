@@ -10,9 +10,9 @@
 #include <memory>
 
 #include "formats/robot_log.hpp"
-#include "localize/core/laser_models.hpp"
-#include "localize/core/log_map.hpp"
 #include "localize/core/particle_filter.hpp"
+#include "localize/laser/laser_models.hpp"
+#include "localize/laser/log_map.hpp"
 #include "testing/localize_fixtures.hpp"
 
 namespace texgrid::localize {

@@ -19,14 +19,14 @@
 #include "formats/motion_yaml.hpp"
 #include "formats/robot_log.hpp"
 #include "formats/trajectory.hpp"
-#include "localize/core/localization_run.hpp"
-#include "localize/core/laser_models.hpp"
 #include "localize/core/free_space.hpp"
+#include "localize/core/localization_run.hpp"
 #include "localize/core/motion_em.hpp"
 #include "localize/core/motion_fit.hpp"
-#include "localize/core/motion_fit_plot.hpp"
-#include "localize/core/plots.hpp"
 #include "localize/core/odometry_noise.hpp"
+#include "localize/eval/motion_fit_plot.hpp"
+#include "localize/eval/plots.hpp"
+#include "localize/laser/laser_models.hpp"
 
 namespace texgrid::cli {
 namespace {

@@ -12,9 +12,9 @@
 #include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "formats/trajectory.hpp"
-#include "localize/core/charts.hpp"
-#include "localize/core/disagreement.hpp"
-#include "localize/core/plots.hpp"
+#include "localize/eval/charts.hpp"
+#include "localize/eval/disagreement.hpp"
+#include "localize/eval/plots.hpp"
 
 namespace texgrid::cli {
 namespace fs = std::filesystem;

@@ -7,7 +7,7 @@
 #include "cli/command.hpp"
 #include "cli/command_table.hpp"
 #include "formats/trajectory.hpp"
-#include "localize/core/eval.hpp"
+#include "localize/eval/eval.hpp"
 
 namespace texgrid::cli {
 

@@ -22,11 +22,11 @@
 #include "formats/rosbag/log_bag.hpp"
 #include "formats/rosbag/rosbag2_writer.hpp"
 #include "localize/camera/camera_compare.hpp"
-#include "localize/core/eval.hpp"
-#include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
 #include "localize/core/motion_noise.hpp"
-#include "localize/core/run_quality.hpp"
+#include "localize/eval/eval.hpp"
+#include "localize/eval/run_quality.hpp"
+#include "localize/laser/laser_models.hpp"
 
 namespace texgrid::cli {
 namespace {

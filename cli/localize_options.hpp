@@ -10,10 +10,10 @@
 #include "formats/rosbag/bag_log.hpp"
 #include "formats/status.hpp"
 #include "localize/camera/camera_sensor_model.hpp"
-#include "localize/core/laser_beams.hpp"
 #include "localize/core/localization_run.hpp"
 #include "localize/core/odometry_noise.hpp"
 #include "localize/floorline/floorline_sensor_model.hpp"
+#include "localize/laser/laser_beams.hpp"
 
 namespace texgrid::cli {
 

@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 
 #include "formats/atomic_file.hpp"
-#include "localize/core/eval.hpp"
 #include "localize/core/motion_noise.hpp"
-#include "localize/core/plots.hpp"
-#include "localize/core/run_quality_plot.hpp"
+#include "localize/eval/eval.hpp"
+#include "localize/eval/plots.hpp"
+#include "localize/eval/run_quality_plot.hpp"
 
 namespace texgrid::cli {
 namespace {

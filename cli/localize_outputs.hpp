@@ -10,7 +10,7 @@
 #include "cli/localize_options.hpp"
 #include "formats/grid2d.hpp"
 #include "formats/robot_log.hpp"
-#include "localize/core/run_quality.hpp"
+#include "localize/eval/run_quality.hpp"
 
 namespace texgrid::cli {
 

@@ -19,7 +19,7 @@
 #include "cli/output_guard.hpp"
 #include "localize/camera/camera_compare.hpp"
 #include "localize/camera/camera_sensor_model.hpp"
-#include "localize/core/plots.hpp"
+#include "localize/eval/plots.hpp"
 
 namespace texgrid::cli {
 namespace {

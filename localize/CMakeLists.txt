@@ -1,9 +1,10 @@
-# texgrid::localize (particle filter, motion and laser models, eval, plots) and the sensor-model
-# libraries built on it (texgrid::camera_model, texgrid::floorline).
+# texgrid::localize (the particle filter, motion models, a run over a log), the sensor-model
+# libraries built on it (texgrid::laser_model, texgrid::camera_model, texgrid::floorline) and
+# texgrid::localize_eval (errors, run quality, plots).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/CMakeLists.txt)
   add_subdirectory(core)
 endif()
-foreach(part camera floorline)
+foreach(part laser eval camera floorline)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "formats/trajectory.hpp"
-#include "localize/core/charts.hpp"
-#include "localize/core/disagreement.hpp"
+#include "localize/eval/charts.hpp"
+#include "localize/eval/disagreement.hpp"
 #include "testing/temp_dir.hpp"
 
 namespace fs = std::filesystem;

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <iostream>
 
-#include "localize/core/eval.hpp"
 #include "localize/core/localization_run.hpp"
 #include "localize/core/motion_model.hpp"
 #include "localize/core/odometry_noise.hpp"
+#include "localize/eval/eval.hpp"
 #include "localize/floorline/floorline_sensor_model.hpp"
 #include "sim/robot_sim.hpp"
 #include "sim/world_mesh.hpp"

@@ -9,12 +9,12 @@
 
 #include <algorithm>
 
-#include "localize/core/eval.hpp"
-#include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
-#include "localize/core/log_map.hpp"
 #include "localize/core/motion_em.hpp"
 #include "localize/core/odometry_degradation.hpp"
+#include "localize/eval/eval.hpp"
+#include "localize/laser/laser_models.hpp"
+#include "localize/laser/log_map.hpp"
 #include "testing/carmen_fixtures.hpp"
 
 namespace texgrid::localize {

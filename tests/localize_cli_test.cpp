@@ -12,7 +12,7 @@
 
 #include "formats/robot_log.hpp"
 #include "formats/trajectory.hpp"
-#include "localize/core/eval.hpp"
+#include "localize/eval/eval.hpp"
 #include "testing/localize_fixtures.hpp"
 #include "testing/temp_dir.hpp"
 #include "testing/texgrid_cli.hpp"

@@ -4,12 +4,12 @@
 #include <cmath>
 #include <numeric>
 
-#include "localize/core/eval.hpp"
 #include "localize/core/kld.hpp"
-#include "localize/core/laser_models.hpp"
-#include "localize/core/log_map.hpp"
 #include "localize/core/motion_model.hpp"
 #include "localize/core/resample.hpp"
+#include "localize/eval/eval.hpp"
+#include "localize/laser/laser_models.hpp"
+#include "localize/laser/log_map.hpp"
 #include "testing/localize_fixtures.hpp"
 
 namespace texgrid::localize {

@@ -5,8 +5,8 @@
 
 #include <random>
 
-#include "localize/core/laser_models.hpp"
 #include "localize/core/motion_em.hpp"
+#include "localize/laser/laser_models.hpp"
 #include "sim/motion_noise.hpp"
 #include "testing/localize_sim_fixtures.hpp"
 

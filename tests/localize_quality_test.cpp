@@ -2,10 +2,10 @@
 // fit, and the whole assessment on simulated runs whose ground truth is withheld from it.
 #include <gtest/gtest.h>
 
-#include "localize/core/eval.hpp"
-#include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
-#include "localize/core/run_quality.hpp"
+#include "localize/eval/eval.hpp"
+#include "localize/eval/run_quality.hpp"
+#include "localize/laser/laser_models.hpp"
 #include "testing/localize_fixtures.hpp"
 
 namespace texgrid::localize {

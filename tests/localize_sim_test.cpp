@@ -6,9 +6,9 @@
 
 #include <iostream>
 
-#include "localize/core/eval.hpp"
-#include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
+#include "localize/eval/eval.hpp"
+#include "localize/laser/laser_models.hpp"
 #include "testing/localize_sim_fixtures.hpp"
 
 namespace texgrid::localize {

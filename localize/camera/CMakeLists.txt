@@ -8,6 +8,6 @@ add_library(texgrid_camera_model
 add_library(texgrid::camera_model ALIAS texgrid_camera_model)
 target_include_directories(texgrid_camera_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(texgrid_camera_model
-  PUBLIC texgrid::formats texgrid::render texgrid::localize texgrid::grid Eigen3::Eigen opencv_core
+  PUBLIC texgrid::formats texgrid::render texgrid::localize texgrid::localize_eval texgrid::grid Eigen3::Eigen opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_photo TBB::tbb spdlog::spdlog fmt::fmt)
 texgrid_warnings(texgrid_camera_model)

@@ -6,7 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
-#include "localize/core/plots.hpp"
+#include "localize/eval/plots.hpp"
 
 namespace texgrid::localize {
 

@@ -9,6 +9,6 @@ add_library(texgrid_floorline
 add_library(texgrid::floorline ALIAS texgrid_floorline)
 target_include_directories(texgrid_floorline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(texgrid_floorline
-  PUBLIC texgrid::formats texgrid::localize Eigen3::Eigen opencv_core opencv_imgproc
+  PUBLIC texgrid::formats texgrid::localize texgrid::laser_model Eigen3::Eigen opencv_core opencv_imgproc
   PRIVATE opencv_imgcodecs spdlog::spdlog fmt::fmt)
 texgrid_warnings(texgrid_floorline)

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
-#include "localize/core/laser_beams.hpp"
+#include "localize/laser/laser_beams.hpp"
 
 namespace texgrid::localize {
 

@@ -6,10 +6,10 @@
 #include <string>
 
 #include "localize/camera/camera_sensor_model.hpp"
-#include "localize/core/eval.hpp"
-#include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
 #include "localize/core/motion_model.hpp"
+#include "localize/eval/eval.hpp"
+#include "localize/laser/laser_models.hpp"
 #include "pipeline/floor/floor_map.hpp"
 #include "pipeline/grid/textured_grid.hpp"
 #include "sim/robot_sim.hpp"

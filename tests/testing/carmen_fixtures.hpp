@@ -8,13 +8,13 @@
 #include <string>
 #include <vector>
 
-#include "testing/data_paths.hpp"
 #include "formats/grid2d.hpp"
 #include "formats/robot_log.hpp"
 #include "formats/trajectory.hpp"
 #include "localize/core/localization_run.hpp"
-#include "localize/core/log_map.hpp"
 #include "localize/core/odometry_degradation.hpp"
+#include "localize/laser/log_map.hpp"
+#include "testing/data_paths.hpp"
 
 namespace texgrid::localize::carmen_fixtures {
 

@@ -8,7 +8,7 @@
 
 #include "formats/status.hpp"
 #include "formats/trajectory.hpp"
-#include "localize/core/eval.hpp"
+#include "localize/eval/eval.hpp"
 
 namespace texgrid::localize {
 

@@ -4,7 +4,7 @@
 // below, the converged update marked on both.
 #include <opencv2/core.hpp>
 
-#include "localize/core/run_quality.hpp"
+#include "localize/eval/run_quality.hpp"
 
 namespace texgrid::localize {
 

@@ -1,10 +1,10 @@
-#include "localize/core/run_quality_plot.hpp"
+#include "localize/eval/run_quality_plot.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 
-#include "localize/core/charts.hpp"
+#include "localize/eval/charts.hpp"
 
 namespace texgrid::localize {
 

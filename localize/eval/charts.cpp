@@ -1,4 +1,4 @@
-#include "localize/core/charts.hpp"
+#include "localize/eval/charts.hpp"
 
 #include <fmt/format.h>
 

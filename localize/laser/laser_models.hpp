@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "formats/grid2d.hpp"
-#include "localize/core/laser_beams.hpp"
 #include "localize/core/sensor_model.hpp"
+#include "localize/laser/laser_beams.hpp"
 
 namespace texgrid::localize {
 

@@ -1,10 +1,10 @@
-#include "localize/core/motion_fit_plot.hpp"
+#include "localize/eval/motion_fit_plot.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "localize/core/charts.hpp"
+#include "localize/eval/charts.hpp"
 
 namespace texgrid::localize {
 

@@ -1,4 +1,4 @@
-#include "localize/core/run_quality.hpp"
+#include "localize/eval/run_quality.hpp"
 
 #include <algorithm>
 #include <limits>

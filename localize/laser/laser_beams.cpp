@@ -1,4 +1,4 @@
-#include "localize/core/laser_beams.hpp"
+#include "localize/laser/laser_beams.hpp"
 
 #include <opencv2/imgproc.hpp>
 

@@ -1,4 +1,4 @@
-#include "localize/core/eval.hpp"
+#include "localize/eval/eval.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "localize/core/plots.hpp"
+#include "localize/eval/plots.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "localize/core/log_map.hpp"
+#include "localize/laser/log_map.hpp"
 
 #include <fmt/format.h>
 

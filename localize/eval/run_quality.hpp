@@ -9,8 +9,8 @@
 
 #include "formats/grid2d.hpp"
 #include "formats/robot_log.hpp"
-#include "localize/core/laser_beams.hpp"
 #include "localize/core/localization_run.hpp"
+#include "localize/laser/laser_beams.hpp"
 
 namespace texgrid::localize {
 

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <limits>
 
-#include "localize/core/laser_models.hpp"
+#include "localize/laser/laser_models.hpp"
 
 namespace texgrid::localize {
 

@@ -1,7 +1,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "localize/core/laser_models.hpp"
+#include "localize/laser/laser_models.hpp"
 
 namespace texgrid::localize {
 

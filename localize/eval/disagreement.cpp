@@ -1,4 +1,4 @@
-#include "localize/core/disagreement.hpp"
+#include "localize/eval/disagreement.hpp"
 
 #include <fmt/format.h>
 
