@@ -27,8 +27,7 @@ TrajectoryErrors errors(const formats::Trajectory& estimate, const SimRun& run) 
 bool track(const SimRun& run, std::uint64_t sim_seed, std::size_t particles, double mean_m, double max_m) {
   const LikelihoodFieldModel model(run.map);
   LocalizerConfig config;
-  config.particles = particles;
-  config.filter.kld.min_particles = config.filter.kld.max_particles = particles;
+  config.filter.particles = {.initial = particles, .min = particles, .max = particles};
   const auto start = std::chrono::steady_clock::now();
   const auto r = run_localization(run.log, run.map, EliazarParrMotionModel(sim_fixtures::robot_motion()), model,
                                   config, run.start(), 3);
@@ -63,7 +62,7 @@ bool global(const SimRun& run, std::uint64_t sim_seed, std::uint64_t seed) {
   const LikelihoodFieldModel model(run.map);
   LocalizerConfig config;
   config.global = true;
-  config.particles = config.filter.kld.max_particles = 5000;
+  config.filter.particles.initial = 5000;
   const auto start = std::chrono::steady_clock::now();
   const auto r = run_localization(run.log, run.map, EliazarParrMotionModel(sim_fixtures::robot_motion()), model,
                                   config, {}, seed);

@@ -32,7 +32,7 @@ add_library(texgrid_cli_parts STATIC
   subprocess.cpp
 )
 target_link_libraries(texgrid_cli_parts
-  PUBLIC texgrid_cli_base texgrid::formats texgrid::rosbag texgrid::runner texgrid::grid texgrid::localize texgrid::localize_eval
+  PUBLIC texgrid_cli_base texgrid::formats texgrid::rosbag texgrid::runner texgrid::grid texgrid::localize texgrid::localize_eval texgrid::sensors
          texgrid::camera_model texgrid::floorline
          nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp)  # output_guard: the image a floor.yaml names
@@ -70,7 +70,7 @@ texgrid_subcommand(floor add_floor_command SOURCES floor_command.cpp LIBS texgri
 texgrid_subcommand(floorline add_floorline_command SOURCES floorline_command.cpp LIBS texgrid::floorline opencv_imgcodecs)
 texgrid_subcommand(ingest add_ingest_command SOURCES ingest_command.cpp LIBS texgrid::register texgrid::rosbag)
 texgrid_subcommand(localize add_localize_command SOURCES localize_command.cpp
-  LIBS texgrid::localize_eval texgrid::camera_model texgrid::floorline)
+  LIBS texgrid::localize_eval texgrid::sensors)
 texgrid_subcommand(mesh add_mesh_command SOURCES mesh_command.cpp LIBS texgrid::grid texgrid::mesh)
 texgrid_subcommand(plot add_plot_command SOURCES plot_command.cpp LIBS texgrid::localize_eval)
 texgrid_subcommand(register add_register_command SOURCES register_command.cpp LIBS texgrid::register)
@@ -80,7 +80,7 @@ texgrid_subcommand(simulate add_simulate_command SOURCES simulate_command.cpp LI
 
 # Installed, the subcommand programs find texgrid's own shared libraries in <prefix>/lib/texgrid.
 set(TEXGRID_LIBRARIES texgrid_formats texgrid_rosbag texgrid_render texgrid_grid texgrid_register texgrid_floor
-    texgrid_mesh texgrid_localize texgrid_laser_model texgrid_localize_eval texgrid_camera_model texgrid_floorline texgrid_sim texgrid_runner)
+    texgrid_mesh texgrid_localize texgrid_laser_model texgrid_localize_eval texgrid_camera_model texgrid_floorline texgrid_sensors texgrid_sim texgrid_runner)
 install(TARGETS ${TEXGRID_LIBRARIES}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/texgrid ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}/texgrid)
 set_target_properties(${TEXGRID_LIBRARIES} PROPERTIES INSTALL_RPATH "$ORIGIN")

@@ -26,7 +26,7 @@
 #include "localize/core/motion_noise.hpp"
 #include "localize/eval/eval.hpp"
 #include "localize/eval/run_quality.hpp"
-#include "localize/laser/laser_models.hpp"
+#include "localize/sensors/sensor_factory.hpp"
 
 namespace texgrid::cli {
 namespace {
@@ -39,22 +39,6 @@ Result<formats::Grid2D> read_map(const fs::path& map) {
   auto grid = formats::read_map_server(yaml);
   if (grid && localize::count_free_cells(*grid) == 0) return BadInput(fmt::format("{}: the map has no free cell", yaml.string()));
   return grid;
-}
-
-Result<std::unique_ptr<localize::SensorModel>> make_sensor(const LocalizeOptions& o, const formats::Grid2D& map) {
-  if (o.sensor == "floorline") return std::unique_ptr<localize::SensorModel>(new localize::FloorlineSensorModel(map, o.floorline));
-  if (o.sensor == "camera") {  // the 3D textured grid of MAPDIR, rendered
-    auto scene = localize::load_voxel_scene(o.map_dir);
-    if (!scene) return scene.error();
-    return std::unique_ptr<localize::SensorModel>(new localize::CameraSensorModel(std::move(scene).value(), o.camera));
-  }
-  if (o.sensor != "laser") {
-    return Error{ErrorCode::kUsage, fmt::format("localize: --sensor {} is not available in this build (laser is)", o.sensor)};
-  }
-  if (o.model == "likelihood") return std::unique_ptr<localize::SensorModel>(new localize::LikelihoodFieldModel(map, o.laser));
-  if (o.model == "beam") return std::unique_ptr<localize::SensorModel>(new localize::BeamModel(map, o.laser));
-  if (o.model == "propagation") return std::unique_ptr<localize::SensorModel>(new localize::PropagationModel(map, o.laser));
-  return Error{ErrorCode::kUsage, fmt::format("localize: unknown --model '{}'", o.model)};
 }
 
 fs::path folder_of(const std::string& path) {
@@ -163,28 +147,29 @@ int run_localize(LocalizeOptions o, const GlobalOptions& global) {
   if (log->groundtruth.empty() && o.reference.empty() && localize::ensure_increasing_timestamps(*log)) {
     spdlog::warn("{}: scan timestamps repeat; restamped at 10 Hz to associate poses by time", o.log);
   }
-  auto sensor = make_sensor(o, *map);
+  auto sensor = localize::make_sensor_model(o.sensor, *map, o.map_dir);
   if (!sensor) return report(sensor.error());
   const auto reference = choose_reference(*log, o);  // before any degradation: the log's poses as recorded
   if (!reference) return report(reference.error());
   if (*noise) localize::degrade_scan_odometry(*log, **noise, o.seed ^ 0x9E3779B97F4A7C15ull);
   const auto initial = localize::pose_at(log->groundtruth, log->scans.front().t, 0.5).value_or(log->scans.front().robot_pose);
   ProgressBar bar("localizing", global.quiet);
-  const auto result = localize::run_localization(*log, *map, *localize::make_motion_model(o.motion, o.config.motion), **sensor,
+  const auto result = localize::run_localization(*log, *map, *localize::make_motion_model(o.motion, o.config.motion), *sensor->model,
                                                  o.config, initial, o.seed,
                                                  [&](double f) { bar.update(f); });
   bar.finish();
   localize::RunQualityConfig quality_config;
   quality_config.converged_weight = o.config.converged_weight;
-  const localize::ScanFitter fitter(*map, o.laser, quality_config.fit_sigmas);
+  const localize::ScanFitter fitter(*map, o.sensor.laser, quality_config.fit_sigmas);
   const auto quality = localize::assess_run(result, *log, &fitter, quality_config);
   const LocalizeRun run{*map, *log, result, quality, *reference, *noise, fitter.fit_distance(), *motion_files};
   if (auto st = write_localize_outputs(o, run); !st) return report(st);
   if (!o.bag_out.empty()) {
     if (auto st = write_estimate(o.bag_out, result); !st) return report(st);
   }
-  if (const auto* camera = dynamic_cast<const localize::CameraSensorModel*>(sensor->get()); camera && !o.no_plots) {
-    if (auto st = localize::write_camera_comparisons(fs::path(o.out_dir) / "plots", *camera, *log, result); !st) return report(st);
+  if (sensor->camera != nullptr && !o.no_plots) {
+    if (auto st = localize::write_camera_comparisons(fs::path(o.out_dir) / "plots", *sensor->camera, *log, result); !st)
+      return report(st);
   }
   const std::string converged = quality.converged_update ? fmt::format("converged at update {}", *quality.converged_update)
                                                          : std::string("not converged");
@@ -202,7 +187,7 @@ Command add_localize_command(CLI::App& app, const GlobalOptions& global) {
   auto o = std::make_shared<LocalizeOptions>();
   add_localize_options(*sub, *o);
   return {sub, [o, sub, &global] {
-            finish_localize_options(*sub, *o);
+            if (auto st = finish_localize_options(*sub, *o); !st) return report(st);
             return run_localize(*o, global);
           }};
 }

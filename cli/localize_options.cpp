@@ -26,16 +26,18 @@ void add_localize_options(CLI::App& sub, LocalizeOptions& o) {
   sub.add_option("MAPDIR", o.map_dir, "Map folder with floor.yaml, or any ROS map_server YAML (PGM or PNG image)")->required();
   sub.add_option("LOGDIR", o.log, "Robot log folder, a CARMEN .clf/.log(.gz) file, or a ROS bag (rosbag2 folder, .db3, .mcap, .bag)")->required();
   sub.add_option("-o,--output", o.out_dir, "Output folder")->required();
-  sub.add_option("--sensor", o.sensor, "laser | camera | floorline")->capture_default_str();
-  sub.add_option("--model", o.model, "Laser model: likelihood | beam | propagation")->capture_default_str();
+  sub.add_option("--sensor", o.sensor_name, localize::sensor_kind_names(" | "))->capture_default_str();
+  sub.add_option("--model", o.sensor.laser_model, "Laser model: likelihood | beam | propagation")->capture_default_str();
   sub.add_option("--motion", o.motion, "Motion model: eliazar-parr | odometry")
       ->check(CLI::IsMember(localize::motion_model_names()))
       ->capture_default_str();
   sub.add_option("--motion-noise", o.motion_noise,
                  "Motion-model parameters NAME=VALUE,... (sigma_dd, ..., alpha1, ...), over motion.yaml beside the log or map");
-  sub.add_option("--particles", o.config.particles, "Initial particles (KLD adapts within min..max)")->capture_default_str();
-  sub.add_option("--min-particles", o.config.filter.kld.min_particles, "KLD minimum")->capture_default_str();
-  sub.add_option("--max-particles", o.config.filter.kld.max_particles, "KLD maximum")->capture_default_str();
+  auto& count = o.config.filter.particles;
+  sub.add_option("--particles", count.initial, "Initial particles (KLD adapts within min..max)")
+      ->default_str(std::to_string(count.initial_count()));
+  sub.add_option("--min-particles", count.min, "KLD minimum")->capture_default_str();
+  sub.add_option("--max-particles", count.max, "KLD maximum")->default_str(std::to_string(count.max_count()));
   sub.add_flag("--no-kld", o.no_kld, "Keep the particle count fixed");
   sub.add_flag("--no-recovery", o.no_recovery, "No augmented-MCL random particles");
   sub.add_flag("--no-plots", o.no_plots, "Write trajectories and summary.json only, no PNGs");
@@ -51,23 +53,23 @@ void add_localize_options(CLI::App& sub, LocalizeOptions& o) {
   sub.add_option("--odom-noise", o.odom_noise,
                  "none | default | T,R,D: degrade the log's odometry (an experiment; recorded in summary.json)")
       ->capture_default_str();
-  sub.add_option("--beams", o.laser.beams, "Beams used per scan")->capture_default_str();
-  sub.add_option("--max-range", o.laser.max_range, "Readings at or beyond are no return [m]; 0: the log's");
+  sub.add_option("--beams", o.sensor.laser.beams, "Beams used per scan")->capture_default_str();
+  sub.add_option("--max-range", o.sensor.laser.max_range, "Readings at or beyond are no return [m]; 0: the log's");
   sub.add_option("--update-min-d", o.config.update_min_translation, "Update after this travel [m]")->capture_default_str();
   sub.add_option("--update-min-a", o.config.update_min_rotation, "... or this turn [rad]")->capture_default_str();
   sub.add_option("--max-scans", o.config.max_scans, "Use only the first N scans; 0: all");
-  sub.add_option("--sigma2", o.camera.score.sigma2,
+  sub.add_option("--sigma2", o.sensor.camera.score.sigma2,
                  "Camera: a constant sigma^2 of exp(-l^2 / 2 sigma^2) (default: set each update from the particles' l^2 spread)");
-  sub.add_option("--camera-ess", o.camera.score.target_ess_fraction,
+  sub.add_option("--camera-ess", o.sensor.camera.score.target_ess_fraction,
                  "Camera: effective sample size / particles that each update's sigma^2 gives the weights")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
   sub.add_option("--camera-gaps", o.camera_gaps,
                  "Camera: pixels the map cannot color are inpainted (the paper; default) or masked out of the score")
       ->check(CLI::IsMember({"inpaint", "mask"}));
-  sub.add_option("--floorline-scale", o.floorline.likelihood_scale,
+  sub.add_option("--floorline-scale", o.sensor.floorline.likelihood_scale,
                  "Floorline: factor on the summed log-likelihood (beams are not independent)")->capture_default_str();
-  sub.add_option("--floorline-z-rand", o.floorline.z_rand, "Floorline: weight of a random reading")->capture_default_str();
+  sub.add_option("--floorline-z-rand", o.sensor.floorline.z_rand, "Floorline: weight of a random reading")->capture_default_str();
   sub.add_option("--threads", o.config.filter.threads, "Weighting threads; 0: all");
   add_bag_options(&sub, o.bag, /*with_image=*/false);
   sub.add_option("--bag-out", o.bag_out,
@@ -75,16 +77,20 @@ void add_localize_options(CLI::App& sub, LocalizeOptions& o) {
                  "/particlecloud (PoseArray) at the plotted steps");
 }
 
-void finish_localize_options(const CLI::App& sub, LocalizeOptions& o) {
+Status finish_localize_options(const CLI::App& sub, LocalizeOptions& o) {
+  const auto kind = localize::parse_sensor_kind(o.sensor_name);
+  if (!kind) {
+    return Error{ErrorCode::kUsage,
+                 fmt::format("localize: unknown --sensor '{}' ({})", o.sensor_name, localize::sensor_kind_names())};
+  }
+  o.sensor.kind = *kind;
   o.motion_given = sub.count("--motion") > 0;
-  if (sub.count("--particles") > 0 && sub.count("--max-particles") == 0) o.config.filter.kld.max_particles = o.config.particles;
-  if (o.camera_gaps == localize::gap_scoring_name(localize::GapScoring::kMask)) o.camera.score.gaps = localize::GapScoring::kMask;
-  if (sub.count("--sigma2") > 0) o.camera.score.temperature = localize::Temperature::kConstant;
+  if (o.camera_gaps == localize::gap_scoring_name(localize::GapScoring::kMask)) o.sensor.camera.score.gaps = localize::GapScoring::kMask;
+  if (sub.count("--sigma2") > 0) o.sensor.camera.score.temperature = localize::Temperature::kConstant;
   if (o.no_kld) o.config.filter.kld.enabled = false;
   if (o.no_recovery) o.config.filter.recovery.enabled = false;
   if (o.global_candidates > 0) o.config.global_candidates = o.global_candidates;
-  o.config.filter.kld.max_particles = std::max(o.config.filter.kld.max_particles, o.config.particles);
-  o.config.filter.kld.min_particles = std::min(o.config.filter.kld.min_particles, o.config.particles);
+  return {};
 }
 
 }  // namespace texgrid::cli

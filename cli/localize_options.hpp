@@ -9,17 +9,16 @@
 
 #include "formats/rosbag/bag_log.hpp"
 #include "formats/status.hpp"
-#include "localize/camera/camera_sensor_model.hpp"
 #include "localize/core/localization_run.hpp"
 #include "localize/core/odometry_noise.hpp"
-#include "localize/floorline/floorline_sensor_model.hpp"
-#include "localize/laser/laser_beams.hpp"
+#include "localize/sensors/sensor_factory.hpp"
 
 namespace texgrid::cli {
 
 struct LocalizeOptions {
   std::string map_dir, log, out_dir;
-  std::string sensor = "laser", model = "likelihood", motion = "eliazar-parr";
+  std::string sensor_name = "laser";  ///< --sensor, read into sensor.kind by finish_localize_options
+  std::string motion = "eliazar-parr";
   bool motion_given = false;        ///< --motion on the command line (else a motion.yaml's model may choose)
   std::string motion_noise;         ///< --motion-noise NAME=VALUE,...: over motion.yaml and the defaults
   std::string odom_noise = "none";  ///< none | default | T,R,D (translation, rotation, drift sigmas)
@@ -31,9 +30,7 @@ struct LocalizeOptions {
   std::size_t global_candidates = 0;  ///< --global-candidates; 0: the sensor model's
   std::string camera_gaps;  ///< --camera-gaps inpaint | mask, applied to camera.score.gaps after parsing
   localize::LocalizerConfig config;
-  localize::LaserModelConfig laser;
-  localize::CameraModelConfig camera;
-  localize::FloorlineModelConfig floorline;
+  localize::SensorConfig sensor;  ///< the sensor model: its kind, the laser model, every model's parameters
   formats::rosbag::BagLogConfig bag;  ///< how a ROS bag given as LOGDIR is read
   std::string bag_out;                ///< --bag-out: the estimate as a rosbag2 folder; "" none
 };
@@ -44,7 +41,8 @@ Result<std::optional<localize::OdometryNoiseConfig>> parse_odometry_noise(const 
 /// Adds the options and positionals to the subcommand, bound to `o`.
 void add_localize_options(CLI::App& sub, LocalizeOptions& o);
 
-/// Applies what parsing leaves to be combined (e.g. --particles alone also fixes the largest set).
-void finish_localize_options(const CLI::App& sub, LocalizeOptions& o);
+/// Applies what parsing leaves to be combined (e.g. --sigma2 also makes the camera's temperature constant).
+/// A usage error for an unknown --sensor.
+Status finish_localize_options(const CLI::App& sub, LocalizeOptions& o);
 
 }  // namespace texgrid::cli

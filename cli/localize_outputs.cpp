@@ -79,9 +79,9 @@ nlohmann::json summary_json(const LocalizeOptions& o, const LocalizeRun& run) {
     total_ms += r.steps[i].update_ms;
   }
   const std::size_t updates = r.steps.size() - 1;
-  nlohmann::json j = {{"map", o.map_dir}, {"log", o.log}, {"sensor", o.sensor}, {"model", o.model},
+  nlohmann::json j = {{"map", o.map_dir}, {"log", o.log}, {"sensor", localize::sensor_kind_name(o.sensor.kind)}, {"model", o.sensor.laser_model},
                       {"motion", o.motion}, {"seed", o.seed}, {"global", o.config.global},
-                      {"particles_requested", o.config.particles},
+                      {"particles_requested", o.config.filter.particles.initial_count()},
                       {"steps", r.steps.size()}, {"updates", updates}, {"scans_used", r.scans_used},
                       {"scans_skipped", r.scans_skipped}, {"odometry_degraded", run.odometry_noise.has_value()},
                       {"particles", particles}, {"n_eff", n_eff}, {"update_ms", ms},
@@ -100,8 +100,8 @@ nlohmann::json summary_json(const LocalizeOptions& o, const LocalizeRun& run) {
     motion["parameters"][name] = localize::motion_parameter(o.config.motion, name);
   j["motion_noise"] = motion;
   j["quality"] = quality_json(run, o.config);
-  if (o.sensor == "camera") {  // the sensor model's parameters (section V-B)
-    const auto& score = o.camera.score;
+  if (o.sensor.kind == localize::SensorKind::camera) {  // the sensor model's parameters (section V-B)
+    const auto& score = o.sensor.camera.score;
     const bool constant = score.temperature == localize::Temperature::kConstant;
     j["camera"] = {{"temperature", localize::temperature_name(score.temperature)},
                    {"sigma2", constant ? nlohmann::json(score.sigma2) : nlohmann::json(nullptr)},

@@ -244,8 +244,9 @@ TEST(CameraModel, DelayedResamplingReachesTheParticleFilter) {
   ASSERT_TRUE(model.accepts(z));
   ParticleFilterConfig config;
   config.kld.enabled = false, config.recovery.enabled = false;
+  config.particles.initial = 40;
   ParticleFilter filter(config, nullptr, 3);
-  filter.init_gaussian({1.0, 1.0, 0.0}, {0.05, 0.05, 0.1}, 40);
+  filter.init_gaussian({1.0, 1.0, 0.0}, {0.05, 0.05, 0.1});
   const auto before = filter.poses();
   OdometryMotionModel motion;
   const auto stats = filter.update({}, motion, model, z);
@@ -271,8 +272,9 @@ TEST(CameraModel, GlobalLocalizationWeighsItsCandidatesAtTheFirstUpdate) {
   const FreeSpace free_space(floor);
   ParticleFilterConfig filter_config;
   filter_config.kld.enabled = false, filter_config.recovery.enabled = false;
+  filter_config.particles.initial = 10;
   ParticleFilter filter(filter_config, &free_space, 5);
-  filter.init_uniform(10, model.global_candidates());
+  filter.init_uniform(model.global_candidates());
   CameraLog level(0.0);
   const auto stats = filter.update({}, OdometryMotionModel{}, model, Observation{1.0, nullptr, nullptr, &level.log});
   EXPECT_EQ(stats.particles_weighted, 30u);

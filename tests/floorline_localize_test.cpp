@@ -64,9 +64,7 @@ TEST(FloorlineLocalize, TracksTheLabWith100Particles) {
   };
   const FloorlineSensorModel sensor(map, {}, fake_images);
   LocalizerConfig config;
-  config.particles = 100;
-  config.filter.kld.min_particles = 100;
-  config.filter.kld.max_particles = 100;
+  config.filter.particles = {.initial = 100, .min = 100, .max = 100};
   const auto initial = pose_at(log.groundtruth, log.scans.front().t, 0.5);
   ASSERT_TRUE(initial.has_value());
   const auto result = run_localization(log, map, EliazarParrMotionModel{}, sensor, config, *initial, 3);

@@ -32,9 +32,8 @@ TrajectoryErrors errors(const formats::Trajectory& estimate) {
 
 LocalizationResult track(const SensorModel& sensor, std::size_t particles, std::uint64_t seed = 1) {
   LocalizerConfig config;
-  config.particles = particles;
-  config.filter.kld.min_particles = std::min<std::size_t>(particles, 100);
-  config.filter.kld.max_particles = std::max<std::size_t>(particles, 500);
+  config.filter.particles = {.initial = particles, .min = std::min<std::size_t>(particles, 100),
+                             .max = std::max<std::size_t>(particles, 500)};
   return run_localization(world().log, world().map, EliazarParrMotionModel(), sensor, config, world().start(), seed);
 }
 
@@ -52,7 +51,7 @@ TEST(ParticleFilter, TracksWithTheLikelihoodField) {
 TEST(ParticleFilter, TracksWithTwelveParticles) {
   const LikelihoodFieldModel model(world().map);
   LocalizerConfig config;
-  config.particles = 12;
+  config.filter.particles.initial = 12;
   config.filter.kld.enabled = false;
   const auto result = run_localization(world().log, world().map, EliazarParrMotionModel(), model, config, world().start(), 3);
   EXPECT_LE(errors(result.mean).mean_xy, 0.15);
@@ -69,7 +68,7 @@ TEST(ParticleFilter, TracksWithBeamAndPropagationModels) {
 TEST(ParticleFilter, TracksWithTheOdometryModel) {
   const LikelihoodFieldModel model(world().map);
   LocalizerConfig config;
-  config.particles = 200;
+  config.filter.particles = {.initial = 200, .max = ParticleCount::kDefaultMax};
   const auto result = run_localization(world().log, world().map, OdometryMotionModel(), model, config, world().start(), 4);
   EXPECT_LE(errors(result.mean).mean_xy, 0.10);
 }
@@ -78,8 +77,7 @@ TEST(ParticleFilter, GlobalLocalizationConverges) {
   const LikelihoodFieldModel model(world().map);
   LocalizerConfig config;
   config.global = true;
-  config.particles = 5000;
-  config.filter.kld.max_particles = 5000;
+  config.filter.particles.initial = 5000;
   const auto result = run_localization(world().log, world().map, EliazarParrMotionModel(), model, config, {}, 5);
   ASSERT_TRUE(result.convergence_step.has_value());
   EXPECT_LE(*result.convergence_step, 25u);
@@ -116,7 +114,7 @@ TEST(ParticleFilter, RecoversFromKidnapping) {
   const LikelihoodFieldModel model(world().map);
   const auto log = kidnapped_run(150);
   LocalizerConfig config;
-  config.particles = 500;
+  config.filter.particles = {.initial = 500, .max = ParticleCount::kDefaultMax};
   const auto result = run_localization(log, world().map, EliazarParrMotionModel(), model, config, world().start(), 6);
   std::size_t injected_before = 0, injected_after = 0;
   for (const auto& s : result.steps) (s.t < log.scans[150].t ? injected_before : injected_after) += s.stats.injected;
@@ -137,7 +135,7 @@ TEST(ParticleFilter, MotionWideningFollowsTheFitDrop) {
   const LikelihoodFieldModel model(world().map);
   const auto log = kidnapped_run(150);
   LocalizerConfig config;
-  config.particles = 500;
+  config.filter.particles = {.initial = 500, .max = ParticleCount::kDefaultMax};
   const auto plain = run_localization(log, world().map, EliazarParrMotionModel(), model, config, world().start(), 6);
   for (const auto& s : plain.steps) EXPECT_EQ(s.stats.motion_scale, 1.0);
   config.filter.widening.enabled = true;

@@ -103,7 +103,7 @@ TEST(RunQuality, TrackingRunConvergesFitsAndAgreesWithOdometry) {
   const auto& w = world();
   const LikelihoodFieldModel model(w.map);
   LocalizerConfig config;
-  config.particles = 300;
+  config.filter.particles = {.initial = 300, .max = ParticleCount::kDefaultMax};
   const auto run = run_localization(w.withheld, w.map, EliazarParrMotionModel(), model, config, w.start(), 2);
   const ScanFitter fitter(w.map, LaserModelConfig{});
   const auto q = assess_run(run, w.withheld, &fitter);
@@ -130,8 +130,7 @@ TEST(RunQuality, GlobalRunConvergesAndIsRightFromThere) {
   const LikelihoodFieldModel model(w.map);
   LocalizerConfig config;
   config.global = true;
-  config.particles = 5000;
-  config.filter.kld.max_particles = 5000;
+  config.filter.particles.initial = 5000;
   const auto run = run_localization(w.withheld, w.map, EliazarParrMotionModel(), model, config, {}, 5);
   const ScanFitter fitter(w.map, LaserModelConfig{});
   const auto q = assess_run(run, w.withheld, &fitter);
@@ -169,7 +168,7 @@ TEST(RunQuality, KidnappingIsAJumpTheOdometryDoesNotShow) {
   }
   const LikelihoodFieldModel model(w.map);
   LocalizerConfig config;
-  config.particles = 500;
+  config.filter.particles = {.initial = 500, .max = ParticleCount::kDefaultMax};
   const auto run = run_localization(log, w.map, EliazarParrMotionModel(), model, config, w.start(), 6);
   const ScanFitter fitter(w.map, LaserModelConfig{});
   const auto q = assess_run(run, log, &fitter);

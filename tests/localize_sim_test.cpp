@@ -35,9 +35,7 @@ TrajectoryErrors errors(const formats::Trajectory& estimate, const SimRun& run) 
 LocalizationResult track(const SimRun& run, std::size_t particles, std::uint64_t seed) {
   const LikelihoodFieldModel model(run.map);
   LocalizerConfig config;
-  config.particles = particles;
-  config.filter.kld.min_particles = particles;
-  config.filter.kld.max_particles = particles;
+  config.filter.particles = {.initial = particles, .min = particles, .max = particles};
   return run_localization(run.log, run.map, EliazarParrMotionModel(sim_fixtures::robot_motion()), model, config,
                           run.start(), seed);
 }
@@ -88,8 +86,7 @@ TEST(LocalizeSim, GlobalLocalizationOnTheHallway) {
   const LikelihoodFieldModel model(run.map);
   LocalizerConfig config;
   config.global = true;
-  config.particles = 5000;
-  config.filter.kld.max_particles = 5000;
+  config.filter.particles.initial = 5000;
   const auto result = run_localization(run.log, run.map, EliazarParrMotionModel(sim_fixtures::robot_motion()), model,
                                        config, {}, 1);
   ASSERT_TRUE(result.convergence_step.has_value());

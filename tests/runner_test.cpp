@@ -247,8 +247,9 @@ TEST(PipelineSpec, DefaultsAreTheLibrarysOwn) {
   EXPECT_EQ(spec->grid.resolution, GridConfig{}.resolution);
   EXPECT_EQ(spec->grid.max_range, GridConfig{}.max_range);
   ASSERT_EQ(spec->localize.size(), 2u);
-  EXPECT_EQ(spec->localize[0].config.particles, localize::LocalizerConfig{}.particles);
-  EXPECT_EQ(spec->localize[1].config.particles, 300u);
+  EXPECT_FALSE(spec->localize[0].config.filter.particles.initial.has_value());
+  EXPECT_EQ(spec->localize[0].config.filter.particles.initial_count(), localize::ParticleCount::kDefaultInitial);
+  EXPECT_EQ(spec->localize[1].config.filter.particles.initial_count(), 300u);
   EXPECT_TRUE(spec->localize[1].config.global);
   EXPECT_EQ(spec->localize[1].name, "camera-global");
   const auto stages = plan_pipeline(*spec, dir / "w");

@@ -31,29 +31,38 @@ fs::path resolve(const fs::path& file, const std::string& p) {
   return path.is_absolute() ? path : fs::weakly_canonical(file.parent_path() / path);
 }
 
-bool known_sensor(const std::string& s) { return s == "laser" || s == "camera" || s == "floorline"; }
+/// A sensor name as its kind; the error names the file, the field's line and the field.
+Result<localize::SensorKind> sensor_kind(const fs::path& file, const YAML::Node& field, const std::string& key,
+                                         const std::string& name) {
+  if (const auto kind = localize::parse_sensor_kind(name)) return *kind;
+  return field_error(file, field, fmt::format("field '{}': unknown sensor '{}' ({})", key, name, localize::sensor_kind_names()));
+}
 
 Status read_localize(const fs::path& file, const YAML::Node& list, PipelineSpec& spec) {
   if (!list.IsSequence()) return field_error(file, list, "'localize' must be a list of runs");
   std::set<std::string> names;
   for (const auto& item : list) {
     LocalizeSpec run;
-    auto sensor = get<std::string>(file, item, "sensor", run.sensor);
-    auto particles = get<long long>(file, item, "particles", static_cast<long long>(run.config.particles));
+    auto sensor = get<std::string>(file, item, "sensor", localize::sensor_kind_name(run.sensor));
+    auto& count = run.config.filter.particles;
+    auto particles = get<long long>(file, item, "particles", static_cast<long long>(count.initial_count()));
     auto global = get<bool>(file, item, "global", run.config.global);
     auto seed = get<std::uint64_t>(file, item, "seed", run.seed);
     auto args = get<std::vector<std::string>>(file, item, "args", {});
     for (const Status& st : {sensor.status(), particles.status(), global.status(), seed.status(), args.status()})
       if (!st) return st;
-    run.sensor = *sensor;
+    const YAML::Node sensor_field = item["sensor"] ? YAML::Node(item["sensor"]) : YAML::Node(item);
+    const auto kind = sensor_kind(file, sensor_field, "sensor", *sensor);
+    if (!kind) return kind.status();
+    run.sensor = *kind;
     run.config.global = *global;
     run.seed = *seed;
     run.args = *args;
-    if (!known_sensor(run.sensor))
-      return field_error(file, item, fmt::format("unknown sensor '{}' (laser, camera, floorline)", run.sensor));
     if (*particles < 1) return field_error(file, item, "'particles' must be at least 1");
-    run.config.particles = static_cast<std::size_t>(*particles);
-    auto name = get<std::string>(file, item, "name", run.sensor + (run.config.global ? "-global" : ""));
+    // a count at the default stays unset, as `texgrid localize` without --particles (KLD's bounds kept)
+    if (static_cast<std::size_t>(*particles) != count.initial_count()) count.initial = static_cast<std::size_t>(*particles);
+    const std::string default_name = std::string(localize::sensor_kind_name(run.sensor)) + (run.config.global ? "-global" : "");
+    auto name = get<std::string>(file, item, "name", default_name);
     if (!name) return name.status();
     run.name = *name;
     if (!names.insert(run.name).second)
@@ -66,18 +75,26 @@ Status read_localize(const fs::path& file, const YAML::Node& list, PipelineSpec&
 Status read_sweep(const fs::path& file, const YAML::Node& node, PipelineSpec& spec) {
   if (!node.IsMap()) return field_error(file, node, "'sweep' must be a map (sensors, reference, particles, seeds)");
   SweepSpec sweep;
-  auto sensors = get<std::vector<std::string>>(file, node, "sensors", sweep.sensors);
-  auto reference = get<std::string>(file, node, "reference", sweep.reference);
+  std::vector<std::string> default_sensors;
+  for (const auto kind : sweep.sensors) default_sensors.emplace_back(localize::sensor_kind_name(kind));
+  auto sensors = get<std::vector<std::string>>(file, node, "sensors", default_sensors);
+  auto reference = get<std::string>(file, node, "reference", localize::sensor_kind_name(sweep.reference));
   auto particles = get<std::vector<int>>(file, node, "particles", sweep.particles);
   auto seeds = get<int>(file, node, "seeds", sweep.seeds);
   auto args = get<std::vector<std::string>>(file, node, "args", {});
   for (const Status& st : {sensors.status(), reference.status(), particles.status(), seeds.status(), args.status()})
     if (!st) return st;
-  sweep = {*sensors, *reference, *particles, *seeds, *args};
-  for (const auto& s : sweep.sensors)
-    if (!known_sensor(s) || s == sweep.reference)
-      return field_error(file, node, fmt::format("sweep: bad sensor '{}' (laser, camera, floorline; not the reference)", s));
-  if (!known_sensor(sweep.reference)) return field_error(file, node, fmt::format("sweep: unknown reference '{}'", sweep.reference));
+  const YAML::Node sensors_field = node["sensors"] ? node["sensors"] : node;
+  const auto reference_kind = sensor_kind(file, node["reference"] ? node["reference"] : node, "reference", *reference);
+  if (!reference_kind) return reference_kind.status();
+  sweep = {{}, *reference_kind, *particles, *seeds, *args};
+  for (const auto& s : *sensors) {
+    const auto kind = sensor_kind(file, sensors_field, "sensors", s);
+    if (!kind || *kind == sweep.reference)
+      return field_error(file, sensors_field,
+                         fmt::format("sweep: bad sensor '{}' ({}; not the reference)", s, localize::sensor_kind_names()));
+    sweep.sensors.push_back(*kind);
+  }
   if (sweep.sensors.empty()) return field_error(file, node, "sweep: 'sensors' must name at least one sensor");
   if (sweep.particles.empty()) return field_error(file, node, "sweep: 'particles' must list at least one count");
   for (const int n : sweep.particles)

@@ -10,6 +10,7 @@
 
 #include "formats/status.hpp"
 #include "localize/core/localization_run.hpp"
+#include "localize/core/sensor_kind.hpp"
 #include "pipeline/grid/textured_grid.hpp"
 
 namespace texgrid::pipeline {
@@ -22,7 +23,7 @@ struct SimulateSpec {
 
 struct LocalizeSpec {
   std::string name;             ///< stage suffix; defaults to the sensor (+ "-global")
-  std::string sensor = "laser"; ///< laser | camera | floorline
+  localize::SensorKind sensor = localize::SensorKind::laser;
   /// The file sets `particles` and `global` (kidnapped robot: start from a uniform belief).
   localize::LocalizerConfig config;
   std::uint64_t seed = 1;
@@ -32,8 +33,8 @@ struct LocalizeSpec {
 /// The seed paper's Fig. 3: each sensor at several particle counts, each with seeds 1..N, against
 /// the reference sensor run the same way; every sensor run is compared with every reference run.
 struct SweepSpec {
-  std::vector<std::string> sensors = {"camera"};
-  std::string reference = "laser";
+  std::vector<localize::SensorKind> sensors = {localize::SensorKind::camera};
+  localize::SensorKind reference = localize::SensorKind::laser;
   std::vector<int> particles = {12, 25, 50, 100};
   int seeds = 6;
   std::vector<std::string> args;  ///< extra `texgrid localize` arguments for every run

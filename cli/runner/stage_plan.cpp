@@ -26,12 +26,13 @@ fs::path laser_tum(const std::vector<std::pair<std::string, fs::path>>& trajecto
 /// `texgrid disagreement` over all of them.
 StagePlan plan_sweep(const SweepSpec& sweep, const fs::path& map, const fs::path& robot) {
   StagePlan stage{"sweep", "sweep", {}, {map, robot}, {}};
-  std::vector<std::string> sensors = sweep.sensors;
+  std::vector<localize::SensorKind> sensors = sweep.sensors;
   sensors.push_back(sweep.reference);
   std::vector<std::string> disagreement = {"disagreement"};
-  for (const auto& sensor : sensors)
+  for (const auto kind : sensors)
     for (const int n : sweep.particles)
       for (int seed = 1; seed <= sweep.seeds; ++seed) {
+        const std::string sensor = localize::sensor_kind_name(kind);
         const std::string run = out(fmt::format("{}_p{}_s{}", sensor, n, seed));
         std::vector<std::string> args = {"localize", map.string(), robot.string(), "--sensor", sensor, "--particles",
                                          std::to_string(n), "--seed", std::to_string(seed), "--no-plots", "-o", run};
@@ -40,8 +41,8 @@ StagePlan plan_sweep(const SweepSpec& sweep, const fs::path& map, const fs::path
         disagreement.push_back(run);
       }
   std::string joined;
-  for (const auto& s : sweep.sensors) joined += (joined.empty() ? "" : ",") + s;
-  append(disagreement, {"--sensor", joined, "--reference", sweep.reference, "-o", out("disagreement.png"), "--json"});
+  for (const auto s : sweep.sensors) joined += (joined.empty() ? "" : ",") + std::string(localize::sensor_kind_name(s));
+  append(disagreement, {"--sensor", joined, "--reference", localize::sensor_kind_name(sweep.reference), "-o", out("disagreement.png"), "--json"});
   stage.commands.push_back({disagreement, "disagreement.json"});
   return stage;
 }
@@ -144,10 +145,9 @@ std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& w
   std::vector<std::pair<std::string, fs::path>> runs;  // non-global runs: name -> localize folder
   std::vector<std::pair<std::string, fs::path>> trajectories;
   for (const auto& run : spec.localize) {
-    std::vector<std::string> args = {"localize", map.string(), robot.string(), "--sensor", run.sensor};
-    // left at the library's default, the count is not passed: `texgrid localize` then keeps its KLD bounds
-    if (run.config.particles != localize::LocalizerConfig{}.particles)
-      append(args, {"--particles", std::to_string(run.config.particles)});
+    std::vector<std::string> args = {"localize", map.string(), robot.string(), "--sensor", localize::sensor_kind_name(run.sensor)};
+    // left unset, the count is not passed: `texgrid localize` then keeps its KLD bounds
+    if (const auto& n = run.config.filter.particles.initial) append(args, {"--particles", std::to_string(*n)});
     append(args, {"--seed", std::to_string(run.seed), "-o", out()});
     if (run.config.global) args.push_back("--global");
     append(args, run.args);

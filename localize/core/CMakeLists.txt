@@ -12,6 +12,7 @@ add_library(texgrid_localize
   resample.cpp
   localization_run.cpp
   particle_spread.cpp
+  sensor_kind.cpp
   odometry_noise.cpp
   odometry_degradation.cpp
 )

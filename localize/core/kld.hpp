@@ -9,14 +9,13 @@
 
 namespace texgrid::localize {
 
+/// The bound's parameters; the count's limits are ParticleCount's (particle_count.hpp).
 struct KldConfig {
   bool enabled = true;
   double epsilon = 0.05;             ///< bound on the KL divergence
   double delta = 0.01;               ///< 1 - delta is the confidence (z_{1-delta} = 2.326)
   double bin_xy = 0.5;               ///< [m] histogram bin size in x and y
   double bin_yaw = 10.0 * M_PI / 180.0;  ///< [rad] histogram bin size in yaw
-  std::size_t min_particles = 100;
-  std::size_t max_particles = 5000;
 };
 
 /// Standard normal quantile: z with P(Z <= z) = p, p in (0, 1) (Acklam's rational approximation,

@@ -109,9 +109,9 @@ LocalizationResult run_localization(const formats::RobotLog& log, const formats:
   if (config.global && !free_space) throw std::invalid_argument("run_localization: global mode on a map without free cells");
   ParticleFilter filter(config.filter, free_space.get(), seed);
   if (config.global) {
-    filter.init_uniform(config.particles, config.global_candidates.value_or(sensor.global_candidates()));
+    filter.init_uniform(config.global_candidates.value_or(sensor.global_candidates()));
   } else {
-    filter.init_gaussian(initial, config.initial_sigma, config.particles);
+    filter.init_gaussian(initial, config.initial_sigma);
   }
   LocalizationResult result;
   const auto snapshots = snapshot_steps(std::max<std::size_t>(1, n_scans / 4), config.snapshot_count);

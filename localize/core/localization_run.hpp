@@ -19,10 +19,9 @@ namespace texgrid::localize {
 using ProgressFn = std::function<void(double)>;
 
 struct LocalizerConfig {
-  ParticleFilterConfig filter;
+  ParticleFilterConfig filter;  ///< filter.particles: how many particles, at the start and after each update
   /// Both motion models' noise parameters (make_motion_model builds the chosen one from them).
   MotionNoiseConfig motion;
-  std::size_t particles = 2000;            ///< initial particle count (KLD adapts it within [min, max])
   bool global = false;                     ///< kidnapped robot: start uniform over the free space
   /// Global: uniform draws per particle weighed by the first update; empty: the sensor model's
   /// SensorModel::global_candidates() (40 for the laser models and the camera's).

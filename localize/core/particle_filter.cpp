@@ -35,7 +35,8 @@ void ParticleFilter::reset(std::vector<formats::Pose2> poses) {
   record_step();
 }
 
-void ParticleFilter::init_gaussian(const formats::Pose2& mean, const formats::Pose2& sigma, std::size_t n) {
+void ParticleFilter::init_gaussian(const formats::Pose2& mean, const formats::Pose2& sigma) {
+  const std::size_t n = config_.particles.initial_count();
   if (n == 0) throw std::invalid_argument("ParticleFilter: zero particles");
   std::normal_distribution<double> g(0.0, 1.0);
   std::vector<formats::Pose2> poses(n);
@@ -44,16 +45,15 @@ void ParticleFilter::init_gaussian(const formats::Pose2& mean, const formats::Po
     p = {mean.x + dx, mean.y + dy, formats::wrap_angle(mean.yaw + dyaw)};
   }
   reset(std::move(poses));
-  target_count_ = n;
 }
 
-void ParticleFilter::init_uniform(std::size_t n, std::size_t candidates_per_particle) {
+void ParticleFilter::init_uniform(std::size_t candidates_per_particle) {
+  const std::size_t n = config_.particles.initial_count();
   if (n == 0) throw std::invalid_argument("ParticleFilter: zero particles");
   if (free_space_ == nullptr) throw std::invalid_argument("ParticleFilter: global init needs the free space");
   std::vector<formats::Pose2> poses(n * std::max<std::size_t>(candidates_per_particle, 1));
   for (auto& p : poses) p = free_space_->sample(rng_);
   reset(std::move(poses));
-  target_count_ = n;
 }
 
 UpdateStats ParticleFilter::update(const formats::Pose2& delta, const MotionModel& motion,
@@ -158,7 +158,8 @@ ParticleFilter::ResampleResult ParticleFilter::resample() {
     result.inject_probability = std::max(0.0, 1.0 - std::exp(*log_w_fast_ - *log_w_slow_));
   }
   const auto& kld = config_.kld;
-  const std::size_t count = kld.enabled ? std::max(kld.max_particles, std::size_t(1)) : target_count_;
+  const std::size_t count = kld.enabled ? std::max(config_.particles.max_count(), std::size_t(1))
+                                        : config_.particles.initial_count();
   // Low-variance draws of the largest allowed set, taken in random order until the KLD bound
   // is met: any prefix is itself a fair sample.
   auto draws = low_variance_resample(weights(), count, rng_);  // poses_ == the recorded set here
@@ -178,7 +179,7 @@ ParticleFilter::ResampleResult ParticleFilter::resample() {
       parents.push_back(std::uint32_t(index));
     }
     histogram.add(poses.back());
-    if (kld.enabled && poses.size() >= kld.min_particles &&
+    if (kld.enabled && poses.size() >= config_.particles.min_count() &&
         double(poses.size()) >= kld_bound(histogram.occupied_bins(), kld.epsilon, kld.delta)) {
       break;
     }

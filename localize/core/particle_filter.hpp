@@ -12,6 +12,7 @@
 #include "localize/core/free_space.hpp"
 #include "localize/core/kld.hpp"
 #include "localize/core/motion_model.hpp"
+#include "localize/core/particle_count.hpp"
 #include "localize/core/sensor_model.hpp"
 
 namespace texgrid::localize {
@@ -36,6 +37,7 @@ struct MotionWideningConfig {
 };
 
 struct ParticleFilterConfig {
+  ParticleCount particles;  ///< the initial count and KLD-sampling's bounds
   KldConfig kld;
   RecoveryConfig recovery;
   MotionWideningConfig widening;
@@ -62,13 +64,13 @@ class ParticleFilter {
   /// `free_space` (optional) is where global initialization and recovery draw random poses.
   ParticleFilter(ParticleFilterConfig config, const FreeSpace* free_space, std::uint64_t seed);
 
-  /// Tracking: n particles ~ N(mean, diag(sigma^2)) per axis.
-  void init_gaussian(const formats::Pose2& mean, const formats::Pose2& sigma, std::size_t n);
+  /// Tracking: n = config.particles.initial_count() particles ~ N(mean, diag(sigma^2)) per axis.
+  void init_gaussian(const formats::Pose2& mean, const formats::Pose2& sigma);
   /// Global localization: n particles uniform over the reachable free space (needs free_space).
   /// With `candidates_per_particle` k > 1 the first set holds k * n draws: the first observation
   /// weighs them all and resampling keeps n (or what KLD-sampling asks for), so the true pose's
   /// neighbourhood is sampled k times denser when it matters most.
-  void init_uniform(std::size_t n, std::size_t candidates_per_particle = 1);
+  void init_uniform(std::size_t candidates_per_particle = 1);
 
   /// One iteration of section V for the odometry increment `delta` and the observation z.
   UpdateStats update(const formats::Pose2& delta, const MotionModel& motion, const SensorModel& sensor,
@@ -114,7 +116,6 @@ class ParticleFilter {
   std::vector<std::uint32_t> parents_;    ///< of poses_, into the last recorded step
   std::vector<Step> history_;             ///< all steps, or only the last without keep_lineage
   std::size_t step_count_ = 0;
-  std::size_t target_count_ = 0;          ///< particles kept by resampling without KLD
   std::optional<double> log_w_slow_, log_w_fast_;  ///< per-term average likelihoods, log
 };
 

@@ -83,9 +83,8 @@ inline localize::CameraModelConfig in_memory_images(const sim::RobotRun& run, lo
 /// A fixed-size filter (KLD off) as the paper's experiments ran it; global: uniform start.
 inline localize::LocalizerConfig fixed_filter(std::size_t particles, bool global = false) {
   localize::LocalizerConfig config;
-  config.particles = particles;
+  config.filter.particles = {.initial = particles, .min = particles, .max = particles};
   config.filter.kld.enabled = false;
-  config.filter.kld.min_particles = config.filter.kld.max_particles = particles;
   config.filter.recovery.enabled = false;
   config.global = global;
   return config;

@@ -1,0 +1,34 @@
+#include "localize/sensors/sensor_factory.hpp"
+
+#include <fmt/format.h>
+
+#include "localize/laser/laser_models.hpp"
+
+namespace texgrid::localize {
+
+Result<SensorModelMade> make_sensor_model(const SensorConfig& config, const formats::Grid2D& floor_map,
+                                          const std::filesystem::path& map_dir) {
+  SensorModelMade made;
+  switch (config.kind) {
+    case SensorKind::floorline:
+      made.model = std::make_unique<FloorlineSensorModel>(floor_map, config.floorline);
+      return made;
+    case SensorKind::camera: {  // the 3D textured grid of map_dir, rendered
+      auto scene = load_voxel_scene(map_dir);
+      if (!scene) return scene.error();
+      auto camera = std::make_unique<CameraSensorModel>(std::move(scene).value(), config.camera);
+      made.camera = camera.get();
+      made.model = std::move(camera);
+      return made;
+    }
+    case SensorKind::laser:
+      break;
+  }
+  if (config.laser_model == "likelihood") made.model = std::make_unique<LikelihoodFieldModel>(floor_map, config.laser);
+  else if (config.laser_model == "beam") made.model = std::make_unique<BeamModel>(floor_map, config.laser);
+  else if (config.laser_model == "propagation") made.model = std::make_unique<PropagationModel>(floor_map, config.laser);
+  else return Error{ErrorCode::kUsage, fmt::format("localize: unknown --model '{}'", config.laser_model)};
+  return made;
+}
+
+}  // namespace texgrid::localize
