@@ -114,12 +114,9 @@ LocalizationResult run_localization(const formats::RobotLog& log, const formats:
   if (config.global && !free_space) throw std::invalid_argument("run_localization: global mode on a map without free cells");
   ParticleFilter filter(config.filter, free_space.get(), seed);
   if (config.global) {
-    // As ROS amcl: a global start draws KLD's largest set; KLD shrinks it once the belief concentrates.
-    const std::size_t n = config.filter.kld.enabled ? std::max(config.particles, config.filter.kld.max_particles)
-                                                    : config.particles;
-    filter.init_uniform(n, config.global_candidates.value_or(sensor.global_candidates()));
+    filter.init_uniform(config.global_candidates.value_or(sensor.global_candidates()));
   } else {
-    filter.init_gaussian(initial, config.initial_sigma, config.particles);
+    filter.init_gaussian(initial, config.initial_sigma);
   }
   LocalizationResult result;
   const auto snapshots = snapshot_steps(std::max<std::size_t>(1, n_scans / 4), config.snapshot_count);

@@ -26,14 +26,13 @@ enum class PoseEstimate {
 };
 
 struct LocalizerConfig {
-  ParticleFilterConfig filter;
+  ParticleFilterConfig filter;  ///< filter.particles: how many particles, at the start and after each update
   PoseEstimate estimate = PoseEstimate::heaviest_cluster;
   ParticleClusterConfig clusters;  ///< bins of the clusters the estimate picks from
   /// Both motion models' noise parameters (make_motion_model builds the chosen one from them).
   MotionNoiseConfig motion;
-  std::size_t particles = 2000;            ///< initial particle count (KLD adapts it within [min, max])
-  /// Kidnapped robot: start uniform over the free space, with KLD's max_particles (or `particles`
-  /// if larger, or without KLD) times global_candidates draws.
+  /// Kidnapped robot: start uniform over the free space, with KLD's largest set (the initial count
+  /// without KLD) times global_candidates draws.
   bool global = false;
   /// Global: uniform draws per particle weighed by the first update; empty: the sensor model's
   /// SensorModel::global_candidates() (40 for the laser models and the camera's).

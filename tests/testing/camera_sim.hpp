@@ -6,10 +6,10 @@
 #include <string>
 
 #include "localize/camera/camera_sensor_model.hpp"
-#include "localize/core/eval.hpp"
-#include "localize/core/laser_models.hpp"
 #include "localize/core/localization_run.hpp"
 #include "localize/core/motion_model.hpp"
+#include "localize/eval/eval.hpp"
+#include "localize/laser/laser_models.hpp"
 #include "pipeline/floor/floor_map.hpp"
 #include "pipeline/grid/textured_grid.hpp"
 #include "sim/robot_sim.hpp"
@@ -83,9 +83,8 @@ inline localize::CameraModelConfig in_memory_images(const sim::RobotRun& run, lo
 /// A fixed-size filter (KLD off) as the paper's experiments ran it; global: uniform start.
 inline localize::LocalizerConfig fixed_filter(std::size_t particles, bool global = false) {
   localize::LocalizerConfig config;
-  config.particles = particles;
+  config.filter.particles = {.initial = particles, .min = particles, .max = particles};
   config.filter.kld.enabled = false;
-  config.filter.kld.min_particles = config.filter.kld.max_particles = particles;
   config.filter.recovery.enabled = false;
   config.global = global;
   return config;
