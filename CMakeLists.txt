@@ -11,7 +11,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(TEXGRID_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(TEXGRID_BUILD_BENCH "Build the benchmarks" ON)
+option(TEXGRID_BUILD_BENCH "Build the benchmarks (bench/) and the accuracy experiments (experiments/)" ON)
 option(TEXGRID_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(TEXGRID_FUZZ "Build the libFuzzer targets (clang; implies ASan + UBSan) instead of tests and benchmarks" OFF)
 set(TEXGRID_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
@@ -81,12 +81,13 @@ if(TEXGRID_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 if(TEXGRID_BUILD_TESTS OR TEXGRID_BUILD_BENCH)
-  add_subdirectory(tests/testing)  # texgrid_testing: fixtures shared by tests and benchmarks
+  add_subdirectory(tests/testing)  # texgrid_testing: fixtures shared by tests, benchmarks and experiments
 endif()
 if(TEXGRID_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
 if(TEXGRID_BUILD_BENCH)
-  add_subdirectory(bench)
+  add_subdirectory(bench)        # throughput, side by side with the peers
+  add_subdirectory(experiments)  # accuracy: the papers' figures and the targets (experiments/README.md)
 endif()

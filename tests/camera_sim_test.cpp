@@ -3,7 +3,7 @@
 // 1-3) and the changed hallway driven in the old hallway's map. The paper's model (inpainting),
 // best lineage (the paper's estimate), whole waypoint loop so that odometry drifts, and dead
 // reckoning of the same run as the baseline to beat (docs/experiments.md: tuning and test sets).
-// The paper's table (12-100 particles x six seeds) and the kidnapped robot: bench/camera_paper_bench.
+// The paper's table (12-100 particles x six seeds) and the kidnapped robot: experiments/camera_paper_bench.
 #include <gtest/gtest.h>
 
 #include <iostream>

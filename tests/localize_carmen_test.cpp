@@ -3,7 +3,7 @@
 // (per-step heading bias and noise, wheel-slip bursts: a structure neither motion model has);
 // error against the corrected poses. Default filter settings, no tuning per building. The target
 // (mean <= 0.15 m, max <= 0.5 m) is asserted in full where it held on every seed measured by
-// bench/carmen_degradation_bench (seeds 2-6); ACES and Orebro keep the mean only (their max reached
+// experiments/carmen_degradation_bench (seeds 2-6); ACES and Orebro keep the mean only (their max reached
 // 0.54-1.12 m on two of the five seeds).
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Issue 7's targets on simulated robot runs (sim/robot_sim on the sample worlds, laser only):
 // tracking with 100 and with 12 particles on the lab and the hallway, global localization (the
 // kidnapped robot) on the hallway. The floor map is the world's obstacle band (localize_sim_fixtures.hpp).
-// Full-size runs over many seeds: bench/localization_targets_bench.cpp.
+// Full-size runs over many seeds: experiments/localization_targets_bench.cpp.
 #include <gtest/gtest.h>
 
 #include <iostream>

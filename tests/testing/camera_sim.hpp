@@ -1,6 +1,6 @@
 #pragma once
 // The seed paper's experiments on a simulated world, in memory (used by camera_sim_test
-// and bench/camera_paper_bench): stations scanned with ground-truth poses into one textured grid,
+// and experiments/camera_paper_bench): stations scanned with ground-truth poses into one textured grid,
 // its 2D floor map for the laser, a robot run with camera images, and camera / laser filters.
 #include <optional>
 #include <string>

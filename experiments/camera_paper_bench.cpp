@@ -6,7 +6,7 @@
 // ("new") hallway, and camera vs laser tracking there with 100 particles.
 // Map: every station at --step degrees (default 0.3, the sim's demo density; the paper-scale full
 // preset is 0.06), ground-truth station poses; the whole robot loop.
-// Run by hand: build-*/bench/camera_paper_bench [--step DEG] [--seeds N] [--sim-seed S] (S: the
+// Run by hand: build-*/experiments/camera_paper_bench [--step DEG] [--seeds N] [--sim-seed S] (S: the
 // simulator's scan and robot noise, default 11, of the test set 11-13; 1-3 were tuned on)
 // (TEXGRID_CONSTANT_SIGMA2=1: the constant sigma^2 instead of the per-update temperature;
 // TEXGRID_SIGMA2_ONLY=1: the lab's sigma^2 from data only; TEXGRID_HALLWAY_ONLY=1: the hallway
@@ -15,7 +15,7 @@
 // TEXGRID_GLOBAL_CANDIDATES=K: the kidnapped runs start from 1,000 x K uniform poses, resampled to
 // 1,000 at the first update (default: the camera model's 40; 1 = the paper's 1,000 uniform poses); TEXGRID_KIDNAPPED_ONLY=N: only the hallway's kidnapped run, for seeds
 // 7, 1, 2, ... (N of them), with its convergence update per seed; TEXGRID_KIDNAPPED_DIAG=1: each
-// kidnapped run taken apart per update (bench/camera_kidnapped.hpp: l^2 as the model scored it,
+// kidnapped run taken apart per update (experiments/camera_kidnapped.hpp: l^2 as the model scored it,
 // log-weight gaps in the update's own temperature) and the l^2 at the truth against yaw and
 // position offsets; TEXGRID_GLOBAL_NEFF=f: the kidnapped runs resample only when
 // N_eff < f N (default 1: every update, as the paper); TEXGRID_GLOBAL_EXPONENT=b: the kidnapped runs
@@ -33,15 +33,16 @@
 #include <string>
 #include <vector>
 
-#include "bench/camera_kidnapped.hpp"
+#include "experiments/camera_kidnapped.hpp"
 #include "testing/camera_sim.hpp"
+#include "testing/data_paths.hpp"
 
 namespace {
 
 using namespace texgrid;
 using Clock = std::chrono::steady_clock;
 
-const std::string kWorlds = std::string(TEXGRID_SAMPLE_DATA) + "/worlds/";
+const std::string kWorlds = texgrid::testing::sample_data("worlds").string() + "/";
 constexpr double kTrackedMaxError = 0.5;  ///< [m] a run "tracks" when its best lineage never strays further from truth
 
 struct Filters {

@@ -1,4 +1,4 @@
-#include "bench/camera_scene_variants.hpp"
+#include "experiments/camera_scene_variants.hpp"
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>

@@ -1,5 +1,5 @@
 #pragma once
-// The particle filter on the simulated lab loop with each scene bench/camera_landscape_bench
+// The particle filter on the simulated lab loop with each scene experiments/camera_landscape_bench
 // compares: the map's variants, the world's own mesh and the mixed scenes (camera_scene_variants.hpp).
 #include <cstddef>
 #include <optional>

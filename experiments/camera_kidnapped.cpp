@@ -1,4 +1,4 @@
-#include "bench/camera_kidnapped.hpp"
+#include "experiments/camera_kidnapped.hpp"
 
 #include <fmt/format.h>
 

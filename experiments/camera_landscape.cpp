@@ -1,4 +1,4 @@
-#include "bench/camera_landscape.hpp"
+#include "experiments/camera_landscape.hpp"
 
 #include <fmt/format.h>
 
@@ -12,7 +12,7 @@
 #include <span>
 #include <vector>
 
-#include "bench/camera_scene_variants.hpp"
+#include "experiments/camera_scene_variants.hpp"
 #include "render/camera.hpp"
 
 namespace texgrid::bench {

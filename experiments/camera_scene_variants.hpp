@@ -1,5 +1,5 @@
 #pragma once
-// The scenes bench/camera_landscape_bench compares: the voxel map drawn with each variant
+// The scenes experiments/camera_landscape_bench compares: the voxel map drawn with each variant
 // of VoxelSceneInput's face depths, and sensor models that render the world's own mesh in place of
 // the whole map (MeshCameraModel) or of one part of it (HybridModel).
 #include <cstdint>

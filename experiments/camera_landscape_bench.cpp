@@ -10,7 +10,7 @@
 //   masked     l^2 over the voxel render's textured pixels only, no inpainting
 // Then the scene variants d<lone depth>/<two-layer depth>[s: patchworks][v: vertical faces too]
 // (camera_scene_variants.hpp).
-// Run by hand: build-*/bench/camera_landscape_bench [--frames N] [--first K] [--step DEG] [--stations N]
+// Run by hand: build-*/experiments/camera_landscape_bench [--frames N] [--first K] [--step DEG] [--stations N]
 //   [--world FILE] (robot frames simulated, default 40, 0: the whole loop; frames before K not
 //   scored, default 0; the scanner's step, default 0.6 deg; map stations, default 0: all of the
 //   lab's 9; the world in sample_data/worlds/, default lab.yaml). Switches:
@@ -38,9 +38,10 @@
 #include <optional>
 #include <string>
 
-#include "bench/camera_landscape.hpp"
-#include "bench/camera_scene_variants.hpp"
-#include "bench/camera_track.hpp"
+#include "experiments/camera_landscape.hpp"
+#include "experiments/camera_scene_variants.hpp"
+#include "experiments/camera_track.hpp"
+#include "testing/data_paths.hpp"
 
 namespace {
 
@@ -133,7 +134,7 @@ void print_classes(const test::CameraSimWorld& w, const localize::CameraSensorMo
 
 int main(int argc, char** argv) {
   const Switches s = read_switches(argc, argv);
-  const std::string world_file = std::string(TEXGRID_SAMPLE_DATA) + "/worlds/" + s.world;
+  const std::string world_file = texgrid::testing::sample_data("worlds").string() + "/" + s.world;
   auto w = test::simulate_camera_world(world_file, {.angular_step_deg = s.step, .max_stations = s.stations,
                                                     .max_frames = s.frames, .seed = s.world_seed});
   if (!w) return fmt::print(stderr, "{}\n", w.error().message), 1;

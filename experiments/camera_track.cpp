@@ -1,4 +1,4 @@
-#include "bench/camera_track.hpp"
+#include "experiments/camera_track.hpp"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <cstdint>
 
-#include "bench/camera_scene_variants.hpp"
+#include "experiments/camera_scene_variants.hpp"
 
 namespace texgrid::bench {
 namespace {
