@@ -6,7 +6,6 @@ function(texgrid_bench name)
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} texgrid::testing benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE
-    TEXGRID_SHARED_DATA="${TEXGRID_SHARED_DATA}"
     TEXGRID_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/sample_data")
   texgrid_warnings(${name})
 endfunction()

@@ -24,6 +24,7 @@
 
 #include "bench/grid_insert_bench_inputs.hpp"
 #include "pipeline/grid/textured_grid.hpp"
+#include "testing/data_paths.hpp"
 
 namespace {
 
@@ -178,7 +179,7 @@ int main(int argc, char** argv) {
   if (which == "all" || which == "demo") run_input(lab_input("demo"));
   if (which == "all" || which == "sun3d") {
     if (auto sun3d = sun3d_input()) run_input(*sun3d);
-    else std::printf("\nsun3d_studyroom: skipped (%s/real/sun3d_mit76_studyroom absent)\n", TEXGRID_SHARED_DATA);
+    else std::printf("\nsun3d_studyroom: skipped (%s absent)\n", texgrid::testing::real_data("sun3d_mit76_studyroom").c_str());
   }
   return 0;
 }

@@ -9,6 +9,7 @@
 
 #include "bench/grid_insert_bench_octomap.hpp"
 #include "pipeline/register/rgbd_ingest.hpp"
+#include "testing/data_paths.hpp"
 #include "testing/register_lab.hpp"
 
 namespace texgrid::bench {
@@ -35,7 +36,7 @@ inline GridInput lab_input(const std::string& preset) {
 
 /// Every SUN3D frame with a pose (0, 1, 2, 116), 4 cm as the grid's real-data test; nullopt when absent.
 inline std::optional<GridInput> sun3d_input() {
-  const auto dir = std::filesystem::path(TEXGRID_SHARED_DATA) / "real" / "sun3d_mit76_studyroom";
+  const auto dir = texgrid::testing::real_data("sun3d_mit76_studyroom");
   if (!std::filesystem::exists(dir)) return std::nullopt;
   auto folder = formats::list_rgbd_folder(dir);
   if (!folder) return std::nullopt;

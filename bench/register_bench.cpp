@@ -37,6 +37,7 @@
 
 #include "formats/cloud_io.hpp"
 #include "pipeline/register/registration.hpp"
+#include "testing/data_paths.hpp"
 #include "testing/register_fixtures.hpp"
 #include "testing/register_lab.hpp"
 #include "testing/register_real_sets.hpp"
@@ -224,7 +225,7 @@ Pose3 pcl_tutorial_ndt(const formats::ColorCloud& target, const formats::ColorCl
 }
 
 std::vector<Case> room_cases() {
-  const fs::path dir = fs::path(TEXGRID_SHARED_DATA) / "real" / "pcl_room_scans";
+  const fs::path dir = texgrid::testing::real_data("pcl_room_scans");
   if (!fs::exists(dir)) return {};
   auto a = formats::read_cloud(dir / "room_scan1.pcd");
   auto b = formats::read_cloud(dir / "room_scan2.pcd");

@@ -26,6 +26,7 @@
 #include "pipeline/register/global/unposed_registration.hpp"
 #include "pipeline/register/registration.hpp"
 #include "pipeline/register/rgbd_ingest.hpp"
+#include "testing/data_paths.hpp"
 #include "testing/register_fixtures.hpp"
 #include "testing/register_lab.hpp"
 
@@ -87,7 +88,7 @@ Outcome run_texgrid(const Pair& p) {
 
 std::vector<Pair> make_pairs() {
   std::vector<Pair> pairs;
-  const fs::path real = fs::path(TEXGRID_SHARED_DATA) / "real";
+  const fs::path real = texgrid::testing::real_data();
   const auto read = [](const fs::path& path) {
     auto r = formats::read_cloud(path);
     if (!r) throw std::runtime_error(r.error().message);

@@ -13,6 +13,7 @@
 #include "localize/core/laser_models.hpp"
 #include "localize/core/log_map.hpp"
 #include "localize/core/particle_filter.hpp"
+#include "testing/data_paths.hpp"
 #include "testing/localize_fixtures.hpp"
 
 namespace texgrid::localize {
@@ -26,7 +27,7 @@ struct Scene {
 
 Scene make_scene(bool real) {
   Scene s;
-  const auto log_path = std::filesystem::path(TEXGRID_SHARED_DATA) / "real/carmen_corrected/aces-corrected.log.gz";
+  const auto log_path = texgrid::testing::real_data("carmen_corrected/aces-corrected.log.gz");
   if (real && std::filesystem::exists(log_path)) {
     auto log = formats::read_robot_log(log_path);
     LogMapConfig c;

@@ -11,7 +11,6 @@ function(texgrid_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} texgrid::testing GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
     TEXGRID_TEST_DATA_DIR="${TEXGRID_TEST_DATA_DIR}"
-    TEXGRID_SHARED_DATA="${TEXGRID_SHARED_DATA}"
     TEXGRID_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/sample_data"
     TEXGRID_BINARY="$<TARGET_FILE:texgrid>")
   texgrid_warnings(${name})

@@ -18,6 +18,7 @@
 #include "localize/core/motion_noise.hpp"
 #include "sim/motion_noise.hpp"
 #include "sim/robot_sim.hpp"
+#include "testing/data_paths.hpp"
 #include "testing/temp_dir.hpp"
 #include "testing/texgrid_cli.hpp"
 
@@ -174,7 +175,7 @@ TEST_F(CalibrateMotionCli, RecoversTheDegradationOfARealCorrectedLog) {
   // per increment, distance x (1.03 + 0.05 n), turn + 0.02 d + 0.02 d n + 0.05 T n). Seen from the
   // odometry, the truth is that divided by 1.03: the fit's means and spreads should say so. Seed 5
   // (docs/experiments.md used seed 1).
-  const fs::path aces = fs::path(TEXGRID_SHARED_DATA) / "real/carmen_corrected/aces-corrected.log.gz";
+  const fs::path aces = texgrid::testing::real_data("carmen_corrected/aces-corrected.log.gz");
   if (!fs::exists(aces)) GTEST_SKIP() << aces << " not present";
   const auto out = dir_ / "aces_motion.yaml";
   ASSERT_EQ(texgrid("calibrate-motion " + aces.string() + " --reference-from-log --odom-noise default --seed 5 --fit-bias -o " +

@@ -16,13 +16,14 @@
 #include "localize/camera/camera_sensor_model.hpp"
 #include "pipeline/grid/textured_grid.hpp"
 #include "pipeline/register/rgbd_ingest.hpp"
+#include "testing/data_paths.hpp"
 
 namespace texgrid::localize {
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kSun3d = fs::path(TEXGRID_SHARED_DATA) / "real" / "sun3d_mit76_studyroom";
+const fs::path kSun3d = texgrid::testing::real_data("sun3d_mit76_studyroom");
 
 struct Candidate {
   formats::Pose3 T_world_camera;
@@ -123,7 +124,7 @@ TEST(CameraReal, Sun3dFrame116ScoresBestNearItsTruePose) {
   }
 }
 
-const fs::path kSevenScenes = fs::path(TEXGRID_SHARED_DATA) / "real" / "7scenes_redkitchen_second_half";
+const fs::path kSevenScenes = texgrid::testing::real_data("7scenes_redkitchen_second_half");
 
 /// The published pose moved 10 cm along each camera axis and turned 5 deg about each, both ways.
 std::vector<formats::Pose3> moved_poses(const formats::Pose3& truth) {

@@ -14,6 +14,7 @@
 #include "formats/e57.hpp"
 #include "formats/las.hpp"
 #include "formats/scan_set.hpp"
+#include "testing/data_paths.hpp"
 #include "testing/poses_fixtures.hpp"
 
 namespace texgrid {
@@ -212,7 +213,7 @@ TEST_F(CliScannerTest, IngestPtx) {
 }
 
 TEST_F(CliScannerTest, InfoListsTheImagesOfASharedE57) {
-  const fs::path file = fs::path(TEXGRID_SHARED_DATA) / "real/scanner_formats/e57/tiny_pc_and_images.e57";
+  const fs::path file = texgrid::testing::real_data("scanner_formats/e57/tiny_pc_and_images.e57");
   if (!fs::exists(file)) GTEST_SKIP() << "no shared data";
   const RunResult r = texgrid("info --json '" + file.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -12,13 +12,14 @@
 
 #include "pipeline/grid/textured_grid.hpp"
 #include "pipeline/register/rgbd_ingest.hpp"
+#include "testing/data_paths.hpp"
 
 namespace texgrid::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kSun3d = fs::path(TEXGRID_SHARED_DATA) / "real" / "sun3d_mit76_studyroom";
+const fs::path kSun3d = texgrid::testing::real_data("sun3d_mit76_studyroom");
 constexpr double kResolution = 0.04;
 
 struct Sun3d {

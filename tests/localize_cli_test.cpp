@@ -13,6 +13,7 @@
 #include "formats/robot_log.hpp"
 #include "formats/trajectory.hpp"
 #include "localize/core/eval.hpp"
+#include "testing/data_paths.hpp"
 #include "testing/localize_fixtures.hpp"
 #include "testing/temp_dir.hpp"
 #include "testing/texgrid_cli.hpp"
@@ -183,7 +184,7 @@ std::vector<formats::StampedPose> read_tum_file(const fs::path& path) {
 /// A real CARMEN log (SLAM-corrected poses as its odometry) and a map made from its first scans.
 class LocalizeRealLog : public LocalizeCli {
  protected:
-  static fs::path log() { return fs::path(TEXGRID_SHARED_DATA) / "real/carmen_corrected/aces-corrected.log.gz"; }
+  static fs::path log() { return texgrid::testing::real_data("carmen_corrected/aces-corrected.log.gz"); }
   static std::string map() {
     const auto dir = dir_ / "aces";
     if (!fs::exists(dir / "floor.yaml")) {

@@ -1,4 +1,4 @@
-// Real PCD files recorded by others (TEXGRID_SHARED_DATA), read by texgrid and by PCL: the same
+// Real PCD files recorded by others (testing::real_data()), read by texgrid and by PCL: the same
 // points, bounds and colors. Our writers' output is read back by PCL as well.
 #include <gtest/gtest.h>
 #include <pcl/io/pcd_io.h>
@@ -10,6 +10,7 @@
 #include "formats/cloud_io.hpp"
 #include "formats/pcd.hpp"
 #include "formats/ply.hpp"
+#include "testing/data_paths.hpp"
 
 namespace texgrid::formats {
 namespace {
@@ -18,7 +19,7 @@ namespace fs = std::filesystem;
 
 std::vector<fs::path> real_pcds(const std::string& folder) {
   std::vector<fs::path> files;
-  const fs::path dir = fs::path(TEXGRID_SHARED_DATA) / "real" / folder;
+  const fs::path dir = texgrid::testing::real_data(folder);
   if (!fs::is_directory(dir)) return files;
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().extension() == ".pcd") files.push_back(e.path());
@@ -50,7 +51,7 @@ void expect_matches_pcl(const CloudRead& ours, const pcl::PointCloud<PointT>& th
 
 void check_folder(const std::string& folder, bool rgba, std::size_t min_points) {
   const auto files = real_pcds(folder);
-  if (files.empty()) GTEST_SKIP() << "no real data in " << TEXGRID_SHARED_DATA << "/real/" << folder;
+  if (files.empty()) GTEST_SKIP() << "no real data in " << texgrid::testing::real_data(folder);
   for (const auto& path : files) {
     SCOPED_TRACE(path.string());
     auto ours = read_pcd(path);

@@ -17,6 +17,7 @@
 #include "pipeline/register/global/unposed_registration.hpp"
 #include "pipeline/register/rgbd_ingest.hpp"
 #include "pipeline/register/registration.hpp"
+#include "testing/data_paths.hpp"
 #include "testing/register_fixtures.hpp"
 
 namespace texgrid {
@@ -27,7 +28,7 @@ using test::pose_error;
 
 constexpr double kDeg = M_PI / 180.0;
 
-fs::path real(const char* rel) { return fs::path(TEXGRID_SHARED_DATA) / "real" / rel; }
+fs::path real(const char* rel) { return texgrid::testing::real_data(rel); }
 
 formats::ColorCloud read(const fs::path& path) {
   auto r = formats::read_cloud(path);

@@ -9,6 +9,7 @@
 #include "formats/rgbd_frames.hpp"
 #include "pipeline/register/registration.hpp"
 #include "pipeline/register/rgbd_ingest.hpp"
+#include "testing/data_paths.hpp"
 #include "testing/register_fixtures.hpp"
 
 namespace texgrid {
@@ -19,7 +20,7 @@ using test::pose_error;
 
 constexpr double kDeg = M_PI / 180.0;
 
-fs::path real(const char* rel) { return fs::path(TEXGRID_SHARED_DATA) / "real" / rel; }
+fs::path real(const char* rel) { return texgrid::testing::real_data(rel); }
 
 #define SKIP_WITHOUT(path) \
   if (!fs::exists(path)) GTEST_SKIP() << (path) << " absent"

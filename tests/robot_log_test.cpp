@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "testing/data_paths.hpp"
 #include "testing/poses_fixtures.hpp"
 
 namespace texgrid::formats {
@@ -245,7 +246,7 @@ struct RealLog {
 class RealCarmen : public ::testing::TestWithParam<RealLog> {};
 
 TEST_P(RealCarmen, ParsesWithTheRightBeamCountsAndPlausibleRanges) {
-  const std::filesystem::path path = std::filesystem::path(TEXGRID_SHARED_DATA) / "real/carmen_corrected" / GetParam().file;
+  const std::filesystem::path path = texgrid::testing::real_data("carmen_corrected") / GetParam().file;
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " absent";
   auto log = read_robot_log(path);
   ASSERT_TRUE(log) << log.error().message;

@@ -13,6 +13,7 @@
 #include "formats/rosbag/bag.hpp"
 #include "formats/rosbag/log_bag.hpp"
 #include "formats/trajectory.hpp"
+#include "testing/data_paths.hpp"
 #include "testing/localize_fixtures.hpp"
 #include "testing/poses_fixtures.hpp"
 #include "testing/texgrid_cli.hpp"
@@ -163,7 +164,7 @@ TEST_F(RosbagCli, SimulateBagLocalizesAsItsLogFolder) {
 // estimate stays within centimetres of that run's odometry, the only reference there is
 // (--reference-from-log).
 TEST_F(RosbagCli, RealBagTracksInTheMapOfAnotherRun) {
-  const fs::path bags = fs::path(TEXGRID_SHARED_DATA) / "real/ros_bags/neato_ros1";
+  const fs::path bags = texgrid::testing::real_data("ros_bags/neato_ros1");
   if (!fs::exists(bags / "left_side.bag")) GTEST_SKIP() << bags << " absent";
   ASSERT_EQ(texgrid("ingest rosbag " + (bags / "left_side.bag").string() + " -o " + path("left")), 0);
   ASSERT_EQ(texgrid("floor --from-log " + path("left") + " -o " + path("left_map")), 0);

@@ -11,13 +11,14 @@
 
 #include "formats/rosbag/bag_log.hpp"
 #include "formats/rosbag/messages.hpp"
+#include "testing/data_paths.hpp"
 
 namespace texgrid::formats::rosbag {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path bags() { return fs::path(TEXGRID_SHARED_DATA) / "real/ros_bags"; }
+fs::path bags() { return texgrid::testing::real_data("ros_bags"); }
 
 std::unique_ptr<Bag> open_or_skip(const fs::path& relative) {
   const fs::path path = bags() / relative;

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "testing/data_paths.hpp"
 #include "testing/cloud_test_util.hpp"
 #include "formats/cloud_io.hpp"
 #include "formats/e57.hpp"
@@ -22,7 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::expect_error_mentions;
 
-const fs::path kData = fs::path(TEXGRID_SHARED_DATA) / "real" / "scanner_formats";
+const fs::path kData = texgrid::testing::real_data("scanner_formats");
 const fs::path kWebE57 = fs::path(TEXGRID_SOURCE_DIR) / "third_party" / "npm" / "node_modules" / "web-e57";
 
 #define REQUIRE_DATA()                                                                   \
