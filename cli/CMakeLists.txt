@@ -28,6 +28,7 @@ add_library(texgrid_cli_parts STATIC
   localize_options.cpp
   localize_outputs.cpp
   output_guard.cpp
+  output_guard_inputs.cpp
   pipeline_table.cpp
   subprocess.cpp
 )
@@ -61,25 +62,25 @@ function(texgrid_subcommand name adder)
 endfunction()
 
 texgrid_subcommand(build add_build_command SOURCES build_command.cpp LIBS texgrid::grid)
-texgrid_subcommand(calibrate-motion add_calibrate_motion_command SOURCES calibrate_motion_command.cpp LIBS texgrid::localize)
+texgrid_subcommand(calibrate-motion add_calibrate_motion_command SOURCES calibrate_motion_command.cpp LIBS texgrid::localize texgrid::formats_image)
 texgrid_subcommand(convert add_convert_command SOURCES convert_command.cpp)
 texgrid_subcommand(demo add_demo_command SOURCES demo_command.cpp LIBS texgrid::runner)
 texgrid_subcommand(disagreement add_disagreement_command SOURCES disagreement_command.cpp LIBS texgrid::localize)
 texgrid_subcommand(eval add_eval_command SOURCES eval_command.cpp LIBS texgrid::localize)
 texgrid_subcommand(floor add_floor_command SOURCES floor_command.cpp LIBS texgrid::floor texgrid::grid texgrid::localize)
 texgrid_subcommand(floorline add_floorline_command SOURCES floorline_command.cpp LIBS texgrid::floorline opencv_imgcodecs)
-texgrid_subcommand(ingest add_ingest_command SOURCES ingest_command.cpp LIBS texgrid::register texgrid::rosbag)
+texgrid_subcommand(ingest add_ingest_command SOURCES ingest_command.cpp LIBS texgrid::register texgrid::rosbag texgrid::formats_image)
 texgrid_subcommand(localize add_localize_command SOURCES localize_command.cpp
-  LIBS texgrid::localize texgrid::camera_model texgrid::floorline)
+  LIBS texgrid::localize texgrid::camera_model texgrid::floorline texgrid::formats_image)
 texgrid_subcommand(mesh add_mesh_command SOURCES mesh_command.cpp LIBS texgrid::grid texgrid::mesh)
-texgrid_subcommand(plot add_plot_command SOURCES plot_command.cpp LIBS texgrid::localize)
+texgrid_subcommand(plot add_plot_command SOURCES plot_command.cpp LIBS texgrid::localize texgrid::formats_image)
 texgrid_subcommand(register add_register_command SOURCES register_command.cpp LIBS texgrid::register)
 texgrid_subcommand(render add_render_command SOURCES render_command.cpp LIBS texgrid::camera_model texgrid::localize opencv_imgcodecs)
 texgrid_subcommand(run add_run_command SOURCES run_command.cpp LIBS texgrid::runner)
 texgrid_subcommand(simulate add_simulate_command SOURCES simulate_command.cpp LIBS texgrid::sim texgrid::rosbag)
 
 # Installed, the subcommand programs find texgrid's own shared libraries in <prefix>/lib/texgrid.
-set(TEXGRID_LIBRARIES texgrid_formats texgrid_rosbag texgrid_render texgrid_grid texgrid_register texgrid_floor
+set(TEXGRID_LIBRARIES texgrid_formats texgrid_formats_image texgrid_rosbag texgrid_render texgrid_grid texgrid_register texgrid_floor
     texgrid_mesh texgrid_localize texgrid_camera_model texgrid_floorline texgrid_sim texgrid_runner)
 install(TARGETS ${TEXGRID_LIBRARIES}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/texgrid ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}/texgrid)

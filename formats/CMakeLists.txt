@@ -3,7 +3,6 @@ add_library(texgrid_formats
   atomic_file.cpp
   file_digest.cpp  # FNV-1a 64 of file contents (map.yaml, the runner)
   color_cloud.cpp
-  rgbd_frames.cpp  # RGB-D frame folders (register)
   targets.cpp      # targets.yaml (register)
   # poses, scan sets, maps and robot logs (poses)
   trajectory.cpp
@@ -48,8 +47,21 @@ add_library(texgrid::formats ALIAS texgrid_formats)
 target_include_directories(texgrid_formats PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(texgrid_formats
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp ZLIB::ZLIB pugixml::pugixml opencv_core opencv_imgcodecs spdlog::spdlog fmt::fmt)
+  PRIVATE yaml-cpp ZLIB::ZLIB pugixml::pugixml spdlog::spdlog fmt::fmt)
 texgrid_warnings(texgrid_formats)
+
+# texgrid::formats_image: image files through OpenCV's codecs (image_file.hpp: gray images, the
+# map_server reader; RGB-D frame folders). Linked only by what reads images: OpenCV's codecs load
+# about 140 shared objects (GDAL and its dependencies), which every other program is spared.
+add_library(texgrid_formats_image
+  image_file.cpp
+  rgbd_frames.cpp  # RGB-D frame folders (ingest rgbd, register's real-data tests)
+)
+add_library(texgrid::formats_image ALIAS texgrid_formats_image)
+target_link_libraries(texgrid_formats_image
+  PUBLIC texgrid_formats
+  PRIVATE opencv_core opencv_imgcodecs fmt::fmt)
+texgrid_warnings(texgrid_formats_image)
 
 # ROS bags (rosbag2 sqlite3 / MCAP folders, ROS 1 bags): containers, wire formats, message decoders.
 find_package(SQLite3 REQUIRED)

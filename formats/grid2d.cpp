@@ -15,6 +15,7 @@
 #include <cmath>
 
 #include "formats/atomic_file.hpp"
+#include "formats/map_server_decode.hpp"
 #include "formats/pgm.hpp"
 #include "formats/yaml_fields.hpp"
 
@@ -188,12 +189,12 @@ Result<fs::path> map_server_image(const fs::path& yaml_path) {
   return image_of(*root, yaml_path);
 }
 
-Result<Grid2D> read_map_server(const fs::path& yaml_path) {
+Result<Grid2D> read_map_server_with(const fs::path& yaml_path, const GrayImageReader& read_image) {
   auto root = yaml::load_file(yaml_path);
   if (!root) return root.error();
   auto m = parse_map_yaml(*root, yaml_path);
   if (!m) return m.error();
-  auto image = read_gray_image(m->image);
+  auto image = read_image(m->image);
   if (!image) return BadInput(fmt::format("{}: image: {}", yaml_path.string(), image.error().message));
   Grid2D grid = to_grid(*m, *image);
   return std::abs(m->origin[2]) > 1e-9 ? rotate_grid(grid, m->origin[2]) : grid;

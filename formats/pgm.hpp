@@ -25,7 +25,4 @@ Result<GrayImage> read_pgm(std::istream& in, const std::string& source);
 /// Binary P5, maxval 255.
 void write_pgm(std::ostream& out, const GrayImage& image);
 
-/// .pgm through read_pgm; anything else (PNG, ...) through OpenCV, color averaged to gray, alpha kept.
-Result<GrayImage> read_gray_image(const std::filesystem::path& path);
-
 }  // namespace texgrid::formats

@@ -2,7 +2,8 @@
 texgrid_test(cli_test cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(cli_test texgrid)
 # Inputs are never overwritten: the guard itself, and every writing subcommand.
-texgrid_test(cli_output_guard_test cli_output_guard_test.cpp ${PROJECT_SOURCE_DIR}/cli/output_guard.cpp
+texgrid_test(cli_output_guard_test cli_output_guard_test.cpp
+  ${PROJECT_SOURCE_DIR}/cli/output_guard.cpp ${PROJECT_SOURCE_DIR}/cli/output_guard_inputs.cpp
   LIBS texgrid::grid texgrid::formats yaml-cpp fmt::fmt)
 texgrid_test(cli_inputs_kept_test cli_inputs_kept_test.cpp LIBS opencv_core opencv_imgcodecs)
 add_dependencies(cli_inputs_kept_test texgrid)

@@ -1,6 +1,7 @@
 // The `texgrid` front program: --help, --version and info run in it without loading PCL, VTK,
 // OpenVDB, Embree, TBB or OpenCV's image codecs; every other subcommand runs from its own program
-// in libexec/texgrid/ with the same help, and a missing one is reported, not a crash.
+// in libexec/texgrid/ with the same help, and a missing one is reported, not a crash. Programs that
+// read or write no images (convert, build, mesh, register, run) load no image codecs either.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -65,6 +66,29 @@ TEST(CliStartup, HelpVersionAndInfoLoadNoHeavyLibrary) {
   const RunResult info = run(dir.path(), TEXGRID_BINARY, "info --json '" + (dir.path() / "a.ply").string() + "'");
   EXPECT_EQ(info.exit_code, 0) << info.err;
   EXPECT_THAT(info.out, HasSubstr("\"points\":2"));
+}
+
+TEST(CliStartup, ProgramsWithoutImagesLoadNoImageCodecs) {
+  testing::TempDir dir("startup");
+  const fs::path ply = dir.path() / "a.ply";
+  std::ofstream(ply) << "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                        "property float z\nend_header\n0 0 0\n1 2 3\n";
+  const auto objects_of = [&](const std::string& name, const std::string& args) {
+    const fs::path sub = dir.path() / name;  // one trace folder per command: traces are not mixed
+    fs::create_directories(sub);
+    return loaded_objects(sub, args);
+  };
+  const std::string convert = objects_of("convert", "-q convert '" + ply.string() + "' '" + (dir.path() / "a.pcd").string() + "'");
+  EXPECT_TRUE(fs::exists(dir.path() / "a.pcd"));
+  // convert: the formats library alone (no grid, no PCL, no TBB)
+  for (const char* heavy : {"libopencv", "libgdal", "libvtk", "libQt", "libmpi", "libpcl", "libopenvdb", "libtbb", "texgrid_grid"})
+    EXPECT_THAT(convert, Not(HasSubstr(heavy))) << "convert";
+  for (const char* command : {"build", "mesh", "register", "run"}) {
+    const std::string objects = objects_of(command, std::string(command) + " --help");
+    EXPECT_THAT(objects, HasSubstr("libtexgrid_formats"));  // the trace reached the subcommand's program
+    for (const char* heavy : {"libopencv_imgcodecs", "libgdal", "libvtk", "libQt", "libmpi"})
+      EXPECT_THAT(objects, Not(HasSubstr(heavy))) << command;
+  }
 }
 
 TEST(CliStartup, TopLevelHelpListsEverySubcommand) {

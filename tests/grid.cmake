@@ -4,7 +4,7 @@ texgrid_test(grid_backends_test grid_backends_test.cpp LIBS texgrid::grid TBB::t
 texgrid_test(grid_build_cli_test grid_build_cli_test.cpp LIBS texgrid::grid yaml-cpp)
 add_dependencies(grid_build_cli_test texgrid)
 # Real SUN3D RGB-D frames through the RGB-D ingest (skips without ../shared/data).
-texgrid_test(grid_real_test grid_real_test.cpp LIBS texgrid::grid texgrid::register)
+texgrid_test(grid_real_test grid_real_test.cpp LIBS texgrid::grid texgrid::register texgrid::formats_image)
 # The simulated lab (small preset, true poses) against the world's true surfaces at 5 cm.
 texgrid_test(grid_lab_test grid_lab_test.cpp LIBS texgrid::grid texgrid::sim)
 # Surfaces inside voxels: position moments, plane fits, round trips, older files, bad sections.

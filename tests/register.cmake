@@ -3,17 +3,17 @@
 texgrid_test(register_test register_test.cpp LIBS texgrid::register)
 texgrid_test(neighbor_grid_test neighbor_grid_test.cpp LIBS texgrid::register)
 texgrid_test(gicp_convergence_test gicp_convergence_test.cpp LIBS texgrid::register)
-texgrid_test(register_real_test register_real_test.cpp LIBS texgrid::register)
-texgrid_test(register_io_test register_io_test.cpp LIBS texgrid::register opencv_core opencv_imgcodecs)
+texgrid_test(register_real_test register_real_test.cpp LIBS texgrid::register texgrid::formats_image)
+texgrid_test(register_io_test register_io_test.cpp LIBS texgrid::register texgrid::formats_image opencv_core opencv_imgcodecs)
 add_dependencies(register_io_test texgrid)
 # The simulated lab (--preset small) with the default settings: accuracy and large initial errors.
 texgrid_test(register_lab_test register_lab_test.cpp LIBS texgrid::register texgrid::sim)
 # Registration without initial poses: max clique, GNC-TLS, FPFH pairs (synthetic and real).
 texgrid_test(register_global_test register_global_test.cpp LIBS texgrid::register)
-texgrid_test(register_global_real_test register_global_real_test.cpp LIBS texgrid::register)
+texgrid_test(register_global_real_test register_global_real_test.cpp LIBS texgrid::register texgrid::formats_image)
 texgrid_test(register_global_lab_test register_global_lab_test.cpp LIBS texgrid::register texgrid::sim)
 # The small real sets (SUN3D, MRPT) from perturbed published poses against Open3D's figures.
-texgrid_test(register_real_sets_test register_real_sets_test.cpp LIBS texgrid::register)
+texgrid_test(register_real_sets_test register_real_sets_test.cpp LIBS texgrid::register texgrid::formats_image)
 # Known poses as weighted priors in the pose graph.
 texgrid_test(register_prior_test register_prior_test.cpp LIBS texgrid::register)
 # Color agreement of an aligned pair (registration without poses drops look-alike matches).

@@ -6,8 +6,11 @@ function(texgrid_fuzz name)
   target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer)
 endfunction()
 
-foreach(reader ply pcd xyz tum kitti carmen scan_set camera_yaml map_yaml map_pgm e57 las ptx)
+foreach(reader ply pcd xyz tum kitti carmen scan_set camera_yaml e57 las ptx)
   texgrid_fuzz(${reader} LIBS texgrid::formats)
+endforeach()
+foreach(reader map_yaml map_pgm)  # the map reader decodes its PGM/PNG through formats_image
+  texgrid_fuzz(${reader} LIBS texgrid::formats_image)
 endforeach()
 texgrid_fuzz(world LIBS texgrid::sim)
 texgrid_fuzz(motion_yaml LIBS texgrid::localize)
