@@ -125,7 +125,7 @@ Status select_storey_map(LocalizeOptions& o) {
     if (o.storey) return Error{ErrorCode::kUsage, fmt::format("localize: --storey: {} has no {}", o.map_dir, pipeline::kStoreysYaml)};
     return {};
   }
-  if (o.sensor == "camera") return {};  // the camera renders the whole 3D map
+  if (o.sensor.kind == localize::SensorKind::camera) return {};  // the camera renders the whole 3D map
   auto storeys = pipeline::read_storeys_yaml(yaml);
   if (!storeys) return storeys.error();
   std::size_t pick = 0;

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "formats/voxel_key.hpp"
 #include "pipeline/grid/scan_update.hpp"
 
 namespace texgrid::pipeline {
@@ -64,9 +65,8 @@ bool same_config(const GridConfig& a, const GridConfig& b) {
 
 bool TileScope::contains(const VoxelKey& key) const {
   if (tile_voxels <= 0 || count <= 1) return true;
-  const auto t = [&](std::int32_t v) { return static_cast<std::uint64_t>(floor_div(v, tile_voxels)) & 0x1fffffu; };
-  const std::uint64_t packed = (t(key.x) << 42) | (t(key.y) << 21) | t(key.z);
-  return splitmix64(packed) % count == index;
+  const auto t = [&](std::int32_t v) { return floor_div(v, tile_voxels); };
+  return splitmix64(formats::pack_voxel_key(t(key.x), t(key.y), t(key.z))) % count == index;
 }
 
 std::pair<std::uint64_t, std::uint64_t> shard_scan_range(std::uint64_t count, std::uint64_t index, std::uint64_t shards) {
