@@ -10,6 +10,7 @@
 #include <fstream>
 #include <thread>
 
+#include "testing/lab_pipeline.hpp"
 #include "testing/temp_dir.hpp"
 #include "testing/texgrid_cli.hpp"
 
@@ -18,19 +19,6 @@ using texgrid::testing::slurp;
 using texgrid::testing::TempDir;
 
 namespace {
-
-
-fs::path write_pipeline(const fs::path& dir) {
-  const fs::path p = dir / "pipeline.yaml";
-  std::ofstream(p) << "name: e2e\n"
-                   << "simulate: {world: " << TEXGRID_SAMPLE_DATA << "/worlds/lab.yaml, preset: small, seed: 3}\n"
-                   << "register: false\n"
-                   << "build: {backends: [openvdb], resolution: 0.1}\n"
-                   << "floor: {}\n"
-                   << "mesh: {styles: [blocks], format: ply}\n"
-                   << "eval: false\n";
-  return p;
-}
 
 int run_texgrid(const std::vector<std::string>& args, std::string* stdout_text = nullptr) {
   std::string cmd = TEXGRID_BINARY;
@@ -68,7 +56,7 @@ void run_and_kill(const fs::path& pipeline, const fs::path& work) {
 
 TEST(RunnerEndToEnd, KilledRunReRunsToTheSameResult) {
   const TempDir dir("runner_e2e");
-  const fs::path pipeline = write_pipeline(dir);
+  const fs::path pipeline = texgrid::testing::write_lab_pipeline(dir, "e2e");
   const fs::path whole = dir / "whole", killed = dir / "killed";
   ASSERT_EQ(run_texgrid({"run", pipeline.string(), "-o", whole.string(), "--quiet"}), 0);
 

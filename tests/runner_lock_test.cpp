@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "cli/runner/work_folder_lock.hpp"
+#include "testing/lab_pipeline.hpp"
 #include "testing/temp_dir.hpp"
 #include "testing/texgrid_cli.hpp"
 
@@ -78,23 +79,12 @@ TEST(WorkFolderLock, StaleLockFileOfADeadProcessDoesNotBlock) {
   EXPECT_EQ(slurp(work / kWorkFolderLockFile), lock_holder_line() + "\n") << "the new holder's line replaces the old";
 }
 
-fs::path write_pipeline(const fs::path& dir) {
-  const fs::path p = dir / "pipeline.yaml";
-  std::ofstream(p) << "name: lock\n"
-                   << "simulate: {world: " << TEXGRID_SAMPLE_DATA << "/worlds/lab.yaml, preset: small, seed: 3}\n"
-                   << "register: false\n"
-                   << "build: {backends: [openvdb], resolution: 0.1}\n"
-                   << "floor: {}\n"
-                   << "mesh: {styles: [blocks], format: ply}\n"
-                   << "eval: false\n";
-  return p;
-}
 
 // Two `texgrid run`s on one folder: the second, started while the first holds the lock, exits 2
 // naming the first's host and process; once the first is killed, a third run completes.
 TEST(WorkFolderLock, SecondRunOnAFolderInUseExits2NamingTheHolder) {
   const TempDir dir("lock_runs");
-  const fs::path pipeline = write_pipeline(dir), work = dir / "work";
+  const fs::path pipeline = texgrid::testing::write_lab_pipeline(dir, "lock"), work = dir / "work";
   const pid_t first = ::fork();
   ASSERT_GE(first, 0);
   if (first == 0) {
