@@ -14,6 +14,7 @@
 #include "cli/runner/pipeline_spec.hpp"
 #include "cli/runner/report.hpp"
 #include "cli/runner/stage_executor.hpp"
+#include "cli/runner/work_folder_lock.hpp"
 
 namespace texgrid::cli {
 namespace fs = std::filesystem;
@@ -65,12 +66,17 @@ Command add_demo_command(CLI::App& app, const GlobalOptions& global) {
             const fs::path out = fs::absolute(opts->out);
             auto specs = read_specs(samples, opts->pipelines, out);
             if (!specs) return report(specs.error());
+            // One demo per output folder, and no `texgrid run` in one of its work folders meanwhile.
+            auto lock = pipeline::lock_work_folder(out);
+            if (!lock) return report(lock.error());
             std::vector<pipeline::PipelineRun> runs;
             for (std::size_t k = 0; k < specs->size(); ++k) {
               const std::string& name = opts->pipelines[k];
               const pipeline::PipelineSpec& spec = (*specs)[k];
               const fs::path workdir = out / name;
               const auto stages = pipeline::plan_pipeline(spec, workdir);
+              auto work_lock = pipeline::lock_work_folder(workdir);
+              if (!work_lock) return report(work_lock.error());
               std::size_t done = 0;
               auto runner = [&](const std::vector<std::string>& args, const fs::path& stdout_file) {
                 std::vector<std::string> a = args;

@@ -119,5 +119,19 @@ TEST(WorkFolderLock, SecondRunOnAFolderInUseExits2NamingTheHolder) {
       << slurp(dir / "err3.txt");
 }
 
+// `texgrid demo` takes the same locks: its output folder, then each pipeline's work folder.
+TEST(WorkFolderLock, DemoRefusesFoldersInUse) {
+  testing::TempDir dir("lock_demo");
+  for (const fs::path held : {dir / "demo", dir / "demo2" / "lab"}) {
+    auto lock = lock_work_folder(held);
+    ASSERT_TRUE(lock.ok()) << lock.error().message;
+    const fs::path out = held.filename() == "lab" ? held.parent_path() : held;
+    EXPECT_EQ(testing::run_texgrid("demo -o " + out.string() + " --quiet", dir / "out.txt", dir / "err.txt"), 2);
+    const std::string err = slurp(dir / "err.txt");
+    EXPECT_NE(err.find("work folder in use"), std::string::npos) << err;
+    EXPECT_NE(err.find("process " + std::to_string(::getpid())), std::string::npos) << err;
+  }
+}
+
 }  // namespace
 }  // namespace texgrid::pipeline
