@@ -122,7 +122,7 @@ TEST(WorkFolderLock, SecondRunOnAFolderInUseExits2NamingTheHolder) {
 // `texgrid demo` takes the same locks: its output folder, then each pipeline's work folder.
 TEST(WorkFolderLock, DemoRefusesFoldersInUse) {
   testing::TempDir dir("lock_demo");
-  for (const fs::path held : {dir / "demo", dir / "demo2" / "lab"}) {
+  for (const fs::path& held : {dir / "demo", dir / "demo2" / "lab"}) {
     auto lock = lock_work_folder(held);
     ASSERT_TRUE(lock.ok()) << lock.error().message;
     const fs::path out = held.filename() == "lab" ? held.parent_path() : held;
