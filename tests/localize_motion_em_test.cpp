@@ -36,10 +36,53 @@ std::vector<formats::Pose2> redraw_odometry(formats::RobotLog& log, const sim::M
   return truth;
 }
 
-TEST(MotionEm, RecoversASimulatedRobotsNoiseWithoutReference) {
-  sim::MotionNoise known;  // per scan increment (0.5 m / 25 deg)
+/// The lab loop's noise per scan increment (0.5 m / 25 deg).
+sim::MotionNoise lab_noise() {
+  sim::MotionNoise known;
   known.sigma_dd = 0.08, known.sigma_dt = 0.01, known.sigma_cd = 0.04, known.sigma_ct = 0.01;
   known.sigma_td = 0.05, known.sigma_tt = 0.08;
+  return known;
+}
+
+constexpr const char* kSpreads[] = {"sigma_dd", "sigma_dt", "sigma_cd", "sigma_ct", "sigma_td", "sigma_tt"};
+
+double spread(const sim::MotionNoise& n, const std::string& name) {
+  if (name == "sigma_dd") return n.sigma_dd;
+  if (name == "sigma_dt") return n.sigma_dt;
+  if (name == "sigma_cd") return n.sigma_cd;
+  if (name == "sigma_ct") return n.sigma_ct;
+  if (name == "sigma_td") return n.sigma_td;
+  return n.sigma_tt;
+}
+
+TEST(MotionFit, RecoversTheLabLoopsNoisePerScanIncrement) {
+  // calibrate-motion's fit against the true path on the scans' increments (large steps: the noise
+  // is a sizeable part of each). One loop has 95 increments: too few to pin the per-radian terms
+  // (over seeds 21-40 one loop's sigma_tt ranges 0.054-0.110), so eight loops are pooled. Seeds
+  // 23-30, not used while making the fit match the simulator (21 and 22 were); every spread within
+  // 20%, and the fit beats the wide defaults.
+  const sim::MotionNoise known = lab_noise();
+  std::vector<MotionSample> samples;
+  for (std::uint64_t seed = 23; seed <= 30; ++seed) {
+    auto run = sim_fixtures::simulate_run("lab", 0, seed);
+    const auto truth = redraw_odometry(run.log, known, seed * 31);
+    std::vector<formats::Pose2> odometry;
+    for (const auto& s : run.log.scans) odometry.push_back(s.robot_pose);
+    const auto loop = motion_samples(odometry, truth);
+    samples.insert(samples.end(), loop.begin(), loop.end());
+  }
+  const auto fit = fit_motion_model("eliazar-parr", samples);
+  ASSERT_TRUE(fit.ok()) << fit.error().message;
+  for (const char* name : kSpreads) {
+    const double value = spread(known, name);
+    std::cout << name << " fit " << parameter(fit->parameters, name) << " truth " << value << "\n";
+    EXPECT_NEAR(parameter(fit->parameters, name), value, 0.2 * value) << name;
+  }
+  EXPECT_GT(fit->log_likelihood, fit->start_log_likelihood);
+}
+
+TEST(MotionEm, RecoversASimulatedRobotsNoiseWithoutReference) {
+  const sim::MotionNoise known = lab_noise();
   for (std::uint64_t seed : {21u, 22u}) {
     auto run = sim_fixtures::simulate_run("lab", 0, seed);
     const auto truth = redraw_odometry(run.log, known, seed * 31);

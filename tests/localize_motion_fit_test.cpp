@@ -59,8 +59,8 @@ TEST(MotionFit, RecoversTheSimulatedRobotsOdometryNoise) {
 }
 
 TEST(MotionFit, RecoversKnownOdometryModelParameters) {
-  // Odometry increments mixing straight runs, arcs and turns in place; the true motion drawn from
-  // the odometry model itself with known alphas.
+  // True increments mixing straight runs, arcs and turns in place; the odometry drawn from the
+  // odometry model itself with known alphas (the noise a function of the true motion).
   OdometryModelConfig known{0.01, 0.004, 0.02, 0.003};
   const OdometryMotionModel model(known);
   std::mt19937_64 rng(11);
@@ -69,8 +69,8 @@ TEST(MotionFit, RecoversKnownOdometryModelParameters) {
   std::vector<MotionSample> samples;
   for (int i = 0; i < 4000; ++i) {
     const double d = in_place(rng) ? 0.0 : trans(rng), heading = turn(rng) * 0.3, yaw = turn(rng);
-    const Pose2 odo{d * std::cos(heading), d * std::sin(heading), yaw};
-    samples.push_back({odo, model.sample({}, odo, rng)});
+    const Pose2 truth{d * std::cos(heading), d * std::sin(heading), yaw};
+    samples.push_back({model.sample({}, truth, rng), truth});
   }
   const auto fit = fit_motion_model("odometry", samples);
   ASSERT_TRUE(fit.ok()) << fit.error().message;

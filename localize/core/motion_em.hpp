@@ -20,7 +20,9 @@ struct MotionEmConfig {
   int max_iterations = 25;
   int draws = 4;            ///< filter runs (seeds) per E-step
   double tolerance = 0.05;  ///< converged when no fitted parameter moves by more than this fraction
-  MotionFitConfig fit;
+  /// The M-step maximizes the expected complete-data likelihood of the model the E-step's filter
+  /// samples from: the true motion given the odometry, spreads a function of the odometry increment.
+  MotionFitConfig fit{.spreads_from_reference = false};
 };
 
 struct MotionEmIteration {

@@ -97,42 +97,49 @@ Result<std::vector<Term>> make_terms(std::string_view model, std::span<const Mot
   for (const auto& s : samples) {
     const Pose2& o = s.odometry;
     const Pose2& r = s.reference;
-    if (std::hypot(o.x, o.y) < config.min_translation_m && std::abs(o.yaw) < config.min_rotation_rad) {
+    // The increment the noise's spread is a function of (MotionFitConfig::spreads_from_reference).
+    const Pose2& given = config.spreads_from_reference ? r : o;
+    if (std::hypot(given.x, given.y) < config.min_translation_m && std::abs(given.yaw) < config.min_rotation_rad) {
       ++skipped;
       continue;
     }
     if (model == "eliazar-parr") {
       // Both increments as turn T/2, move D along and C across, turn T/2 (motion_model.cpp); the
-      // change of coordinates is a rotation, so the density is the same in either.
+      // change of coordinates has unit Jacobian, so the density is the same in either.
       const auto split = [](const Pose2& p, double& d, double& c) {
         const double ch = std::cos(p.yaw / 2.0), sh = std::sin(p.yaw / 2.0);
         d = ch * p.x + sh * p.y;
         c = -sh * p.x + ch * p.y;
       };
-      double D = 0, C = 0, d = 0, c = 0;
+      double D = 0, C = 0, d = 0, c = 0, Dg = 0, Cg = 0;
       split(o, D, C);
       split(r, d, c);
-      const double T = o.yaw, D2 = D * D, T2 = T * T;
-      terms[0].add(d - D, D, T, D2, T2);
-      terms[1].add(c - C, D, T, D2, T2);
-      terms[2].add(wrap_angle(r.yaw - T), D, T, D2, T2);
+      split(given, Dg, Cg);
+      const double T = given.yaw, D2 = Dg * Dg, T2 = T * T;
+      terms[0].add(d - D, Dg, T, D2, T2);
+      terms[1].add(c - C, Dg, T, D2, T2);
+      terms[2].add(wrap_angle(r.yaw - o.yaw), Dg, T, D2, T2);
     } else {
-      // rot1, trans, rot2 (Probabilistic Robotics table 5.6); the odometry model's sampler takes a
-      // step shorter than 1 mm as a pure turn (rot1 = 0) and a reversal as a small rotation.
-      const double trans = std::hypot(o.x, o.y);
+      // rot1, trans, rot2 (Probabilistic Robotics table 5.6) of the given increment and of the
+      // other one; the sampler takes a step shorter than 1 mm as a pure turn (rot1 = 0) and a
+      // reversal as a small rotation, so a drawn translation may be negative.
+      const Pose2& other = config.spreads_from_reference ? o : r;
+      const double trans = std::hypot(given.x, given.y);
       const bool moves = trans >= 1e-3;
-      const double rot1 = moves ? std::atan2(o.y, o.x) : 0.0, rot2 = wrap_angle(o.yaw - rot1);
-      double trans_ref = std::hypot(r.x, r.y), rot1_ref = moves ? std::atan2(r.y, r.x) : 0.0;
-      if (std::abs(wrap_angle(rot1_ref - rot1)) > M_PI / 2.0) {  // a negative drawn translation
-        trans_ref = -trans_ref;
-        rot1_ref = wrap_angle(rot1_ref + M_PI);
+      const double rot1 = moves ? std::atan2(given.y, given.x) : 0.0, rot2 = wrap_angle(given.yaw - rot1);
+      double trans_other = std::hypot(other.x, other.y), rot1_other = moves ? std::atan2(other.y, other.x) : 0.0;
+      if (std::abs(wrap_angle(rot1_other - rot1)) > M_PI / 2.0) {  // a negative drawn translation
+        trans_other = -trans_other;
+        rot1_other = wrap_angle(rot1_other + M_PI);
       }
-      const double rot2_ref = wrap_angle(r.yaw - rot1_ref);
+      const double rot2_other = wrap_angle(other.yaw - rot1_other);
+      // Residuals reference minus odometry whichever increment is given.
+      const double sign = config.spreads_from_reference ? -1.0 : 1.0;
       const auto turn_size = [](double a) { return std::min(std::abs(a), std::abs(wrap_angle(a + M_PI))); };
       const double r1 = turn_size(rot1), r2 = turn_size(rot2), t2 = trans * trans;
-      if (moves) terms[0].add(wrap_angle(rot1_ref - rot1), 0, 0, r1 * r1, t2);
-      terms[0].add(wrap_angle(rot2_ref - rot2), 0, 0, r2 * r2, t2);
-      terms[1].add(trans_ref - trans, 0, 0, t2, r1 * r1 + r2 * r2);
+      if (moves) terms[0].add(sign * wrap_angle(rot1_other - rot1), 0, 0, r1 * r1, t2);
+      terms[0].add(sign * wrap_angle(rot2_other - rot2), 0, 0, r2 * r2, t2);
+      terms[1].add(sign * (trans_other - trans), 0, 0, t2, r1 * r1 + r2 * r2);
     }
   }
   const std::size_t used = samples.size() - skipped;

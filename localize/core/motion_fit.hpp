@@ -23,7 +23,12 @@ struct MotionSample {
 };
 
 struct MotionFitConfig {
-  double min_translation_m = 1e-3;  ///< steps whose odometry moves less than this ...
+  /// The spreads are functions of the reference increment (the likelihood of the odometry given the
+  /// true motion: how odometry noise arises, and how sim::MotionNoise draws it) rather than of the
+  /// odometry increment (the filter's sampling direction). The two differ where the noise is a
+  /// sizeable part of the motion: a turn T' = T + noise reports noise as turning.
+  bool spreads_from_reference = true;
+  double min_translation_m = 1e-3;  ///< steps whose given increment moves less than this ...
   double min_rotation_rad = 1e-3;   ///< ... and turns less than this carry no noise in the models: skipped
   /// Eliazar-Parr: fit the mean terms mu_* as well. Off by default: where the true motion has no
   /// variation of its own (straight legs: the true turn is 0), the mean given the odometry absorbs
