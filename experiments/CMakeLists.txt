@@ -22,3 +22,5 @@ texgrid_experiment(camera_landscape_bench camera_landscape_bench.cpp camera_land
 texgrid_experiment(localization_targets_bench localization_targets_bench.cpp LIBS texgrid::localize_eval texgrid::sim)
 # Laser localization: the five CARMEN buildings, independent maps, three odometry degradation levels.
 texgrid_experiment(carmen_degradation_bench carmen_degradation_bench.cpp LIBS texgrid::localize_eval)
+# Laser localization: global starts in the five CARMEN buildings, per update.
+texgrid_experiment(carmen_global_bench carmen_global_bench.cpp LIBS texgrid::localize_eval)

@@ -6,7 +6,9 @@
 // poses. Usage: carmen_degradation_bench [SCANS per building after thinning, default
 // 0: all] [THREADS, default 0: all] [SEED of the measured degradation, default 2; calibration: seed 1]
 // [WIDENING max_scale; default 1: off, as LocalizerConfig's default] [ESTIMATE cluster (default) | mean]
-// [BUILDING, e.g. aces; default all] [LEVEL, e.g. realistic; default all]. The last column is the
+// [BUILDING, e.g. aces; default all] [LEVEL, e.g. realistic; default all] [SLOW running: widening
+// against the running-mean fit (MotionWideningConfig::running_mean)] [SPREADS odometry: calibrate with
+// the spreads a function of the odometry increment (MotionFitConfig)]. The last column is the
 // default run's worst update: its error, the clusters of the set, the heaviest one's weight and the
 // weight within 0.5 m of the corrected pose.
 #include <algorithm>
@@ -62,7 +64,7 @@ Row track(const cf::CarmenCase& c, const LocalizerConfig& config, const char* mo
 }
 
 /// calibrate-motion's fit (spreads only, its default) on the increments the filter applies.
-MotionNoiseConfig calibrate(const cf::CarmenCase& c, const LocalizerConfig& config) {
+MotionNoiseConfig calibrate(const cf::CarmenCase& c, const LocalizerConfig& config, const MotionFitConfig& fit_config) {
   std::vector<formats::Pose2> odometry, reference;
   for (std::size_t i = 0; i < c.track.scans.size(); ++i) {
     const auto& pose = c.track.scans[i].robot_pose;
@@ -73,7 +75,7 @@ MotionNoiseConfig calibrate(const cf::CarmenCase& c, const LocalizerConfig& conf
     odometry.push_back(pose);
     reference.push_back(c.corrected[i]);
   }
-  const auto fit = fit_motion_model("eliazar-parr", motion_samples(odometry, reference));
+  const auto fit = fit_motion_model("eliazar-parr", motion_samples(odometry, reference), {}, fit_config);
   if (!fit) {
     std::fprintf(stderr, "calibration failed: %s\n", fit.error().message.c_str());
     return config.motion;
@@ -94,11 +96,14 @@ int main(int argc, char** argv) {
   const std::string estimate = argc > 5 ? argv[5] : "cluster";
   const std::string only_building = argc > 6 ? argv[6] : "";
   const std::string only_level = argc > 7 ? argv[7] : "";
+  const bool running_mean = argc > 8 && std::string(argv[8]) == "running";
+  MotionFitConfig fit_config;
+  fit_config.spreads_from_reference = !(argc > 9 && std::string(argv[9]) == "odometry");
   std::printf("Independent maps (even scans), odd scans tracked; first %zu scans (0: all) after thinning to 0.3 m / 0.2 rad;\n"
               "default LocalizerConfig (eliazar-parr, likelihood field, %s threads); calibrated on degradation seed %llu,\n"
-              "all runs on seed %llu; motion widening up to %.2f. Errors of the estimate (%s) vs the corrected poses, mean / max [m].\n",
+              "all runs on seed %llu; motion widening up to %.2f (slow average: %s). Errors of the estimate (%s) vs the corrected poses, mean / max [m].\n",
               scans, threads > 0 ? std::to_string(threads).c_str() : "all", (unsigned long long)kCalibrationSeed,
-              (unsigned long long)kMeasureSeed, widening,
+              (unsigned long long)kMeasureSeed, widening, running_mean ? "running mean" : "recovery's w_slow",
               estimate == "mean" ? "weighted mean of all particles" : "heaviest cluster's mean");
   std::printf("| building | level | scans tracked | default | calibrated | dead reckoning | default s | calibrated s | "
               "widened updates (max scale) | worst update: error, clusters, heaviest, near truth |\n");
@@ -117,10 +122,11 @@ int main(int argc, char** argv) {
       config.filter.threads = threads;
       config.filter.widening.enabled = widening > 1.0;
       config.filter.widening.max_scale = widening;
+      config.filter.widening.running_mean = running_mean;
       if (estimate == "mean") config.estimate = PoseEstimate::weighted_mean;
       const auto base = track(*measure, config, "eliazar-parr");
       LocalizerConfig calibrated = config;
-      calibrated.motion = calibrate(*calibration, config);
+      calibrated.motion = calibrate(*calibration, config, fit_config);
       const auto fitted = track(*measure, calibrated, "eliazar-parr");
       // Dead reckoning: the odometry placed at the start pose.
       formats::Trajectory odom;

@@ -150,6 +150,21 @@ TEST(ParticleFilter, MotionWideningFollowsTheFitDrop) {
   std::cout << "largest motion-noise scale before the kidnapping " << largest_before << ", after " << largest_after << "\n";
   EXPECT_GT(largest_after, 1.2);
   EXPECT_GT(largest_after, largest_before);
+  // Against the running-mean fit: the kidnapping widens as well, and the scale stays in bounds.
+  config.filter.widening.running_mean = true;
+  const auto running = run_localization(log, world().map, EliazarParrMotionModel(), model, config, world().start(), 6);
+  double largest_running = 1.0;
+  bool differs = false;
+  for (std::size_t k = 0; k < running.steps.size(); ++k) {
+    const double scale = running.steps[k].stats.motion_scale;
+    EXPECT_GE(scale, 1.0);
+    EXPECT_LE(scale, config.filter.widening.max_scale);
+    if (running.steps[k].t >= log.scans[150].t) largest_running = std::max(largest_running, scale);
+    if (k < widened.steps.size() && scale != widened.steps[k].stats.motion_scale) differs = true;
+  }
+  std::cout << "running mean: largest scale after the kidnapping " << largest_running << "\n";
+  EXPECT_GT(largest_running, 1.2);
+  EXPECT_TRUE(differs) << "the running mean is a different slow average";
 }
 
 TEST(ParticleFilter, SameSeedSameResult) {

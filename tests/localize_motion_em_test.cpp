@@ -58,12 +58,12 @@ double spread(const sim::MotionNoise& n, const std::string& name) {
 TEST(MotionFit, RecoversTheLabLoopsNoisePerScanIncrement) {
   // calibrate-motion's fit against the true path on the scans' increments (large steps: the noise
   // is a sizeable part of each). One loop has 95 increments: too few to pin the per-radian terms
-  // (over seeds 21-40 one loop's sigma_tt ranges 0.054-0.110), so eight loops are pooled. Seeds
-  // 23-30, not used while making the fit match the simulator (21 and 22 were); every spread within
+  // (over seeds 21-40 one loop's sigma_tt ranges 0.054-0.110), so twenty loops are pooled. Seeds
+  // 23-42, not used while making the fit match the simulator (21 and 22 were); every spread within
   // 20%, and the fit beats the wide defaults.
   const sim::MotionNoise known = lab_noise();
   std::vector<MotionSample> samples;
-  for (std::uint64_t seed = 23; seed <= 30; ++seed) {
+  for (std::uint64_t seed = 23; seed <= 42; ++seed) {
     auto run = sim_fixtures::simulate_run("lab", 0, seed);
     const auto truth = redraw_odometry(run.log, known, seed * 31);
     std::vector<formats::Pose2> odometry;
@@ -71,14 +71,21 @@ TEST(MotionFit, RecoversTheLabLoopsNoisePerScanIncrement) {
     const auto loop = motion_samples(odometry, truth);
     samples.insert(samples.end(), loop.begin(), loop.end());
   }
-  const auto fit = fit_motion_model("eliazar-parr", samples);
-  ASSERT_TRUE(fit.ok()) << fit.error().message;
-  for (const char* name : kSpreads) {
-    const double value = spread(known, name);
-    std::cout << name << " fit " << parameter(fit->parameters, name) << " truth " << value << "\n";
-    EXPECT_NEAR(parameter(fit->parameters, name), value, 0.2 * value) << name;
+  // Both likelihoods: the true motion given the odometry (calibrate-motion's default, the filter's
+  // model) and the odometry given the true motion (the simulator's).
+  for (bool from_reference : {false, true}) {
+    MotionFitConfig config;
+    config.spreads_from_reference = from_reference;
+    const auto fit = fit_motion_model("eliazar-parr", samples, {}, config);
+    ASSERT_TRUE(fit.ok()) << fit.error().message;
+    for (const char* name : kSpreads) {
+      const double value = spread(known, name);
+      std::cout << (from_reference ? "from the reference: " : "from the odometry: ") << name << " fit "
+                << parameter(fit->parameters, name) << " truth " << value << "\n";
+      EXPECT_NEAR(parameter(fit->parameters, name), value, 0.2 * value) << name << " from_reference " << from_reference;
+    }
+    EXPECT_GT(fit->log_likelihood, fit->start_log_likelihood);
   }
-  EXPECT_GT(fit->log_likelihood, fit->start_log_likelihood);
 }
 
 TEST(MotionEm, RecoversASimulatedRobotsNoiseWithoutReference) {

@@ -59,26 +59,33 @@ TEST(MotionFit, RecoversTheSimulatedRobotsOdometryNoise) {
 }
 
 TEST(MotionFit, RecoversKnownOdometryModelParameters) {
-  // True increments mixing straight runs, arcs and turns in place; the odometry drawn from the
-  // odometry model itself with known alphas (the noise a function of the true motion).
+  // Increments mixing straight runs, arcs and turns in place, and the other increment drawn from
+  // the odometry model itself with known alphas, in both directions: the true motion given the
+  // odometry (the filter's sampling, the fit's default) and the odometry given the true motion
+  // (MotionFitConfig::spreads_from_reference).
   OdometryModelConfig known{0.01, 0.004, 0.02, 0.003};
   const OdometryMotionModel model(known);
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> trans(0.0, 0.4), turn(-0.6, 0.6);
-  std::bernoulli_distribution in_place(0.2);
-  std::vector<MotionSample> samples;
-  for (int i = 0; i < 4000; ++i) {
-    const double d = in_place(rng) ? 0.0 : trans(rng), heading = turn(rng) * 0.3, yaw = turn(rng);
-    const Pose2 truth{d * std::cos(heading), d * std::sin(heading), yaw};
-    samples.push_back({model.sample({}, truth, rng), truth});
+  for (bool from_reference : {false, true}) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> trans(0.0, 0.4), turn(-0.6, 0.6);
+    std::bernoulli_distribution in_place(0.2);
+    std::vector<MotionSample> samples;
+    for (int i = 0; i < 4000; ++i) {
+      const double d = in_place(rng) ? 0.0 : trans(rng), heading = turn(rng) * 0.3, yaw = turn(rng);
+      const Pose2 given{d * std::cos(heading), d * std::sin(heading), yaw};
+      const Pose2 drawn = model.sample({}, given, rng);
+      samples.push_back(from_reference ? MotionSample{drawn, given} : MotionSample{given, drawn});
+    }
+    MotionFitConfig config;
+    config.spreads_from_reference = from_reference;
+    const auto fit = fit_motion_model("odometry", samples, {}, config);
+    ASSERT_TRUE(fit.ok()) << fit.error().message;
+    EXPECT_NEAR(parameter(*fit, "alpha1"), known.alpha1, 0.2 * known.alpha1) << from_reference;
+    EXPECT_NEAR(parameter(*fit, "alpha2"), known.alpha2, 0.2 * known.alpha2) << from_reference;
+    EXPECT_NEAR(parameter(*fit, "alpha3"), known.alpha3, 0.2 * known.alpha3) << from_reference;
+    EXPECT_NEAR(parameter(*fit, "alpha4"), known.alpha4, 0.2 * known.alpha4) << from_reference;
+    EXPECT_GT(fit->log_likelihood, fit->start_log_likelihood);
   }
-  const auto fit = fit_motion_model("odometry", samples);
-  ASSERT_TRUE(fit.ok()) << fit.error().message;
-  EXPECT_NEAR(parameter(*fit, "alpha1"), known.alpha1, 0.2 * known.alpha1);
-  EXPECT_NEAR(parameter(*fit, "alpha2"), known.alpha2, 0.2 * known.alpha2);
-  EXPECT_NEAR(parameter(*fit, "alpha3"), known.alpha3, 0.2 * known.alpha3);
-  EXPECT_NEAR(parameter(*fit, "alpha4"), known.alpha4, 0.2 * known.alpha4);
-  EXPECT_GT(fit->log_likelihood, fit->start_log_likelihood);
 }
 
 TEST(MotionFit, IsALikelihoodMaximum) {

@@ -21,8 +21,8 @@ struct MotionEmConfig {
   int draws = 4;            ///< filter runs (seeds) per E-step
   double tolerance = 0.05;  ///< converged when no fitted parameter moves by more than this fraction
   /// The M-step maximizes the expected complete-data likelihood of the model the E-step's filter
-  /// samples from: the true motion given the odometry, spreads a function of the odometry increment.
-  MotionFitConfig fit{.spreads_from_reference = false};
+  /// samples from: the true motion given the odometry (MotionFitConfig::spreads_from_reference off).
+  MotionFitConfig fit;
 };
 
 struct MotionEmIteration {

@@ -23,11 +23,11 @@ struct MotionSample {
 };
 
 struct MotionFitConfig {
-  /// The spreads are functions of the reference increment (the likelihood of the odometry given the
-  /// true motion: how odometry noise arises, and how sim::MotionNoise draws it) rather than of the
-  /// odometry increment (the filter's sampling direction). The two differ where the noise is a
-  /// sizeable part of the motion: a turn T' = T + noise reports noise as turning.
-  bool spreads_from_reference = true;
+  /// The spreads as functions of the reference increment: the likelihood of the odometry given the
+  /// true motion (how sim::MotionNoise draws it). Off: functions of the odometry increment, the
+  /// likelihood of the true motion given the odometry that the filter samples from. The two differ
+  /// where the noise is a sizeable part of the motion (a turn T' = T + noise reports noise as turning).
+  bool spreads_from_reference = false;
   double min_translation_m = 1e-3;  ///< steps whose given increment moves less than this ...
   double min_rotation_rad = 1e-3;   ///< ... and turns less than this carry no noise in the models: skipped
   /// Eliazar-Parr: fit the mean terms mu_* as well. Off by default: where the true motion has no

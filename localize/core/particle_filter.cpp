@@ -31,7 +31,8 @@ void ParticleFilter::reset(std::vector<formats::Pose2> poses) {
   parents_.assign(poses_.size(), kNoParent);
   history_.clear();
   step_count_ = 0;
-  log_w_slow_.reset(), log_w_fast_.reset();
+  log_w_slow_.reset(), log_w_fast_.reset(), log_w_mean_.reset();
+  averaged_updates_ = 0;
   record_step();
 }
 
@@ -132,8 +133,9 @@ void ParticleFilter::update_recovery(const std::vector<double>& log_lik, double 
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = log_w_[i] + log_lik[i];
   const double log_avg = log_sum_exp(v) / std::max(terms, 1.0);
   if (!std::isfinite(log_avg)) return;
+  ++averaged_updates_;
   if (!log_w_slow_) {  // start both at the first average, so a later drop shows at once
-    log_w_slow_ = log_avg, log_w_fast_ = log_avg;
+    log_w_slow_ = log_avg, log_w_fast_ = log_avg, log_w_mean_ = log_avg;
     return;
   }
   // w += alpha (w_avg - w), in log space.
@@ -144,12 +146,14 @@ void ParticleFilter::update_recovery(const std::vector<double>& log_lik, double 
   };
   log_w_slow_ = blend(*log_w_slow_, config_.recovery.alpha_slow);
   log_w_fast_ = blend(*log_w_fast_, config_.recovery.alpha_fast);
+  log_w_mean_ = blend(*log_w_mean_, std::max(config_.recovery.alpha_slow, 1.0 / double(averaged_updates_)));
 }
 
 double ParticleFilter::motion_scale() const {
   const auto& w = config_.widening;
   if (!w.enabled || !log_w_slow_ || !log_w_fast_) return 1.0;
-  const double drop = std::max(0.0, 1.0 - std::exp(*log_w_fast_ - *log_w_slow_));
+  const double slow = w.running_mean && log_w_mean_ ? *log_w_mean_ : *log_w_slow_;
+  const double drop = std::max(0.0, 1.0 - std::exp(*log_w_fast_ - slow));
   return 1.0 + (std::max(w.max_scale, 1.0) - 1.0) * drop;
 }
 

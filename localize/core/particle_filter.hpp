@@ -34,6 +34,10 @@ struct RecoveryConfig {
 struct MotionWideningConfig {
   bool enabled = false;
   double max_scale = 3.0;  ///< deviation scale at a complete drop (w_fast << w_slow)
+  /// The slow average the drop is measured against: the running mean of the fit over the updates
+  /// so far (rate max(alpha_slow, 1/n) at the n-th update), not recovery's w_slow, which starts at
+  /// the first update's fit and keeps near it for hundreds of updates.
+  bool running_mean = false;
 };
 
 struct ParticleFilterConfig {
@@ -118,6 +122,8 @@ class ParticleFilter {
   std::vector<Step> history_;             ///< all steps, or only the last without keep_lineage
   std::size_t step_count_ = 0;
   std::optional<double> log_w_slow_, log_w_fast_;  ///< per-term average likelihoods, log
+  std::optional<double> log_w_mean_;               ///< their running mean (MotionWideningConfig::running_mean)
+  std::size_t averaged_updates_ = 0;
 };
 
 /// The weighting step on its own: out[i] = sensor log-likelihood of poses[i], in parallel chunks
