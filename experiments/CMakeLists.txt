@@ -22,3 +22,7 @@ texgrid_experiment(camera_landscape_bench camera_landscape_bench.cpp camera_land
 texgrid_experiment(localization_targets_bench localization_targets_bench.cpp LIBS texgrid::localize_eval texgrid::sim)
 # Laser localization: the five CARMEN buildings, independent maps, three odometry degradation levels.
 texgrid_experiment(carmen_degradation_bench carmen_degradation_bench.cpp LIBS texgrid::localize_eval)
+# The camera filter's tracking error taken apart (along, across, yaw; best lineage and weighted
+# mean) per filter variant: motion spreads, temperature, resampling threshold (tuning seeds).
+texgrid_experiment(camera_error_trace camera_error_trace.cpp
+  LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid fmt::fmt)
