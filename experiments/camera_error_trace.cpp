@@ -7,13 +7,14 @@
 // Run by hand: build/experiments/camera_error_trace [--world lab|hallway] [--sim-seed S]
 //   [--particles N] [--filter-seeds K] [--trace] VARIANT...
 // VARIANT: comma-separated key=value (empty: the defaults): ms=k (every Eliazar-Parr spread times
-// k), ess=f (target N_eff fraction), const=s2 (constant sigma^2), neff=f (resample when N_eff < f N).
+// k), fit=1 (the spreads fitted on the lab's and hallway's robot runs, simulator seeds 1-3), ess=f (target N_eff fraction), const=s2 (constant sigma^2), neff=f (resample when N_eff < f N).
 #include <fmt/format.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -31,6 +32,7 @@ struct Variant {
   double motion_scale = 1.0;
   localize::CameraScoreConfig score;
   double resample_neff = 1.0;
+  bool fitted = false;  ///< the spreads fitted on the lab's and hallway's simulator seeds 1-3 (times motion_scale)
 };
 
 Variant parse_variant(const std::string& spec) {
@@ -47,12 +49,12 @@ Variant parse_variant(const std::string& spec) {
     if (key == "ess") v.score.target_ess_fraction = value;
     if (key == "const") v.score.temperature = localize::Temperature::kConstant, v.score.sigma2 = value;
     if (key == "neff") v.resample_neff = value;
+    if (key == "fit") v.fitted = value != 0.0;
   }
   return v;
 }
 
-localize::EliazarParrConfig scaled_motion(double k) {
-  localize::EliazarParrConfig c;
+localize::EliazarParrConfig scaled_motion(double k, localize::EliazarParrConfig c = {}) {
   c.sigma_dd *= k, c.sigma_dt *= k, c.sigma_cd *= k, c.sigma_ct *= k, c.sigma_td *= k, c.sigma_tt *= k;
   return c;
 }
@@ -116,13 +118,25 @@ int main(int argc, char** argv) {
              sim_seed, w->run.log.scans.size(), std::chrono::duration<double>(Clock::now() - t0).count(),
              dr ? dr->mean_xy : 0.0, dr ? dr->max_xy : 0.0);
   const auto scene_in = localize::scene_input(w->grid);
+  std::optional<localize::EliazarParrConfig> fitted;
   for (const auto& spec : specs) {
     const Variant v = parse_variant(spec);
     localize::CameraModelConfig config;
     config.score = v.score;
     const localize::CameraSensorModel camera(render::VoxelScene::build(scene_in).value(),
                                              test::in_memory_images(w->run, config));
-    const localize::EliazarParrMotionModel motion(scaled_motion(v.motion_scale));
+    if (v.fitted && !fitted) {
+      auto f = test::fitted_motion({worlds + "lab.yaml", worlds + "hallway.yaml"}, {1, 2, 3});
+      if (!f) {
+        fmt::print(stderr, "motion fit: {}\n", f.error().message);
+        return 1;
+      }
+      fitted = *f;
+      fmt::print("fitted on lab + hallway seeds 1-3: sigma_dd {:.4f} dt {:.4f} cd {:.4f} ct {:.4f} td {:.4f} tt {:.4f}\n",
+                 f->sigma_dd, f->sigma_dt, f->sigma_cd, f->sigma_ct, f->sigma_td, f->sigma_tt);
+    }
+    const localize::EliazarParrMotionModel motion(
+        scaled_motion(v.motion_scale, v.fitted ? *fitted : localize::EliazarParrConfig{}));
     double bm = 0, bx = 0, ba = 0, bc = 0, by = 0, wm = 0, wx = 0, delayed = 0;
     for (int seed = 1; seed <= filter_seeds; ++seed) {
       auto lc = test::fixed_filter(particles);

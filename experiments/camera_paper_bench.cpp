@@ -20,7 +20,9 @@
 // position offsets; TEXGRID_GLOBAL_NEFF=f: the kidnapped runs resample only when
 // N_eff < f N (default 1: every update, as the paper); TEXGRID_GLOBAL_EXPONENT=b: the kidnapped runs
 // weigh with p^b, i.e. sigma^2 / b; TEXGRID_KIDNAPPED_TRACK=1: those runs start from the known pose;
-// TEXGRID_CAMERA_GAPS=mask: the camera scores its textured pixels only, GapScoring::kMask)
+// TEXGRID_CAMERA_GAPS=mask: the camera scores its textured pixels only, GapScoring::kMask;
+// TEXGRID_FITTED_MOTION=1: every filter (camera and laser) with the Eliazar-Parr spreads fitted on
+// the lab's and hallway's robot runs of simulator seeds 1-3, test::fitted_motion, instead of the defaults)
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -53,6 +55,7 @@ struct Filters {
 
 /// Simulates a world and sets up both sensor models over the one map (the paper's point).
 std::uint64_t g_sim_seed = 11;  ///< --sim-seed: 11-13 are the test set, 1-3 the tuning set (docs/experiments.md)
+localize::EliazarParrConfig g_motion;  ///< every filter's motion spreads (TEXGRID_FITTED_MOTION)
 
 std::unique_ptr<Filters> prepare(const std::string& map_world, double step, const std::string& run_world = {}) {
   const auto t0 = Clock::now();
@@ -107,7 +110,7 @@ std::optional<std::size_t> kidnapped(const Filters& f, std::uint64_t seed, std::
   if (const char* c = std::getenv("TEXGRID_GLOBAL_NEFF")) config.filter.resample_neff_fraction = std::atof(c);
   const char* exponent = std::getenv("TEXGRID_GLOBAL_EXPONENT");
   const bench::RecordingSensor sensor(*f.camera, exponent != nullptr ? std::atof(exponent) : 1.0);
-  const auto r = test::run_filter(w, sensor, config, seed);
+  const auto r = test::run_filter(w, sensor, config, seed, g_motion);
   if (std::getenv("TEXGRID_KIDNAPPED_DIAG") != nullptr) {
     bench::print_kidnapped_diagnosis(*f.camera, w.run.log, sensor, r);
     bench::print_offset_sensitivity(*f.camera, w.run.log, sensor, {1, 10, 20, 30});
@@ -180,8 +183,8 @@ void lab_table(const Filters& lab, int seeds) {
   std::map<std::size_t, Cell> cells;
   for (const std::size_t n : counts) {
     for (int s = 1; s <= seeds; ++s) {
-      const auto cam = test::run_filter(lab.world, *lab.camera, test::fixed_filter(n), std::uint64_t(s));
-      const auto las = test::run_filter(lab.world, *lab.laser, test::fixed_filter(n), std::uint64_t(s));
+      const auto cam = test::run_filter(lab.world, *lab.camera, test::fixed_filter(n), std::uint64_t(s), g_motion);
+      const auto las = test::run_filter(lab.world, *lab.laser, test::fixed_filter(n), std::uint64_t(s), g_motion);
       const auto d = test::errors(cam.best, las.best);
       const auto t = test::errors(cam.best, lab.world.run.log.groundtruth);
       const auto lt = test::errors(las.best, lab.world.run.log.groundtruth);
@@ -196,8 +199,9 @@ void lab_table(const Filters& lab, int seeds) {
       c.tracked += t->max_xy <= kTrackedMaxError ? 1 : 0;
     }
   }
-  const auto dead = test::errors(test::run_filter(lab.world, *lab.laser, test::fixed_filter(1), 1).dead_reckoning,
-                                 lab.world.run.log.groundtruth);
+  const auto dead =
+      test::errors(test::run_filter(lab.world, *lab.laser, test::fixed_filter(1), 1, g_motion).dead_reckoning,
+                   lab.world.run.log.groundtruth);
   fmt::print("\nFig. 3, lab, simulator seed {}: camera vs laser disagreement (best lineage, filter seeds 1-{} each; paper "
              "read off Fig. 3); dead reckoning vs truth mean {:.3f} m, max {:.3f} m\n",
              g_sim_seed, seeds, dead ? dead->mean_xy : 0.0, dead ? dead->max_xy : 0.0);
@@ -224,8 +228,8 @@ void hallway_rows(const Filters& f, const char* name, const char* paper_kidnappe
   const auto step = kidnapped(f, 7, updates);
   fmt::print("{:<13} kidnapped, 1000 particles: converged at update {} of {} | paper: {}\n", name, fmt_step(step), updates,
              paper_kidnapped);
-  const auto cam = test::run_filter(f.world, *f.camera, test::fixed_filter(100), 1);
-  const auto las = test::run_filter(f.world, *f.laser, test::fixed_filter(100), 1);
+  const auto cam = test::run_filter(f.world, *f.camera, test::fixed_filter(100), 1, g_motion);
+  const auto las = test::run_filter(f.world, *f.laser, test::fixed_filter(100), 1, g_motion);
   const auto d = test::errors(cam.best, las.best);
   const auto t = test::errors(cam.best, f.world.run.log.groundtruth);
   const auto dr = test::errors(cam.dead_reckoning, f.world.run.log.groundtruth);
@@ -262,6 +266,18 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--sim-seed") == 0) g_sim_seed = std::uint64_t(std::max(1, std::atoi(argv[i + 1])));
   }
   const auto t0 = Clock::now();
+  if (std::getenv("TEXGRID_FITTED_MOTION") != nullptr) {
+    auto fit = test::fitted_motion({kWorlds + "lab.yaml", kWorlds + "hallway.yaml"}, {1, 2, 3});
+    if (!fit) {
+      fmt::print(stderr, "motion fit: {}\n", fit.error().message);
+      return 1;
+    }
+    g_motion = *fit;
+    fmt::print("motion spreads fitted on lab + hallway, simulator seeds 1-3: sigma_dd {:.4f} dt {:.4f} cd {:.4f} ct "
+               "{:.4f} td {:.4f} tt {:.4f}\n",
+               g_motion.sigma_dd, g_motion.sigma_dt, g_motion.sigma_cd, g_motion.sigma_ct, g_motion.sigma_td,
+               g_motion.sigma_tt);
+  }
   if (const char* k = std::getenv("TEXGRID_KIDNAPPED_ONLY")) {
     kidnapped_seeds(step, std::max(1, std::atoi(k)));
     fmt::print("\ntotal {:.0f} s\n", std::chrono::duration<double>(Clock::now() - t0).count());

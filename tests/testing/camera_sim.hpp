@@ -7,6 +7,7 @@
 
 #include "localize/camera/camera_sensor_model.hpp"
 #include "localize/core/localization_run.hpp"
+#include "localize/core/motion_fit.hpp"
 #include "localize/core/motion_model.hpp"
 #include "localize/eval/eval.hpp"
 #include "localize/laser/laser_models.hpp"
@@ -90,11 +91,50 @@ inline localize::LocalizerConfig fixed_filter(std::size_t particles, bool global
   return config;
 }
 
+/// The filter from the run's first true pose; `motion`: the Eliazar-Parr spreads (default: the
+/// model's own defaults).
 inline localize::LocalizationResult run_filter(const CameraSimWorld& w, const localize::SensorModel& sensor,
-                                               const localize::LocalizerConfig& config, std::uint64_t seed) {
+                                               const localize::LocalizerConfig& config, std::uint64_t seed,
+                                               const localize::EliazarParrConfig& motion = {}) {
   const auto& log = w.run.log;
   const auto initial = localize::pose_at(log.groundtruth, log.scans.front().t, 0.5).value_or(log.scans.front().robot_pose);
-  return localize::run_localization(log, w.floor, localize::EliazarParrMotionModel{}, sensor, config, initial, seed);
+  return localize::run_localization(log, w.floor, localize::EliazarParrMotionModel(motion), sensor, config, initial,
+                                    seed);
+}
+
+/// One motion sample per laser scan of a run: the odometry's increment against the ground
+/// truth's over the same interval (the step the filter updates at: a frame every 0.5 m or 25 deg).
+inline std::vector<localize::MotionSample> frame_motion_samples(const sim::RobotRun& run) {
+  std::vector<formats::Pose2> odometry, truth;
+  for (const auto& scan : run.log.scans) {
+    const auto t = localize::pose_at(run.log.groundtruth, scan.t, 0.05);
+    if (!t) continue;
+    odometry.push_back(scan.robot_pose), truth.push_back(*t);
+  }
+  return localize::motion_samples(odometry, truth);
+}
+
+/// The Eliazar-Parr spreads fitted by maximum likelihood (localize/core/motion_fit.hpp, what
+/// `texgrid calibrate-motion` fits against a reference) to the robot runs of `world_files` with
+/// simulator seeds `seeds`, frame to frame against their ground truth: calibrated on the tuning
+/// seeds, used on the test seeds (docs/experiments.md, "Where the camera's tracking error comes from").
+inline Result<localize::EliazarParrConfig> fitted_motion(const std::vector<std::string>& world_files,
+                                                         const std::vector<std::uint64_t>& seeds) {
+  std::vector<localize::MotionSample> samples;
+  for (const auto& file : world_files) {
+    auto world = sim::load_world(file);
+    if (!world) return world.error();
+    auto scene = render::TriangleScene::build(sim::build_world_mesh(*world), world->materials);
+    if (!scene) return scene.error();
+    for (const auto seed : seeds) {
+      const auto run = sim::simulate_robot(*scene, world->lighting, world->waypoints, sim::RobotConfig{}, seed);
+      const auto s = frame_motion_samples(run);
+      samples.insert(samples.end(), s.begin(), s.end());
+    }
+  }
+  auto fit = localize::fit_motion_model("eliazar-parr", samples);
+  if (!fit) return fit.error();
+  return fit->config.eliazar_parr;
 }
 
 /// Mean / max XY error of the best-lineage trajectory against a reference (truth or the laser's).
