@@ -82,7 +82,7 @@ TEST(CameraSim, BeatsDeadReckoningOnTheLabLoop) {
   EXPECT_LE(run_max, constant_max);
 }
 
-/// Issue 21's targets for 50 particles (best lineage, whole loop, each test seed): mean <= 0.12 m, max <= 0.35 m.
+/// The camera tracking targets for 50 particles (best lineage, whole loop): mean <= 0.12 m, max <= 0.35 m.
 constexpr double kTargetMean = 0.12, kTargetMax = 0.35;
 
 /// The robot's motion spreads calibrated on the tuning runs (calibrated_motion), the camera model
