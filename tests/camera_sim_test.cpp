@@ -87,10 +87,10 @@ constexpr double kTargetMean = 0.12, kTargetMax = 0.35;
 
 /// The robot's motion spreads calibrated on the tuning runs (calibrated_motion), the camera model
 /// as in the paper: the lab's test seeds. The mean target holds over the three seeds (and in each,
-/// seed 11 at 0.1198 m, too close to assert per seed); the max target in seeds 12 and 13 only (seed 11: 0.544 m at the best lineage's first pose, an
-/// initial draw that far from the start; the views pull its descendants in over ~20 updates;
-/// docs/experiments.md),
-/// so each run's max is held to the 12-particle headline's 0.6 m and below dead reckoning's.
+/// seed 11 at 0.1198 m, too close to assert per seed); the max target in seeds 12 and 13 only
+/// (seed 11: 0.544 m at the best lineage's first pose, an initial draw that far from the start,
+/// whose descendants the views pull in over ~20 updates; docs/experiments.md), so each run's max
+/// is held to the 12-particle headline's 0.6 m and below dead reckoning's.
 TEST(CameraSim, MeetsTheMeanTargetOnTheLabLoopWithCalibratedMotion) {
   double mean = 0.0;
   int within_max_target = 0;
