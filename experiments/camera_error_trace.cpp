@@ -7,7 +7,8 @@
 // Run by hand: build/experiments/camera_error_trace [--world lab|hallway] [--sim-seed S]
 //   [--particles N] [--filter-seeds K] [--trace] VARIANT...
 // VARIANT: comma-separated key=value (empty: the defaults): ms=k (every Eliazar-Parr spread times
-// k), fit=1 (the spreads fitted on the lab's and hallway's robot runs, simulator seeds 1-3), ess=f (target N_eff fraction), const=s2 (constant sigma^2), neff=f (resample when N_eff < f N).
+// k), fit=1 (the spreads fitted on the lab's and hallway's robot runs, simulator seeds 1-3), ess=f
+// (target N_eff fraction), const=s2 (constant sigma^2), neff=f (resample when N_eff < f N).
 #include <fmt/format.h>
 
 #include <chrono>
