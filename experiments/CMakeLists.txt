@@ -24,3 +24,7 @@ texgrid_experiment(localization_targets_bench localization_targets_bench.cpp LIB
 texgrid_experiment(carmen_degradation_bench carmen_degradation_bench.cpp LIBS texgrid::localize_eval)
 # Laser localization: global starts in the five CARMEN buildings, per update.
 texgrid_experiment(carmen_global_bench carmen_global_bench.cpp LIBS texgrid::localize_eval)
+# The camera filter's tracking error taken apart (along, across, yaw; best lineage and weighted
+# mean) per filter variant: motion spreads, temperature, resampling threshold (tuning seeds).
+texgrid_experiment(camera_error_trace camera_error_trace.cpp
+  LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid fmt::fmt)
