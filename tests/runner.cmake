@@ -6,3 +6,11 @@ add_dependencies(figures_test texgrid)
 # The work-folder lock: held, stale, two `texgrid run`s on one folder.
 texgrid_test(runner_lock_test runner_lock_test.cpp LIBS texgrid::runner)
 add_dependencies(runner_lock_test texgrid)
+# The executors: stage and task order, the local pool, failures and resuming.
+texgrid_test(runner_executor_test runner_executor_test.cpp LIBS texgrid::runner)
+# The Slurm adapter: command lines and recorded sbatch / squeue / sacct output.
+texgrid_test(runner_slurm_test runner_slurm_test.cpp LIBS texgrid::runner)
+# The executors end to end: the local pool and a single-node Slurm against the sequential run.
+texgrid_test(runner_executor_e2e_test runner_executor_e2e_test.cpp)
+target_compile_definitions(runner_executor_e2e_test PRIVATE TEXGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(runner_executor_e2e_test texgrid)

@@ -3,9 +3,15 @@
 # stages' own config types (GridConfig, LocalizerConfig) for their defaults.
 add_library(texgrid_runner
   content_hash.cpp
+  executor_dag.cpp
+  executor_slurm.cpp
+  executor_slurm_accounting.cpp
+  executor_slurm_commands.cpp
+  executor_slurm_options.cpp
   report.cpp
   pipeline_spec.cpp
   stage_executor.cpp
+  stage_folder.cpp
   stage_kind.cpp
   stage_plan.cpp
   stage_summary.cpp

@@ -5,148 +5,233 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
-#include <fstream>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <thread>
 
-#include "formats/atomic_file.hpp"
-#include "cli/runner/content_hash.hpp"
-#include "cli/runner/stage_summary.hpp"
+#include "cli/runner/executor_dag.hpp"
+#include "cli/runner/stage_folder.hpp"
 
 namespace texgrid::pipeline {
 namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<std::string> substitute(const std::vector<std::string>& args, const fs::path& out) {
-  std::vector<std::string> result;
-  for (std::string a : args) {
-    for (auto pos = a.find(kStageOut); pos != std::string::npos; pos = a.find(kStageOut))
-      a.replace(pos, std::string(kStageOut).size(), out.string());
-    result.push_back(std::move(a));
-  }
-  return result;
-}
+using Clock = std::chrono::steady_clock;
 
-/// The stage's identity: version, commands and the content of every input.
-Result<nlohmann::json> stage_key(const StagePlan& stage, const std::string& version) {
+enum class StageState { waiting, running, done, failed, blocked };
+enum class TaskState { pending, running, done, failed, blocked };
+
+struct StageRun {
+  StageState state = StageState::waiting;
   nlohmann::json key;
-  key["version"] = version;
-  key["commands"] = nlohmann::json::array();
-  for (const auto& c : stage.commands) key["commands"].push_back({{"args", c.args}, {"stdout", c.stdout_file}});
-  key["inputs"] = nlohmann::json::object();
-  for (const auto& in : stage.inputs) {
-    auto h = hash_path(in, {kStageRecord});
-    if (!h) return StageFailed(fmt::format("stage {}: input missing: {}", stage.name, h.error().message));
-    key["inputs"][in.string()] = *h;
-  }
-  if (!stage.link_from.empty()) {
-    auto h = hash_path(stage.link_from, {kStageRecord});
-    if (!h) return StageFailed(fmt::format("stage {}: input missing: {}", stage.name, h.error().message));
-    key["link_from"] = {{stage.link_from.string(), *h}};
-  }
-  return key;
-}
+  std::vector<TaskState> tasks;
+  std::vector<std::vector<std::size_t>> task_deps;
+  Clock::time_point start;
+  std::vector<std::string> errors;
+  StageOutcome outcome;
+};
 
-bool record_matches(const fs::path& folder, const nlohmann::json& key, nlohmann::json& record) {
-  std::ifstream in(folder / kStageRecord);
-  if (!in) return false;
-  try {
-    record = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception&) {
-    return false;
-  }
-  return record.value("key", nlohmann::json()) == key;
-}
+struct Finished {
+  std::size_t stage, task;
+  Status status;
+};
 
-Status link_files(const fs::path& from, const fs::path& to) {
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(from, ec)) {
-    const auto name = entry.path().filename().string();
-    if (!entry.is_regular_file() || name.starts_with(".") || name == kStageRecord) continue;
-    fs::create_hard_link(entry.path(), to / name, ec);
-    if (ec) fs::copy_file(entry.path(), to / name, ec);
-    if (ec) return StageFailed(fmt::format("cannot copy {} into {}: {}", entry.path().string(), to.string(), ec.message()));
-  }
-  return ec ? Status(StageFailed(fmt::format("cannot list {}: {}", from.string(), ec.message()))) : Status();
-}
-
-std::string now_iso8601() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
-
-Status run_one(const StagePlan& stage, const fs::path& workdir, const nlohmann::json& key,
-               const CommandRunner& run_command, StageOutcome& outcome) {
-  const fs::path partial = workdir / ("." + stage.name + ".partial");
-  const fs::path folder = workdir / stage.name;
-  std::error_code ec;
-  fs::remove_all(partial, ec);  // left by a killed run
-  fs::create_directories(partial, ec);
-  if (ec) return StageFailed(fmt::format("stage {}: cannot create {}: {}", stage.name, partial.string(), ec.message()));
-  if (!stage.link_from.empty())
-    if (auto st = link_files(stage.link_from, partial); !st) return st;
-  const auto start = std::chrono::steady_clock::now();
-  for (const auto& command : stage.commands) {
-    const auto args = substitute(command.args, partial);
-    const fs::path stdout_file = command.stdout_file.empty() ? fs::path() : partial / command.stdout_file;
-    spdlog::debug("stage {}: texgrid {}", stage.name, fmt::join(args, " "));
-    if (const int code = run_command(args, stdout_file); code != 0) {
-      fs::remove_all(partial, ec);
-      return StageFailed(fmt::format("stage {} failed: `texgrid {}` exited with {}", stage.name,
-                                     fmt::join(substitute(command.args, folder), " "), code));
+/// Finished tasks, handed from the worker threads to the scheduling thread.
+class FinishedQueue {
+ public:
+  void push(Finished f) {
+    {
+      std::lock_guard lock(mutex_);
+      queue_.push_back(std::move(f));
     }
+    cv_.notify_one();
   }
-  outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  outcome.summary = summarize_stage(stage.kind, partial);
-  const nlohmann::json record = {{"stage", stage.name}, {"kind", stage.kind},      {"key", key},
-                                 {"finished", now_iso8601()}, {"seconds", outcome.seconds},
-                                 {"summary", outcome.summary}};
-  if (auto st = formats::write_file_atomic(partial / kStageRecord, [&](std::ostream& o) {
-        o << record.dump(2) << "\n";
-        return Status();
-      });
-      !st)
-    return st;
-  fs::remove_all(folder, ec);
-  fs::rename(partial, folder, ec);
-  if (ec) return StageFailed(fmt::format("stage {}: cannot move {} into place: {}", stage.name, partial.string(), ec.message()));
-  return {};
-}
+  Finished pop() {
+    std::unique_lock lock(mutex_);
+    cv_.wait(lock, [&] { return !queue_.empty(); });
+    Finished f = std::move(queue_.front());
+    queue_.pop_front();
+    return f;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<Finished> queue_;
+};
 
 }  // namespace
 
+Result<std::size_t> first_forced_stage(const std::vector<StagePlan>& stages, const RunOptions& options) {
+  if (options.force) return std::size_t{0};
+  if (options.from_stage.empty()) return stages.size();
+  for (std::size_t i = 0; i < stages.size(); ++i)
+    if (stages[i].name == options.from_stage) return i;
+  return Error{ErrorCode::kUsage, fmt::format("--from {}: no such stage in this pipeline", options.from_stage)};
+}
+
 Result<std::vector<StageOutcome>> run_stages(const std::vector<StagePlan>& stages, const fs::path& workdir,
                                              const RunOptions& options, const CommandRunner& run_command,
-                                             const std::function<void(const StageOutcome&)>& on_stage_done) {
+                                             const std::function<void(const StageOutcome&)>& on_stage_done,
+                                             int jobs) {
   std::error_code ec;
   fs::create_directories(workdir, ec);
   if (ec) return BadInput(fmt::format("{}: cannot create: {}", workdir.string(), ec.message()));
-  if (!options.from_stage.empty() &&
-      std::none_of(stages.begin(), stages.end(), [&](const StagePlan& s) { return s.name == options.from_stage; }))
-    return Error{ErrorCode::kUsage, fmt::format("--from {}: no such stage in this pipeline", options.from_stage)};
-  bool forced = options.force;
-  std::vector<StageOutcome> outcomes;
-  for (const auto& stage : stages) {
-    if (stage.name == options.from_stage) forced = true;
-    StageOutcome outcome{stage.name, stage.kind, false, 0.0, {}, workdir / stage.name};
-    auto key = stage_key(stage, options.version);
-    if (!key) return key.error();
-    nlohmann::json record;
-    if (!forced && record_matches(outcome.folder, *key, record)) {
-      outcome.skipped = true;
-      outcome.seconds = record.value("seconds", 0.0);
-      outcome.summary = record.value("summary", nlohmann::json::object());
-      spdlog::info("stage {}: unchanged, skipped", stage.name);
-    } else {
-      spdlog::info("stage {}: running", stage.name);
-      if (auto st = run_one(stage, workdir, *key, run_command, outcome); !st) return st.error();
-    }
-    if (on_stage_done) on_stage_done(outcome);
-    outcomes.push_back(std::move(outcome));
+  auto forced_from = first_forced_stage(stages, options);
+  if (!forced_from) return forced_from.error();
+  const auto deps = stage_dependencies(stages, workdir);
+  std::vector<StageRun> runs(stages.size());
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    runs[i].outcome = {stages[i].name, stages[i].kind, false, 0.0, {}, workdir / stages[i].name};
+    runs[i].task_deps = task_dependencies(stages[i]);
   }
-  return outcomes;
+  const std::size_t slots = static_cast<std::size_t>(std::max(1, jobs));
+  FinishedQueue finished;
+  std::vector<std::thread> workers;
+  std::size_t active = 0;
+
+  auto fail_stage = [&](std::size_t i, std::string error) {
+    runs[i].state = StageState::failed;
+    runs[i].errors.push_back(std::move(error));
+  };
+  // Stages whose dependencies are all done start (or are skipped); those after a failure are blocked.
+  auto start_ready_stages = [&] {
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (std::size_t i = 0; i < stages.size(); ++i) {
+        auto& run = runs[i];
+        if (run.state != StageState::waiting) continue;
+        const bool blocked = std::any_of(deps[i].begin(), deps[i].end(), [&](std::size_t d) {
+          return runs[d].state == StageState::failed || runs[d].state == StageState::blocked;
+        });
+        if (blocked) {
+          run.state = StageState::blocked;
+          changed = true;
+          continue;
+        }
+        if (!std::all_of(deps[i].begin(), deps[i].end(), [&](std::size_t d) { return runs[d].state == StageState::done; }))
+          continue;
+        changed = true;
+        auto key = stage_key(stages[i], options.version);
+        if (!key) {
+          fail_stage(i, key.error().message);
+          continue;
+        }
+        run.key = *key;
+        nlohmann::json record;
+        if (i < *forced_from && record_matches(run.outcome.folder, run.key, record)) {
+          run.outcome.skipped = true;
+          run.outcome.seconds = record.value("seconds", 0.0);
+          run.outcome.summary = record.value("summary", nlohmann::json::object());
+          run.state = StageState::done;
+          spdlog::info("stage {}: unchanged, skipped", stages[i].name);
+          if (on_stage_done) on_stage_done(run.outcome);
+          continue;
+        }
+        if (i >= *forced_from) fs::remove_all(resume_folder(workdir, stages[i]), ec);  // forced: nothing reused
+        spdlog::info("stage {}: running", stages[i].name);
+        auto done = open_partial(stages[i], workdir, run.key);
+        if (!done) {
+          fail_stage(i, done.error().message);
+          continue;
+        }
+        run.state = StageState::running;
+        run.start = Clock::now();
+        run.tasks.assign(stages[i].commands.size(), TaskState::pending);
+        for (std::size_t t = 0; t < run.tasks.size(); ++t)
+          if ((*done)[t]) run.tasks[t] = TaskState::done;
+      }
+    }
+  };
+  // A running stage whose tasks have all ended is finished (or kept for resuming when some failed).
+  auto close_stage = [&](std::size_t i) {
+    auto& run = runs[i];
+    if (run.state != StageState::running) return;
+    // tasks waiting for a failed or blocked task can never run
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (std::size_t t = 0; t < run.tasks.size(); ++t)
+        if (run.tasks[t] == TaskState::pending &&
+            std::any_of(run.task_deps[t].begin(), run.task_deps[t].end(), [&](std::size_t d) {
+              return run.tasks[d] == TaskState::failed || run.tasks[d] == TaskState::blocked;
+            })) {
+          run.tasks[t] = TaskState::blocked;
+          changed = true;
+        }
+    }
+    if (std::any_of(run.tasks.begin(), run.tasks.end(),
+                    [](TaskState s) { return s == TaskState::pending || s == TaskState::running; }))
+      return;
+    if (!run.errors.empty()) {
+      keep_for_resume(stages[i], workdir);
+      run.state = StageState::failed;
+      return;
+    }
+    const double seconds = std::chrono::duration<double>(Clock::now() - run.start).count();
+    if (auto st = finish_stage(stages[i], workdir, run.key, seconds, run.outcome); !st) {
+      fail_stage(i, st.error().message);
+      return;
+    }
+    run.state = StageState::done;
+    if (on_stage_done) on_stage_done(run.outcome);
+  };
+  // The next task free to start: the first in plan order whose stage runs and whose tasks it waits for are done.
+  auto next_task = [&]() -> std::optional<std::pair<std::size_t, std::size_t>> {
+    for (std::size_t i = 0; i < stages.size(); ++i) {
+      if (runs[i].state != StageState::running) continue;
+      for (std::size_t t = 0; t < runs[i].tasks.size(); ++t)
+        if (runs[i].tasks[t] == TaskState::pending &&
+            std::all_of(runs[i].task_deps[t].begin(), runs[i].task_deps[t].end(),
+                        [&](std::size_t d) { return runs[i].tasks[d] == TaskState::done; }))
+          return std::pair{i, t};
+    }
+    return std::nullopt;
+  };
+
+  for (;;) {
+    // start what is ready, close stages with nothing left to run, until neither changes anything
+    for (std::size_t round = 0; round <= stages.size(); ++round) {
+      start_ready_stages();
+      for (std::size_t i = 0; i < stages.size(); ++i) close_stage(i);
+    }
+    while (active < slots) {
+      const auto next = next_task();
+      if (!next) break;
+      const auto [i, t] = *next;
+      runs[i].tasks[t] = TaskState::running;
+      ++active;
+      workers.emplace_back([&, i = i, t = t] { finished.push({i, t, run_task(stages[i], t, workdir, run_command)}); });
+    }
+    if (active == 0) break;
+    Finished f = finished.pop();
+    --active;
+    auto& run = runs[f.stage];
+    if (f.status.ok()) {
+      run.tasks[f.task] = TaskState::done;
+    } else {
+      run.tasks[f.task] = TaskState::failed;
+      run.errors.push_back(f.status.error().message);
+    }
+    close_stage(f.stage);
+  }
+  for (auto& w : workers) w.join();
+
+  std::vector<std::string> failures, not_run;
+  std::vector<StageOutcome> outcomes;
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    if (runs[i].state == StageState::failed)
+      failures.insert(failures.end(), runs[i].errors.begin(), runs[i].errors.end());
+    else if (runs[i].state != StageState::done)
+      not_run.push_back(stages[i].name);
+    outcomes.push_back(runs[i].outcome);
+  }
+  if (failures.empty() && not_run.empty()) return outcomes;
+  std::string message = fmt::format("{}", fmt::join(failures, "; "));
+  if (!not_run.empty()) message += fmt::format("; not run (they need a failed stage): {}", fmt::join(not_run, ", "));
+  return StageFailed(message);
 }
 
 }  // namespace texgrid::pipeline

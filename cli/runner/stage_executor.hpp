@@ -2,6 +2,7 @@
 // Runs planned stages into WORKDIR/<stage>/ with a stage record, skipping stages whose commands and
 // input hashes are unchanged. A stage is built in WORKDIR/.<stage>.partial/ and renamed into place
 // only when all its commands succeeded, so a crash or a kill never leaves a half-written stage.
+// The local executor: independent stages and tasks (executor_dag.hpp) run on a pool of processes.
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -33,11 +34,20 @@ struct StageOutcome {
   std::filesystem::path folder;
 };
 
-/// Stops at the first failing stage with kStageFailed naming it and its command.
+/// Runs up to `jobs` tasks at a time, in plan order where they are free to start (jobs = 1: one
+/// after another, in plan order). A failing task stops the tasks and stages that depend on it;
+/// independent ones run to the end, then kStageFailed names every failed stage and its command.
+/// `run_command` is called from several threads at once when jobs > 1. `on_stage_done` is called
+/// from the calling thread.
 Result<std::vector<StageOutcome>> run_stages(const std::vector<StagePlan>& stages,
                                              const std::filesystem::path& workdir, const RunOptions& options,
                                              const CommandRunner& run_command,
-                                             const std::function<void(const StageOutcome&)>& on_stage_done = {});
+                                             const std::function<void(const StageOutcome&)>& on_stage_done = {},
+                                             int jobs = 1);
+
+/// Index of the first stage that --force / --from forces (stages.size() when none); kUsage when
+/// --from names no stage.
+Result<std::size_t> first_forced_stage(const std::vector<StagePlan>& stages, const RunOptions& options);
 
 /// The record file inside each stage folder.
 inline constexpr const char* kStageRecord = "stage.json";

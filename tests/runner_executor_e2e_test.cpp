@@ -1,0 +1,112 @@
+// The executors end to end on the small lab pipeline: the local pool (-j 3) and a real single-node
+// Slurm (scripts/slurm_single_node.sh) leave the same artefacts, byte for byte, as the sequential
+// run; only the stage records (which hold times) differ.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <optional>
+
+#include "testing/lab_pipeline.hpp"
+#include "testing/temp_dir.hpp"
+#include "testing/texgrid_cli.hpp"
+
+namespace fs = std::filesystem;
+using texgrid::testing::run_shell;
+using texgrid::testing::run_texgrid;
+using texgrid::testing::slurp;
+using texgrid::testing::TempDir;
+
+namespace {
+
+/// Every artefact of a work folder: relative path -> content. Hidden entries (locks, logs, partial
+/// folders) and the stage records are left out.
+std::map<std::string, std::string> artefacts(const fs::path& work) {
+  std::map<std::string, std::string> files;
+  for (auto it = fs::recursive_directory_iterator(work); it != fs::recursive_directory_iterator(); ++it) {
+    const std::string name = it->path().filename().string();
+    if (name.starts_with(".")) {
+      if (it->is_directory()) it.disable_recursion_pending();
+      continue;
+    }
+    if (it->is_regular_file() && name != "stage.json") files[fs::relative(it->path(), work).string()] = slurp(it->path());
+  }
+  return files;
+}
+
+void expect_same_artefacts(const fs::path& expected, const fs::path& actual) {
+  const auto a = artefacts(expected), b = artefacts(actual);
+  ASSERT_GT(a.size(), 10u) << "the sequential run left too little to compare";
+  for (const auto& [path, content] : a) {
+    const auto it = b.find(path);
+    if (it == b.end()) {
+      ADD_FAILURE() << path << " missing in " << actual;
+      continue;
+    }
+    EXPECT_TRUE(it->second == content) << path << " differs from the sequential run's";
+  }
+  for (const auto& [path, content] : b) EXPECT_TRUE(a.count(path)) << path << " only in " << actual;
+}
+
+/// One sequential run of the lab pipeline, shared by the tests.
+class ExecutorsEndToEnd : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir("executors_e2e");
+    pipeline_ = texgrid::testing::write_lab_pipeline(dir_->path(), "executors");
+    sequential_ok_ = run_texgrid("run " + pipeline_.string() + " -o " + (dir_->path() / "sequential").string() + " --quiet") == 0;
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static fs::path dir() { return dir_->path(); }
+  static inline TempDir* dir_ = nullptr;
+  static inline fs::path pipeline_;
+  static inline bool sequential_ok_ = false;
+};
+
+bool have(const std::string& tool) {
+  return run_shell("command -v " + tool + " >/dev/null 2>&1 || test -x /usr/sbin/" + tool) == 0;
+}
+
+}  // namespace
+
+TEST_F(ExecutorsEndToEnd, LocalPoolGivesTheSequentialRunsFiles) {
+  ASSERT_TRUE(sequential_ok_);
+  const fs::path pool = dir() / "pool";
+  ASSERT_EQ(run_texgrid("run " + pipeline_.string() + " -o " + pool.string() + " --executor local -j 3 --quiet"), 0);
+  expect_same_artefacts(dir() / "sequential", pool);
+  std::string table;
+  const fs::path out = dir() / "again.txt";
+  ASSERT_EQ(run_texgrid("run " + pipeline_.string() + " -o " + pool.string() + " -j 3", out), 0);
+  EXPECT_EQ(slurp(out).find(" ran "), std::string::npos) << "an unchanged pipeline skips every stage\n" << slurp(out);
+}
+
+TEST_F(ExecutorsEndToEnd, SingleNodeSlurmGivesTheLocalRunsFiles) {
+  for (const char* tool : {"munged", "slurmctld", "slurmd", "sbatch", "squeue"})
+    if (!have(tool)) GTEST_SKIP() << tool << " not found: install slurm-wlm and munge (scripts/install_deps.sh) to run this test";
+  ASSERT_TRUE(sequential_ok_);
+  const fs::path cluster = dir() / "cluster";
+  const std::string script = std::string(TEXGRID_SOURCE_DIR) + "/scripts/slurm_single_node.sh";
+  ASSERT_EQ(run_shell("bash " + script + " start " + cluster.string() + " 2>" + (dir() / "cluster.log").string()), 0)
+      << slurp(dir() / "cluster.log");
+  struct StopCluster {
+    std::string command;
+    ~StopCluster() { run_shell(command); }
+  } stop{"bash " + script + " stop " + cluster.string()};
+  ::setenv("SLURM_CONF", (cluster / "slurm.conf").c_str(), 1);
+
+  const fs::path work = dir() / "slurm";
+  const fs::path err = dir() / "slurm_err.txt", out = dir() / "slurm_out.txt";
+  const std::string run = "run " + pipeline_.string() + " -o " + work.string() + " --executor slurm --time 20:00 --mem 1G";
+  ASSERT_EQ(run_texgrid(run, out, err), 0) << slurp(err);
+  expect_same_artefacts(dir() / "sequential", work);
+  EXPECT_TRUE(fs::exists(work / ".slurm" / "build-openvdb" / "task-0.log")) << "each task logs beside the work folder";
+
+  ASSERT_EQ(run_texgrid(run, out, err), 0) << slurp(err);
+  EXPECT_EQ(slurp(out).find(" ran "), std::string::npos) << "an unchanged pipeline submits nothing\n" << slurp(out);
+  ::unsetenv("SLURM_CONF");
+}
