@@ -18,6 +18,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # real clients used by the tests to read what texgrid writes; the report test's browser
   octomap-tools assimp-utils chromium
+  # the Slurm executor's test: a single-node cluster started by scripts/slurm_single_node.sh
+  slurm-wlm munge
   # fuzzing (libFuzzer) and sanitizer builds
   clang libclang-rt-14-dev
 )

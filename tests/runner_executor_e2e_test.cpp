@@ -1,6 +1,6 @@
 // The executors end to end on the small lab pipeline: the local pool (-j 3) and a real single-node
 // Slurm (scripts/slurm_single_node.sh) leave the same artefacts, byte for byte, as the sequential
-// run; only the stage records (which hold times) differ.
+// run; only the stage records (which hold times) and the work folder's path inside the maps differ.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -21,6 +21,15 @@ using texgrid::testing::TempDir;
 
 namespace {
 
+/// A file's content with the work folder's own path (maps name their inputs' paths) as "{WORKDIR}".
+std::string content_of(const fs::path& file, const fs::path& work) {
+  std::string text = slurp(file);
+  const std::string root = work.string();
+  for (auto pos = text.find(root); pos != std::string::npos; pos = text.find(root, pos))
+    text.replace(pos, root.size(), "{WORKDIR}");
+  return text;
+}
+
 /// Every artefact of a work folder: relative path -> content. Hidden entries (locks, logs, partial
 /// folders) and the stage records are left out.
 std::map<std::string, std::string> artefacts(const fs::path& work) {
@@ -31,7 +40,7 @@ std::map<std::string, std::string> artefacts(const fs::path& work) {
       if (it->is_directory()) it.disable_recursion_pending();
       continue;
     }
-    if (it->is_regular_file() && name != "stage.json") files[fs::relative(it->path(), work).string()] = slurp(it->path());
+    if (it->is_regular_file() && name != "stage.json") files[fs::relative(it->path(), work).string()] = content_of(it->path(), work);
   }
   return files;
 }
