@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <optional>
 
@@ -117,5 +118,25 @@ TEST_F(ExecutorsEndToEnd, SingleNodeSlurmGivesTheLocalRunsFiles) {
 
   ASSERT_EQ(run_texgrid(run, out, err), 0) << slurp(err);
   EXPECT_EQ(slurp(out).find(" ran "), std::string::npos) << "an unchanged pipeline submits nothing\n" << slurp(out);
+
+  // A mesh style that does not exist: that task fails, its sibling finishes and is kept, the
+  // failure names the task's log, and the next run submits the failed task alone.
+  const fs::path bad_pipeline = dir() / "bad_style.yaml";
+  std::string text = slurp(pipeline_);
+  text.replace(text.find("styles: [blocks]"), 16, "styles: [blocks, nosuchstyle]");
+  std::ofstream(bad_pipeline) << text;
+  const std::string bad_run = "run " + bad_pipeline.string() + " -o " + work.string() + " --executor slurm";
+  EXPECT_EQ(run_texgrid(bad_run, out, err), 3) << slurp(err);
+  const fs::path logs = work / ".slurm" / "mesh-openvdb";
+  EXPECT_NE(slurp(err).find("stage mesh-openvdb failed: task 1"), std::string::npos) << slurp(err);
+  EXPECT_NE(slurp(err).find((logs / "task-1.log").string()), std::string::npos) << slurp(err);
+  EXPECT_NE(slurp(err).find("build-openvdb skipped (unchanged)"), std::string::npos) << "unchanged stages submit nothing\n" << slurp(err);
+  EXPECT_TRUE(fs::exists(work / ".mesh-openvdb.resume" / "map_blocks.ply")) << "the finished task is kept";
+  EXPECT_EQ(run_texgrid(bad_run, out, err), 3) << slurp(err);
+  EXPECT_TRUE(fs::exists(logs / "task-1.log"));
+  EXPECT_FALSE(fs::exists(logs / "task-0.log")) << "only the failed task is submitted again";
+  EXPECT_TRUE(fs::exists(work / ".mesh-openvdb.resume" / "map_blocks.ply"));
+  EXPECT_EQ(slurp(work / "mesh-openvdb" / "map_blocks.ply"), slurp(dir() / "sequential" / "mesh-openvdb" / "map_blocks.ply"))
+      << "the last good stage stays in place";
   ::unsetenv("SLURM_CONF");
 }
