@@ -18,8 +18,6 @@ register: false
 build: {backends: [openvdb, octomap], resolution: 0.1}
 floor: {}
 mesh: {styles: [blocks], format: ply}
-localize:
-  - {sensor: laser, particles: 500}
 eval: false
 YAML
 
