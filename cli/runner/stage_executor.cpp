@@ -29,7 +29,7 @@ struct StageRun {
   nlohmann::json key;
   std::vector<TaskState> tasks;
   std::vector<std::vector<std::size_t>> task_deps;
-  Clock::time_point start;
+  std::optional<Clock::time_point> start;  // when its first task started (not when it became ready)
   std::vector<std::string> errors;
   StageOutcome outcome;
 };
@@ -139,7 +139,6 @@ Result<std::vector<StageOutcome>> run_stages(const std::vector<StagePlan>& stage
           continue;
         }
         run.state = StageState::running;
-        run.start = Clock::now();
         run.tasks.assign(stages[i].commands.size(), TaskState::pending);
         for (std::size_t t = 0; t < run.tasks.size(); ++t)
           if ((*done)[t]) run.tasks[t] = TaskState::done;
@@ -170,7 +169,7 @@ Result<std::vector<StageOutcome>> run_stages(const std::vector<StagePlan>& stage
       run.state = StageState::failed;
       return;
     }
-    const double seconds = std::chrono::duration<double>(Clock::now() - run.start).count();
+    const double seconds = run.start ? std::chrono::duration<double>(Clock::now() - *run.start).count() : 0.0;
     if (auto st = finish_stage(stages[i], workdir, run.key, seconds, run.outcome); !st) {
       fail_stage(i, st.error().message);
       return;
@@ -202,6 +201,7 @@ Result<std::vector<StageOutcome>> run_stages(const std::vector<StagePlan>& stage
       if (!next) break;
       const auto [i, t] = *next;
       runs[i].tasks[t] = TaskState::running;
+      if (!runs[i].start) runs[i].start = Clock::now();
       ++active;
       workers.emplace_back([&, i = i, t = t] { finished.push({i, t, run_task(stages[i], t, workdir, run_command)}); });
     }
