@@ -22,6 +22,7 @@ texgrid_warnings(texgrid_cli_base)
 # Helpers several subcommands share (bag options, output guards, the runner's subprocess, ...).
 add_library(texgrid_cli_parts STATIC
   bag_input.cpp
+  floor_options.cpp
   ingest_rosbag.cpp
   ingest_scans.cpp
   scanner_info.cpp
@@ -30,6 +31,7 @@ add_library(texgrid_cli_parts STATIC
   output_guard.cpp
   output_guard_inputs.cpp
   pipeline_table.cpp
+  register_options.cpp
   subprocess.cpp
 )
 target_link_libraries(texgrid_cli_parts

@@ -13,6 +13,7 @@
 
 #include "cli/command.hpp"
 #include "cli/command_table.hpp"
+#include "cli/floor_options.hpp"
 #include "cli/output_guard.hpp"
 #include "formats/grid2d.hpp"
 #include "formats/robot_log.hpp"
@@ -30,21 +31,6 @@ namespace {
 constexpr double kLevelToleranceDeg = 1.0;
 
 namespace fs = std::filesystem;
-
-struct FloorOptions {
-  std::string map_dir;   ///< positional: a 3D map folder (3D mode)
-  std::string from_log;  ///< --from-log: a laser log with known poses (2D mode)
-  std::string out_dir;
-  localize::LogMapConfig log_map;
-  // 3D mode (MAPDIR)
-  pipeline::FloorConfig floor;
-  std::string floor_z = "auto";
-  bool resolution_given = false;
-  bool band_by_hand = false;  ///< --z-min, --z-max or a --floor-z number: one map, no storeys
-  std::optional<int> storey;  ///< --storey N: one map, of that storey
-  std::optional<double> slice_z;
-  pipeline::StoreyConfig storeys;
-};
 
 Status write_floor(const fs::path& dir, const formats::Grid2D& grid) {
   std::error_code ec;
@@ -69,15 +55,6 @@ int run_from_log(const FloorOptions& o) {
   spdlog::info("floor: {} x {} cells at {} m from {} scans: {} occupied, {} free -> {}", grid->width, grid->height,
                grid->resolution, o.log_map.max_scans > 0 ? std::min(o.log_map.max_scans, log->scans.size()) : log->scans.size(), occupied, free, (fs::path(o.out_dir) / formats::kFloorYaml).string());
   return 0;
-}
-
-Result<std::optional<double>> parse_floor_z(const std::string& text) {
-  if (text == "auto") return std::optional<double>{};
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size())
-    return Error{ErrorCode::kUsage, fmt::format("floor: --floor-z expects 'auto' or metres, got '{}'", text)};
-  return std::optional<double>{value};
 }
 
 /// [m] A pose this far below a storey's floor (a robot's base on it, a floor estimate off by a
@@ -117,12 +94,7 @@ Status write_storey_maps(const fs::path& mapdir, const pipeline::FrozenGrid& gri
 /// 3D mode: MAPDIR -> floor.yaml/.pgm, floor_prob, slice, floor_color.png, floor_height into MAPDIR
 /// (of the lowest floor, or of --storey N), plus storey_K/ and storeys.yaml for a building.
 int run_from_map(const FloorOptions& o) {
-  auto floor_z = parse_floor_z(o.floor_z);
-  if (!floor_z) return report(floor_z.error());
   pipeline::FloorConfig config = o.floor;
-  config.floor_z = *floor_z;
-  if (o.resolution_given) config.resolution = o.log_map.resolution;
-  config.slice_z = o.slice_z;
   auto grid = pipeline::load_map(o.map_dir);
   if (!grid) return report(grid.error());
   std::vector<pipeline::StoreyFloor> storeys;
@@ -175,35 +147,11 @@ int run_from_map(const FloorOptions& o) {
 Command add_floor_command(CLI::App& app, const GlobalOptions& /*global*/) {
   auto* sub = app.add_subcommand("floor", describe_command("floor"));
   auto opts = std::make_shared<FloorOptions>();
-  sub->add_option("MAPDIR", opts->map_dir, "3D map folder (map.yaml) to cut the floor map from");
-  sub->add_option("--from-log", opts->from_log, "Laser log with known poses (log dir, .clf, .log, .gz)");
-  sub->add_option("-o,--output", opts->out_dir, "Output map folder (with --from-log)");
-  auto* resolution = sub->add_option("--resolution", opts->log_map.resolution,
-                                     "Cell size [m] (MAPDIR: default the grid's)")->capture_default_str();
-  sub->add_option("--z-min", opts->floor.z_min, "MAPDIR: bottom of the obstacle band above the floor [m]")->capture_default_str();
-  sub->add_option("--z-max", opts->floor.z_max, "MAPDIR: top of the band above the floor (robot height) [m]")->capture_default_str();
-  sub->add_option("--floor-z", opts->floor_z, "MAPDIR: floor height [m, world z] or 'auto' (RANSAC)")->capture_default_str();
-  sub->add_option("--local-floor-rise", opts->floor.local_floor.max_rise_m,
-                  "MAPDIR: a 1 m tile's floor may lie this far above the global floor (registration offsets/tilt) [m]; 0: off")
-      ->capture_default_str();
-  sub->add_option("--spill-sigmas", opts->floor.spill_sigmas,
-                  "MAPDIR: a face's front cell whose points fit an even split at this many sigmas is range-noise spill; -1: off")
-      ->capture_default_str();
-  sub->add_option("--close-gap", opts->floor.close_gap_m, "MAPDIR: close holes in walls up to this wide [m]; 0: off")
-      ->capture_default_str();
-  sub->add_option("--fill-gap", opts->floor.fill_free_gap_m,
-                  "MAPDIR: unknown streaks up to this wide between free cells become free [m]; 0: off")
-      ->capture_default_str();
-  sub->add_option("--storey", opts->storey,
-                  "MAPDIR: only the map of storey N (0 = lowest; default: every storey found, see storeys.yaml)");
-  sub->add_option("--slice-z", opts->slice_z, "MAPDIR: also write slice.yaml/.pgm, the horizontal slice this high above the floor [m]");
-  sub->add_option("--max-range", opts->log_map.max_range, "Readings at or beyond are no return [m]; 0: the log's");
-  sub->add_option("--max-scans", opts->log_map.max_scans, "Use only the first N scans; 0: all");
-  return {sub, [opts, resolution, sub] {
+  add_floor_options(*sub, *opts);
+  return {sub, [opts, sub] {
             if (!opts->from_log.empty()) return run_from_log(*opts);
             if (opts->map_dir.empty()) return report(Error{ErrorCode::kUsage, "floor: give MAPDIR or --from-log LOG"});
-            opts->resolution_given = resolution->count() > 0;
-            opts->band_by_hand = sub->count("--z-min") > 0 || sub->count("--z-max") > 0 || opts->floor_z != "auto";
+            if (auto st = finish_floor_options(*sub, *opts); !st) return report(st);
             return run_from_map(*opts);
           }};
 }

@@ -15,6 +15,7 @@
 #include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
+#include "cli/register_options.hpp"
 #include "formats/cloud_io.hpp"
 #include "formats/cloud_ops.hpp"
 #include "formats/scan_set.hpp"
@@ -31,15 +32,6 @@ namespace fs = std::filesystem;
 /// Default uncertainty of a pose from targets ([m], [rad]): their centres are found to millimetres.
 constexpr double kTargetSigmaM = 0.05;
 constexpr double kTargetSigmaRad = 1.0 * M_PI / 180.0;
-
-struct RegisterOptions {
-  std::string scans, out, method = "gicp", targets;
-  bool targets_only = false, allow_partial = false;
-  bool ignore_poses = false, upright = false, strict = false, level = false;
-  double voxel_m = 0.05;
-  int graph_partners = 0;
-  std::size_t source_points = pipeline::PairConfig{}.max_source_points;
-};
 
 /// The scans as registration inputs; `folded` gets each scan's local origin, which
 /// read_scan_cloud folded into its pose (registered_set takes it out again).
@@ -276,26 +268,7 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
 Command add_register_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand("register", describe_command("register"));
   auto o = std::make_shared<RegisterOptions>();
-  sub->add_option("SCANS", o->scans, "Input scans.yaml with initial poses")->required();
-  sub->add_option("-o,--output", o->out, "Registered scans.yaml to write")->required();
-  sub->add_option("--method", o->method, "Pairwise method: gicp (default), ndt or icp");
-  sub->add_option("--targets", o->targets, "targets.yaml: named target centres per scan (scanner frame)");
-  sub->add_flag("--targets-only", o->targets_only, "Poses from the targets alone, no ICP refinement")->needs("--targets");
-  sub->add_flag("--allow-partial", o->allow_partial, "Leave failed scans out instead of failing");
-  sub->add_flag("--ignore-poses", o->ignore_poses,
-                "Register as if no scan had a pose (features, no initial guess; the poses' verticals level the scans)");
-  sub->add_flag("--upright", o->upright, "Scans are levelled (z up): search x, y, z and yaw only, without poses");
-  sub->add_flag("--strict", o->strict,
-                "Exit 3 when a scan is left out or suspect (the output is still written, with its left_out list and flags)");
-  sub->add_flag("--level", o->level, "Rotate the map so that the floor is z = 0 (recorded under 'level:')");
-  sub->add_option("--voxel", o->voxel_m, "Finest voxel edge [m]; levels 8x, 2x, 1x (default 0.05)")->check(CLI::PositiveNumber);
-  sub->add_option("--graph-partners", o->graph_partners,
-                  "Global refinement over each scan's N most overlapping partners (default 0: every overlapping pair)")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--source-points", o->source_points,
-                  "GICP/ICP align with at most about N evenly spread points of each source level (0: all)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+  add_register_options(*sub, *o);
   return {sub, [o, &global] { return run_register(*o, global); }};
 }
 

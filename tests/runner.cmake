@@ -6,3 +6,5 @@ add_dependencies(figures_test texgrid)
 # The work-folder lock: held, stale, two `texgrid run`s on one folder.
 texgrid_test(runner_lock_test runner_lock_test.cpp LIBS texgrid::runner)
 add_dependencies(runner_lock_test texgrid)
+# The stages' typed options: file -> config -> argv -> the subcommand's own parser -> same config.
+texgrid_test(stage_args_test stage_args_test.cpp LIBS texgrid::runner texgrid_cli_parts)

@@ -3,28 +3,21 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <initializer_list>
 #include <set>
+#include <string_view>
+
+#include "cli/runner/stage_options.hpp"
 
 namespace texgrid::pipeline {
 namespace fs = std::filesystem;
 
 namespace {
 
-Error field_error(const fs::path& file, const YAML::Node& node, const std::string& what) {
-  const auto mark = node.Mark();
-  return BadInput(fmt::format("{}: line {}: {}", file.string(), mark.line + 1, what));
-}
-
-template <class T>
-Result<T> get(const fs::path& file, const YAML::Node& parent, const std::string& key, T fallback) {
-  const YAML::Node node = parent[key];
-  if (!node) return fallback;
-  try {
-    return node.as<T>();
-  } catch (const YAML::Exception&) {
-    return field_error(file, node, fmt::format("field '{}' has the wrong type", key));
-  }
-}
+using spec_detail::field_error;
+using spec_detail::get;
+using spec_detail::known_fields;
 
 fs::path resolve(const fs::path& file, const std::string& p) {
   const fs::path path(p);
@@ -43,6 +36,7 @@ Status read_localize(const fs::path& file, const YAML::Node& list, PipelineSpec&
   std::set<std::string> names;
   for (const auto& item : list) {
     LocalizeSpec run;
+    if (auto st = known_fields(file, item, "localize", localize_run_fields()); !st) return st;
     auto sensor = get<std::string>(file, item, "sensor", localize::sensor_kind_name(run.sensor));
     auto& count = run.config.filter.particles;
     auto particles = get<long long>(file, item, "particles", static_cast<long long>(count.initial_count()));
@@ -55,12 +49,14 @@ Status read_localize(const fs::path& file, const YAML::Node& list, PipelineSpec&
     const auto kind = sensor_kind(file, sensor_field, "sensor", *sensor);
     if (!kind) return kind.status();
     run.sensor = *kind;
+    run.models.kind = *kind;
     run.config.global = *global;
     run.seed = *seed;
     run.args = *args;
     if (*particles < 1) return field_error(file, item, "'particles' must be at least 1");
     // a count at the default stays unset, as `texgrid localize` without --particles (KLD's bounds kept)
     if (static_cast<std::size_t>(*particles) != count.initial_count()) count.initial = static_cast<std::size_t>(*particles);
+    if (auto st = read_localize_options(file, item, run.config, run.models); !st) return st;
     const std::string default_name = std::string(localize::sensor_kind_name(run.sensor)) + (run.config.global ? "-global" : "");
     auto name = get<std::string>(file, item, "name", default_name);
     if (!name) return name.status();
@@ -74,6 +70,7 @@ Status read_localize(const fs::path& file, const YAML::Node& list, PipelineSpec&
 
 Status read_sweep(const fs::path& file, const YAML::Node& node, PipelineSpec& spec) {
   if (!node.IsMap()) return field_error(file, node, "'sweep' must be a map (sensors, reference, particles, seeds)");
+  if (auto st = known_fields(file, node, "sweep", sweep_fields()); !st) return st;
   SweepSpec sweep;
   std::vector<std::string> default_sensors;
   for (const auto kind : sweep.sensors) default_sensors.emplace_back(localize::sensor_kind_name(kind));
@@ -87,7 +84,11 @@ Status read_sweep(const fs::path& file, const YAML::Node& node, PipelineSpec& sp
   const YAML::Node sensors_field = node["sensors"] ? node["sensors"] : node;
   const auto reference_kind = sensor_kind(file, node["reference"] ? node["reference"] : node, "reference", *reference);
   if (!reference_kind) return reference_kind.status();
-  sweep = {{}, *reference_kind, *particles, *seeds, *args};
+  sweep.sensors.clear();
+  sweep.reference = *reference_kind;
+  sweep.particles = *particles;
+  sweep.seeds = *seeds;
+  sweep.args = *args;
   for (const auto& s : *sensors) {
     const auto kind = sensor_kind(file, sensors_field, "sensors", s);
     if (!kind || *kind == sweep.reference)
@@ -100,51 +101,63 @@ Status read_sweep(const fs::path& file, const YAML::Node& node, PipelineSpec& sp
   for (const int n : sweep.particles)
     if (n < 1) return field_error(file, node, "sweep: every particle count must be at least 1");
   if (sweep.seeds < 1) return field_error(file, node, "sweep: 'seeds' must be at least 1");
+  if (auto st = read_localize_options(file, node, sweep.config, sweep.models); !st) return st;
   spec.sweep = std::move(sweep);
   return {};
 }
 
-Status read_stages(const fs::path& file, const YAML::Node& root, PipelineSpec& spec) {
-  if (const auto reg = root["register"]) {
-    if (reg.IsScalar()) {
-      auto on = get<bool>(file, root, "register", true);
-      if (!on) return on.status();
-      spec.register_scans = *on;
-    } else {
-      auto method = get<std::string>(file, reg, "method", spec.register_method);
-      auto args = get<std::vector<std::string>>(file, reg, "args", {});
-      auto level = get<std::string>(file, reg, "level", "off");
-      if (!method) return method.status();
-      if (!args) return args.status();
-      if (!level) return level.status();
-      if (*level != "auto" && *level != "off")
-        return field_error(file, reg["level"], fmt::format("register: 'level' must be auto or off, not '{}'", *level));
-      spec.register_method = *method;
-      spec.register_args = *args;
-      spec.register_level = *level == "auto";
+Status read_register(const fs::path& file, const YAML::Node& reg, PipelineSpec& spec) {
+  if (reg.IsScalar()) {
+    bool on = true;
+    try {
+      on = reg.as<bool>();
+    } catch (const YAML::Exception&) {
+      return field_error(file, reg, "field 'register' must be true, false or a map");
     }
+    spec.register_scans = on;
+    return {};
   }
-  if (const auto build = root["build"]) {
-    auto backends = get<std::vector<std::string>>(file, build, "backends", spec.backends);
-    auto res = get<double>(file, build, "resolution", spec.grid.resolution);
-    auto range = get<double>(file, build, "max_range", spec.grid.max_range);
-    for (const Status& st : {backends.status(), res.status(), range.status()})
-      if (!st) return st;
-    spec.backends = *backends;
-    spec.grid.resolution = *res;
-    spec.grid.max_range = *range;
-    for (const auto& b : spec.backends)
-      if (b != "openvdb" && b != "octomap") return field_error(file, build, fmt::format("unknown backend '{}'", b));
-    if (spec.backends.empty()) return field_error(file, build, "'backends' must name at least one backend");
-    if (spec.grid.resolution <= 0.0) return field_error(file, build, "'resolution' must be positive");
-    if (spec.grid.max_range < 0.0) return field_error(file, build, "'max_range' must not be negative (0: no limit)");
-  }
+  if (!reg.IsMap()) return field_error(file, reg, "field 'register' must be true, false or a map");
+  if (auto st = known_fields(file, reg, "register", register_fields()); !st) return st;
+  if (auto st = read_register_options(file, reg, spec.registration); !st) return st;
+  auto args = get<std::vector<std::string>>(file, reg, "args", {});
+  if (!args) return args.status();
+  spec.register_args = *args;
+  return {};
+}
+
+Status read_build(const fs::path& file, const YAML::Node& build, PipelineSpec& spec) {
+  if (auto st = known_fields(file, build, "build", {"backends", "resolution", "max_range"}); !st) return st;
+  auto backends = get<std::vector<std::string>>(file, build, "backends", spec.backends);
+  auto res = get<double>(file, build, "resolution", spec.grid.resolution);
+  auto range = get<double>(file, build, "max_range", spec.grid.max_range);
+  for (const Status& st : {backends.status(), res.status(), range.status()})
+    if (!st) return st;
+  spec.backends = *backends;
+  spec.grid.resolution = *res;
+  spec.grid.max_range = *range;
+  for (const auto& b : spec.backends)
+    if (b != "openvdb" && b != "octomap") return field_error(file, build, fmt::format("unknown backend '{}'", b));
+  if (spec.backends.empty()) return field_error(file, build, "'backends' must name at least one backend");
+  if (spec.grid.resolution <= 0.0) return field_error(file, build, "'resolution' must be positive");
+  if (spec.grid.max_range < 0.0) return field_error(file, build, "'max_range' must not be negative (0: no limit)");
+  return {};
+}
+
+Status read_stages(const fs::path& file, const YAML::Node& root, PipelineSpec& spec) {
+  if (const auto reg = root["register"])
+    if (auto st = read_register(file, reg, spec); !st) return st;
+  if (const auto build = root["build"])
+    if (auto st = read_build(file, build, spec); !st) return st;
   if (const auto floor = root["floor"]) {
+    if (auto st = known_fields(file, floor, "floor", floor_fields()); !st) return st;
+    if (auto st = read_floor_options(file, floor, spec.floor); !st) return st;
     auto args = get<std::vector<std::string>>(file, floor, "args", {});
     if (!args) return args.status();
     spec.floor_args = *args;
   }
   if (const auto mesh = root["mesh"]) {
+    if (auto st = known_fields(file, mesh, "mesh", {"styles", "format"}); !st) return st;
     auto styles = get<std::vector<std::string>>(file, mesh, "styles", spec.mesh_styles);
     auto format = get<std::string>(file, mesh, "format", spec.mesh_format);
     if (!styles) return styles.status();
@@ -176,12 +189,17 @@ Result<PipelineSpec> read_pipeline_spec(const fs::path& path) {
     return BadInput(fmt::format("{}: line {}: {}", path.string(), e.mark.line + 1, e.msg));
   }
   if (!root.IsMap()) return BadInput(fmt::format("{}: a pipeline file must be a YAML map", path.string()));
+  if (auto st = known_fields(path, root, "the pipeline file",
+                             {"name", "simulate", "inputs", "register", "build", "floor", "mesh", "localize", "sweep", "eval"});
+      !st)
+    return st.error();
   PipelineSpec spec;
   spec.source = fs::absolute(path);
   auto name = get<std::string>(path, root, "name", path.stem().string());
   if (!name) return name.error();
   spec.name = *name;
   if (const auto sim = root["simulate"]) {
+    if (auto st = known_fields(path, sim, "simulate", {"world", "preset", "seed"}); !st) return st.error();
     auto world = get<std::string>(path, sim, "world", "");
     auto preset = get<std::string>(path, sim, "preset", "small");
     auto seed = get<std::uint64_t>(path, sim, "seed", 1);
@@ -192,6 +210,7 @@ Result<PipelineSpec> read_pipeline_spec(const fs::path& path) {
   } else {
     const auto inputs = root["inputs"];
     if (!inputs) return BadInput(fmt::format("{}: needs a 'simulate' or an 'inputs' block", path.string()));
+    if (auto st = known_fields(path, inputs, "inputs", {"scans", "robot", "rgbd"}); !st) return st.error();
     auto scans = get<std::string>(path, inputs, "scans", "");
     auto robot = get<std::string>(path, inputs, "robot", "");
     auto rgbd = get<std::string>(path, inputs, "rgbd", "");

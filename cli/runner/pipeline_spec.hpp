@@ -1,16 +1,22 @@
 #pragma once
 // A pipeline file: the inputs (or a world to simulate them from) and the parameters of each stage,
 // ingest -> register -> build (one map per backend) -> floor -> mesh -> localize -> eval.
-// Stage parameters are read into the stages' own config types, so their defaults are the library's.
+// Stage parameters are read into the stages' own config types (the subcommands' option structs,
+// GridConfig, FloorConfig, LocalizerConfig, SensorConfig), so their defaults are the library's;
+// stage_args.hpp types them back into each subcommand's options. A field the file does not know is
+// an error naming the file, the line and the field.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "cli/floor_options.hpp"
+#include "cli/register_options.hpp"
 #include "formats/status.hpp"
 #include "localize/core/localization_run.hpp"
 #include "localize/core/sensor_kind.hpp"
+#include "localize/sensors/sensor_factory.hpp"
 #include "pipeline/grid/textured_grid.hpp"
 
 namespace texgrid::pipeline {
@@ -24,10 +30,12 @@ struct SimulateSpec {
 struct LocalizeSpec {
   std::string name;             ///< stage suffix; defaults to the sensor (+ "-global")
   localize::SensorKind sensor = localize::SensorKind::laser;
-  /// The file sets `particles` and `global` (kidnapped robot: start from a uniform belief).
+  /// The file sets `particles` and `global` (kidnapped robot: start from a uniform belief), and
+  /// the filter options of read_localize_options (min_particles, kld, update_min_d, ...).
   localize::LocalizerConfig config;
+  localize::SensorConfig models;  ///< `model`, `beams`, `max_range`, ...: the sensor models' parameters
   std::uint64_t seed = 1;
-  std::vector<std::string> args;  ///< extra `texgrid localize` arguments, passed through
+  std::vector<std::string> args;  ///< `args`: raw `texgrid localize` arguments after the typed ones (older files)
 };
 
 /// The seed paper's Fig. 3: each sensor at several particle counts, each with seeds 1..N, against
@@ -37,7 +45,9 @@ struct SweepSpec {
   localize::SensorKind reference = localize::SensorKind::laser;
   std::vector<int> particles = {12, 25, 50, 100};
   int seeds = 6;
-  std::vector<std::string> args;  ///< extra `texgrid localize` arguments for every run
+  localize::LocalizerConfig config;  ///< every run's filter options (the count and seed set per run)
+  localize::SensorConfig models;     ///< every run's sensor model parameters
+  std::vector<std::string> args;     ///< `args`: raw `texgrid localize` arguments for every run (older files)
 };
 
 struct PipelineSpec {
@@ -49,14 +59,16 @@ struct PipelineSpec {
   std::filesystem::path rgbd;               ///< RGB-D frame folder to ingest (optional)
 
   bool register_scans = true;
-  std::string register_method = "gicp";
-  std::vector<std::string> register_args;
-  bool register_level = false;              ///< `level: auto`: register --level (floor to z = 0)
+  /// `register: {method, level, voxel, ...}`: `texgrid register`'s options (its files set by the plan)
+  cli::RegisterOptions registration;
+  std::vector<std::string> register_args;   ///< `register: {args}`: raw arguments after the typed ones (older files)
 
   std::vector<std::string> backends = {"openvdb"};
   GridConfig grid;                          ///< the file sets `resolution` and `max_range`
 
-  std::vector<std::string> floor_args;
+  /// `floor: {z_min, z_max, floor_z, ...}`: `texgrid floor`'s options for MAPDIR (FloorConfig, storey)
+  cli::FloorOptions floor;
+  std::vector<std::string> floor_args;      ///< `floor: {args}`: raw arguments after the typed ones (older files)
   std::vector<std::string> mesh_styles = {"blocks"};
   std::string mesh_format = "glb";
 

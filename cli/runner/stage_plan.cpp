@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "cli/runner/stage_args.hpp"
+
 namespace texgrid::pipeline {
 namespace fs = std::filesystem;
 
@@ -32,10 +34,10 @@ StagePlan plan_sweep(const SweepSpec& sweep, const fs::path& map, const fs::path
   for (const auto kind : sensors)
     for (const int n : sweep.particles)
       for (int seed = 1; seed <= sweep.seeds; ++seed) {
-        const std::string sensor = localize::sensor_kind_name(kind);
-        const std::string run = out(fmt::format("{}_p{}_s{}", sensor, n, seed));
-        std::vector<std::string> args = {"localize", map.string(), robot.string(), "--sensor", sensor, "--particles",
-                                         std::to_string(n), "--seed", std::to_string(seed), "--no-plots", "-o", run};
+        const std::string run = out(fmt::format("{}_p{}_s{}", localize::sensor_kind_name(kind), n, seed));
+        localize::LocalizerConfig config = sweep.config;
+        config.filter.particles.initial = static_cast<std::size_t>(n);
+        auto args = localize_args({map, robot, run, kind, static_cast<std::uint64_t>(seed), false, &config, &sweep.models});
         append(args, sweep.args);
         stage.commands.push_back({args, ""});
         disagreement.push_back(run);
@@ -93,12 +95,7 @@ std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& w
 
   if (spec.simulate) {
     const auto& sim = *spec.simulate;
-    stages.push_back({"simulate", "simulate",
-                      {{{"simulate", sim.world.string(), "-o", out(), "--seed", std::to_string(sim.seed),
-                         "--preset", sim.preset},
-                        ""}},
-                      {sim.world},
-                      {}});
+    stages.push_back({"simulate", "simulate", {{simulate_args(sim, out()), ""}}, {sim.world}, {}});
     scans = workdir / "simulate" / "scans.yaml";
     robot = workdir / "simulate" / "robot";
     groundtruth = robot / "groundtruth.tum";
@@ -112,31 +109,34 @@ std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& w
 
   if (spec.register_scans) {
     StagePlan reg{"register", "register", {}, {scans_dir}, {}};
-    std::vector<std::string> args = {"register", scans.string(), "-o", out("scans.yaml"), "--method",
-                                     spec.register_method};
-    append(args, spec.register_args);
-    if (spec.register_level) args.push_back("--level");
+    cli::RegisterOptions options = spec.registration;
+    options.scans = scans.string();
+    options.out = out("scans.yaml");
+    auto args = register_args(options);
+    // raw `args` of older files go before --level, where the runner always typed them
+    const auto at = options.level ? args.end() - 1 : args.end();
+    args.insert(at, spec.register_args.begin(), spec.register_args.end());
     reg.commands.push_back({args, ""});
     stages.push_back(std::move(reg));
     scans = workdir / "register" / "scans.yaml";
   }
 
   for (const auto& backend : spec.backends) {
-    std::vector<std::string> args = {"build", scans.string(), "-o", out(), "--backend", backend,
-                                     "--resolution", fmt::format("{}", spec.grid.resolution)};
-    if (spec.grid.max_range > 0.0) append(args, {"--max-range", fmt::format("{}", spec.grid.max_range)});
+    const auto args = build_args(spec.grid, backend, scans, out());
     // the registered scans.yaml points at the scan files beside the original one
     stages.push_back({"build-" + backend, "build", {{args, ""}}, {scans.parent_path(), scans_dir}, {}});
     const fs::path map = workdir / ("build-" + backend);
 
-    std::vector<std::string> floor_args = {"floor", out()};
-    append(floor_args, spec.floor_args);
-    stages.push_back({"floor-" + backend, "floor", {{floor_args, ""}}, {map}, map});
+    cli::FloorOptions floor = spec.floor;
+    floor.map_dir = out();
+    auto floor_command = floor_args(floor);
+    append(floor_command, spec.floor_args);
+    stages.push_back({"floor-" + backend, "floor", {{floor_command, ""}}, {map}, map});
 
     StagePlan mesh{"mesh-" + backend, "mesh", {}, {map}, {}};
     for (const auto& style : spec.mesh_styles)
       mesh.commands.push_back(
-          {{"mesh", map.string(), "-o", out(fmt::format("map_{}.{}", style, spec.mesh_format)), "--style", style}, ""});
+          {mesh_args(map, out(fmt::format("map_{}.{}", style, spec.mesh_format)), style), ""});
     stages.push_back(std::move(mesh));
   }
 
@@ -145,11 +145,7 @@ std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& w
   std::vector<std::pair<std::string, fs::path>> runs;  // non-global runs: name -> localize folder
   std::vector<std::pair<std::string, fs::path>> trajectories;
   for (const auto& run : spec.localize) {
-    std::vector<std::string> args = {"localize", map.string(), robot.string(), "--sensor", localize::sensor_kind_name(run.sensor)};
-    // left unset, the count is not passed: `texgrid localize` then keeps its KLD bounds
-    if (const auto& n = run.config.filter.particles.initial) append(args, {"--particles", std::to_string(*n)});
-    append(args, {"--seed", std::to_string(run.seed), "-o", out()});
-    if (run.config.global) args.push_back("--global");
+    auto args = localize_args({map, robot, out(), run.sensor, run.seed, true, &run.config, &run.models});
     append(args, run.args);
     stages.push_back({"localize-" + run.name, "localize", {{args, ""}}, {map, robot}, {}});
     const fs::path folder = workdir / ("localize-" + run.name);

@@ -12,22 +12,6 @@
 
 namespace texgrid::pipeline {
 
-std::optional<RegistrationMethod> parse_registration_method(std::string_view name) {
-  if (name == "gicp") return RegistrationMethod::kGicp;
-  if (name == "ndt") return RegistrationMethod::kNdt;
-  if (name == "icp") return RegistrationMethod::kIcp;
-  return std::nullopt;
-}
-
-std::string_view registration_method_name(RegistrationMethod method) {
-  switch (method) {
-    case RegistrationMethod::kGicp: return "gicp";
-    case RegistrationMethod::kNdt: return "ndt";
-    case RegistrationMethod::kIcp: return "icp";
-  }
-  return "gicp";
-}
-
 double estimate_overlap(const formats::ColorCloud& target, const formats::ColorCloud& source,
                         const formats::Pose3& T_target_source, double radius_m) {
   const detail::NeighborGrid grid(target.points, radius_m);

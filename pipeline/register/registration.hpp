@@ -26,6 +26,7 @@
 #include "formats/pose.hpp"
 #include "formats/scan_set.hpp"
 #include "formats/status.hpp"
+#include "pipeline/register/registration_method.hpp"
 
 namespace texgrid::pipeline {
 
@@ -33,12 +34,6 @@ namespace detail {
 struct LevelCloud;
 class NeighborGrid;
 }
-
-enum class RegistrationMethod { kGicp, kNdt, kIcp };
-
-/// "gicp" | "ndt" | "icp"; nullopt for anything else.
-std::optional<RegistrationMethod> parse_registration_method(std::string_view name);
-std::string_view registration_method_name(RegistrationMethod method);
 
 struct PreprocessConfig {
   double voxel_m = 0.05;         ///< [m] voxel edge of the finest level

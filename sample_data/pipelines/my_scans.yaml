@@ -21,7 +21,8 @@ build:
   resolution: 0.05
   max_range: 30
 floor:
-  args: [--z-min, "0.05", --z-max, "0.5"]
+  z_min: 0.05            # the obstacle band above the floor [m] (texgrid floor --z-min, --z-max)
+  z_max: 0.5
 mesh:
   styles: [blocks, smooth]
   format: glb
