@@ -32,7 +32,7 @@ void add_localize_options(CLI::App& sub, LocalizeOptions& o) {
   sub.add_option("LOGDIR", o.log, "Robot log folder, a CARMEN .clf/.log(.gz) file, or a ROS bag (rosbag2 folder, .db3, .mcap, .bag)")->required();
   sub.add_option("-o,--output", o.out_dir, "Output folder")->required();
   sub.add_option("--sensor", o.sensor_name, localize::sensor_kind_names(" | "))->capture_default_str();
-  sub.add_option("--model", o.sensor.laser_model, "Laser model: likelihood | beam | propagation")->capture_default_str();
+  sub.add_option("--model", o.laser_model, "Laser model: " + localize::laser_model_names(" | "))->capture_default_str();
   sub.add_option("--motion", o.motion, "Motion model: eliazar-parr | odometry")
       ->check(CLI::IsMember(localize::motion_model_names()))
       ->capture_default_str();
@@ -91,6 +91,12 @@ Status finish_localize_options(const CLI::App& sub, LocalizeOptions& o) {
                  fmt::format("localize: unknown --sensor '{}' ({})", o.sensor_name, localize::sensor_kind_names())};
   }
   o.sensor.kind = *kind;
+  const auto model = localize::parse_laser_model(o.laser_model);
+  if (!model) {
+    return Error{ErrorCode::kUsage,
+                 fmt::format("localize: unknown --model '{}' ({})", o.laser_model, localize::laser_model_names())};
+  }
+  o.sensor.laser_model = *model;
   o.motion_given = sub.count("--motion") > 0;
   if (o.camera_gaps == localize::gap_scoring_name(localize::GapScoring::kMask)) o.sensor.camera.score.gaps = localize::GapScoring::kMask;
   if (sub.count("--sigma2") > 0) o.sensor.camera.score.temperature = localize::Temperature::kConstant;

@@ -18,6 +18,7 @@ namespace texgrid::cli {
 struct LocalizeOptions {
   std::string map_dir, log, out_dir;
   std::string sensor_name = "laser";  ///< --sensor, read into sensor.kind by finish_localize_options
+  std::string laser_model = localize::laser_model_name(localize::SensorConfig{}.laser_model);  ///< --model, into sensor.laser_model
   std::string motion = "eliazar-parr";
   bool motion_given = false;        ///< --motion on the command line (else a motion.yaml's model may choose)
   std::string motion_noise;         ///< --motion-noise NAME=VALUE,...: over motion.yaml and the defaults
@@ -43,7 +44,7 @@ Result<std::optional<localize::OdometryNoiseConfig>> parse_odometry_noise(const 
 void add_localize_options(CLI::App& sub, LocalizeOptions& o);
 
 /// Applies what parsing leaves to be combined (e.g. --sigma2 also makes the camera's temperature constant).
-/// A usage error for an unknown --sensor.
+/// A usage error for an unknown --sensor or --model.
 Status finish_localize_options(const CLI::App& sub, LocalizeOptions& o);
 
 /// A MAPDIR with storeys.yaml (texgrid floor on a building): points the laser and floorline sensors

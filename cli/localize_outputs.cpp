@@ -79,7 +79,7 @@ nlohmann::json summary_json(const LocalizeOptions& o, const LocalizeRun& run) {
     total_ms += r.steps[i].update_ms;
   }
   const std::size_t updates = r.steps.size() - 1;
-  nlohmann::json j = {{"map", o.map_dir}, {"log", o.log}, {"sensor", localize::sensor_kind_name(o.sensor.kind)}, {"model", o.sensor.laser_model},
+  nlohmann::json j = {{"map", o.map_dir}, {"log", o.log}, {"sensor", localize::sensor_kind_name(o.sensor.kind)}, {"model", localize::laser_model_name(o.sensor.laser_model)},
                       {"motion", o.motion}, {"seed", o.seed}, {"global", o.config.global},
                       {"particles_requested", o.config.filter.particles.initial_count()},
                       {"steps", r.steps.size()}, {"updates", updates}, {"scans_used", r.scans_used},

@@ -1,5 +1,6 @@
 # Localization: models, particle filter on synthetic data, real CARMEN buildings, the CLI.
 texgrid_test(localize_models_test localize_models_test.cpp LIBS texgrid::localize_eval)
+texgrid_test(laser_model_kind_test laser_model_kind_test.cpp LIBS texgrid::sensors)
 texgrid_test(localize_filter_test localize_filter_test.cpp LIBS texgrid::localize_eval)
 texgrid_test(localize_quality_test localize_quality_test.cpp LIBS texgrid::localize_eval)
 texgrid_test(localize_particle_clusters_test localize_particle_clusters_test.cpp LIBS texgrid::localize)

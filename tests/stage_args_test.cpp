@@ -200,6 +200,7 @@ TEST(StageArgs, UnknownFieldsAndBadValuesNameFileLineAndField) {
       {"register:\n  method: sift\n", "sift"},
       {"floor:\n  floor_z: high\n", "floor_z"},
       {"localize:\n  - {sensor: laser,\n     model: sonar}\n", "sonar"},
+      {"sweep:\n  sensors: [camera]\n  model: sonar\n", "model"},
       {"localize:\n  - {sensor: laser,\n     beams: 0}\n", "beams"},
   };
   for (const auto& [text, field] : cases) {

@@ -89,7 +89,7 @@ std::vector<std::string> localize_args(const LocalizeRunArgs& run) {
   option_unless_default(args, "--update-min-a", c.update_min_rotation, dc.update_min_rotation);
   option_unless_default(args, "--max-scans", c.max_scans, dc.max_scans);
   option_unless_default(args, "--threads", c.filter.threads, dc.filter.threads);
-  option_unless_default(args, "--model", m.laser_model, dm.laser_model);
+  if (m.laser_model != dm.laser_model) append(args, {"--model", localize::laser_model_name(m.laser_model)});
   option_unless_default(args, "--beams", m.laser.beams, dm.laser.beams);
   option_unless_default(args, "--max-range", m.laser.max_range, dm.laser.max_range);
   option_unless_default(args, "--camera-ess", m.camera.score.target_ess_fraction, dm.camera.score.target_ess_fraction);

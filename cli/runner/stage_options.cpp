@@ -132,10 +132,13 @@ Status read_localize_options(const fs::path& file, const YAML::Node& node, local
   if (auto st = read_field(file, node, "update_min_a", config.update_min_rotation); !st) return st;
   if (auto st = read_count(file, node, "max_scans", config.max_scans, 0); !st) return st;
   if (auto st = read_count(file, node, "threads", config.filter.threads, 0); !st) return st;
-  if (auto st = read_field(file, node, "model", models.laser_model); !st) return st;
-  if (models.laser_model != "likelihood" && models.laser_model != "beam" && models.laser_model != "propagation")
+  std::string model = localize::laser_model_name(models.laser_model);
+  if (auto st = read_field(file, node, "model", model); !st) return st;
+  const auto model_kind = localize::parse_laser_model(model);
+  if (!model_kind)
     return field_error(file, node["model"],
-                       fmt::format("field 'model': unknown laser model '{}' (likelihood, beam, propagation)", models.laser_model));
+                       fmt::format("field 'model': unknown laser model '{}' ({})", model, localize::laser_model_names()));
+  models.laser_model = *model_kind;
   if (auto st = read_count(file, node, "beams", models.laser.beams, 1); !st) return st;
   if (auto st = read_field(file, node, "max_range", models.laser.max_range); !st) return st;
   if (models.laser.max_range < 0.0) return field_error(file, node["max_range"], "field 'max_range' must not be negative");

@@ -2,6 +2,7 @@
 # Thrun, Burgard, Fox ch. 6), the beams they read from a scan, and floor maps made from laser logs.
 add_library(texgrid_laser_model
   laser_beams.cpp
+  laser_model_kind.cpp
   likelihood_field_model.cpp
   beam_model.cpp
   propagation_model.cpp

@@ -24,10 +24,11 @@ Result<SensorModelMade> make_sensor_model(const SensorConfig& config, const form
     case SensorKind::laser:
       break;
   }
-  if (config.laser_model == "likelihood") made.model = std::make_unique<LikelihoodFieldModel>(floor_map, config.laser);
-  else if (config.laser_model == "beam") made.model = std::make_unique<BeamModel>(floor_map, config.laser);
-  else if (config.laser_model == "propagation") made.model = std::make_unique<PropagationModel>(floor_map, config.laser);
-  else return Error{ErrorCode::kUsage, fmt::format("localize: unknown --model '{}'", config.laser_model)};
+  switch (config.laser_model) {
+    case LaserModelKind::likelihood: made.model = std::make_unique<LikelihoodFieldModel>(floor_map, config.laser); break;
+    case LaserModelKind::beam: made.model = std::make_unique<BeamModel>(floor_map, config.laser); break;
+    case LaserModelKind::propagation: made.model = std::make_unique<PropagationModel>(floor_map, config.laser); break;
+  }
   return made;
 }
 

@@ -11,13 +11,14 @@
 #include "localize/core/sensor_model.hpp"
 #include "localize/floorline/floorline_sensor_model.hpp"
 #include "localize/laser/laser_beams.hpp"
+#include "localize/laser/laser_model_kind.hpp"
 
 namespace texgrid::localize {
 
 /// Every sensor model's parameters; `kind` chooses the one a run uses.
 struct SensorConfig {
   SensorKind kind = SensorKind::laser;
-  std::string laser_model = "likelihood";  ///< likelihood | beam | propagation
+  LaserModelKind laser_model = LaserModelKind::likelihood;
   LaserModelConfig laser;
   CameraModelConfig camera;
   FloorlineModelConfig floorline;
@@ -31,7 +32,7 @@ struct SensorModelMade {
 };
 
 /// The laser models and the floor boundary weigh against `floor_map`; the camera renders the
-/// textured grid of `map_dir`. An unknown laser model is a usage error.
+/// textured grid of `map_dir`.
 Result<SensorModelMade> make_sensor_model(const SensorConfig& config, const formats::Grid2D& floor_map,
                                           const std::filesystem::path& map_dir);
 
