@@ -16,6 +16,7 @@
 #include "cli/command_table.hpp"
 #include "cli/localize_options.hpp"
 #include "cli/output_guard.hpp"
+#include "formats/map_server_reader.hpp"
 #include "formats/motion_yaml.hpp"
 #include "formats/robot_log.hpp"
 #include "formats/trajectory.hpp"

@@ -24,7 +24,8 @@ struct Command {
 int report(const Error& error);
 inline int report(const Status& status) { return status.ok() ? 0 : report(status.error()); }
 
-// One adder per subcommand (alphabetical). Each lives in cli/<name>_command.cpp.
+// One adder per subcommand (alphabetical). Each lives in cli/<name>_command.cpp; cli/subcommand_main.cpp
+// calls the one its program runs (TEXGRID_COMMAND_ADDER).
 Command add_build_command(CLI::App& app, const GlobalOptions& global);
 Command add_calibrate_motion_command(CLI::App& app, const GlobalOptions& global);
 Command add_convert_command(CLI::App& app, const GlobalOptions& global);
@@ -36,6 +37,7 @@ Command add_floorline_command(CLI::App& app, const GlobalOptions& global);
 Command add_info_command(CLI::App& app, const GlobalOptions& global);
 Command add_ingest_command(CLI::App& app, const GlobalOptions& global);
 Command add_localize_command(CLI::App& app, const GlobalOptions& global);
+Command add_merge_command(CLI::App& app, const GlobalOptions& global);
 Command add_mesh_command(CLI::App& app, const GlobalOptions& global);
 Command add_plot_command(CLI::App& app, const GlobalOptions& global);
 Command add_register_command(CLI::App& app, const GlobalOptions& global);

@@ -17,6 +17,7 @@
 #include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
 #include "formats/grid2d.hpp"
+#include "formats/map_server_reader.hpp"
 #include "formats/motion_yaml.hpp"
 #include "formats/robot_log.hpp"
 #include "formats/rosbag/log_bag.hpp"

@@ -11,6 +11,7 @@
 #include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "formats/grid2d.hpp"
+#include "formats/map_server_reader.hpp"
 #include "formats/trajectory.hpp"
 #include "localize/eval/charts.hpp"
 #include "localize/eval/disagreement.hpp"

@@ -3,10 +3,7 @@
 #include <vector>
 
 #include "cli/app.hpp"
-
-namespace texgrid::cli {
-Command TEXGRID_COMMAND_ADDER(CLI::App& app, const GlobalOptions& global);  // cli/NAME_command.cpp
-}  // namespace texgrid::cli
+#include "cli/command.hpp"
 
 int main(int argc, char** argv) {
   using namespace texgrid::cli;

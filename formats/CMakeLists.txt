@@ -50,11 +50,12 @@ target_link_libraries(texgrid_formats
   PRIVATE yaml-cpp ZLIB::ZLIB pugixml::pugixml spdlog::spdlog fmt::fmt)
 texgrid_warnings(texgrid_formats)
 
-# texgrid::formats_image: image files through OpenCV's codecs (image_file.hpp: gray images, the
-# map_server reader; RGB-D frame folders). Linked only by what reads images: OpenCV's codecs load
+# texgrid::formats_image: image files through OpenCV's codecs (image_file.hpp: gray images;
+# map_server_reader.hpp; RGB-D frame folders). Linked only by what reads images: OpenCV's codecs load
 # about 140 shared objects (GDAL and its dependencies), which every other program is spared.
 add_library(texgrid_formats_image
   image_file.cpp
+  map_server_reader.cpp  # read_map_server: a map_server YAML and its PGM or PNG
   rgbd_frames.cpp  # RGB-D frame folders (ingest rgbd, register's real-data tests)
 )
 add_library(texgrid::formats_image ALIAS texgrid_formats_image)

@@ -45,10 +45,7 @@ inline constexpr const char* kFloorYaml = "floor.yaml";
 /// `yaml_or_dir` itself, or the folder's kFloorYaml when it is a folder.
 std::filesystem::path floor_yaml(const std::filesystem::path& yaml_or_dir);
 
-/// Reads map_server YAML + the PGM (or PNG) it names, trinary/scale/raw modes, negate honoured; an
-/// origin yaw is applied by resampling onto an axis-aligned grid (nearest cell; outside: unknown).
-Result<Grid2D> read_map_server(const std::filesystem::path& yaml_path);
-/// The image file a map_server YAML names, resolved as read_map_server resolves it (against the
+/// The image file a map_server YAML names, resolved as read_map_server (map_server_reader.hpp) resolves it (against the
 /// YAML's folder); kBadInput when the YAML cannot be read or has no `image`.
 Result<std::filesystem::path> map_server_image(const std::filesystem::path& yaml_path);
 /// Writes `yaml_path` and the PGM beside it (`image` = file name of pgm_path), atomically.

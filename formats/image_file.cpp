@@ -1,5 +1,5 @@
-// Image files through OpenCV's codecs: gray images of any format OpenCV reads, and the map_server
-// reader on top of them.
+// Image files through OpenCV's codecs: gray images of any format OpenCV reads (the map_server
+// reader, map_server_reader.cpp, reads a map's image with them).
 #include "formats/image_file.hpp"
 
 #include <fmt/format.h>
@@ -11,7 +11,6 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "formats/grid2d.hpp"
-#include "formats/map_server_decode.hpp"
 
 namespace texgrid::formats {
 
@@ -48,10 +47,6 @@ Result<GrayImage> read_gray_image(const std::filesystem::path& path) {
     }
   }
   return image;
-}
-
-Result<Grid2D> read_map_server(const std::filesystem::path& yaml_path) {
-  return read_map_server_with(yaml_path, read_gray_image);
 }
 
 }  // namespace texgrid::formats

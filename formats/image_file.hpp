@@ -1,6 +1,6 @@
 #pragma once
-// Image files through OpenCV's codecs: the library texgrid::formats_image, which also defines
-// grid2d.hpp's read_map_server (a map's PGM or PNG) and rgbd_frames.hpp's readers. Only the programs
+// Image files through OpenCV's codecs: the library texgrid::formats_image, which also holds
+// map_server_reader.hpp's read_map_server (a map's PGM or PNG) and rgbd_frames.hpp's readers. Only the programs
 // that read images link it, so the others never load OpenCV's image codecs (about 140 shared
 // objects with GDAL and its dependencies).
 #include <filesystem>

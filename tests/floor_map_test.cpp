@@ -13,6 +13,7 @@
 #include "pipeline/floor/floor_io.hpp"
 #include "pipeline/floor/floor_map.hpp"
 #include "testing/temp_dir.hpp"
+#include "formats/map_server_reader.hpp"
 
 namespace texgrid {
 namespace {

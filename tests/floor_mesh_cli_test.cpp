@@ -12,6 +12,7 @@
 #include "testing/floor_mesh_scanned_room.hpp"
 #include "formats/cloud_io.hpp"
 #include "formats/grid2d.hpp"
+#include "formats/map_server_reader.hpp"
 #include "pipeline/grid/map_dir.hpp"
 #include "pipeline/grid/textured_grid.hpp"
 #include "testing/temp_dir.hpp"

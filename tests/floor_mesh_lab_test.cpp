@@ -15,6 +15,7 @@
 #include "testing/temp_dir.hpp"
 #include "testing/texgrid_cli.hpp"
 #include "formats/grid2d.hpp"
+#include "formats/map_server_reader.hpp"
 #include "formats/scan_set.hpp"
 #include "sim/simulate.hpp"
 #include "sim/world_mesh.hpp"

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "formats/grid2d.hpp"
+#include "formats/map_server_reader.hpp"
 #include "formats/scan_set.hpp"
 #include "pipeline/floor/floor_io.hpp"
 #include "sim/simulate.hpp"

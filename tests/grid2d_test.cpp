@@ -1,4 +1,5 @@
 #include "formats/grid2d.hpp"
+#include "formats/map_server_reader.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

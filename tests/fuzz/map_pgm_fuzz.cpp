@@ -2,6 +2,7 @@
 #include <sstream>
 
 #include "formats/grid2d.hpp"
+#include "formats/map_server_reader.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
