@@ -1,7 +1,7 @@
 // Start-up of the `texgrid` front: wall time, CPU time, peak memory and shared objects loaded for
 // `--help`, `--version`, `info` on a small PLY, and for subcommands run from their own programs
-// (both processes counted): `register --help`, `build --help`, `convert --help` and a small PLY
-// converted to PCD, optionally beside another texgrid binary (an older build) on the same runs. Usage: startup_bench [TEXGRID [BASELINE_TEXGRID]] [--runs N]
+// (both processes counted): `register --help`, `build --help`, `convert --help`, a small PLY
+// converted to PCD and ingested as a scan folder, optionally beside another texgrid binary (an older build) on the same runs. Usage: startup_bench [TEXGRID [BASELINE_TEXGRID]] [--runs N]
 #include <fmt/format.h>
 #include <fcntl.h>
 #include <spawn.h>
@@ -93,13 +93,17 @@ int main(int argc, char** argv) {
   fs::create_directories(scratch);
   const fs::path ply = scratch / "small.ply";
   write_small_ply(ply);
+  fs::create_directories(scratch / "clouds");
+  fs::copy_file(ply, scratch / "clouds" / "small.ply");
 
   const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
       {"--help", {"--help"}}, {"--version", {"--version"}}, {"info small.ply (1,000 points)", {"info", ply.string()}},
       {"register --help (front + its program)", {"register", "--help"}},
       {"build --help (front + its program)", {"build", "--help"}},
       {"convert --help (front + its program)", {"convert", "--help"}},
-      {"convert small.ply -> small.pcd", {"-q", "convert", ply.string(), (scratch / "small.pcd").string()}}};
+      {"convert small.ply -> small.pcd", {"-q", "convert", ply.string(), (scratch / "small.pcd").string()}},
+      {"ingest scans clouds/ (small.ply) -> scans.yaml",
+       {"-q", "ingest", "scans", (scratch / "clouds").string(), "-o", (scratch / "set" / "scans.yaml").string()}}};
   fmt::print("{} runs each, median wall and CPU, largest peak RSS; no threads of the bench's own\n", runs);
   fmt::print("| binary | command | wall ms | CPU ms | max RSS MiB | shared objects | exit |\n|---|---|---|---|---|---|---|\n");
   for (const auto& binary : binaries) {

@@ -22,6 +22,7 @@ texgrid_warnings(texgrid_cli_base)
 # Helpers several subcommands share (bag options, output guards, the runner's subprocess, ...).
 add_library(texgrid_cli_parts STATIC
   bag_input.cpp
+  bag_options.cpp
   floor_options.cpp
   ingest_rosbag.cpp
   ingest_scans.cpp
@@ -71,7 +72,11 @@ texgrid_subcommand(disagreement add_disagreement_command SOURCES disagreement_co
 texgrid_subcommand(eval add_eval_command SOURCES eval_command.cpp LIBS texgrid::localize_eval)
 texgrid_subcommand(floor add_floor_command SOURCES floor_command.cpp LIBS texgrid::floor texgrid::grid texgrid::localize_eval)
 texgrid_subcommand(floorline add_floorline_command SOURCES floorline_command.cpp LIBS texgrid::floorline opencv_imgcodecs)
-texgrid_subcommand(ingest add_ingest_command SOURCES ingest_command.cpp LIBS texgrid::register texgrid::rosbag texgrid::formats_image)
+# ingest: the point-cloud modes with the formats library alone; rgbd and rosbag (images, PCL) are
+# handed to texgrid-ingest-images, which parses the same options (cli/ingest_modes.hpp).
+texgrid_subcommand(ingest add_ingest_command SOURCES ingest_command.cpp ingest_modes.cpp)
+texgrid_subcommand(ingest-images add_ingest_command SOURCES ingest_images_command.cpp ingest_modes.cpp
+  LIBS texgrid::register texgrid::rosbag texgrid::formats_image)
 texgrid_subcommand(localize add_localize_command SOURCES localize_command.cpp
   LIBS texgrid::localize_eval texgrid::sensors texgrid::formats_image)
 texgrid_subcommand(merge add_merge_command SOURCES merge_command.cpp LIBS texgrid::grid)

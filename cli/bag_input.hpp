@@ -13,7 +13,7 @@ namespace texgrid::cli {
 /// A rosbag2 folder (metadata.yaml), or a .bag / .mcap / .db3 file.
 bool is_bag_path(const std::filesystem::path& path);
 
-/// --scan, --odom, --base-frame, --reference, --receive-time; `with_image` adds --image.
+/// --scan, --odom, --base-frame, --reference, --receive-time; `with_image` adds --image (bag_options.cpp).
 void add_bag_options(CLI::App* command, formats::rosbag::BagLogConfig& config, bool with_image);
 
 /// Opens the bag and reads its robot run; logs what it found (topics, mount, dropped scans) on stderr.

@@ -6,7 +6,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include "formats/status.hpp"
 
@@ -44,6 +47,27 @@ int exec_subcommand(std::string_view name, int /*argc*/, char** argv) {
   const int error = errno;
   std::fprintf(stderr, "[error] cannot run the %.*s subcommand: %s: %s (texgrid is not installed completely)\n",
                static_cast<int>(name.size()), name.data(), program.c_str(), std::strerror(error));
+  return static_cast<int>(ErrorCode::kStageFailed);
+}
+
+int exec_sibling_program(std::string_view name) {
+  const fs::path program = this_executable().parent_path() / ("texgrid-" + std::string(name));
+  // this process's own argv, as the kernel keeps it: NUL-separated arguments
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  const std::string cmdline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<char*> argv;
+  std::vector<std::string> args;
+  for (std::size_t at = 0; at < cmdline.size();) {
+    const std::size_t end = cmdline.find('\0', at);
+    args.push_back(cmdline.substr(at, end == std::string::npos ? std::string::npos : end - at));
+    at = end == std::string::npos ? cmdline.size() : end + 1;
+  }
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  execv(program.c_str(), argv.data());
+  const int error = errno;
+  std::fprintf(stderr, "[error] cannot run %s: %s (texgrid is not installed completely)\n", program.c_str(),
+               std::strerror(error));
   return static_cast<int>(ErrorCode::kStageFailed);
 }
 

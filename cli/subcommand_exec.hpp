@@ -17,6 +17,11 @@ const CommandInfo* subcommand_to_exec(int argc, char** argv);
 /// from its folder), argv unchanged. Returns only on failure: logs why and returns exit code 3.
 int exec_subcommand(std::string_view name, int argc, char** argv);
 
+/// Replaces this subcommand program with texgrid-NAME beside it (libexec/texgrid/), with this
+/// process's argv unchanged (a subcommand whose modes need other libraries hands them on).
+/// Returns only on failure: logs why and returns exit code 3.
+int exec_sibling_program(std::string_view name);
+
 /// The `texgrid` front program: $TEXGRID_EXECUTABLE (set by the front before exec), else this process.
 std::filesystem::path front_executable();
 

@@ -1,7 +1,8 @@
 // The `texgrid` front program: --help, --version and info run in it without loading PCL, VTK,
 // OpenVDB, Embree, TBB or OpenCV's image codecs; every other subcommand runs from its own program
 // in libexec/texgrid/ with the same help, and a missing one is reported, not a crash. Programs that
-// read or write no images (convert, build, mesh, register, run) load no image codecs either.
+// read or write no images (convert, build, mesh, register, run) load no image codecs either, nor
+// does `ingest` of point clouds (its image modes run from texgrid-ingest-images).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -89,6 +90,32 @@ TEST(CliStartup, ProgramsWithoutImagesLoadNoImageCodecs) {
     for (const char* heavy : {"libopencv_imgcodecs", "libgdal", "libvtk", "libQt", "libmpi"})
       EXPECT_THAT(objects, Not(HasSubstr(heavy))) << command;
   }
+}
+
+TEST(CliStartup, IngestOfPointCloudsLoadsNoImageCodecsAndTheImageModesStillRun) {
+  testing::TempDir dir("startup");
+  fs::create_directories(dir.path() / "clouds");
+  std::ofstream(dir.path() / "clouds" / "a.ply") << "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
+                                                    "property float y\nproperty float z\nend_header\n0 0 0\n1 2 3\n";
+  const fs::path trace = dir.path() / "scans";
+  fs::create_directories(trace);
+  const std::string objects = loaded_objects(
+      trace, "-q ingest scans '" + (dir.path() / "clouds").string() + "' -o '" + (dir.path() / "set" / "scans.yaml").string() + "'");
+  EXPECT_TRUE(fs::exists(dir.path() / "set" / "scans.yaml")) << "ingest scans ran";
+  EXPECT_THAT(objects, HasSubstr("libtexgrid_formats"));
+  for (const char* heavy : {"libopencv", "libgdal", "libvtk", "libQt", "libmpi", "libpcl", "texgrid_register", "texgrid_rosbag"})
+    EXPECT_THAT(objects, Not(HasSubstr(heavy))) << "ingest scans";
+  // the image modes are handed to texgrid-ingest-images with the same argv: its errors, its exit codes
+  const RunResult rgbd = run(dir.path(), TEXGRID_BINARY, "ingest rgbd '" + (dir.path() / "nope").string() + "' -o x.yaml");
+  EXPECT_EQ(rgbd.exit_code, 2) << rgbd.err;
+  EXPECT_THAT(rgbd.err, HasSubstr("nope"));
+  const fs::path rgbd_trace = dir.path() / "rgbd";
+  fs::create_directories(rgbd_trace);
+  EXPECT_THAT(loaded_objects(rgbd_trace, "ingest rgbd '" + (dir.path() / "nope").string() + "' -o x.yaml"),
+              HasSubstr("libopencv_imgcodecs"));
+  const RunResult help = run(dir.path(), TEXGRID_BINARY, "ingest --help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* mode : {"rgbd", "e57", "ptx", "rosbag", "scans"}) EXPECT_THAT(help.out, HasSubstr(mode)) << mode;
 }
 
 TEST(CliStartup, TopLevelHelpListsEverySubcommand) {
