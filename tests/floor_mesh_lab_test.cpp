@@ -14,12 +14,9 @@
 #include "testing/floor_score.hpp"
 #include "testing/temp_dir.hpp"
 #include "testing/texgrid_cli.hpp"
+#include "testing/truth_scene.hpp"
 #include "formats/grid2d.hpp"
 #include "formats/map_server_reader.hpp"
-#include "formats/scan_set.hpp"
-#include "sim/simulate.hpp"
-#include "sim/world_mesh.hpp"
-#include "sim/world_yaml.hpp"
 
 namespace texgrid {
 namespace {
@@ -45,17 +42,11 @@ TEST(FloorMeshLab, SimulatedLabEndToEnd) {
   const auto map = formats::read_map_server(dir / "map" / "floor.yaml");
   ASSERT_TRUE(map) << map.error().message;
 
-  const auto world = sim::load_world(world_yaml);
-  ASSERT_TRUE(world) << world.error().message;
-  auto scene = render::TriangleScene::build(sim::build_world_mesh(*world), world->materials);
+  const auto scene = testing::load_truth_scene(world_yaml, dir / "sim", "small");
   ASSERT_TRUE(scene) << scene.error().message;
-  const auto scans = formats::read_scan_set(dir / "sim" / "scans_groundtruth.yaml");
-  ASSERT_TRUE(scans) << scans.error().message;
   std::vector<formats::Pose3> stations;
-  for (const auto& scan : scans->scans) stations.push_back(scan.T_world_scanner);
-  const auto small = sim::preset_config("small");
-  ASSERT_TRUE(small) << small.error().message;
-  const auto truth = test::true_floor_plan(*scene, stations, *map, 0.05, 0.5, small->scanner);
+  for (const auto& scan : scene->scans.scans) stations.push_back(scan.T_world_scanner);
+  const auto truth = test::true_floor_plan(scene->scene, stations, *map, 0.05, 0.5, scene->preset.scanner);
 
   std::vector<std::uint8_t> diff;
   const test::FloorScore s = test::score_floor(*map, truth, diff);

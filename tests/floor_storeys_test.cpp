@@ -15,15 +15,12 @@
 
 #include "formats/grid2d.hpp"
 #include "formats/map_server_reader.hpp"
-#include "formats/scan_set.hpp"
 #include "pipeline/floor/floor_io.hpp"
-#include "sim/simulate.hpp"
-#include "sim/world_mesh.hpp"
-#include "sim/world_yaml.hpp"
 #include "testing/floor_mesh_lab_truth.hpp"
 #include "testing/floor_score.hpp"
 #include "testing/temp_dir.hpp"
 #include "testing/texgrid_cli.hpp"
+#include "testing/truth_scene.hpp"
 
 namespace texgrid {
 namespace {
@@ -99,32 +96,29 @@ TEST(FloorStoreys, SimulatedBuildingEndToEnd) {
   ASSERT_TRUE(storeys) << storeys.error().message << "\n" << slurp(log);
   ASSERT_EQ(storeys->size(), 3u) << slurp(map / "storeys.yaml");
 
-  const auto world = sim::load_world(world_yaml);
-  ASSERT_TRUE(world) << world.error().message;
-  auto scene = render::TriangleScene::build(sim::build_world_mesh(*world), world->materials);
-  ASSERT_TRUE(scene) << scene.error().message;
-  const auto scans = formats::read_scan_set(dir / "sim" / "scans_groundtruth.yaml");
-  ASSERT_TRUE(scans) << scans.error().message;
-  const auto small = sim::preset_config(preset);
-  ASSERT_TRUE(small) << small.error().message;
+  const auto truth_scene = testing::load_truth_scene(world_yaml, dir / "sim", preset);
+  ASSERT_TRUE(truth_scene) << truth_scene.error().message;
+  const sim::World& world = truth_scene->world;
+  const formats::ScanSet& scans = truth_scene->scans;
+  const sim::SimConfig& config = truth_scene->preset;
   std::vector<std::size_t> storey_of_scan;  // the stations simulate scanned: the first N of each storey
-  std::vector<int> taken(world->storeys.size(), 0);
-  for (const auto& station : world->stations)
-    if (small->max_stations == 0 || taken[station.storey]++ < small->max_stations) storey_of_scan.push_back(station.storey);
-  ASSERT_EQ(scans->scans.size(), storey_of_scan.size());
+  std::vector<int> taken(world.storeys.size(), 0);
+  for (const auto& station : world.stations)
+    if (config.max_stations == 0 || taken[station.storey]++ < config.max_stations) storey_of_scan.push_back(station.storey);
+  ASSERT_EQ(scans.scans.size(), storey_of_scan.size());
 
   std::vector<formats::Grid2D> maps;
   std::vector<test::FloorTruth> truths;
   for (std::size_t k = 0; k < 3; ++k) {
-    const double elevation = world->storeys[k].elevation_m;
+    const double elevation = world.storeys[k].elevation_m;
     EXPECT_NEAR((*storeys)[k].elevation, elevation, 0.06) << "storey " << k;
     auto m = formats::read_map_server(map / (*storeys)[k].map);
     ASSERT_TRUE(m) << m.error().message;
     ASSERT_EQ(m->cells.size(), baseline->cells.size());
     std::vector<formats::Pose3> stations;  // this storey's: the others see it only down the shaft
-    for (std::size_t i = 0; i < scans->scans.size(); ++i)
-      if (storey_of_scan[i] == k) stations.push_back(scans->scans[i].T_world_scanner);
-    truths.push_back(test::true_floor_plan(*scene, stations, *m, elevation + 0.05, elevation + 0.5, small->scanner));
+    for (std::size_t i = 0; i < scans.scans.size(); ++i)
+      if (storey_of_scan[i] == k) stations.push_back(scans.scans[i].T_world_scanner);
+    truths.push_back(test::true_floor_plan(truth_scene->scene, stations, *m, elevation + 0.05, elevation + 0.5, config.scanner));
     maps.push_back(std::move(m).value());
   }
   for (std::size_t k = 0; k < 3; ++k) {
