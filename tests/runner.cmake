@@ -14,3 +14,5 @@ texgrid_test(runner_slurm_test runner_slurm_test.cpp LIBS texgrid::runner)
 texgrid_test(runner_executor_e2e_test runner_executor_e2e_test.cpp)
 target_compile_definitions(runner_executor_e2e_test PRIVATE TEXGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(runner_executor_e2e_test texgrid)
+# The stages' typed options: file -> config -> argv -> the subcommand's own parser -> same config.
+texgrid_test(stage_args_test stage_args_test.cpp LIBS texgrid::runner texgrid_cli_parts)
