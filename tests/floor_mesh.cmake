@@ -13,3 +13,5 @@ texgrid_test(floor_mesh_lab_test floor_mesh_lab_test.cpp
 add_dependencies(floor_mesh_lab_test texgrid)
 # The floor pictures for people (colour scales, legends).
 texgrid_test(floor_views_test floor_views_test.cpp LIBS texgrid::floor opencv_core opencv_imgproc)
+# The dense top view of the floor pictures (the scan pattern's empty columns filled).
+texgrid_test(floor_top_fill_test floor_top_fill_test.cpp LIBS texgrid::floor texgrid::formats)

@@ -5,6 +5,7 @@ add_library(texgrid_floor
   floor_refine.cpp
   floor_io.cpp
   floor_views.cpp
+  top_view_fill.cpp
   storeys.cpp
 )
 add_library(texgrid::floor ALIAS texgrid_floor)

@@ -12,6 +12,7 @@
 
 #include "formats/atomic_file.hpp"
 #include "pipeline/floor/floor_views.hpp"
+#include "pipeline/floor/top_view_fill.hpp"
 
 namespace texgrid::pipeline {
 namespace fs = std::filesystem;
@@ -134,13 +135,15 @@ Result<std::vector<std::string>> write_floor_maps(const fs::path& mapdir, const 
   if (maps.slice) {
     if (auto st = map_server("slice", *maps.slice, false); !st) return st.error();
   }
-  if (auto st = write_png(mapdir / "floor_color.png", render_color_view(maps.occupancy, maps.top)); !st) return st.error();
+  // the pictures fill the scan pattern's empty columns; floor_height.png keeps the voxels as they are
+  const TopView dense = fill_top_view_gaps(maps.top, maps.occupancy);
+  if (auto st = write_png(mapdir / "floor_color.png", render_color_view(maps.occupancy, dense)); !st) return st.error();
   written.push_back("floor_color.png");
   const HeightEncoding enc = height_encoding(maps.top);
   if (auto st = write_png(mapdir / "floor_height.png", render_height(maps.occupancy, maps.top, enc)); !st) return st.error();
   if (auto st = write_height_yaml(mapdir / "floor_height.yaml", maps.occupancy, enc, maps.floor_z); !st) return st.error();
   written.push_back("floor_height.png"), written.push_back("floor_height.yaml");
-  if (auto st = write_png(mapdir / "floor_height_view.png", render_height_view(maps.occupancy, maps.top, maps.floor_z)); !st) {
+  if (auto st = write_png(mapdir / "floor_height_view.png", render_height_view(maps.occupancy, dense, maps.floor_z)); !st) {
     return st.error();
   }
   if (auto st = write_png(mapdir / "floor_prob_view.png", render_probability_view(maps.occupancy)); !st) return st.error();

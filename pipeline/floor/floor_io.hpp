@@ -5,6 +5,7 @@
 //                                     (the band's belief as built, before floor_refine.hpp's clean-up)
 //   slice.yaml + slice.pgm            the horizontal slice (only when FloorMaps has one)
 //   floor_color.png                   top-down view: topmost voxel color shaded by height, scale bar
+//                                     (gaps of the scan pattern filled, top_view_fill.hpp)
 //   floor_height.png + .yaml          16-bit heights of the topmost voxels and the metres they encode
 //   floor_height_view.png, floor_prob_view.png   the same for people, with colour scales (floor_views.hpp)
 //   storeys.yaml                      a building's storeys: elevation, band and map folder of each

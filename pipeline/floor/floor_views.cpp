@@ -48,11 +48,15 @@ void draw_legend(cv::Mat& canvas, int map_cols, const std::string& title, const 
   cv::putText(canvas, title, {map_cols + 4, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, kText, 1, cv::LINE_AA);
 }
 
+/// OpenCV's viridis colour map, looked up once (applyColorMap builds its table on every call).
 cv::Vec3b viridis(double t) {
-  cv::Mat one(1, 1, CV_8UC1, cv::Scalar(static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * 255.0))));
-  cv::Mat bgr;
-  cv::applyColorMap(one, bgr, cv::COLORMAP_VIRIDIS);
-  return bgr.at<cv::Vec3b>(0, 0);
+  static const cv::Mat table = [] {
+    cv::Mat ramp(1, 256, CV_8UC1), bgr;
+    for (int i = 0; i < 256; ++i) ramp.at<std::uint8_t>(0, i) = static_cast<std::uint8_t>(i);
+    cv::applyColorMap(ramp, bgr, cv::COLORMAP_VIRIDIS);
+    return bgr;
+  }();
+  return table.at<cv::Vec3b>(0, static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * 255.0)));
 }
 
 const cv::Vec3b kNoVoxel(150, 150, 150);
