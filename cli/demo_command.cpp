@@ -1,5 +1,6 @@
-// texgrid demo [-o DIR]: the README's main job. Simulates the lab and the hallway, runs the whole
-// pipeline on both (both grid backends, laser / camera / floorline localization), writes report.html.
+// texgrid demo [-o DIR]: the README's main job. Simulates the lab and the hallway and runs the whole
+// pipeline on both (both grid backends, laser / camera / floorline localization, the kidnapped
+// robot, the particle sweep), maps the real room scans beside them, writes report.html.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -52,7 +53,8 @@ Command add_demo_command(CLI::App& app, const GlobalOptions& global) {
   struct Options {
     std::string out = "texgrid_demo";
     std::string sample_data;
-    std::vector<std::string> pipelines = {"lab", "hallway"};
+    std::vector<std::string> pipelines = {"lab", "hallway", "room"};
+    std::string preset;
     bool force = false;
   };
   auto opts = std::make_shared<Options>();
@@ -60,12 +62,18 @@ Command add_demo_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--pipelines", opts->pipelines, "Sample pipelines to run (sample_data/pipelines/NAME.yaml)")
       ->delimiter(',');
   sub->add_option("--sample-data", opts->sample_data, "The sample_data folder (default: the source tree's)");
+  sub->add_option("--preset", opts->preset,
+                  "Simulation preset of the simulated pipelines instead of their files' (small: a quick look)")
+      ->check(CLI::IsMember({"small", "demo", "building", "full"}));
   sub->add_flag("--force", opts->force, "Re-run every stage even when unchanged");
   return {sub, [opts, &global] {
             const fs::path samples = sample_data_dir(opts->sample_data);
             const fs::path out = fs::absolute(opts->out);
             auto specs = read_specs(samples, opts->pipelines, out);
             if (!specs) return report(specs.error());
+            if (!opts->preset.empty())
+              for (auto& spec : *specs)
+                if (spec.simulate) spec.simulate->preset = opts->preset;
             // One demo per output folder, and no `texgrid run` in one of its work folders meanwhile.
             auto lock = pipeline::lock_work_folder(out);
             if (!lock) return report(lock.error());

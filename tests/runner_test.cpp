@@ -158,7 +158,7 @@ TEST(StageSummary, LocalizeLineShowsConvergenceAndScanFit) {
 }
 
 TEST(PipelineSpec, SamplePipelinesParse) {
-  for (const char* name : {"lab", "hallway", "my_scans"}) {
+  for (const char* name : {"lab", "hallway", "my_scans", "room"}) {
     auto spec = read_pipeline_spec(fs::path(TEXGRID_SAMPLE_DATA) / "pipelines" / (std::string(name) + ".yaml"));
     ASSERT_TRUE(spec.ok()) << spec.error().message;
   }
@@ -181,6 +181,12 @@ TEST(PipelineSpec, SamplePipelinesParse) {
   const std::vector<std::string> build_args = {"build", "/tmp/w/register/scans.yaml", "-o", "{OUT}", "--backend", "octomap",
                                                "--resolution", "0.05"};
   EXPECT_EQ(build->commands.at(0).args, build_args);
+  // the real-data pipeline: its own scans, no robot, so no localization
+  auto room = read_pipeline_spec(fs::path(TEXGRID_SAMPLE_DATA) / "pipelines" / "room.yaml");
+  ASSERT_TRUE(room.ok()) << room.error().message;
+  EXPECT_FALSE(room->simulate.has_value());
+  EXPECT_TRUE(fs::is_regular_file(room->scans));
+  EXPECT_TRUE(room->localize.empty());
 }
 
 TEST(PipelineSpec, ErrorsNameFileLineAndField) {

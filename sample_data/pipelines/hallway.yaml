@@ -4,10 +4,11 @@
 name: hallway
 simulate:
   world: ../worlds/hallway.yaml
-  preset: small
+  preset: demo      # every station and the whole loop; small: 3 stations, 12 frames
   seed: 2
 register:
   method: gicp
+  args: [--voxel, "0.1"]   # coarse levels 0.8, 0.2, 0.1 m: enough for a 5 cm grid, half the CPU
 build:
   backends: [openvdb]
   resolution: 0.05
