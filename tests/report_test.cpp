@@ -96,4 +96,5 @@ TEST(Report, RendersInHeadlessChromium) {
   ASSERT_FALSE(dom.empty()) << "chromium printed no DOM";
   EXPECT_NE(dom.find("data-images=\"4/4\""), std::string::npos) << "not every image decoded";
   EXPECT_NE(dom.find("data-viewer=\"ok\""), std::string::npos) << "the 3D view did not load the mesh";
+  EXPECT_NE(dom.find("data-load-ms=\""), std::string::npos) << "the page records when it had loaded";
 }

@@ -164,8 +164,11 @@ table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #ccc;padding
 figcaption{font-size:.85em;color:#555;max-width:640px}.viewer{width:100%;height:520px;background:#111}
 </style>)";
 
+// data-images: images decoded / on the page; data-load-ms: when the page had loaded (its images
+// in view; the others and the 3D views load later), what a reader waits for.
 constexpr const char* kCheckScript = R"(<script>
 (function(){
+  window.addEventListener('load',function(){document.body.dataset.loadMs=Math.round(performance.now());});
   const imgs=[...document.querySelectorAll('img')];
   function done(){const ok=imgs.filter(i=>i.complete&&i.naturalWidth>0).length;
     document.body.dataset.images=ok+'/'+imgs.length;}
