@@ -66,7 +66,7 @@ TEST(Report, LinksItsImagesAndKeepsMeshesBesideThePage) {
   EXPECT_NE(html.find("src=\"floor-openvdb/floor_color.png\""), std::string::npos) << "linked relative to the page";
   EXPECT_EQ(html.find("base64,"), std::string::npos) << "no image inlined";
   EXPECT_NE(html.find("Camera image / render / difference"), std::string::npos);
-  EXPECT_NE(html.find("localize-laser"), std::string::npos);
+  EXPECT_NE(html.find("localize-laser: trajectories: the estimate"), std::string::npos) << "says what it shows";
   EXPECT_NE(html.find("(seed paper, Fig. 3)"), std::string::npos);
   EXPECT_NE(html.find("<td>camera</td><td>12</td><td>36</td><td>0.310</td>"), std::string::npos);
   EXPECT_EQ(html.find("http"), std::string::npos) << "nothing from the network";

@@ -83,6 +83,32 @@ const std::pair<const char*, const char*> kFloorPictures[] = {
                             "seen). Good: thin dark walls, light corridors, blue only outside the building"},
 };
 
+/// What each localization / evaluation picture shows and what a good one looks like, by file-name prefix.
+const std::pair<const char*, const char*> kRunPictures[] = {
+    {"all_sensors", "every sensor's trajectory over the floor map with the ground truth and dead reckoning. Good: "
+                    "the sensors' lines on the truth, dead reckoning drifting off it"},
+    {"errors_vs_truth", "X-Y distance to the ground truth over time: dead reckoning, each sensor and the laser on one "
+                        "axis. Good: every sensor below dead reckoning, the laser lowest"},
+    {"disagreement_vs_laser", "X-Y distance of each camera sensor to the laser's estimate over time (the seed paper's "
+                              "Fig. 3 measure). Good: low and flat"},
+    {"trajectories", "the estimate (best particle, mean) against the ground truth and dead reckoning over the map. "
+                     "Good: the estimate on the truth"},
+    {"quality", "the run's own quality signals: how many scan end points lie on a wall, how much weight is near the "
+                "mean, the particle spread. Good: fractions near 1, spread small after convergence"},
+    {"particles_step", "the particle cloud over the map at this update (the truth marked). Good: one tight cloud on "
+                       "the truth; a global run starts spread over the free space"},
+    {"compare", "camera image / the map rendered from the estimate / their difference. Good: the render looks like "
+                "the image, the difference dark"},
+};
+
+/// "STAGE: NAME: what it shows" for a picture of a localization or evaluation stage.
+std::string run_caption(const std::string& stage, const fs::path& png) {
+  const std::string stem = png.stem().string();
+  for (const auto& [prefix, caption] : kRunPictures)
+    if (stem.rfind(prefix, 0) == 0) return stage + ": " + stem + ": " + caption;
+  return stage + ": " + stem;
+}
+
 std::string stage_table(const PipelineRun& run) {
   std::string html = "<table><tr><th>stage</th><th>status</th><th>time [s]</th><th>key figures</th></tr>\n";
   for (const auto& s : run.stages)
@@ -246,14 +272,14 @@ void report_floor(const StageOutcome& s, ReportParts& parts) {
 void report_localize(const StageOutcome& s, ReportParts& parts) {
   for (const auto& p : pngs(s.folder / "plots")) {
     const bool triptych = p.filename().string().find("compare") != std::string::npos;
-    (triptych ? parts.triptychs : parts.plots) += figure(p, s.name + ": " + p.stem().string(), parts.page_dir);
+    (triptych ? parts.triptychs : parts.plots) += figure(p, run_caption(s.name, p), parts.page_dir);
   }
   const fs::path best = s.folder / "trajectory_best.tum";
   if (fs::exists(best)) parts.paths.push_back({{"name", s.name}, {"points", tum_points(best, 0.2)}});
 }
 
 void report_eval(const StageOutcome& s, ReportParts& parts) {
-  for (const auto& p : pngs(s.folder)) parts.plots += figure(p, p.stem().string(), parts.page_dir);
+  for (const auto& p : pngs(s.folder)) parts.plots += figure(p, run_caption(s.name, p), parts.page_dir);
 }
 
 void report_sweep(const StageOutcome& s, ReportParts& parts) { parts.sweep = sweep_section(s, parts.page_dir); }
