@@ -75,8 +75,8 @@ std::string figure(const fs::path& png, const std::string& caption, const fs::pa
 
 /// What each floor picture shows and what a good one looks like; data images (floor_height.png) are left out.
 const std::pair<const char*, const char*> kFloorPictures[] = {
-    {"floor_color.png", "top view: the colour of the topmost voxel, shaded by height. Good: walls, furniture and "
-                        "posters where a plan of the place has them"},
+    {"floor_color.png", "top view: the colour of the topmost voxel, shaded by height (grey: a voxel without colour, "
+                        "light blue: no voxel). Good: walls, furniture and posters where a plan of the place has them"},
     {"floor_height_view.png", "height of the topmost voxel (scale in metres). Good: one colour for the floor, walls "
                               "at their height, no floor-coloured islands on top of furniture"},
     {"floor_prob_view.png", "occupancy probability in the obstacle band (black occupied, white free, blue never "

@@ -18,7 +18,7 @@ namespace texgrid::pipeline {
 namespace fs = std::filesystem;
 namespace {
 
-const cv::Vec3b kUnknownBgr(128, 128, 128);    // no voxel in the column: neutral grey
+const cv::Vec3b kUnknownBgr(235, 206, 170);    // no voxel in the column: light blue, as never seen in floor_prob_view.png
 const cv::Vec3b kUncoloredBgr(200, 200, 200);  // a voxel without colored points
 
 Status write_png(const fs::path& path, const cv::Mat& image) {
