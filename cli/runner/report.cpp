@@ -316,9 +316,10 @@ ReportPage render_report(const std::vector<PipelineRun>& runs, const ReportAsset
     body += run_section(runs[i], page_dir, parts);
     if (parts.mesh.empty()) continue;
     const std::string id = fmt::format("viewer{}", i), script = fmt::format("report_files/mesh_{}.js", i);
-    views += fmt::format("<h3>{}: {} with the localized trajectories (0.2 m above their height)</h3>"
-                         "<div class=viewer id={} data-mesh=\"{}\"></div>\n",
-                         escape(runs[i].name), escape(parts.mesh.filename().string()), id, script);
+    const char* drawn = parts.paths.empty() ? " (no robot run: no trajectories)"
+                                            : " with the localized trajectories (0.2 m above their height)";
+    views += fmt::format("<h3>{}: {}{}</h3><div class=viewer id={} data-mesh=\"{}\"></div>\n", escape(runs[i].name),
+                         escape(parts.mesh.filename().string()), drawn, id, script);
     page.files.emplace_back(script, fmt::format("texgridMesh({},{},{});\n", nlohmann::json(id).dump(),
                                                 nlohmann::json(base64(read_file(parts.mesh))).dump(), parts.paths.dump()));
   }

@@ -1,5 +1,6 @@
 #include "pipeline/floor/top_view_fill.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
