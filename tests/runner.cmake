@@ -16,3 +16,6 @@ target_compile_definitions(runner_executor_e2e_test PRIVATE TEXGRID_SOURCE_DIR="
 add_dependencies(runner_executor_e2e_test texgrid)
 # The stages' typed options: file -> config -> argv -> the subcommand's own parser -> same config.
 texgrid_test(stage_args_test stage_args_test.cpp LIBS texgrid::runner texgrid_cli_parts)
+# `texgrid demo` on its real-data pipeline (the room scans), and its options.
+texgrid_test(demo_test demo_test.cpp LIBS yaml-cpp)
+add_dependencies(demo_test texgrid)

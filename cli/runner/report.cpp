@@ -75,13 +75,39 @@ std::string figure(const fs::path& png, const std::string& caption, const fs::pa
 
 /// What each floor picture shows and what a good one looks like; data images (floor_height.png) are left out.
 const std::pair<const char*, const char*> kFloorPictures[] = {
-    {"floor_color.png", "top view: the colour of the topmost voxel, shaded by height. Good: walls, furniture and "
-                        "posters where a plan of the place has them"},
+    {"floor_color.png", "top view: the colour of the topmost voxel, shaded by height (grey: a voxel without colour, "
+                        "light blue: no voxel). Good: walls, furniture and posters where a plan of the place has them"},
     {"floor_height_view.png", "height of the topmost voxel (scale in metres). Good: one colour for the floor, walls "
                               "at their height, no floor-coloured islands on top of furniture"},
     {"floor_prob_view.png", "occupancy probability in the obstacle band (black occupied, white free, blue never "
                             "seen). Good: thin dark walls, light corridors, blue only outside the building"},
 };
+
+/// What each localization / evaluation picture shows and what a good one looks like, by file-name prefix.
+const std::pair<const char*, const char*> kRunPictures[] = {
+    {"all_sensors", "every sensor's trajectory over the floor map with the ground truth and dead reckoning. Good: "
+                    "the sensors' lines on the truth, dead reckoning drifting off it"},
+    {"errors_vs_truth", "X-Y distance to the ground truth over time: dead reckoning, each sensor and the laser on one "
+                        "axis. Good: every sensor below dead reckoning, the laser lowest"},
+    {"disagreement_vs_laser", "X-Y distance of each camera sensor to the laser's estimate over time (the seed paper's "
+                              "Fig. 3 measure). Good: low and flat"},
+    {"trajectories", "the estimate (best particle, mean) against the ground truth and dead reckoning over the map. "
+                     "Good: the estimate on the truth"},
+    {"quality", "the run's own quality signals: how many scan end points lie on a wall, how much weight is near the "
+                "mean, the particle spread. Good: fractions near 1, spread small after convergence"},
+    {"particles_step", "the particle cloud over the map at this update (the truth marked). Good: one tight cloud on "
+                       "the truth; a global run starts spread over the free space"},
+    {"compare", "camera image / the map rendered from the estimate / their difference. Good: the render looks like "
+                "the image, the difference dark"},
+};
+
+/// "STAGE: NAME: what it shows" for a picture of a localization or evaluation stage.
+std::string run_caption(const std::string& stage, const fs::path& png) {
+  const std::string stem = png.stem().string();
+  for (const auto& [prefix, caption] : kRunPictures)
+    if (stem.rfind(prefix, 0) == 0) return stage + ": " + stem + ": " + caption;
+  return stage + ": " + stem;
+}
 
 std::string stage_table(const PipelineRun& run) {
   std::string html = "<table><tr><th>stage</th><th>status</th><th>time [s]</th><th>key figures</th></tr>\n";
@@ -164,8 +190,11 @@ table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #ccc;padding
 figcaption{font-size:.85em;color:#555;max-width:640px}.viewer{width:100%;height:520px;background:#111}
 </style>)";
 
+// data-images: images decoded / on the page; data-load-ms: when the page had loaded (its images
+// in view; the others and the 3D views load later), what a reader waits for.
 constexpr const char* kCheckScript = R"(<script>
 (function(){
+  window.addEventListener('load',function(){document.body.dataset.loadMs=Math.round(performance.now());});
   const imgs=[...document.querySelectorAll('img')];
   function done(){const ok=imgs.filter(i=>i.complete&&i.naturalWidth>0).length;
     document.body.dataset.images=ok+'/'+imgs.length;}
@@ -243,14 +272,14 @@ void report_floor(const StageOutcome& s, ReportParts& parts) {
 void report_localize(const StageOutcome& s, ReportParts& parts) {
   for (const auto& p : pngs(s.folder / "plots")) {
     const bool triptych = p.filename().string().find("compare") != std::string::npos;
-    (triptych ? parts.triptychs : parts.plots) += figure(p, s.name + ": " + p.stem().string(), parts.page_dir);
+    (triptych ? parts.triptychs : parts.plots) += figure(p, run_caption(s.name, p), parts.page_dir);
   }
   const fs::path best = s.folder / "trajectory_best.tum";
   if (fs::exists(best)) parts.paths.push_back({{"name", s.name}, {"points", tum_points(best, 0.2)}});
 }
 
 void report_eval(const StageOutcome& s, ReportParts& parts) {
-  for (const auto& p : pngs(s.folder)) parts.plots += figure(p, p.stem().string(), parts.page_dir);
+  for (const auto& p : pngs(s.folder)) parts.plots += figure(p, run_caption(s.name, p), parts.page_dir);
 }
 
 void report_sweep(const StageOutcome& s, ReportParts& parts) { parts.sweep = sweep_section(s, parts.page_dir); }
@@ -287,9 +316,10 @@ ReportPage render_report(const std::vector<PipelineRun>& runs, const ReportAsset
     body += run_section(runs[i], page_dir, parts);
     if (parts.mesh.empty()) continue;
     const std::string id = fmt::format("viewer{}", i), script = fmt::format("report_files/mesh_{}.js", i);
-    views += fmt::format("<h3>{}: {} with the localized trajectories (0.2 m above their height)</h3>"
-                         "<div class=viewer id={} data-mesh=\"{}\"></div>\n",
-                         escape(runs[i].name), escape(parts.mesh.filename().string()), id, script);
+    const char* drawn = parts.paths.empty() ? " (no robot run: no trajectories)"
+                                            : " with the localized trajectories (0.2 m above their height)";
+    views += fmt::format("<h3>{}: {}{}</h3><div class=viewer id={} data-mesh=\"{}\"></div>\n", escape(runs[i].name),
+                         escape(parts.mesh.filename().string()), drawn, id, script);
     page.files.emplace_back(script, fmt::format("texgridMesh({},{},{});\n", nlohmann::json(id).dump(),
                                                 nlohmann::json(base64(read_file(parts.mesh))).dump(), parts.paths.dump()));
   }
