@@ -8,7 +8,7 @@ simulate:
   seed: 2
 register:
   method: gicp
-  args: [--voxel, "0.1"]   # coarse levels 0.8, 0.2, 0.1 m: enough for a 5 cm grid, half the CPU
+  voxel: 0.1   # coarse levels 0.8, 0.2, 0.1 m: enough for a 5 cm grid, half the CPU
 build:
   backends: [openvdb]
   resolution: 0.05

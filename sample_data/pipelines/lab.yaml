@@ -9,7 +9,7 @@ register:
   method: gicp
   # 0.1 m finest level (0.8, 0.2, 0.1): half the CPU of the 5 cm default on these 2.85M points and
   # as close to the true poses (docs/experiments.md, "The first run")
-  args: [--voxel, "0.1"]
+  voxel: 0.1
 build:
   backends: [openvdb, octomap]
   resolution: 0.05
@@ -22,7 +22,7 @@ localize:
   - {sensor: camera, particles: 100, seed: 1}
   # a flatter boundary likelihood keeps the whole loop (at the default 0.1 one seed in three is lost;
   # docs/experiments.md, "The first run")
-  - {sensor: floorline, particles: 100, seed: 1, args: [--floorline-scale, "0.05"]}
+  - {sensor: floorline, particles: 100, seed: 1, floorline_scale: 0.05}
 eval: true
 # The seed paper's Fig. 3: camera (and floorline) against laser, every seed against every seed.
 # The paper ran six seeds; two (4 run pairs per count) keep the whole loop's sweep to about a minute.

@@ -7,7 +7,7 @@ inputs:
   scans: ../real/room_scans.yaml
 register:
   method: gicp
-  args: [--voxel, "0.1"]   # ~112k points per scan over 30 m: levels 0.8, 0.2, 0.1 m
+  voxel: 0.1   # ~112k points per scan over 30 m: levels 0.8, 0.2, 0.1 m
 build:
   backends: [openvdb]
   resolution: 0.1
