@@ -1,5 +1,6 @@
 // GICP's stop reasons: a small step or a flat cost is convergence; running out of iterations is not
-// (the pose is still returned, better than the guess).
+// (the pose is still returned, better than the guess); a stop distance ends it once the pose has
+// moved that far from the guess (neither converged nor out of iterations).
 #include <gtest/gtest.h>
 
 #include "pipeline/register/gicp.hpp"
@@ -41,6 +42,25 @@ TEST(GicpConvergence, OutOfIterationsIsNotConverged) {
   EXPECT_TRUE(full.converged);
   EXPECT_FALSE(full.out_of_iterations);
   EXPECT_LT(full.iterations, 60);
+  EXPECT_LT(test::pose_error(full.T_target_source, p.truth).translation_m, 0.02);
+}
+
+TEST(GicpConvergence, StopDistanceEndsTheAlignmentOnceMovedThatFar) {
+  const Pair p = shifted_pair();  // the truth lies 0.18 m / 2.3 deg from the guess
+  pipeline::detail::GaussNewtonParams params;
+  params.max_iterations = 60;
+  params.stop_beyond_m = 0.05;
+  const auto stopped = pipeline::detail::align_gauss_newton(p.target, p.source, p.guess, params);
+  EXPECT_TRUE(stopped.moved_beyond);
+  EXPECT_FALSE(stopped.converged);
+  EXPECT_FALSE(stopped.out_of_iterations);
+  EXPECT_GE(test::pose_error(stopped.T_target_source, p.guess).translation_m, 0.05);
+  EXPECT_GT(test::pose_error(stopped.T_target_source, p.truth).translation_m, 0.02);  // not there yet
+
+  params.stop_beyond_m = 0.5;  // farther than the truth: no effect
+  const auto full = pipeline::detail::align_gauss_newton(p.target, p.source, p.guess, params);
+  EXPECT_FALSE(full.moved_beyond);
+  EXPECT_TRUE(full.converged);
   EXPECT_LT(test::pose_error(full.T_target_source, p.truth).translation_m, 0.02);
 }
 

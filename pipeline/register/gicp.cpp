@@ -298,6 +298,14 @@ GaussNewtonResult align_gauss_newton(const LevelCloud& target, const LevelCloud&
     T = T * se3_exp(d);
     T.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();  // stay on SO(3)
     out.T_target_source = T;
+    if (params.stop_beyond_m > 0.0 || params.stop_beyond_rad > 0.0) {
+      const formats::Pose3 moved = guess.inverse() * T;
+      if ((params.stop_beyond_m > 0.0 && moved.translation().norm() >= params.stop_beyond_m) ||
+          (params.stop_beyond_rad > 0.0 && Eigen::AngleAxisd(moved.linear()).angle() >= params.stop_beyond_rad)) {
+        out.moved_beyond = true;
+        return out;
+      }
+    }
     const bool small_step = d.head<3>().norm() < params.translation_eps_m && d.tail<3>().norm() < params.rotation_eps_rad;
     // A cost that no longer falls means the remaining steps only slide along what the geometry
     // leaves free (and lose overlap doing so): stop there.

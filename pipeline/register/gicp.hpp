@@ -76,12 +76,17 @@ struct GaussNewtonParams {
   /// Updates are projected onto the Hessian's well-constrained directions (degeneracy.hpp);
   /// min_eigenvalue_ratio 0: off. length_m 0: the source's RMS range from its origin.
   DegeneracyConfig degeneracy{0.0, 0.0};
+  /// [m], [rad] The alignment stops (converged = false) as soon as its pose lies this far from the
+  /// guess (0: never): for a caller that aligns such a pair again, coarse to fine.
+  double stop_beyond_m = 0.0;
+  double stop_beyond_rad = 0.0;
 };
 
 struct GaussNewtonResult {
   formats::Pose3 T_target_source = formats::Pose3::Identity();
   bool converged = false;           ///< a small step or a flat cost stopped it
   bool out_of_iterations = false;   ///< max_iterations stopped it first (converged stays false)
+  bool moved_beyond = false;        ///< stop_beyond_m / stop_beyond_rad stopped it (converged stays false)
   int iterations = 0;
   std::size_t correspondences = 0;  ///< at the last iteration
   /// Gauss-Newton Hessian J^T W J at the last iteration: the information of T_target_source (right

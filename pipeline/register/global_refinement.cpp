@@ -1,5 +1,6 @@
 // register_scans' steps 4-5: the overlapping pairs aligned again and one pose graph over them (so
 // that errors do not accumulate around a loop of stations), then each scan's final figures.
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
@@ -24,6 +25,10 @@ using formats::Pose3;
 /// [rad] A pair whose finest-level alignment turns it this far was not where the map put it (the
 /// lab's pairs turn <= 0.04 deg; the MRPT Kinect views' up to 7 deg): it is aligned coarse to fine.
 constexpr double kFinestPairRad = 0.005;
+
+/// A pair fitting under this fraction of PairConfig::min_fitness at the current poses is not aligned:
+/// on the 7-Scenes kitchen no pair starting under half the threshold ended above it.
+constexpr double kHopelessFitness = 0.5;
 
 /// The robust pose graph's least kernel scale, in finest voxels (RegistrationConfig::graph_robust_scale_m).
 constexpr double kGraphScaleVoxels = 6.0;
@@ -56,21 +61,43 @@ std::vector<std::pair<std::size_t, std::size_t>> graph_pairs(const Stage& s) {
 /// converged every scan at the finest level against scans that include the pair's other, so the
 /// pair starts within that level's reach and is aligned there alone, unless that moves it by half
 /// the level's voxel or kFinestPairRad (a loosely constrained pair, e.g. a planar scene, whose
-/// optimum lies elsewhere): then it is aligned again from the second coarsest level down.
+/// optimum lies elsewhere): then that alignment stops there and the pair is aligned again from the
+/// second coarsest level down. A pair that fits under kHopelessFitness of min_fitness where the
+/// map put both scans overlaps too little to pass: it is measured, not aligned.
 RegistrationResult realign_pair(const Stage& s, std::size_t i, std::size_t j) {
   const Pose3 guess = s.report.scans[i].T_world_scanner.inverse() * s.report.scans[j].T_world_scanner;
   PairConfig finest = s.config.pair, fine = s.config.pair;
   if (!finest.levels_m.empty()) finest.levels_m = {finest.levels_m[finest_level_index(finest)]};
   if (fine.levels_m.size() > 1) fine.levels_m.erase(fine.levels_m.begin());
+  const double voxel_m = finest.levels_m.empty() ? 0.0 : finest.levels_m.front();
+  const bool has_fine = fine.levels_m.size() > finest.levels_m.size();
+  if (has_fine) {
+    finest.stop_beyond_m = 0.5 * voxel_m;
+    finest.stop_beyond_rad = kFinestPairRad;
+  }
+  if (const auto& grid = s.clouds[i].figures; grid && voxel_m > 0.0) {
+    const double inlier_m = finest.inlier_factor * voxel_m;
+    const auto& source = s.clouds[j].cloud;
+    const auto m = detail::measure_pair(*grid, source, guess, inlier_m, 2.0 * inlier_m, source_stride(source.size(), finest));
+    if (m.fitness < kHopelessFitness * finest.min_fitness) {
+      RegistrationResult r;
+      r.T_target_source = guess;
+      r.fitness = m.fitness;
+      r.rmse_m = m.rmse_m;
+      r.overlap = m.overlap;
+      r.inliers = m.inliers;
+      r.failure = fmt::format("fitness {:.3f} at the current poses, under {} of the threshold {:.3f}: not aligned",
+                              m.fitness, kHopelessFitness, finest.min_fitness);
+      return r;
+    }
+  }
   RegistrationResult r = align_prepared(s.clouds[i], s.clouds[j], guess, finest);
   const Pose3 moved = guess.inverse() * r.T_target_source;
   const double moved_m = moved.translation().norm(), moved_rad = Eigen::AngleAxisd(moved.linear()).angle();
-  spdlog::debug("pair {} -> {} at the finest level: moved {:.4f} m / {:.3f} deg", s.inputs[j].id, s.inputs[i].id,
-                moved_m, moved_rad * 180.0 / M_PI);
-  const double voxel_m = finest.levels_m.empty() ? 0.0 : finest.levels_m.front();
+  spdlog::debug("pair {} -> {} at the finest level: moved {:.4f} m / {:.3f} deg in {} iterations{}", s.inputs[j].id,
+                s.inputs[i].id, moved_m, moved_rad * 180.0 / M_PI, r.iterations, r.ok() ? "" : ": " + r.failure);
   const bool stayed_near = moved_m < 0.5 * voxel_m && moved_rad < kFinestPairRad;
-  if (fine.levels_m.size() > finest.levels_m.size() && (!r.ok() || !stayed_near))
-    r = align_prepared(s.clouds[i], s.clouds[j], guess, fine);
+  if (has_fine && (!r.ok() || !stayed_near)) r = align_prepared(s.clouds[i], s.clouds[j], guess, fine);
   return r;
 }
 

@@ -101,6 +101,7 @@ struct LevelOutcome {
   std::optional<detail::Matrix6d> information;  ///< GICP / ICP: the cost's own Hessian
   std::optional<detail::DegeneracyAnalysis> degeneracy;  ///< GICP / ICP: of `information`
   bool out_of_iterations = false;  ///< GICP / ICP: stopped by max_iterations, the pose still usable
+  bool moved_beyond = false;       ///< GICP / ICP: stopped by PairConfig::stop_beyond_m / _rad
 };
 
 /// One level: our Gauss-Newton GICP / point-to-plane ICP, or PCL's NDT.
@@ -127,8 +128,11 @@ LevelOutcome align_one_level(const detail::LevelCloud& t, const detail::LevelClo
     params.robust_scale_m = config.robust_factor * t.voxel_m;
     params.degeneracy.min_eigenvalue_ratio = config.degenerate_ratio;
   }
+  params.stop_beyond_m = config.stop_beyond_m;
+  params.stop_beyond_rad = config.stop_beyond_rad;
   const auto r = detail::align_gauss_newton(t, s, T, params);
-  return {r.T_target_source, r.converged, r.iterations, r.information, r.degeneracy, r.out_of_iterations};
+  return {r.T_target_source, r.converged, r.iterations, r.information, r.degeneracy, r.out_of_iterations,
+          r.moved_beyond};
 }
 
 /// The levels of `config`, coarse to fine (the first `max_levels` of them), from the guess.
@@ -144,7 +148,9 @@ LevelOutcome align_levels(const PreparedCloud& target, const PreparedCloud& sour
     out.information = aligned.information;
     out.degeneracy = aligned.degeneracy;
     out.out_of_iterations = aligned.out_of_iterations;
+    out.moved_beyond = aligned.moved_beyond;
     if (aligned.T_target_source.matrix().allFinite()) out.T_target_source = aligned.T_target_source;
+    if (aligned.moved_beyond) break;
   }
   return out;
 }
@@ -169,6 +175,10 @@ RegistrationResult align_prepared(const PreparedCloud& target, const PreparedClo
   result.T_target_source = T;
   result.converged = aligned.converged;
   result.iterations = aligned.iterations;
+  if (aligned.moved_beyond) {
+    result.failure = "moved beyond the stop distance";
+    return result;
+  }
   const double inlier_m = inlier_distance(config);
   const auto grid = target.figures && target.figures->max_radius_m() >= 2.0 * inlier_m - 1e-9
                         ? target.figures

@@ -73,6 +73,11 @@ struct PairConfig {
   /// information under this fraction of the largest take no step (0: off, reported only). GICP's
   /// plane regularisation leaves an in-plane shift about 1e-3 of a normal one.
   double degenerate_ratio = 0.003;
+  /// [m], [rad] GICP / ICP: an alignment stops, failed ("moved beyond the stop distance"), as soon
+  /// as a level's pose lies this far from where that level started (0: never): for a caller that
+  /// aligns such a pair again coarse to fine, the rest of a level it would discard is not computed.
+  double stop_beyond_m = 0.0;
+  double stop_beyond_rad = 0.0;
 };
 
 /// What one pairwise alignment did (small_gicp style: results are data).
