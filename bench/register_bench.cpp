@@ -62,7 +62,7 @@ struct Run {
   double seconds = 0.0;             ///< wall; Open3D: its ICP alone
   double cpu_seconds = 0.0;         ///< user + system, all threads; Open3D: its ICP alone
   double preprocess_seconds = 0.0;  ///< texgrid: preprocessing alone (voxels, outliers), within the run; Open3D: prep
-  double preprocess_cpu = 0.0;      ///< Open3D: prep's CPU seconds
+  double preprocess_cpu = 0.0;      ///< CPU seconds of the preprocessing (texgrid) or prep (Open3D)
 };
 
 double process_cpu_seconds() {
@@ -93,7 +93,10 @@ Run run_texgrid(const Case& c) {
   auto report = pipeline::register_scans(c.scans, config_for(c));
   run.seconds = seconds_since(start);
   run.cpu_seconds = process_cpu_seconds() - cpu_start;
-  if (report) run.preprocess_seconds = report->preprocess_seconds;  // measured inside the same run
+  if (report) {  // measured inside the same run
+    run.preprocess_seconds = report->preprocess_seconds;
+    run.preprocess_cpu = report->preprocess_cpu_seconds;
+  }
   if (!report) {  // reported in the table as the initial poses, with the reason here
     fmt::print("texgrid FAILED on {}: {}\n", c.name, report.error().message);
     for (const auto& scan : c.scans) run.poses.push_back(scan.T_world_scanner);
@@ -350,13 +353,13 @@ int main(int argc, char** argv) {
   fmt::print("\nthreads: texgrid TBB default, Open3D OpenMP default (both all {} cores); s = wall, cpu = user + "
              "system of all threads\n", sysconf(_SC_NPROCESSORS_ONLN));
   fmt::print("{:<24} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>15} {:>15}\n", "case", "tg all", "tg align",
-             "cpu~", "o3d prep", "cpu", "o3d icp", "cpu", "", "with prep x", "icp alone x");
+             "cpu", "o3d prep", "cpu", "o3d icp", "cpu", "", "with prep x", "icp alone x");
   for (const auto& c : cases) {
     const auto& t = ours[c.name];
     const auto& o = theirs[c.name];
     const double align = std::max(t.seconds - t.preprocess_seconds, 1e-6);
-    // texgrid's CPU for "align" (cpu~): its run's CPU scaled by align's share of the wall time.
-    const double align_cpu = t.cpu_seconds * align / std::max(t.seconds, 1e-6);
+    // texgrid's CPU for "align": its run's CPU less its preprocessing's (both measured in the run).
+    const double align_cpu = std::max(t.cpu_seconds - t.preprocess_cpu, 1e-6);
     fmt::print("{:<24} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8} {:>6.2f}/{:<6.2f}cpu "
                "{:>6.2f}/{:<6.2f}cpu\n",
                c.name, t.seconds, align, align_cpu, o.preprocess_seconds, o.preprocess_cpu, o.seconds, o.cpu_seconds,

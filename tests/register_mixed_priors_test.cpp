@@ -163,7 +163,9 @@ TEST(MixedPriors, AWrongFirstKnownPoseDoesNotMoveTheFrame) {
     const auto relative = pose_error(site.truth[1].inverse() * site.truth[k], s1.T_world_scanner.inverse() * s.T_world_scanner);
     EXPECT_LT(relative.translation_m, 0.002) << s.id;
     EXPECT_LT(relative.rotation_rad, 0.02 * kDeg) << s.id;
-    if (k >= 3) EXPECT_FALSE(s.suspect) << s.id << ": " << s.suspect_reason;
+    if (k >= 3) {
+      EXPECT_FALSE(s.suspect) << s.id << ": " << s.suspect_reason;
+    }
   }
 }
 

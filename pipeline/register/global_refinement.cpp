@@ -29,6 +29,9 @@ constexpr double kFinestPairRad = 0.005;
 /// A pair fitting under this fraction of PairConfig::min_fitness at the current poses is not aligned:
 /// on the 7-Scenes kitchen no pair starting under half the threshold ended above it.
 constexpr double kHopelessFitness = 0.5;
+/// That fitness is estimated on every this-many-th point of the figures' sample (a few thousand
+/// points: a fraction to about 0.01, where the decision is at 0.1-0.15).
+constexpr std::size_t kHopelessSampleStride = 8;
 
 /// The robust pose graph's least kernel scale, in finest voxels (RegistrationConfig::graph_robust_scale_m).
 constexpr double kGraphScaleVoxels = 6.0;
@@ -78,7 +81,8 @@ RegistrationResult realign_pair(const Stage& s, std::size_t i, std::size_t j) {
   if (const auto& grid = s.clouds[i].figures; grid && voxel_m > 0.0) {
     const double inlier_m = finest.inlier_factor * voxel_m;
     const auto& source = s.clouds[j].cloud;
-    const auto m = detail::measure_pair(*grid, source, guess, inlier_m, 2.0 * inlier_m, source_stride(source.size(), finest));
+    const auto m = detail::measure_pair(*grid, source, guess, inlier_m, 2.0 * inlier_m,
+                                        kHopelessSampleStride * source_stride(source.size(), finest));
     if (m.fitness < kHopelessFitness * finest.min_fitness) {
       RegistrationResult r;
       r.T_target_source = guess;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 
 #include "formats/cloud_ops.hpp"
 #include "pipeline/register/cloud_metrics.hpp"
@@ -178,6 +179,7 @@ Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, c
                                           const formats::ProgressFn& progress) {
   if (scans.empty()) return StageFailed("no scans to register");
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   const auto seconds = [&start] { return seconds_since(start); };
   Stage s{scans, config, std::vector<PreparedCloud>(scans.size()), std::vector<ColorCloud>(scans.size()), {}};
   s.report.method = config.pair.method;
@@ -188,6 +190,7 @@ Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, c
   tbb::parallel_for(std::size_t{0}, scans.size(),
                     [&](std::size_t k) { pre[k] = preprocess_scan(scans[k].cloud, preprocess, scans[k].id); });
   s.report.preprocess_seconds = seconds();
+  s.report.preprocess_cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   if (config.refine)
     tbb::parallel_for(std::size_t{0}, scans.size(), [&](std::size_t k) {
       if (pre[k]) s.clouds[k] = prepare_cloud(*pre[k], config.pair);

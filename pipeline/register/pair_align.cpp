@@ -127,6 +127,11 @@ LevelOutcome align_one_level(const detail::LevelCloud& t, const detail::LevelClo
   if (finest) {
     params.robust_scale_m = config.robust_factor * t.voxel_m;
     params.degeneracy.min_eigenvalue_ratio = config.degenerate_ratio;
+  } else if (config.coarse_step_fraction > 0.0) {
+    // A coarse level only has to land within the next level's reach (its correspondence distance,
+    // several of its voxels): steps of a small fraction of its own voxel change nothing there.
+    params.translation_eps_m = std::max(params.translation_eps_m, config.coarse_step_fraction * t.voxel_m);
+    params.rotation_eps_rad = std::max(params.rotation_eps_rad, config.coarse_step_fraction * t.voxel_m);  // per metre of lever
   }
   params.stop_beyond_m = config.stop_beyond_m;
   params.stop_beyond_rad = config.stop_beyond_rad;

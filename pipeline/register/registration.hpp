@@ -78,6 +78,11 @@ struct PairConfig {
   /// aligns such a pair again coarse to fine, the rest of a level it would discard is not computed.
   double stop_beyond_m = 0.0;
   double stop_beyond_rad = 0.0;
+  /// GICP / ICP: a level other than the finest has converged when a step moves less than this
+  /// fraction of its voxel and turns less than that many radians per metre (0.4 m: 4 mm and
+  /// 4 mrad): it only has to land within the next level's reach. The finest converges at steps of
+  /// 1e-5 m and rad (gicp.hpp) or a flat cost. 0: all levels as the finest.
+  double coarse_step_fraction = 0.01;
 };
 
 /// What one pairwise alignment did (small_gicp style: results are data).
@@ -188,6 +193,9 @@ struct RegistrationReport {
   std::vector<PairOutcome> pairs;
   std::vector<std::size_t> order;  ///< the order scans were added to the map (first = anchor)
   double preprocess_seconds = 0.0;  ///< [s] wall time of step 1 (the rest of the run is alignment)
+  /// [s] CPU time of step 1: user + system of all the process's threads (std::clock), so that a
+  /// caller that runs nothing else meanwhile can tell the alignment's CPU from the preprocessing's.
+  double preprocess_cpu_seconds = 0.0;
 };
 
 /// Drops non-finite points, voxel downsamples (mean color), removes statistical outliers and
