@@ -4,7 +4,7 @@ add_dependencies(cli_test texgrid)
 # Inputs are never overwritten: the guard itself, and every writing subcommand.
 texgrid_test(cli_output_guard_test cli_output_guard_test.cpp
   ${PROJECT_SOURCE_DIR}/cli/output_guard.cpp ${PROJECT_SOURCE_DIR}/cli/output_guard_inputs.cpp
-  LIBS texgrid::grid texgrid::formats yaml-cpp fmt::fmt)
+  LIBS texgrid::grid texgrid::formats texgrid::sensors yaml-cpp fmt::fmt)
 texgrid_test(cli_inputs_kept_test cli_inputs_kept_test.cpp LIBS opencv_core opencv_imgcodecs)
 add_dependencies(cli_inputs_kept_test texgrid)
 # The scanner formats (E57, LAS, PTX) through info, convert, ingest and build.

@@ -3,6 +3,7 @@
 // pipelines plan the commands they always did; unknown fields name the file, line and field.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -159,13 +160,21 @@ TEST(StageArgs, LocalizeOptionsRoundTripThroughTheLocalizeParser) {
 }
 
 TEST(StageArgs, SamplePipelinesPlanTheCommandsTheyAlwaysDid) {
-  // tests/data/plans/NAME.txt: plan_pipeline's output before the stages were typed.
+  // tests/data/plans/NAME.txt: plan_pipeline's output, first written before the stages were typed.
+  // A deliberate change to a sample pipeline rewrites it with TEXGRID_UPDATE_GOLDEN=1 (review the diff).
   const fs::path samples = TEXGRID_SAMPLE_DATA;
-  for (const std::string name : {"lab", "hallway", "my_scans"}) {
+  for (const std::string name : {"lab", "hallway", "my_scans", "room"}) {
     SCOPED_TRACE(name);
     auto spec = read_pipeline_spec(samples / "pipelines" / (name + ".yaml"));
     ASSERT_TRUE(spec.ok()) << spec.error().message;
-    std::ifstream in(fs::path(TEXGRID_TEST_DATA_DIR) / "plans" / (name + ".txt"));
+    const fs::path golden = fs::path(TEXGRID_TEST_DATA_DIR) / "plans" / (name + ".txt");
+    if (std::getenv("TEXGRID_UPDATE_GOLDEN")) {
+      std::string text = plan_text(plan_pipeline(*spec, "/w"));
+      for (std::size_t at = 0; (at = text.find(samples.string(), at)) != std::string::npos;)
+        text.replace(at, samples.string().size(), "SAMPLE_DATA");
+      std::ofstream(golden) << text;
+    }
+    std::ifstream in(golden);
     ASSERT_TRUE(in) << "missing golden plan";
     std::string expected((std::istreambuf_iterator<char>(in)), {});
     for (std::size_t at = 0; (at = expected.find("SAMPLE_DATA", at)) != std::string::npos;)
