@@ -15,6 +15,7 @@
 #include "cli/runner/stage_executor.hpp"
 #include "cli/runner/stage_folder.hpp"
 #include "testing/temp_dir.hpp"
+#include "testing/texgrid_cli.hpp"
 
 namespace fs = std::filesystem;
 using texgrid::testing::TempDir;
@@ -25,10 +26,7 @@ namespace {
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+std::string read(const fs::path& p) { return texgrid::testing::slurp(p); }
 
 /// Fake `texgrid`, safe to call from several threads: ["copy", IN, OUT] copies a file after a
 /// short sleep, ["fail", OUT] exits 3 (unless the file `heal` exists; then it writes OUT). Records

@@ -228,10 +228,7 @@ Result<std::vector<StageOutcome>> run_stages(const std::vector<StagePlan>& stage
       not_run.push_back(stages[i].name);
     outcomes.push_back(runs[i].outcome);
   }
-  if (failures.empty() && not_run.empty()) return outcomes;
-  std::string message = fmt::format("{}", fmt::join(failures, "; "));
-  if (!not_run.empty()) message += fmt::format("; not run (they need a failed stage): {}", fmt::join(not_run, ", "));
-  return StageFailed(message);
+  return run_result(std::move(outcomes), failures, not_run);
 }
 
 }  // namespace texgrid::pipeline

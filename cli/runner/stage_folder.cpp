@@ -196,4 +196,12 @@ std::string task_command_line(const StagePlan& stage, std::size_t index, const f
   return fmt::format("{}", fmt::join(substitute(stage.commands.at(index).args, folder), " "));
 }
 
+Result<std::vector<StageOutcome>> run_result(std::vector<StageOutcome> outcomes, const std::vector<std::string>& failures,
+                                             const std::vector<std::string>& not_run) {
+  if (failures.empty() && not_run.empty()) return outcomes;
+  std::string message = fmt::format("{}", fmt::join(failures, "; "));
+  if (!not_run.empty()) message += fmt::format("; not run (they need a failed stage): {}", fmt::join(not_run, ", "));
+  return StageFailed(message);
+}
+
 }  // namespace texgrid::pipeline

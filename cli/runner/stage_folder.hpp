@@ -52,6 +52,11 @@ Status finish_stage(const StagePlan& stage, const std::filesystem::path& workdir
 /// Moves the partial folder of a stage with failed tasks to `.<stage>.resume`.
 void keep_for_resume(const StagePlan& stage, const std::filesystem::path& workdir);
 
+/// The executors' result: the outcomes when nothing failed, else kStageFailed naming every failure
+/// and the stages left out because they need a failed one.
+Result<std::vector<StageOutcome>> run_result(std::vector<StageOutcome> outcomes, const std::vector<std::string>& failures,
+                                             const std::vector<std::string>& not_run);
+
 /// `texgrid ARGS` of a task as it runs (the stage folder in place of {OUT}), for messages.
 std::string task_command_line(const StagePlan& stage, std::size_t index, const std::filesystem::path& folder);
 
