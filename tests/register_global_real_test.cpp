@@ -87,6 +87,7 @@ namespace {
 struct TrajectoryErrors {
   double median_m = 0.0, worst_m = 0.0;
   std::size_t placed = 0;
+  std::vector<double> per_scan_m;  ///< per registered scan, in input order
 };
 
 /// Translation errors of every registered scan against `truth` after the rigid motion that best
@@ -106,6 +107,7 @@ TrajectoryErrors errors_against(const pipeline::RegistrationReport& report, cons
                                  : pipeline::global::weighted_rigid_fit(est, ref, std::vector<double>(est.size(), 1.0), false);
   std::vector<double> e;
   for (std::size_t k = 0; k < est.size(); ++k) e.push_back((D * est[k] - ref[k]).norm());
+  out.per_scan_m = e;
   std::sort(e.begin(), e.end());
   out.median_m = e[e.size() / 2];
   out.worst_m = e.back();
@@ -156,10 +158,10 @@ TEST(RegisterGlobalReal, SevenScenesEveryThirtiethFrameShuffledWithoutPoses) {
 
 /// MRPT's four Kinect views from identity, order reversed. A mostly planar 1 m scene at 160 x 120:
 /// the default 2 cm features match views 2 and 3; view 1's pairs fail there and are found with
-/// the retry's 3 cm features. View 0 is left out: no feature scale finds a consistent set of
-/// matches for it, and its pairs' alignments turned 180 deg fit the fine alignment as well as the
-/// published poses do (docs/experiments.md). What is placed is where the published (approximate)
-/// poses put it; what is not is left out with its reason, never misplaced.
+/// the retry's 3 cm features. View 0 sees only a wall of posters, flat to FPFH at every scale: its
+/// pair with view 1 is found by the colour keypoints, and the colored ICP at the end holds it
+/// (and view 1) where GICP slid along the wall. Every view is placed where the published
+/// (approximate) poses put it.
 TEST(RegisterGlobalReal, MrptKinectViewsWithoutPoses) {
   const fs::path dir = real("mrpt_pbmap_kinect4");
   if (!fs::exists(dir)) GTEST_SKIP() << dir << " absent";
@@ -180,15 +182,14 @@ TEST(RegisterGlobalReal, MrptKinectViewsWithoutPoses) {
       pipeline::global::register_without_poses(scans, std::vector<std::optional<Pose3>>(scans.size()), config, {});
   ASSERT_TRUE(report.ok()) << report.error().message;
   const auto e = errors_against(report->registration, truth);
-  std::cout << "MRPT: " << e.placed << "/4 placed, median " << e.median_m << " m, worst " << e.worst_m << " m\n";
+  std::cout << "MRPT: " << e.placed << "/4 placed, median " << e.median_m << " m, worst " << e.worst_m << " m; per view (3..0):";
+  for (const double d : e.per_scan_m) std::cout << " " << d;
+  std::cout << "\n";
   for (const auto& p : report->candidates)
     std::cout << "  " << scans[p.source].id << " -> " << scans[p.target].id << ": " << p.estimate.inliers
               << " inliers, fitness " << p.refined.fitness << (p.kept ? " kept" : " dropped: " + p.why) << "\n";
-  EXPECT_GE(e.placed, 3u);
-  for (const auto& s : report->registration.scans)
-    if (!s.registered) {
-      EXPECT_FALSE(s.failure.empty()) << s.id;
-    }
+  for (const auto& s : report->registration.scans) EXPECT_TRUE(s.registered) << s.id << ": " << s.failure;
+  EXPECT_EQ(e.placed, 4u);
   EXPECT_LE(e.median_m, 0.06);
   EXPECT_LE(e.worst_m, 0.20);
 }

@@ -14,12 +14,15 @@ add_library(texgrid_register
   pose_graph.cpp
   preprocess.cpp
   color_agreement.cpp
+  colored_icp.cpp
   pose_prior.cpp
   robust_pose_graph.cpp
   rgbd_ingest.cpp
   target_align.cpp
   # registration without initial poses: features, robust estimate, which scans overlap
+  global/colored_refinement.cpp
   global/global_align.cpp
+  global/image_features.cpp
   global/pair_graph.cpp
   global/pcl_features.cpp
   global/robust_estimate.cpp
@@ -33,7 +36,7 @@ target_include_directories(texgrid_register SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(texgrid_register PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(texgrid_register
   PUBLIC texgrid::formats Eigen3::Eigen
-  PRIVATE ${PCL_LIBRARIES} TBB::tbb spdlog::spdlog fmt::fmt)
+  PRIVATE ${PCL_LIBRARIES} opencv_core opencv_imgproc opencv_features2d TBB::tbb spdlog::spdlog fmt::fmt)
 texgrid_warnings(texgrid_register)
 # PCL's inlined Eigen code trips GCC 12's flow warnings; they are not ours.
 set_source_files_properties(pcl_align.cpp pcl_preprocess.cpp global/pcl_features.cpp PROPERTIES

@@ -36,18 +36,22 @@ ScanFeatures scan_features(const formats::ColorCloud& cloud, double voxel_m, con
   return f;
 }
 
-GlobalEstimate estimate_from_features(const ScanFeatures& target, const ScanFeatures& source,
-                                      const GlobalPairConfig& config) {
+namespace {
+
+/// The robust estimate over matched points (source -> target).
+GlobalEstimate estimate_from_matches(const std::vector<Eigen::Vector3f>& source_points,
+                                     const std::vector<Eigen::Vector3f>& target_points,
+                                     const std::vector<std::pair<std::size_t, std::size_t>>& matches,
+                                     const GlobalPairConfig& config, double noise_bound_m) {
   GlobalEstimate out;
-  const auto matches = feature_matches(source.features, target.features, config.mutual_only);
   out.matches = matches.size();
   std::vector<Eigen::Vector3d> a, b;
   for (const auto& [s, t] : matches) {
-    a.push_back(source.points[s].cast<double>());
-    b.push_back(target.points[t].cast<double>());
+    a.push_back(source_points[s].cast<double>());
+    b.push_back(target_points[t].cast<double>());
   }
   RobustConfig robust;
-  robust.noise_bound_m = config.noise_factor * std::max(source.voxel_m, target.voxel_m);
+  robust.noise_bound_m = noise_bound_m;
   robust.upright = config.upright;
   const auto estimate = robust_estimate(a, b, robust);
   out.clique = estimate.clique_size;
@@ -57,6 +61,20 @@ GlobalEstimate estimate_from_features(const ScanFeatures& target, const ScanFeat
     out.failure = fmt::format("{} consistent feature matches of {} (need {})", estimate.inliers, out.matches,
                               config.min_inliers);
   return out;
+}
+
+}  // namespace
+
+GlobalEstimate estimate_from_features(const ScanFeatures& target, const ScanFeatures& source,
+                                      const GlobalPairConfig& config) {
+  return estimate_from_matches(source.points, target.points,
+                               feature_matches(source.features, target.features, config.mutual_only), config,
+                               config.noise_factor * std::max(source.voxel_m, target.voxel_m));
+}
+
+GlobalEstimate estimate_from_image_features(const ImageFeatures& target, const ImageFeatures& source,
+                                            const GlobalPairConfig& config, double ratio, double noise_bound_m) {
+  return estimate_from_matches(source.points, target.points, image_matches(source, target, ratio), config, noise_bound_m);
 }
 
 GlobalPairResult register_pair_without_guess(const PreparedCloud& target, const PreparedCloud& source,

@@ -9,6 +9,7 @@
 #include "formats/color_cloud.hpp"
 #include "formats/pose.hpp"
 #include "pipeline/register/global/features.hpp"
+#include "pipeline/register/global/image_features.hpp"
 #include "pipeline/register/registration.hpp"
 
 namespace texgrid::pipeline::global {
@@ -45,6 +46,11 @@ struct GlobalEstimate {
 /// The coarse pose of `source` in `target`'s frame from their features alone.
 GlobalEstimate estimate_from_features(const ScanFeatures& target, const ScanFeatures& source,
                                       const GlobalPairConfig& config);
+
+/// The same from their image keypoints (image_features.hpp), matched by Lowe's ratio test both
+/// ways; an inlier lies within noise_bound_m.
+GlobalEstimate estimate_from_image_features(const ImageFeatures& target, const ImageFeatures& source,
+                                            const GlobalPairConfig& config, double ratio, double noise_bound_m);
 
 struct GlobalPairResult {
   GlobalEstimate estimate;

@@ -145,6 +145,7 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
   out.feature_voxel_m = site_voxel(pre, usable, unposed.features, config.preprocess.voxel_m);
   const bool retry = unposed.retry_voxel_factor > 0.0;
   std::vector<ScanFeatures> features(n), coarse_features(n);  // at the site's voxel, and at the retry's
+  std::vector<ImageFeatures> image(n);
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
     if (!usable[k]) return;
     formats::ColorCloud levelled_cloud;
@@ -152,6 +153,11 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
     const auto& cloud = levelled ? levelled_cloud : pre[k];
     features[k] = scan_features(cloud, out.feature_voxel_m, features_config);
     if (retry) coarse_features[k] = scan_features(cloud, unposed.retry_voxel_factor * out.feature_voxel_m, features_config);
+    if (unposed.image_keypoints) {  // from the scan as given: the thinned cloud is too coarse an image
+      image[k] = image_features(scans[k].cloud, unposed.image);
+      if (levelled)
+        for (auto& p : image[k].points) p = (level[k].linear().cast<float>() * p).eval();
+    }
   });
   spdlog::info("registration without poses: features at {:.3f} m voxels ({} scans){}", out.feature_voxel_m, n,
                levelled ? ", verticals known: x, y, z, yaw search" : features_config.upright ? ", upright" : "");
@@ -164,8 +170,8 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
       p.refined = align_prepared(prepared[p.target], prepared[p.source], p.estimate.T_target_source, config.pair);
       if (p.refined.ok()) return;  // else one of the poses may be wrong: the features may still find the pair
     }
-    const auto attempt = [&](const std::vector<ScanFeatures>& f, GlobalEstimate& estimate, RegistrationResult& refined) {
-      estimate = estimate_from_features(f[p.target], f[p.source], features_config);
+    const auto attempt = [&](const auto& estimate_of, GlobalEstimate& estimate, RegistrationResult& refined) {
+      estimate = estimate_of();
       // From the levelled frames back to the scanners' (identity without levelling).
       estimate.T_target_source = level[p.target].inverse() * estimate.T_target_source * level[p.source];
       if (!estimate.ok()) {
@@ -174,20 +180,30 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
       }
       refined = align_prepared(prepared[p.target], prepared[p.source], estimate.T_target_source, config.pair);
     };
+    const auto from = [&](const std::vector<ScanFeatures>& f) {
+      return [&] { return estimate_from_features(f[p.target], f[p.source], features_config); };
+    };
     const std::string from_poses = p.refined.failure.empty() ? "" : "from the known poses: " + p.refined.failure + "; ";
-    attempt(features, p.estimate, p.refined);
+    attempt(from(features), p.estimate, p.refined);
     if (!p.refined.ok()) p.refined.failure = from_poses + p.refined.failure;
-    if (p.refined.ok() || !retry) return;
-    GlobalEstimate estimate;
-    RegistrationResult refined;
-    attempt(coarse_features, estimate, refined);
-    if (refined.ok()) {
-      p.estimate = estimate;
-      p.refined = refined;
-    } else {
-      p.refined.failure += fmt::format("; with {:.3f} m features: {}", unposed.retry_voxel_factor * out.feature_voxel_m,
-                                       refined.failure);
-    }
+    // The retries: features at the coarser voxel, then the colour keypoints.
+    const auto retry_with = [&](const auto& estimate_of, const std::string& what) {
+      if (p.refined.ok()) return;
+      GlobalEstimate estimate;
+      RegistrationResult refined;
+      attempt(estimate_of, estimate, refined);
+      if (refined.ok()) {
+        p.estimate = estimate;
+        p.refined = refined;
+      } else {
+        p.refined.failure += fmt::format("; with {}: {}", what, refined.failure);
+      }
+    };
+    if (retry) retry_with(from(coarse_features), fmt::format("{:.3f} m features", unposed.retry_voxel_factor * out.feature_voxel_m));
+    if (!image[p.target].empty() && !image[p.source].empty())
+      retry_with([&] { return estimate_from_image_features(image[p.target], image[p.source], features_config,
+                                                           unposed.image.ratio, out.feature_voxel_m); },
+                 "colour keypoints");
   });
   if (progress) progress(0.5);
   drop_color_disagreeing(out.candidates, pre, config.pair, unposed);
@@ -256,6 +272,15 @@ Result<UnposedReport> register_without_poses(const std::vector<ScanInput>& scans
     report.pairs.push_back(pair);
   }
   report.preprocess_seconds = result->preprocess_seconds;
+  if (unposed.colored_refinement) {
+    ColoredRefinementConfig colored = unposed.colored;
+    const double finest = config.pair.levels_m.empty() ? config.preprocess.voxel_m : config.pair.levels_m[finest_level_index(config.pair)];
+    colored.icp.levels_m = {2.0 * finest, finest};
+    std::vector<bool> fixed(n);
+    for (std::size_t k = 0; k < n; ++k) fixed[k] = known[k].has_value();
+    const auto moved = refine_with_color(pre, fixed, report, colored);
+    if (moved > 0) spdlog::info("registration without poses: {} scans refined by colored ICP", moved);
+  }
   for (std::size_t k = 0; k < n; ++k)
     if (placement.overruled[k] && report.scans[k].registered) flag_overruled(report.scans[k], *known[k], scans[k], config,
                                                                              placement.why_overruled[k]);

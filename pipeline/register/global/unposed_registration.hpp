@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/register/global/colored_refinement.hpp"
 #include "pipeline/register/global/global_align.hpp"
 #include "pipeline/register/global/scan_context.hpp"
 #include "pipeline/register/registration.hpp"
@@ -34,6 +35,14 @@ struct UnposedConfig {
   /// (RGB-D views of a desk) has too few distinct points at the finer scale. It is then verified
   /// like any other pair. 0: no second try.
   double retry_voxel_factor = 1.5;
+  /// A pair that still fails is tried with the colour keypoints of the scans a camera took
+  /// (image_features.hpp): a textured plane (posters on a wall) is flat to FPFH at every scale.
+  bool image_keypoints = true;
+  ImageFeatureConfig image;
+  /// Colored scans: after the registration, each scan of unknown pose is aligned again by
+  /// colored ICP (colored_refinement.hpp) at twice and once the finest level's voxel.
+  bool colored_refinement = true;
+  ColoredRefinementConfig colored;
 };
 
 /// One pair (i target, j source, i < j) as tried.
