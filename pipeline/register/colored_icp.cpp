@@ -100,13 +100,12 @@ ColoredIcpResult colored_icp(const formats::ColorCloud& target, const formats::C
     std::vector<double> s_intensity(s_cloud.size());
     for (std::size_t i = 0; i < s_cloud.size(); ++i) s_intensity[i] = intensity(s_cloud.colors[i]);
     std::size_t matched = 0;
-    double sq = 0.0, joint = 0.0;
+    double sq = 0.0;
     for (int it = 0; it < config.max_iterations; ++it) {
       Mat6 H = Mat6::Zero();
       Vec6 g = Vec6::Zero();
       matched = 0;
       sq = 0.0;
-      joint = 0.0;
       for (std::size_t i = 0; i < s_cloud.size(); ++i) {
         const Eigen::Vector3d x = T * s_cloud.points[i].cast<double>();
         const auto hit = t.grid->nearest_within(x.cast<float>(), max_d);
@@ -125,7 +124,6 @@ ColoredIcpResult colored_icp(const formats::ColorCloud& target, const formats::C
         g += jg * (lg * rg) + jc * (lc * rc);
         ++matched;
         sq += rg * rg;
-        joint += config.lambda_geometric * rg * rg + (1.0 - config.lambda_geometric) * rc * rc;
       }
       ++out.iterations;
       if (matched < 6) break;
@@ -136,10 +134,6 @@ ColoredIcpResult colored_icp(const formats::ColorCloud& target, const formats::C
     }
     out.fitness = s_cloud.empty() ? 0.0 : static_cast<double>(matched) / static_cast<double>(s_cloud.size());
     out.rmse_m = matched > 0 ? std::sqrt(sq / static_cast<double>(matched)) : 0.0;
-    const double unmatched_cost = config.lambda_geometric * max_d * max_d + (1.0 - config.lambda_geometric) * 0.01;
-    out.cost = s_cloud.empty() ? 0.0
-                               : (joint + static_cast<double>(s_cloud.size() - matched) * unmatched_cost) /
-                                     static_cast<double>(s_cloud.size());
   }
   out.T_target_source = T;
   if (out.fitness < config.min_fitness)

@@ -30,10 +30,6 @@ struct ColoredIcpResult {
   int iterations = 0;      ///< summed over levels
   double fitness = 0.0;    ///< finest level: share of source points with a correspondence
   double rmse_m = 0.0;     ///< of their point-to-plane distances
-  /// Finest level, per source point: lambda r_G^2 + (1 - lambda) r_C^2, an unmatched point
-  /// counted as matched at the correspondence distance with a 0.1 intensity error (truncated):
-  /// lower is better, comparable between starts on the same clouds.
-  double cost = 0.0;
   std::string failure;     ///< empty on success
   bool ok() const { return failure.empty(); }
 };
