@@ -11,6 +11,23 @@
 
 namespace texgrid::pipeline::detail {
 
+inline std::uint64_t NeighborGrid::pack(std::int64_t x, std::int64_t y, std::int64_t z) {
+  return formats::pack_voxel_key(x, y, z);  // ±1e6 cells per axis
+}
+
+// inline: called per visited cell of every query; an exported function in a shared library would
+// be called through the PLT and not inlined.
+inline std::pair<std::uint32_t, std::uint32_t> NeighborGrid::cell(std::int64_t x, std::int64_t y, std::int64_t z) const {
+  if (starts_.empty()) {
+    const auto it = cells_.find(pack(x, y, z));
+    return it == cells_.end() ? std::pair<std::uint32_t, std::uint32_t>{0, 0} : it->second;
+  }
+  x -= lo_[0], y -= lo_[1], z -= lo_[2];
+  if (x < 0 || y < 0 || z < 0 || x >= size_[0] || y >= size_[1] || z >= size_[2]) return {0, 0};
+  const auto c = static_cast<std::size_t>((x * size_[1] + y) * size_[2] + z);
+  return {starts_[c], starts_[c + 1]};
+}
+
 NeighborGrid::NeighborGrid(const std::vector<Eigen::Vector3f>& points, double max_radius_m,
                            const std::vector<Eigen::Vector3f>& normals)
     : cell_m_(max_radius_m) {
@@ -87,21 +104,6 @@ void NeighborGrid::resize(std::size_t n, bool with_normals) {
   index_.resize(n);
 }
 
-std::pair<std::uint32_t, std::uint32_t> NeighborGrid::cell(std::int64_t x, std::int64_t y, std::int64_t z) const {
-  if (starts_.empty()) {
-    const auto it = cells_.find(pack(x, y, z));
-    return it == cells_.end() ? std::pair<std::uint32_t, std::uint32_t>{0, 0} : it->second;
-  }
-  x -= lo_[0], y -= lo_[1], z -= lo_[2];
-  if (x < 0 || y < 0 || z < 0 || x >= size_[0] || y >= size_[1] || z >= size_[2]) return {0, 0};
-  const auto c = static_cast<std::size_t>((x * size_[1] + y) * size_[2] + z);
-  return {starts_[c], starts_[c + 1]};
-}
-
-std::uint64_t NeighborGrid::pack(std::int64_t x, std::int64_t y, std::int64_t z) {
-  return formats::pack_voxel_key(x, y, z);  // ±1e6 cells per axis
-}
-
 template <class Visit>
 void NeighborGrid::visit_near(const Eigen::Vector3f& q, const float& bound2, Visit&& visit) const {
   const auto visit_cell = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
@@ -126,6 +128,39 @@ void NeighborGrid::visit_near(const Eigen::Vector3f& q, const float& bound2, Vis
         if (gap(0, dx) + gap(1, dy) + gap(2, dz) > bound2) continue;  // the whole cell is farther
         visit_cell(c[0] + dx, c[1] + dy, c[2] + dz);
       }
+}
+
+template <class Visit>
+void NeighborGrid::visit_near_ordered(const Eigen::Vector3f& q, const float& bound2, Visit&& visit) const {
+  std::int64_t c[3];
+  float below[3], above[3];  // squared distances to the lower and upper face of the query's cell
+  for (int a = 0; a < 3; ++a) {
+    const double s = q[a] / cell_m_;  // as the constructor computes it
+    c[a] = static_cast<std::int64_t>(std::floor(s));
+    const double f = (s - static_cast<double>(c[a])) * cell_m_;
+    below[a] = static_cast<float>(f * f);
+    above[a] = static_cast<float>((cell_m_ - f) * (cell_m_ - f));
+  }
+  const auto visit_cell = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+    const auto [begin, end] = cell(x, y, z);
+    for (std::uint32_t i = begin; i < end; ++i) visit(i, (points_[i] - q).squaredNorm());
+  };
+  visit_cell(c[0], c[1], c[2]);
+  const auto gap = [&](int a, int d) { return d < 0 ? below[a] : d > 0 ? above[a] : 0.0F; };
+  std::array<std::pair<float, int>, 26> order;  // (gap, neighbour code (dx + 1) * 9 + (dy + 1) * 3 + dz + 1)
+  std::size_t n = 0;
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const float g = gap(0, dx) + gap(1, dy) + gap(2, dz);
+        if (g <= bound2) order[n++] = {g, (dx + 1) * 9 + (dy + 1) * 3 + dz + 1};
+      }
+  std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n));
+  for (std::size_t k = 0; k < n && order[k].first <= bound2; ++k) {
+    const int code = order[k].second;
+    visit_cell(c[0] + code / 9 - 1, c[1] + code / 3 % 3 - 1, c[2] + code % 3 - 1);
+  }
 }
 
 std::optional<NeighborGrid::Hit> NeighborGrid::nearest_within(const Eigen::Vector3f& q, double radius_m,
@@ -164,7 +199,7 @@ void NeighborGrid::k_nearest_within(const Eigen::Vector3f& q, std::size_t k, dou
            (a.squared_distance_m2 == b.squared_distance_m2 && a.index < b.index);
   };
   float bound2 = static_cast<float>(radius_m * radius_m);
-  visit_near(q, bound2, [&](std::uint32_t i, float d2) {
+  visit_near_ordered(q, bound2, [&](std::uint32_t i, float d2) {
     if (d2 > bound2) return;
     const Hit hit{i, d2};
     if (out.size() == k) {

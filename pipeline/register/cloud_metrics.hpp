@@ -68,6 +68,11 @@ class NeighborGrid {
   /// query, its own cell first; `visit` may lower bound2 (a reference) to prune the rest.
   template <class Visit>
   void visit_near(const Eigen::Vector3f& query, const float& bound2, Visit&& visit) const;
+  /// visit_near with the neighbouring cells nearest first, stopping at the first farther than
+  /// sqrt(bound2): for a search whose bound falls only after several points (k nearest), the
+  /// near cells lower it before the far ones are looked at. Same points as visit_near would pass.
+  template <class Visit>
+  void visit_near_ordered(const Eigen::Vector3f& query, const float& bound2, Visit&& visit) const;
 
   double cell_m_;  ///< [m] max_radius_m
   std::vector<Eigen::Vector3f> points_;  ///< ordered by cell
