@@ -83,6 +83,8 @@ pipeline::RegistrationConfig config_for(const Case& c) {
   config.pair.min_fitness = 0.2;
   config.overlap_radius_m = c.overlap_radius_m;
   config.preprocess.normal_neighbors = 0;  // register_scans makes its own per level
+  if (const char* n = std::getenv("TEXGRID_SOURCE_POINTS"))  // while tuning: --source-points
+    config.pair.max_source_points = static_cast<std::size_t>(std::atol(n));
   return config;
 }
 

@@ -58,6 +58,36 @@ void print(const pipeline::global::UnposedReport& report, const std::vector<Pose
   }
 }
 
+/// Scan k's stated (known) pose set to `stated`, as scans.yaml would give it.
+void state_pose(MixedSite& site, std::size_t k, const Pose3& stated) {
+  site.scans[k].T_world_scanner = stated;
+  site.known[k] = stated;
+}
+
+/// The site registered with the default settings, its figures printed.
+Result<pipeline::global::UnposedReport> register_site(const MixedSite& site) {
+  auto report = pipeline::global::register_without_poses(site.scans, site.known, pipeline::RegistrationConfig{}, {});
+  if (report) print(*report, site.truth);
+  return report;
+}
+
+/// Known scan k registered, within its stated sigma of its stated pose, and not suspect.
+void expect_within_sigma(const pipeline::global::UnposedReport& report, const MixedSite& site, std::size_t k) {
+  const auto& s = report.registration.scans[k];
+  ASSERT_TRUE(s.registered) << s.id << ": " << s.failure;
+  const auto moved = pose_error(*site.known[k], s.T_world_scanner);
+  EXPECT_LE(moved.translation_m, kSigmaM) << s.id;
+  EXPECT_LE(moved.rotation_rad, kSigmaRad) << s.id;
+  EXPECT_FALSE(s.suspect) << s.id << ": " << s.suspect_reason;
+}
+
+/// A scan whose stated pose the data refutes: flagged suspect for its move, tens of sigma.
+void expect_flagged(const pipeline::ScanOutcome& s) {
+  EXPECT_TRUE(s.suspect) << s.id;
+  EXPECT_NE(s.suspect_reason.find("sigma from its initial pose"), std::string::npos) << s.suspect_reason;
+  EXPECT_GT(s.move_sigmas, 10.0) << s.id;
+}
+
 /// Unknown scans on the truth (1 cm / 0.1 deg, the bound on the simulated lab) where the
 /// identity, their only other guess, is metres off.
 void expect_unknown_on_truth(const pipeline::global::UnposedReport& report, const MixedSite& site) {
@@ -74,24 +104,19 @@ void expect_unknown_on_truth(const pipeline::global::UnposedReport& report, cons
 
 TEST(MixedPriors, KnownScansStayWithinSigmaUnknownOnesLandOnTheTruth) {
   const auto site = mixed_site();
-  const auto report = pipeline::global::register_without_poses(site.scans, site.known, pipeline::RegistrationConfig{}, {});
+  const auto report = register_site(site);
   ASSERT_TRUE(report.ok()) << report.error().message;
-  print(*report, site.truth);
   EXPECT_EQ(report->candidates.size(), 10u);
   for (std::size_t k = 0; k < 3; ++k) {
-    const auto& s = report->registration.scans[k];
-    ASSERT_TRUE(s.registered) << s.id << ": " << s.failure;
     // Within its stated sigma of its stated pose, and nearer the truth than that pose (the prior alone).
-    const auto moved = pose_error(*site.known[k], s.T_world_scanner);
-    EXPECT_LE(moved.translation_m, kSigmaM) << s.id;
-    EXPECT_LE(moved.rotation_rad, kSigmaRad) << s.id;
+    expect_within_sigma(*report, site, k);
+    const auto& s = report->registration.scans[k];
     const auto e = pose_error(site.truth[k], s.T_world_scanner);
     EXPECT_LT(e.translation_m, 0.002) << s.id;
     EXPECT_LT(e.rotation_rad, 0.05 * kDeg) << s.id;
     if (k > 0) {
       EXPECT_LT(e.translation_m, 0.5 * pose_error(site.truth[k], *site.known[k]).translation_m) << s.id;
     }
-    EXPECT_FALSE(s.suspect) << s.id << ": " << s.suspect_reason;
   }
   expect_unknown_on_truth(*report, site);
 }
@@ -101,16 +126,10 @@ TEST(MixedPriors, KnownScansStayWithinSigmaUnknownOnesLandOnTheTruth) {
 /// known scans nor the unknown ones it is paired with follow it.
 TEST(MixedPriors, AWrongKnownPoseIsFlaggedAndDragsNoNeighbour) {
   auto site = mixed_site();
-  const Pose3 wrong = test::station(1.0, 0.0, 0.0, 0.0) * site.truth[2];
-  site.scans[2].T_world_scanner = wrong;
-  site.known[2] = wrong;
-  const auto report = pipeline::global::register_without_poses(site.scans, site.known, pipeline::RegistrationConfig{}, {});
+  state_pose(site, 2, test::station(1.0, 0.0, 0.0, 0.0) * site.truth[2]);
+  const auto report = register_site(site);
   ASSERT_TRUE(report.ok()) << report.error().message;
-  print(*report, site.truth);
-  const auto& flagged = report->registration.scans[2];
-  EXPECT_TRUE(flagged.suspect);
-  EXPECT_NE(flagged.suspect_reason.find("sigma from its initial pose"), std::string::npos) << flagged.suspect_reason;
-  EXPECT_GT(flagged.move_sigmas, 10.0);
+  expect_flagged(report->registration.scans[2]);
   for (std::size_t k = 0; k < 2; ++k) {
     const auto& s = report->registration.scans[k];
     EXPECT_LT(pose_error(site.truth[k], s.T_world_scanner).translation_m, 0.002) << s.id;
@@ -126,30 +145,17 @@ TEST(MixedPriors, AWrongKnownPoseIsFlaggedAndDragsNoNeighbour) {
 TEST(MixedPriors, AWrongFirstKnownPoseDoesNotMoveTheFrame) {
   auto site = mixed_site();
   const Pose3 wrong = site.truth[0] * test::station(1.0, 0.0, 0.0, 10.0 * kDeg);
-  site.scans[0].T_world_scanner = wrong;
-  site.known[0] = wrong;
+  state_pose(site, 0, wrong);
   // The two right known poses err in opposite senses (independent errors): the frame they agree
   // on is near the truth.
-  const Pose3 opposite = site.truth[2] * test::station(0.008, -0.006, 0.0, 0.3 * kDeg).inverse();
-  site.scans[2].T_world_scanner = opposite;
-  site.known[2] = opposite;
-  const auto report = pipeline::global::register_without_poses(site.scans, site.known, pipeline::RegistrationConfig{}, {});
+  state_pose(site, 2, site.truth[2] * test::station(0.008, -0.006, 0.0, 0.3 * kDeg).inverse());
+  const auto report = register_site(site);
   ASSERT_TRUE(report.ok()) << report.error().message;
-  print(*report, site.truth);
   const auto& flagged = report->registration.scans[0];
   ASSERT_TRUE(flagged.registered) << flagged.failure;
-  EXPECT_TRUE(flagged.suspect);
-  EXPECT_NE(flagged.suspect_reason.find("sigma from its initial pose"), std::string::npos) << flagged.suspect_reason;
-  EXPECT_GT(flagged.move_sigmas, 10.0);
+  expect_flagged(flagged);
   EXPECT_GT(pose_error(site.truth[0], wrong).translation_m, 0.9);
-  for (std::size_t k = 1; k < 3; ++k) {
-    const auto& s = report->registration.scans[k];
-    ASSERT_TRUE(s.registered) << s.id << ": " << s.failure;
-    const auto moved = pose_error(*site.known[k], s.T_world_scanner);
-    EXPECT_LE(moved.translation_m, kSigmaM) << s.id;
-    EXPECT_LE(moved.rotation_rad, kSigmaRad) << s.id;
-    EXPECT_FALSE(s.suspect) << s.id << ": " << s.suspect_reason;
-  }
+  for (std::size_t k = 1; k < 3; ++k) expect_within_sigma(*report, site, k);
   // The frame is the two right known poses' (each 1 cm / 0.3 deg off): every scan, the wrong one
   // included, within 2.5 cm / 0.25 deg of the truth, and within 2 mm / 0.02 deg of it relative to
   // scan s1 (the frame's own error taken out). From the first known pose they would be 1 m off.

@@ -50,9 +50,10 @@ struct PairConfig {
   int max_iterations = 40;             ///< per level
   /// GICP / ICP: a level's source of more points than this is evenly strided down to about this
   /// many (0: all points; NDT always uses all), and so is the sample the figures are measured on.
-  /// A 5 cm room scan has 200k+ points; 50k evenly spread fix its pose as well (the simulated lab's
-  /// errors did not change), and each pass over them costs a quarter.
-  std::size_t max_source_points = 50000;
+  /// A 5 cm lab scan has 236k points; 30k evenly spread fix its pose as well (the simulated lab's
+  /// errors stay within 0.2 cm), and each pass over them costs an eighth. The real RGB-D frames
+  /// (3-5 cm voxels) hold fewer and are aligned whole.
+  std::size_t max_source_points = 30000;
   double inlier_factor = 2.0;          ///< fitness / RMSE inlier distance = factor × finest voxel
   double min_fitness = 0.3;            ///< below this fraction of inliers the pair failed
   double max_correction_m = 2.0;       ///< [m] a larger change from the initial guess = diverged
