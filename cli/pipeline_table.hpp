@@ -1,5 +1,6 @@
 #pragma once
-// The closing table of a pipeline run: stage, time, key figures, artefacts.
+// The closing table of a pipeline run: stage, time, CPU time and peak memory of its tasks, key
+// figures, artefacts.
 #include <string>
 #include <vector>
 

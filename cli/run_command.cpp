@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <csignal>
 #include <iostream>
+#include <optional>
 
 #include "cli/command.hpp"
 #include "cli/command_table.hpp"
@@ -35,11 +37,39 @@ struct RunCommandOptions {
   std::size_t task = 0;
 };
 
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void remember_stop_signal(int signal) { g_stop_signal = signal; }
+
+/// While a Slurm run follows its jobs, SIGINT and SIGTERM ask it to cancel them and stop (instead
+/// of ending the process with the jobs still queued). The previous handlers come back afterwards.
+class StopSignals {
+ public:
+  StopSignals() {
+    struct sigaction action {};
+    action.sa_handler = remember_stop_signal;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGINT, &action, &old_int_);
+    ::sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopSignals() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
 pipeline::CommandRunner self_runner(const GlobalOptions& global) {
   return [&global](const std::vector<std::string>& args, const fs::path& out) {
     std::vector<std::string> a = args;
     if (global.quiet) a.push_back("--quiet");
-    return run_self(a, out);
+    ChildUsage used;
+    const int code = run_self(a, out, &used);
+    return pipeline::CommandResult(code, pipeline::TaskUsage{used.cpu_seconds, used.max_rss_mib});
   };
 }
 
@@ -78,6 +108,7 @@ int run_pipeline_file(const RunCommandOptions& o, const pipeline::RunOptions& op
     if (o.cpus_per_task > 0) slurm.slurm.cpus_per_task = o.cpus_per_task;
     slurm.self_command = {front_executable().string(), "run", fs::absolute(o.pipeline).string(), "-o", workdir.string()};
     if (global.quiet) slurm.self_command.push_back("--quiet");
+    slurm.interrupted = [] { return static_cast<int>(g_stop_signal); };
   }
   auto lock = pipeline::lock_work_folder(workdir);  // held until this run ends, however it ends
   if (!lock) return report(lock.error());
@@ -88,10 +119,15 @@ int run_pipeline_file(const RunCommandOptions& o, const pipeline::RunOptions& op
       std::cerr << fmt::format("[{}/{}] {} {} ({:.1f} s)\n", done, stages.size(), outcome.name,
                                outcome.skipped ? "skipped (unchanged)" : "done", outcome.seconds);
   };
+  std::optional<StopSignals> stop_signals;
+  if (o.executor == "slurm") stop_signals.emplace();
   auto outcomes = o.executor == "slurm"
                       ? pipeline::run_stages_on_slurm(stages, workdir, options, slurm, pipeline::run_program, on_done)
                       : pipeline::run_stages(stages, workdir, options, self_runner(global), on_done, o.jobs);
-  if (!outcomes) return report(outcomes.error());
+  if (!outcomes) {
+    const int code = report(outcomes.error());
+    return g_stop_signal ? 128 + static_cast<int>(g_stop_signal) : code;  // the shell's code for a signal
+  }
   std::cout << pipeline_table(spec->name, *outcomes);
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,7 +15,7 @@
 namespace texgrid::cli {
 namespace fs = std::filesystem;
 
-int run_self(const std::vector<std::string>& args, const fs::path& stdout_file) {
+int run_self(const std::vector<std::string>& args, const fs::path& stdout_file, ChildUsage* usage) {
   std::error_code ec;
   const fs::path self = front_executable();
   if (self.empty()) return 127;
@@ -41,8 +42,14 @@ int run_self(const std::vector<std::string>& args, const fs::path& stdout_file) 
     _exit(127);
   }
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
+  struct rusage used {};
+  while (wait4(pid, &status, 0, &used) < 0) {
     if (errno != EINTR) return 127;
+  }
+  if (usage) {
+    const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+    usage->cpu_seconds = seconds(used.ru_utime) + seconds(used.ru_stime);
+    usage->max_rss_mib = static_cast<double>(used.ru_maxrss) / 1024.0;  // Linux: KiB
   }
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   if (!temp.empty()) {

@@ -11,7 +11,7 @@ texgrid_test(runner_executor_test runner_executor_test.cpp LIBS texgrid::runner)
 # The Slurm adapter: command lines and recorded sbatch / squeue / sacct output.
 texgrid_test(runner_slurm_test runner_slurm_test.cpp LIBS texgrid::runner)
 # The executors end to end: the local pool and a single-node Slurm against the sequential run.
-texgrid_test(runner_executor_e2e_test runner_executor_e2e_test.cpp)
+texgrid_test(runner_executor_e2e_test runner_executor_e2e_test.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(runner_executor_e2e_test PRIVATE TEXGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(runner_executor_e2e_test texgrid)
 # The stages' typed options: file -> config -> argv -> the subcommand's own parser -> same config.

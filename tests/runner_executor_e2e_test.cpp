@@ -1,7 +1,9 @@
 // The executors end to end on the small lab pipeline: the local pool (-j 3) and a real single-node
 // Slurm (scripts/slurm_single_node.sh) leave the same artefacts, byte for byte, as the sequential
 // run; only the stage records (which hold times) and the work folder's path inside the maps differ.
+// A Slurm run stopped by a signal cancels its jobs.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -78,6 +80,20 @@ class ExecutorsEndToEnd : public ::testing::Test {
   static inline bool sequential_ok_ = false;
 };
 
+/// Each task's process measured itself: CPU seconds above zero and a peak resident set of at least
+/// the few MiB any texgrid process holds, in the stage's record.
+void expect_task_usage(const fs::path& stage_folder) {
+  const auto record = nlohmann::json::parse(slurp(stage_folder / "stage.json"));
+  ASSERT_TRUE(record.contains("tasks")) << stage_folder;
+  ASSERT_FALSE(record["tasks"].empty()) << stage_folder;
+  for (const auto& task : record["tasks"]) {
+    ASSERT_TRUE(task.contains("cpu_seconds")) << stage_folder << ": " << task.dump();
+    EXPECT_GT(task["cpu_seconds"].get<double>(), 0.0) << stage_folder;
+    EXPECT_GT(task["max_rss_mib"].get<double>(), 4.0) << stage_folder;
+    EXPECT_LT(task["max_rss_mib"].get<double>(), 16384.0) << stage_folder;
+  }
+}
+
 bool have(const std::string& tool) {
   return run_shell("command -v " + tool + " >/dev/null 2>&1 || test -x /usr/sbin/" + tool) == 0;
 }
@@ -89,6 +105,7 @@ TEST_F(ExecutorsEndToEnd, LocalPoolGivesTheSequentialRunsFiles) {
   const fs::path pool = dir() / "pool";
   ASSERT_EQ(run_texgrid("run " + pipeline_.string() + " -o " + pool.string() + " --executor local -j 3 --quiet"), 0);
   expect_same_artefacts(dir() / "sequential", pool);
+  for (const char* stage : {"simulate", "build-openvdb", "mesh-openvdb"}) expect_task_usage(pool / stage);
   std::string table;
   const fs::path out = dir() / "again.txt";
   ASSERT_EQ(run_texgrid("run " + pipeline_.string() + " -o " + pool.string() + " -j 3", out), 0);
@@ -115,6 +132,7 @@ TEST_F(ExecutorsEndToEnd, SingleNodeSlurmGivesTheLocalRunsFiles) {
   ASSERT_EQ(run_texgrid(run, out, err), 0) << slurp(err);
   expect_same_artefacts(dir() / "sequential", work);
   EXPECT_TRUE(fs::exists(work / ".slurm" / "build-openvdb" / "task-0.log")) << "each task logs beside the work folder";
+  for (const char* stage : {"simulate", "build-openvdb", "mesh-openvdb"}) expect_task_usage(work / stage);  // without accounting
 
   ASSERT_EQ(run_texgrid(run, out, err), 0) << slurp(err);
   EXPECT_EQ(slurp(out).find(" ran "), std::string::npos) << "an unchanged pipeline submits nothing\n" << slurp(out);
@@ -138,5 +156,57 @@ TEST_F(ExecutorsEndToEnd, SingleNodeSlurmGivesTheLocalRunsFiles) {
   EXPECT_TRUE(fs::exists(work / ".mesh-openvdb.resume" / "map_blocks.ply"));
   EXPECT_EQ(slurp(work / "mesh-openvdb" / "map_blocks.ply"), slurp(dir() / "sequential" / "mesh-openvdb" / "map_blocks.ply"))
       << "the last good stage stays in place";
+
+  // Interrupted (SIGTERM once its jobs are queued): the run cancels every job it submitted, exits
+  // with 128 + 15 and leaves the folder unlocked, its stages unfinished rather than half-written.
+  const fs::path stopped = dir() / "interrupted";
+  const fs::path rc_file = dir() / "interrupted_rc.txt";
+  const std::string background = "'" + texgrid::testing::texgrid_binary() + "' run " + pipeline_.string() + " -o " +
+                                 stopped.string() + " --executor slurm >/dev/null 2>" + err.string() + " & pid=$!; " +
+                                 "for i in $(seq 300); do [ -n \"$(squeue -h -o %i 2>/dev/null)\" ] && break; sleep 0.1; done; " +
+                                 "sleep 1; kill -TERM $pid; wait $pid; echo $? > " + rc_file.string();
+  ASSERT_EQ(run_shell(background), 0);
+  EXPECT_EQ(slurp(rc_file), "143\n") << slurp(err);
+  EXPECT_NE(slurp(err).find("interrupted by signal 15: cancelled"), std::string::npos) << slurp(err);
+  EXPECT_EQ(run_shell("test -z \"$(squeue -h -o %i)\""), 0) << "no job of the interrupted run is left in the queue";
+  // the lock is free: a step outside a run says no run holds the folder (held, it would look for the stage)
+  EXPECT_EQ(run_texgrid("run " + pipeline_.string() + " -o " + stopped.string() + " --stage-step prepare --stage nosuch", out, err), 2)
+      << slurp(err);
+  EXPECT_NE(slurp(err).find("none does"), std::string::npos) << slurp(err);
+  for (const char* stage : {"build-openvdb", "mesh-openvdb"}) EXPECT_FALSE(fs::exists(stopped / stage)) << stage;
   ::unsetenv("SLURM_CONF");
+}
+
+// The building (three storeys, a robot log per storey): `texgrid run` localizes every storey's
+// log as its own task on that storey's map, and eval scores each against its storey's truth.
+// Small preset (three stations, 12 robot frames per storey), 10 cm map, two tasks at a time.
+TEST(BuildingPipeline, LocalizesEveryStoreyOnItsOwnMap) {
+  const TempDir dir("building_pipeline");
+  const fs::path pipeline = dir.path() / "building.yaml";
+  std::ofstream(pipeline) << "name: building\n"
+                          << "simulate: {world: " << TEXGRID_SAMPLE_DATA << "/worlds/building.yaml, preset: small, seed: 1}\n"
+                          << "register: false\n"
+                          << "build: {backends: [openvdb], resolution: 0.1}\n"
+                          << "floor: {}\n"
+                          << "mesh: {styles: [blocks], format: ply}\n"
+                          << "localize:\n  - {sensor: laser, particles: 200, seed: 1}\n"
+                          << "eval: true\n";
+  const fs::path work = dir.path() / "work", out = dir.path() / "out.txt", err = dir.path() / "err.txt";
+  ASSERT_EQ(run_texgrid("run " + pipeline.string() + " -o " + work.string() + " -j 2", out, err), 0) << slurp(err);
+  ASSERT_TRUE(fs::exists(work / "floor-openvdb" / "storeys.yaml"));
+  for (int k = 0; k < 3; ++k) {
+    SCOPED_TRACE(k);
+    const std::string storey = "storey_" + std::to_string(k);
+    ASSERT_TRUE(fs::exists(work / "localize-laser" / storey / "trajectory_best.tum"));
+    const auto summary = nlohmann::json::parse(slurp(work / "localize-laser" / storey / "summary.json"));
+    EXPECT_EQ(summary.at("map").get<std::string>(), (work / "floor-openvdb" / storey / "floor.yaml").string());
+    EXPECT_EQ(summary.at("log").get<std::string>(), (work / "simulate" / "robot" / storey).string());
+    const auto truth = nlohmann::json::parse(slurp(work / "eval" / ("laser_" + storey + "_vs_truth.json")));
+    EXPECT_EQ(truth.at("reference").get<std::string>(), (work / "simulate" / "robot" / storey / "groundtruth.tum").string());
+    const double mean = truth.at("mean_xy_m").get<double>();
+    std::cerr << storey << ": laser mean " << mean << " m, max " << truth.at("max_xy_m").get<double>() << " m\n";
+    EXPECT_LT(mean, 0.5) << "tracked on " << storey << "'s map (12 frames; docs/experiments.md)";
+    EXPECT_TRUE(fs::exists(work / "eval" / ("all_sensors_" + storey + ".png")));
+  }
+  EXPECT_NE(slurp(out).find("storey 2: laser"), std::string::npos) << "the table names each storey's run\n" << slurp(out);
 }

@@ -72,6 +72,24 @@ std::vector<StagePlan> diamond(const fs::path& input, const fs::path& work) {
   return plan;
 }
 
+/// The diamond in WORK whose stage c has a second, independent task that fails until `heal`
+/// exists; the input file holds `input`.
+struct FailingDiamond {
+  FailingDiamond(const std::string& name, const std::string& input) : dir(name), work(dir / "work") {
+    write(dir / "in.txt", input);
+    plan = diamond(dir / "in.txt", work);
+    plan[2].commands.push_back({{"fail", "{OUT}/late.txt"}, ""});
+    fake.heal = dir / "heal";
+  }
+  CommandRunner runner() {
+    return [this](const auto& a, const auto& o) { return fake(a, o); };
+  }
+  TempDir dir;
+  fs::path work;
+  std::vector<StagePlan> plan;
+  FakeTexgrid fake;
+};
+
 }  // namespace
 
 TEST(ExecutorDag, StagesWaitOnlyForTheFoldersTheyRead) {
@@ -148,15 +166,11 @@ TEST(LocalExecutor, PoolRunsIndependentStagesAtOnceAndKeepsTheirOrder) {
 }
 
 TEST(LocalExecutor, FailedTaskStopsItsDependantsOnlyAndTheNextRunRedoesOnlyIt) {
-  const TempDir dir("local_fail");
-  write(dir / "in.txt", "x");
-  const fs::path work = dir / "work";
-  auto plan = diamond(dir / "in.txt", work);
-  // stage c gets a second, independent task that fails until `heal` exists
-  plan[2].commands.push_back({{"fail", "{OUT}/late.txt"}, ""});
-  FakeTexgrid fake;
-  fake.heal = dir / "heal";
-  auto runner = [&](const auto& a, const auto& o) { return fake(a, o); };
+  FailingDiamond failing("local_fail", "x");
+  const fs::path& work = failing.work;
+  const auto& plan = failing.plan;
+  auto& fake = failing.fake;
+  const auto runner = failing.runner();
   for (const int jobs : {1, 3}) {
     SCOPED_TRACE(jobs);
     fs::remove_all(work);
@@ -187,18 +201,52 @@ TEST(LocalExecutor, FailedTaskStopsItsDependantsOnlyAndTheNextRunRedoesOnlyIt) {
 }
 
 TEST(LocalExecutor, ResumeIsDroppedWhenTheStageChanged) {
-  const TempDir dir("local_resume_changed");
-  write(dir / "in.txt", "v1");
-  const fs::path work = dir / "work";
-  auto plan = diamond(dir / "in.txt", work);
-  plan[2].commands.push_back({{"fail", "{OUT}/late.txt"}, ""});
-  FakeTexgrid fake;
-  fake.heal = dir / "heal";
-  auto runner = [&](const auto& a, const auto& o) { return fake(a, o); };
+  FailingDiamond failing("local_resume_changed", "v1");
+  const fs::path& work = failing.work;
+  const auto& plan = failing.plan;
+  const auto runner = failing.runner();
   ASSERT_FALSE(run_stages(plan, work, {}, runner, {}, 2).ok());
   ASSERT_TRUE(fs::exists(work / ".c.resume"));
-  write(dir / "in.txt", "v2");
-  write(fake.heal, "");
+  write(failing.dir / "in.txt", "v2");
+  write(failing.fake.heal, "");
   ASSERT_TRUE(run_stages(plan, work, {}, runner, {}, 2).ok());
   EXPECT_EQ(read(work / "c" / "c.txt"), "v2") << "a resume folder of other inputs must not be reused";
+}
+
+// What each task's process used goes into its stage's record, and comes back from the record when
+// the stage is skipped; a runner that measures nothing leaves the tasks without usage.
+TEST(LocalExecutor, StageRecordKeepsEveryTasksCpuAndPeakMemory) {
+  const TempDir dir("local_usage");
+  write(dir / "in.txt", "x");
+  const fs::path work = dir / "work";
+  const auto plan = diamond(dir / "in.txt", work);
+  FakeTexgrid fake;
+  auto measured = [&](const std::vector<std::string>& a, const fs::path& o) {
+    const int code = fake(a, o);
+    const double mib = a.back().ends_with("d2.txt") ? 64.0 : 8.0;
+    return CommandResult(code, TaskUsage{0.25, mib});
+  };
+  auto first = run_stages(plan, work, {}, measured, {}, 2);
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  const auto& d = (*first)[3];
+  ASSERT_EQ(d.tasks.size(), 2u);
+  ASSERT_TRUE(d.tasks[1].usage.has_value());
+  EXPECT_DOUBLE_EQ(d.tasks[1].usage->max_rss_mib, 64.0);
+  EXPECT_DOUBLE_EQ(d.tasks[0].usage->cpu_seconds, 0.25);
+  EXPECT_GT(d.tasks[0].seconds, 0.05) << "each task's wall time (the fake sleeps 60 ms)";
+  const auto record = nlohmann::json::parse(read(work / "d" / kStageRecord));
+  ASSERT_EQ(record.at("tasks").size(), 2u);
+  EXPECT_DOUBLE_EQ(record["tasks"][1].at("max_rss_mib").get<double>(), 64.0);
+
+  auto again = run_stages(plan, work, {}, measured, {}, 2);
+  ASSERT_TRUE(again.ok());
+  ASSERT_TRUE((*again)[3].skipped);
+  ASSERT_EQ((*again)[3].tasks.size(), 2u);
+  ASSERT_TRUE((*again)[3].tasks[1].usage.has_value()) << "a skipped stage reports the usage of the run that made it";
+  EXPECT_DOUBLE_EQ((*again)[3].tasks[1].usage->max_rss_mib, 64.0);
+
+  auto unmeasured = [&](const auto& a, const auto& o) { return fake(a, o); };
+  auto forced = run_stages(plan, work, {true, "", ""}, unmeasured, {}, 1);
+  ASSERT_TRUE(forced.ok());
+  EXPECT_FALSE((*forced)[0].tasks.at(0).usage.has_value());
 }

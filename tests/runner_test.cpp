@@ -6,9 +6,11 @@
 #include <fstream>
 
 #include "cli/runner/content_hash.hpp"
+#include "cli/runner/executor_dag.hpp"
 #include "cli/runner/pipeline_spec.hpp"
 #include "cli/runner/stage_executor.hpp"
 #include "cli/runner/stage_kind.hpp"
+#include "cli/runner/stage_plan.hpp"
 #include "cli/runner/stage_summary.hpp"
 #include "testing/temp_dir.hpp"
 
@@ -306,4 +308,69 @@ TEST(StageKinds, EveryPlannedStageHasAnEntryAndTheDesignDocNamesIt) {
   }
   // a kind this version does not know (an older stage.json) still gets a line, never a crash
   EXPECT_EQ(summary_line("retired", {{"a", 1}}), "a=1");
+}
+
+// A building: the simulator writes one robot log per storey (robot/storey_K), so every localize
+// stage runs one independent task per storey, each on its storey's map (--storey K), and eval
+// scores each storey's run against that storey's ground truth.
+TEST(PipelineSpec, BuildingLocalizesEveryStoreyAsItsOwnTask) {
+  const TempDir dir("runner_building");
+  write(dir / "p.yaml", "name: b\nsimulate: {world: " + std::string(TEXGRID_SAMPLE_DATA) +
+                            "/worlds/building.yaml, preset: small}\nregister: false\n"
+                            "localize:\n  - {sensor: laser}\n  - {sensor: camera}\n"
+                            "sweep: {sensors: [camera], reference: laser, particles: [12], seeds: 1}\n");
+  auto spec = read_pipeline_spec(dir / "p.yaml");
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  ASSERT_EQ(spec->simulate->storeys, 3u);
+  const fs::path work = fs::absolute(dir / "w");
+  const auto stages = plan_pipeline(*spec, work);
+  const auto stage = [&](const std::string& name) {
+    return std::find_if(stages.begin(), stages.end(), [&](const auto& s) { return s.name == name; });
+  };
+  const auto laser = stage("localize-laser");
+  ASSERT_NE(laser, stages.end());
+  ASSERT_EQ(laser->commands.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto& args = laser->commands[k].args;
+    const auto has = [&](const std::string& a, const std::string& b) {
+      const auto at = std::find(args.begin(), args.end(), a);
+      return at != args.end() && at + 1 != args.end() && *(at + 1) == b;
+    };
+    EXPECT_EQ(args.at(2), (work / "simulate" / "robot" / ("storey_" + std::to_string(k))).string());
+    EXPECT_TRUE(has("--storey", std::to_string(k))) << k;
+    EXPECT_TRUE(has("-o", "{OUT}/storey_" + std::to_string(k))) << k;
+  }
+  for (const auto& deps : task_dependencies(*laser)) EXPECT_TRUE(deps.empty()) << "the storeys' runs are independent";
+
+  // the sweep: every storey's runs and its own disagreement
+  const auto sweep = stage("sweep");
+  ASSERT_NE(sweep, stages.end());
+  ASSERT_EQ(sweep->commands.size(), 3u * (2u + 1u));
+  EXPECT_EQ(sweep->commands[2].stdout_file, "disagreement_storey_0.json");
+  EXPECT_EQ(sweep->commands[8].stdout_file, "disagreement_storey_2.json");
+
+  const auto eval = stage("eval");
+  ASSERT_NE(eval, stages.end());
+  std::vector<std::string> files;
+  for (const auto& c : eval->commands) files.push_back(c.stdout_file);
+  for (const char* f : {"laser_storey_0_vs_truth.json", "camera_storey_2_vs_truth.json", "camera_storey_1_vs_laser.json"})
+    EXPECT_NE(std::find(files.begin(), files.end(), f), files.end()) << f;
+  const auto truth = std::find(eval->commands.front().args.begin(), eval->commands.front().args.end(),
+                               (work / "simulate" / "robot" / "storey_0" / "groundtruth.tum").string());
+  EXPECT_NE(truth, eval->commands.front().args.end()) << "storey 0's run against storey 0's ground truth";
+  const auto plot = std::find_if(eval->commands.begin(), eval->commands.end(),
+                                 [](const auto& c) { return c.args.front() == "plot" && c.args.at(1) == "--map"; });
+  ASSERT_NE(plot, eval->commands.end());
+  EXPECT_EQ(plot->args.at(2), (work / "floor-openvdb" / "storey_0").string()) << "drawn over the storey's own map";
+
+  // a recorded robot folder with storey_K logs is planned the same way
+  fs::create_directories(dir / "robot" / "storey_0");
+  fs::create_directories(dir / "robot" / "storey_1");
+  write(dir / "q.yaml", "name: q\ninputs: {scans: s.yaml, robot: robot}\nlocalize:\n  - {sensor: laser}\n");
+  auto recorded = read_pipeline_spec(dir / "q.yaml");
+  ASSERT_TRUE(recorded.ok()) << recorded.error().message;
+  const auto q = plan_pipeline(*recorded, work);
+  const auto q_laser = std::find_if(q.begin(), q.end(), [](const auto& s) { return s.name == "localize-laser"; });
+  ASSERT_NE(q_laser, q.end());
+  EXPECT_EQ(q_laser->commands.size(), 2u);
 }

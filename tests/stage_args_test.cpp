@@ -148,14 +148,14 @@ TEST(StageArgs, LocalizeOptionsRoundTripThroughTheLocalizeParser) {
   ASSERT_TRUE(spec.ok()) << spec.error().message;
   for (const auto& run : spec->localize) {
     SCOPED_TRACE(run.name);
-    const auto args = localize_args({"/map", "/robot", "/out", run.sensor, run.seed, true, &run.config, &run.models});
+    const auto args = localize_args({"/map", "/robot", "/out", run.sensor, run.seed, true, &run.config, &run.models, std::nullopt});
     CLI::App app;
     auto parsed = parse_with<cli::LocalizeOptions>(args, cli::add_localize_options, app);
     ASSERT_TRUE(cli::finish_localize_options(*app.get_subcommand("localize"), parsed).ok());
     expect_same_localize(run, parsed);
   }
   // the default run types only the sensor, the seed and the output
-  EXPECT_EQ(localize_args({"/map", "/robot", "/out", localize::SensorKind::camera, 1, true, nullptr, nullptr}),
+  EXPECT_EQ(localize_args({"/map", "/robot", "/out", localize::SensorKind::camera, 1, true, nullptr, nullptr, std::nullopt}),
             (std::vector<std::string>{"localize", "/map", "/robot", "--sensor", "camera", "--seed", "1", "-o", "/out"}));
 }
 

@@ -170,7 +170,7 @@ Status run_stage_step(const std::vector<StagePlan>& stages, const fs::path& work
   std::ifstream(partial / kStartedFile) >> started;
   std::error_code ec;
   fs::remove(partial / kStartedFile, ec);
-  StageOutcome outcome{stage.name, stage.kind, false, 0.0, {}, workdir / stage.name};
+  StageOutcome outcome{stage.name, stage.kind, false, 0.0, {}, workdir / stage.name, {}};
   return finish_stage(stage, workdir, *key, static_cast<double>(now_seconds() - started), outcome);
 }
 
@@ -178,17 +178,45 @@ Result<std::vector<StageOutcome>> run_stages_on_slurm(const std::vector<StagePla
                                                       const RunOptions& options, const SlurmRun& run,
                                                       const ProgramRunner& run_program,
                                                       const std::function<void(const StageOutcome&)>& on_stage_done) {
+  auto start = start_run(stages, workdir, options);
+  if (!start) return start.error();
+  const std::size_t forced_from = start->forced_from;
+  const auto& deps = start->dependencies;
   std::error_code ec;
-  fs::create_directories(workdir, ec);
-  if (ec) return BadInput(fmt::format("{}: cannot create: {}", workdir.string(), ec.message()));
-  auto forced_from = first_forced_stage(stages, options);
-  if (!forced_from) return forced_from.error();
-  const auto deps = stage_dependencies(stages, workdir);
   std::vector<StageJobs> jobs(stages.size());
   std::vector<std::string> all_jobs;
   auto cancel_all = [&] {
     std::string ignored;
     if (!all_jobs.empty()) run_program(scancel_command(all_jobs), ignored);
+  };
+  auto interrupted = [&] { return run.interrupted ? run.interrupted() : 0; };
+  // Stopped by a signal: cancel every job, wait (a bounded time) until none is queued or running,
+  // keep what finished for the next run.
+  auto stop = [&](int signal) -> Error {
+    cancel_all();
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    for (std::string output; !all_jobs.empty() && std::chrono::steady_clock::now() < give_up;) {
+      if (run_program(squeue_command(), output) == 0) {
+        const auto active = parse_squeue_active(output);
+        if (std::none_of(all_jobs.begin(), all_jobs.end(), [&](const std::string& id) { return active.count(id) > 0; })) break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    for (std::size_t i = 0; i < stages.size(); ++i) {
+      if (jobs[i].state != SlurmStage::submitted) continue;
+      const fs::path partial = partial_folder(workdir, stages[i]);
+      if (!fs::exists(partial)) continue;
+      if (auto key = stage_key(stages[i], options.version)) (void)set_folder_key(partial, *key);
+      keep_for_resume(stages[i], workdir);
+    }
+    spdlog::warn("run: signal {}: cancelled jobs {}", signal, fmt::join(all_jobs, ","));
+    return StageFailed(fmt::format("interrupted by signal {}: cancelled {} Slurm job(s); finished tasks are kept for the next run",
+                                   signal, all_jobs.size()));
+  };
+  // Sleeps one poll interval, or less when a signal arrives.
+  auto wait_one_poll = [&] {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(run.slurm.poll_seconds);
+    while (!interrupted() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   };
   auto step_command = [&](const StagePlan& stage, StageStep step) {
     std::vector<std::string> command = run.self_command;
@@ -198,9 +226,10 @@ Result<std::vector<StageOutcome>> run_stages_on_slurm(const std::vector<StagePla
   };
 
   for (std::size_t i = 0; i < stages.size(); ++i) {
+    if (const int signal = interrupted()) return stop(signal);
     const StagePlan& stage = stages[i];
     auto& sj = jobs[i];
-    sj.outcome = {stage.name, stage.kind, false, 0.0, {}, workdir / stage.name};
+    sj.outcome = {stage.name, stage.kind, false, 0.0, {}, workdir / stage.name, {}};
     if (std::any_of(deps[i].begin(), deps[i].end(), [&](std::size_t d) {
           return jobs[d].state == SlurmStage::failed || jobs[d].state == SlurmStage::blocked;
         })) {
@@ -209,7 +238,7 @@ Result<std::vector<StageOutcome>> run_stages_on_slurm(const std::vector<StagePla
     }
     const bool inputs_final = std::all_of(deps[i].begin(), deps[i].end(), [&](std::size_t d) { return jobs[d].state == SlurmStage::skipped; });
     std::vector<bool> done(stage.commands.size(), false);
-    if (i >= *forced_from) fs::remove_all(resume_folder(workdir, stage), ec);  // forced: nothing reused
+    if (i >= forced_from) fs::remove_all(resume_folder(workdir, stage), ec);  // forced: nothing reused
     if (inputs_final) {  // the inputs exist now: skip the stage, or resume it, as the local executor does
       auto key = stage_key(stage, options.version);
       if (!key) {
@@ -218,11 +247,12 @@ Result<std::vector<StageOutcome>> run_stages_on_slurm(const std::vector<StagePla
         continue;
       }
       nlohmann::json record;
-      if (i < *forced_from && record_matches(sj.outcome.folder, *key, record)) {
+      if (i < forced_from && record_matches(sj.outcome.folder, *key, record)) {
         sj.state = SlurmStage::skipped;
         sj.outcome.skipped = true;
         sj.outcome.seconds = record.value("seconds", 0.0);
         sj.outcome.summary = record.value("summary", nlohmann::json::object());
+        sj.outcome.tasks = recorded_tasks(record);
         spdlog::info("stage {}: unchanged, skipped", stage.name);
         if (on_stage_done) on_stage_done(sj.outcome);
         continue;
@@ -272,13 +302,14 @@ Result<std::vector<StageOutcome>> run_stages_on_slurm(const std::vector<StagePla
   // Follow the jobs: a stage is over when none of its jobs is queued or running any more.
   int squeue_failures = 0;
   for (;;) {
+    if (const int signal = interrupted()) return stop(signal);
     std::string output;
     if (run_program(squeue_command(), output) != 0) {
       if (++squeue_failures >= 10) {
         cancel_all();
         return StageFailed(fmt::format("squeue keeps failing: {}", output));
       }
-      std::this_thread::sleep_for(std::chrono::duration<double>(run.slurm.poll_seconds));
+      wait_one_poll();
       continue;
     }
     squeue_failures = 0;
@@ -300,6 +331,7 @@ Result<std::vector<StageOutcome>> run_stages_on_slurm(const std::vector<StagePla
         sj.state = SlurmStage::done;
         sj.outcome.seconds = record.value("seconds", 0.0);
         sj.outcome.summary = record.value("summary", nlohmann::json::object());
+        sj.outcome.tasks = recorded_tasks(record);
         if (on_stage_done) on_stage_done(sj.outcome);
         continue;
       }
@@ -316,7 +348,7 @@ Result<std::vector<StageOutcome>> run_stages_on_slurm(const std::vector<StagePla
       }
     }
     if (!pending) break;
-    std::this_thread::sleep_for(std::chrono::duration<double>(run.slurm.poll_seconds));
+    wait_one_poll();
   }
 
   std::vector<std::string> failures, not_run;

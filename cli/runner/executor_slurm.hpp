@@ -29,12 +29,17 @@ struct SlurmRun {
   SlurmOptions slurm;
   /// `texgrid run PIPELINE -o WORKDIR` as the jobs run it (absolute paths); the step options follow.
   std::vector<std::string> self_command;
+  /// The signal that asked this run to stop (SIGINT, SIGTERM), or 0: polled while jobs are
+  /// submitted and followed. Once it is set the run cancels its jobs and keeps finished tasks.
+  std::function<int()> interrupted;
 };
 
 /// Submits the stages that have to run, follows them to the end and reports like run_stages:
 /// kStageFailed names each failed stage, its failed tasks, their Slurm state and log file.
 /// Stages whose inputs are unchanged are skipped without a job; a stage that failed before keeps
-/// its finished tasks, and only the others are submitted again.
+/// its finished tasks, and only the others are submitted again. Interrupted (SlurmRun::interrupted),
+/// it scancels every job it submitted, waits for them to leave the queue, keeps the stages'
+/// finished tasks for the next run and returns kStageFailed saying so.
 Result<std::vector<StageOutcome>> run_stages_on_slurm(const std::vector<StagePlan>& stages,
                                                       const std::filesystem::path& workdir, const RunOptions& options,
                                                       const SlurmRun& run, const ProgramRunner& run_program,

@@ -24,6 +24,17 @@ fs::path resolve(const fs::path& file, const std::string& p) {
   return path.is_absolute() ? path : fs::weakly_canonical(file.parent_path() / path);
 }
 
+/// Storeys the world file lists; 0 for a one-floor world or a file that cannot be read (the
+/// simulate stage reports that).
+std::size_t world_storeys(const fs::path& world) {
+  try {
+    const YAML::Node storeys = YAML::LoadFile(world.string())["storeys"];
+    return storeys.IsSequence() ? storeys.size() : 0;
+  } catch (const YAML::Exception&) {
+    return 0;
+  }
+}
+
 /// A sensor name as its kind; the error names the file, the field's line and the field.
 Result<localize::SensorKind> sensor_kind(const fs::path& file, const YAML::Node& field, const std::string& key,
                                          const std::string& name) {
@@ -206,7 +217,8 @@ Result<PipelineSpec> read_pipeline_spec(const fs::path& path) {
     for (const Status& st : {world.status(), preset.status(), seed.status()})
       if (!st) return st.error();
     if (world->empty()) return field_error(path, sim, "'simulate' needs a 'world' file");
-    spec.simulate = SimulateSpec{resolve(path, *world), *preset, *seed};
+    const fs::path world_file = resolve(path, *world);
+    spec.simulate = SimulateSpec{world_file, *preset, *seed, world_storeys(world_file)};
   } else {
     const auto inputs = root["inputs"];
     if (!inputs) return BadInput(fmt::format("{}: needs a 'simulate' or an 'inputs' block", path.string()));

@@ -25,6 +25,9 @@ struct SimulateSpec {
   std::filesystem::path world;  ///< world YAML (absolute after reading)
   std::string preset = "small";
   std::uint64_t seed = 1;
+  /// Storeys the world lists (0: one floor). The simulator writes one robot log per storey,
+  /// robot/storey_K/, and the plan localizes each of them.
+  std::size_t storeys = 0;
 };
 
 struct LocalizeSpec {

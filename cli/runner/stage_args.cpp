@@ -79,6 +79,7 @@ std::vector<std::string> localize_args(const LocalizeRunArgs& run) {
   append(args, {"--seed", std::to_string(run.seed)});
   if (!run.plots) args.push_back("--no-plots");
   append(args, {"-o", run.out});
+  if (run.storey) append(args, {"--storey", std::to_string(*run.storey)});
   if (c.global) args.push_back("--global");
   option_unless_default(args, "--min-particles", count.min, dc.filter.particles.min);
   if (count.max) append(args, {"--max-particles", std::to_string(*count.max)});

@@ -4,6 +4,7 @@
 // runs exactly as the command a user would type with only what the pipeline file set.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,9 +39,10 @@ struct LocalizeRunArgs {
   bool plots = true;
   const localize::LocalizerConfig* config = nullptr;  ///< --particles when its initial count is set, --global, ...
   const localize::SensorConfig* models = nullptr;
+  std::optional<std::size_t> storey;  ///< --storey K: a building's storey K map for the storey's log
 };
 
-/// `localize MAP ROBOT --sensor S [--particles N] --seed K [--no-plots] -o OUT [--global] [options]`.
+/// `localize MAP ROBOT --sensor S [--particles N] --seed K [--no-plots] -o OUT [--storey K] [--global] [options]`.
 std::vector<std::string> localize_args(const LocalizeRunArgs& run);
 
 }  // namespace texgrid::pipeline

@@ -77,15 +77,14 @@ Result<std::vector<StageOutcome>> run_stages(const std::vector<StagePlan>& stage
                                              const RunOptions& options, const CommandRunner& run_command,
                                              const std::function<void(const StageOutcome&)>& on_stage_done,
                                              int jobs) {
+  auto start = start_run(stages, workdir, options);
+  if (!start) return start.error();
+  const std::size_t forced_from = start->forced_from;
+  const auto& deps = start->dependencies;
   std::error_code ec;
-  fs::create_directories(workdir, ec);
-  if (ec) return BadInput(fmt::format("{}: cannot create: {}", workdir.string(), ec.message()));
-  auto forced_from = first_forced_stage(stages, options);
-  if (!forced_from) return forced_from.error();
-  const auto deps = stage_dependencies(stages, workdir);
   std::vector<StageRun> runs(stages.size());
   for (std::size_t i = 0; i < stages.size(); ++i) {
-    runs[i].outcome = {stages[i].name, stages[i].kind, false, 0.0, {}, workdir / stages[i].name};
+    runs[i].outcome = {stages[i].name, stages[i].kind, false, 0.0, {}, workdir / stages[i].name, {}};
     runs[i].task_deps = task_dependencies(stages[i]);
   }
   const std::size_t slots = static_cast<std::size_t>(std::max(1, jobs));
@@ -122,16 +121,17 @@ Result<std::vector<StageOutcome>> run_stages(const std::vector<StagePlan>& stage
         }
         run.key = *key;
         nlohmann::json record;
-        if (i < *forced_from && record_matches(run.outcome.folder, run.key, record)) {
+        if (i < forced_from && record_matches(run.outcome.folder, run.key, record)) {
           run.outcome.skipped = true;
           run.outcome.seconds = record.value("seconds", 0.0);
           run.outcome.summary = record.value("summary", nlohmann::json::object());
+          run.outcome.tasks = recorded_tasks(record);
           run.state = StageState::done;
           spdlog::info("stage {}: unchanged, skipped", stages[i].name);
           if (on_stage_done) on_stage_done(run.outcome);
           continue;
         }
-        if (i >= *forced_from) fs::remove_all(resume_folder(workdir, stages[i]), ec);  // forced: nothing reused
+        if (i >= forced_from) fs::remove_all(resume_folder(workdir, stages[i]), ec);  // forced: nothing reused
         spdlog::info("stage {}: running", stages[i].name);
         auto done = open_partial(stages[i], workdir, run.key);
         if (!done) {

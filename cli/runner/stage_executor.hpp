@@ -5,6 +5,7 @@
 // The local executor: independent stages and tasks (executor_dag.hpp) run on a pool of processes.
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,9 +16,31 @@
 
 namespace texgrid::pipeline {
 
+/// What one task's process used: user + system CPU seconds and its peak resident set.
+struct TaskUsage {
+  double cpu_seconds = 0.0;
+  double max_rss_mib = 0.0;
+};
+
+/// A command's exit code and, when the runner measured it, what its process used.
+struct CommandResult {
+  CommandResult(int exit_code = 0, std::optional<TaskUsage> used = std::nullopt) : code(exit_code), usage(used) {}
+  int code;
+  std::optional<TaskUsage> usage;
+};
+
 /// Runs one `texgrid` command (args without the program name); stdout goes to `stdout_file` when
-/// not empty. Returns the exit code. Injected so that tests run the executor with a fake.
-using CommandRunner = std::function<int(const std::vector<std::string>& args, const std::filesystem::path& stdout_file)>;
+/// not empty. Returns the exit code (and the usage, where measured). Injected so that tests run the
+/// executor with a fake.
+using CommandRunner =
+    std::function<CommandResult(const std::vector<std::string>& args, const std::filesystem::path& stdout_file)>;
+
+/// One finished task as its stage record keeps it (stage.json "tasks").
+struct TaskRecord {
+  std::size_t index = 0;
+  double seconds = 0.0;            ///< wall time of the task's command
+  std::optional<TaskUsage> usage;  ///< none when the runner did not measure it
+};
 
 struct RunOptions {
   bool force = false;        ///< re-run every stage
@@ -32,6 +55,7 @@ struct StageOutcome {
   double seconds = 0.0;             ///< wall time of this run (of the recorded run when skipped)
   nlohmann::json summary;           ///< key figures read back from the stage's artefacts
   std::filesystem::path folder;
+  std::vector<TaskRecord> tasks;    ///< every task of the run that made the stage (also when skipped)
 };
 
 /// Runs up to `jobs` tasks at a time, in plan order where they are free to start (jobs = 1: one

@@ -4,11 +4,13 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <ctime>
 #include <fstream>
 
 #include "formats/atomic_file.hpp"
 #include "cli/runner/content_hash.hpp"
+#include "cli/runner/executor_dag.hpp"
 #include "cli/runner/stage_summary.hpp"
 
 namespace texgrid::pipeline {
@@ -80,6 +82,15 @@ std::vector<fs::path> task_outputs(const StageCommand& command, const fs::path& 
 }
 
 }  // namespace
+
+Result<RunStart> start_run(const std::vector<StagePlan>& stages, const fs::path& workdir, const RunOptions& options) {
+  std::error_code ec;
+  fs::create_directories(workdir, ec);
+  if (ec) return BadInput(fmt::format("{}: cannot create: {}", workdir.string(), ec.message()));
+  auto forced_from = first_forced_stage(stages, options);
+  if (!forced_from) return forced_from.error();
+  return RunStart{*forced_from, stage_dependencies(stages, workdir)};
+}
 
 Result<nlohmann::json> stage_key(const StagePlan& stage, const std::string& version) {
   nlohmann::json key;
@@ -154,13 +165,35 @@ Status run_task(const StagePlan& stage, std::size_t index, const fs::path& workd
   const auto args = substitute(command.args, partial);
   const fs::path stdout_file = command.stdout_file.empty() ? fs::path() : partial / command.stdout_file;
   spdlog::debug("stage {}: texgrid {}", stage.name, fmt::join(args, " "));
-  if (const int code = run_command(args, stdout_file); code != 0) {
+  const auto start = std::chrono::steady_clock::now();
+  const CommandResult result = run_command(args, stdout_file);
+  if (result.code != 0) {
     for (const auto& out : task_outputs(command, partial)) fs::remove_all(out, ec);
     return StageFailed(fmt::format("stage {} failed: `texgrid {}` exited with {}", stage.name,
-                                   task_command_line(stage, index, workdir / stage.name), code));
+                                   task_command_line(stage, index, workdir / stage.name), result.code));
+  }
+  nlohmann::json marker = {{"args", command.args}, {"finished", now_iso8601()},
+                           {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+  if (result.usage) {
+    marker["cpu_seconds"] = result.usage->cpu_seconds;
+    marker["max_rss_mib"] = result.usage->max_rss_mib;
   }
   fs::create_directories(partial / kTaskFolder, ec);
-  return write_json(task_marker(partial, index), {{"args", command.args}, {"finished", now_iso8601()}});
+  return write_json(task_marker(partial, index), marker);
+}
+
+std::vector<TaskRecord> recorded_tasks(const nlohmann::json& record) {
+  std::vector<TaskRecord> tasks;
+  if (!record.is_object() || !record.contains("tasks") || !record["tasks"].is_array()) return tasks;
+  for (const auto& t : record["tasks"]) {
+    if (!t.is_object()) continue;
+    TaskRecord r;
+    r.index = t.value("task", std::size_t{0});
+    r.seconds = t.value("seconds", 0.0);
+    if (t.contains("cpu_seconds")) r.usage = TaskUsage{t.value("cpu_seconds", 0.0), t.value("max_rss_mib", 0.0)};
+    tasks.push_back(r);
+  }
+  return tasks;
 }
 
 Status finish_stage(const StagePlan& stage, const fs::path& workdir, const nlohmann::json& key, double seconds,
@@ -168,13 +201,24 @@ Status finish_stage(const StagePlan& stage, const fs::path& workdir, const nlohm
   const fs::path partial = partial_folder(workdir, stage);
   const fs::path folder = workdir / stage.name;
   std::error_code ec;
+  nlohmann::json tasks = nlohmann::json::array();  // from the task markers, before they go
+  for (std::size_t i = 0; i < stage.commands.size(); ++i) {
+    const auto marker = read_json(task_marker(partial, i));
+    nlohmann::json task = {{"task", i}, {"seconds", marker.is_object() ? marker.value("seconds", 0.0) : 0.0}};
+    if (marker.is_object() && marker.contains("cpu_seconds")) {
+      task["cpu_seconds"] = marker["cpu_seconds"];
+      task["max_rss_mib"] = marker["max_rss_mib"];
+    }
+    tasks.push_back(task);
+  }
   fs::remove_all(partial / kTaskFolder, ec);
   fs::remove(partial / kKeyFile, ec);
   outcome.seconds = seconds;
   outcome.summary = summarize_stage(stage.kind, partial);
   const nlohmann::json record = {{"stage", stage.name}, {"kind", stage.kind},      {"key", key},
                                  {"finished", now_iso8601()}, {"seconds", outcome.seconds},
-                                 {"summary", outcome.summary}};
+                                 {"summary", outcome.summary}, {"tasks", tasks}};
+  outcome.tasks = recorded_tasks(record);
   if (auto st = write_json(partial / kStageRecord, record); !st) return st;
   fs::remove_all(folder, ec);
   fs::rename(partial, folder, ec);

@@ -15,6 +15,17 @@
 
 namespace texgrid::pipeline {
 
+/// What both executors start a run from: the work folder (created when missing), the first stage
+/// that --force / --from forces (stages.size() when none) and, per stage, the stages it reads.
+struct RunStart {
+  std::size_t forced_from = 0;
+  std::vector<std::vector<std::size_t>> dependencies;
+};
+
+/// kBadInput when the work folder cannot be created, kUsage when --from names no stage.
+Result<RunStart> start_run(const std::vector<StagePlan>& stages, const std::filesystem::path& workdir,
+                           const RunOptions& options);
+
 /// The stage's identity: texgrid version, commands and the content hash of every input.
 Result<nlohmann::json> stage_key(const StagePlan& stage, const std::string& version);
 
@@ -45,9 +56,13 @@ Status set_folder_key(const std::filesystem::path& folder, const nlohmann::json&
 Status run_task(const StagePlan& stage, std::size_t index, const std::filesystem::path& workdir,
                 const CommandRunner& run_command);
 
-/// Writes the stage record (key, time, summary) and renames the partial folder into place.
+/// Writes the stage record (key, time, summary, every task's time and usage) and renames the
+/// partial folder into place.
 Status finish_stage(const StagePlan& stage, const std::filesystem::path& workdir, const nlohmann::json& key,
                     double seconds, StageOutcome& outcome);
+
+/// The tasks a stage record lists (empty for records written before tasks were recorded).
+std::vector<TaskRecord> recorded_tasks(const nlohmann::json& record);
 
 /// Moves the partial folder of a stage with failed tasks to `.<stage>.resume`.
 void keep_for_resume(const StagePlan& stage, const std::filesystem::path& workdir);

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <optional>
+
 #include "cli/runner/stage_args.hpp"
 
 namespace texgrid::pipeline {
@@ -24,41 +26,81 @@ fs::path laser_tum(const std::vector<std::pair<std::string, fs::path>>& trajecto
 }
 
 
+/// One robot log to localize: the whole log, or storey K's of a building (its folder robot/storey_K,
+/// its map picked with --storey K, its outputs under storey_K/ of each stage).
+struct RobotLog {
+  fs::path folder;
+  std::optional<std::size_t> storey;
+  fs::path groundtruth;  ///< empty when there is none
+  /// Subfolder of a stage for this log's runs ("" for the whole log).
+  std::string subfolder() const { return storey ? fmt::format("storey_{}", *storey) : ""; }
+  /// Appended to the names of this log's files in a shared folder ("" for the whole log).
+  std::string tag() const { return storey ? "_" + subfolder() : ""; }
+};
+
+/// The logs under `robot`: one per storey (robot/storey_K, K < storeys) or the folder itself.
+std::vector<RobotLog> robot_logs(const fs::path& robot, std::size_t storeys, bool simulated) {
+  std::vector<fs::path> folders;
+  for (std::size_t k = 0; k < storeys; ++k) folders.push_back(robot / fmt::format("storey_{}", k));
+  if (storeys == 0) folders.push_back(robot);
+  std::vector<RobotLog> logs;
+  for (std::size_t k = 0; k < folders.size(); ++k) {
+    const fs::path truth = folders[k] / "groundtruth.tum";
+    std::error_code ec;
+    logs.push_back({folders[k], storeys == 0 ? std::nullopt : std::optional(k),
+                    simulated || fs::exists(truth, ec) ? truth : fs::path()});
+  }
+  return logs;
+}
+
+/// Storey logs of a recorded robot folder: robot/storey_0, storey_1, ... (0 when it has none).
+std::size_t recorded_storeys(const fs::path& robot) {
+  std::size_t k = 0;
+  std::error_code ec;
+  while (fs::is_directory(robot / fmt::format("storey_{}", k), ec)) ++k;
+  return k;
+}
+
 /// The seed paper's Fig. 3: every (sensor, particle count, seed) localized into a subfolder, then
-/// `texgrid disagreement` over all of them.
-StagePlan plan_sweep(const SweepSpec& sweep, const fs::path& map, const fs::path& robot) {
+/// `texgrid disagreement` over all of them; a building's storeys each get the whole sweep.
+StagePlan plan_sweep(const SweepSpec& sweep, const fs::path& map, const fs::path& robot, const std::vector<RobotLog>& logs) {
   StagePlan stage{"sweep", "sweep", {}, {map, robot}, {}};
   std::vector<localize::SensorKind> sensors = sweep.sensors;
   sensors.push_back(sweep.reference);
-  std::vector<std::string> disagreement = {"disagreement"};
-  for (const auto kind : sensors)
-    for (const int n : sweep.particles)
-      for (int seed = 1; seed <= sweep.seeds; ++seed) {
-        const std::string run = out(fmt::format("{}_p{}_s{}", localize::sensor_kind_name(kind), n, seed));
-        localize::LocalizerConfig config = sweep.config;
-        config.filter.particles.initial = static_cast<std::size_t>(n);
-        auto args = localize_args({map, robot, run, kind, static_cast<std::uint64_t>(seed), false, &config, &sweep.models});
-        append(args, sweep.args);
-        stage.commands.push_back({args, ""});
-        disagreement.push_back(run);
-      }
   std::string joined;
   for (const auto s : sweep.sensors) joined += (joined.empty() ? "" : ",") + std::string(localize::sensor_kind_name(s));
-  append(disagreement, {"--sensor", joined, "--reference", localize::sensor_kind_name(sweep.reference), "-o", out("disagreement.png"), "--json"});
-  stage.commands.push_back({disagreement, "disagreement.json"});
+  for (const auto& log : logs) {
+    const std::string prefix = log.storey ? log.subfolder() + "/" : "";
+    std::vector<std::string> disagreement = {"disagreement"};
+    for (const auto kind : sensors)
+      for (const int n : sweep.particles)
+        for (int seed = 1; seed <= sweep.seeds; ++seed) {
+          const std::string run = out(fmt::format("{}{}_p{}_s{}", prefix, localize::sensor_kind_name(kind), n, seed));
+          localize::LocalizerConfig config = sweep.config;
+          config.filter.particles.initial = static_cast<std::size_t>(n);
+          auto args = localize_args({map, log.folder, run, kind, static_cast<std::uint64_t>(seed), false, &config,
+                                     &sweep.models, log.storey});
+          append(args, sweep.args);
+          stage.commands.push_back({args, ""});
+          disagreement.push_back(run);
+        }
+    append(disagreement, {"--sensor", joined, "--reference", localize::sensor_kind_name(sweep.reference), "-o",
+                          out("disagreement" + log.tag() + ".png"), "--json"});
+    stage.commands.push_back({disagreement, "disagreement" + log.tag() + ".json"});
+  }
   return stage;
 }
 
-/// Every run against the ground truth (and camera / floorline against laser, the Fig. 3 measure),
-/// plus one picture of every sensor over the map and their errors over time.
-StagePlan plan_eval(const std::vector<std::pair<std::string, fs::path>>& trajectories,
-                    const std::vector<std::pair<std::string, fs::path>>& runs, const fs::path& map,
-                    const fs::path& groundtruth) {
-  StagePlan eval{"eval", "eval", {}, {}, {}};
+/// Every run of one robot log against its ground truth (and camera / floorline against laser, the
+/// Fig. 3 measure), plus one picture of every sensor over the map and their errors over time.
+/// `tag` goes into the file names (a building's storey), `map` is that log's floor map.
+void plan_eval(StagePlan& eval, const std::vector<std::pair<std::string, fs::path>>& trajectories,
+               const std::vector<std::pair<std::string, fs::path>>& runs, const fs::path& map,
+               const fs::path& groundtruth, const std::string& tag) {
   for (const auto& [name, tum] : trajectories) {
     eval.inputs.push_back(tum);
     if (!groundtruth.empty())
-      eval.commands.push_back({{"eval", tum.string(), groundtruth.string(), "--json"}, name + "_vs_truth.json"});
+      eval.commands.push_back({{"eval", tum.string(), groundtruth.string(), "--json"}, name + tag + "_vs_truth.json"});
   }
   if (!groundtruth.empty()) eval.inputs.push_back(groundtruth);
   const fs::path laser = laser_tum(trajectories);
@@ -66,22 +108,21 @@ StagePlan plan_eval(const std::vector<std::pair<std::string, fs::path>>& traject
   for (const auto& [name, tum] : trajectories)
     if (has_laser && (name == "camera" || name == "floorline"))
       eval.commands.push_back({{"eval", tum.string(), laser.string(), "--json"},
-                               name + "_vs_laser.json"});
-  if (runs.empty()) return eval;
+                               name + tag + "_vs_laser.json"});
+  if (runs.empty()) return;
   std::vector<std::string> paths = {"--path", "dead_reckoning=" + (runs.front().second / "dead_reckoning.tum").string()};
   for (const auto& [name, folder] : runs) append(paths, {"--path", name + "=" + (folder / "trajectory_best.tum").string()});
   if (!groundtruth.empty()) {
     std::vector<std::string> args = {"plot", "--map", map.string(), "--truth", groundtruth.string(),
-                                     "-o", out("all_sensors.png"), "--errors", out("errors_vs_truth.png")};
+                                     "-o", out("all_sensors" + tag + ".png"), "--errors", out("errors_vs_truth" + tag + ".png")};
     append(args, paths);
     eval.commands.push_back({args, ""});
   }
   if (has_laser && runs.size() > 1) {
-    std::vector<std::string> args = {"plot", "--reference", "laser", "--errors", out("disagreement_vs_laser.png")};
+    std::vector<std::string> args = {"plot", "--reference", "laser", "--errors", out("disagreement_vs_laser" + tag + ".png")};
     append(args, std::vector<std::string>(paths.begin() + 2, paths.end()));
     eval.commands.push_back({args, ""});
   }
-  return eval;
 }
 
 }  // namespace
@@ -91,20 +132,17 @@ std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& w
   std::vector<StagePlan> stages;
   fs::path scans = spec.scans;
   fs::path robot = spec.robot;
-  fs::path groundtruth;
 
   if (spec.simulate) {
     const auto& sim = *spec.simulate;
     stages.push_back({"simulate", "simulate", {{simulate_args(sim, out()), ""}}, {sim.world}, {}});
     scans = workdir / "simulate" / "scans.yaml";
     robot = workdir / "simulate" / "robot";
-    groundtruth = robot / "groundtruth.tum";
   } else if (!spec.rgbd.empty()) {
     stages.push_back({"ingest", "ingest", {{{"ingest", "rgbd", spec.rgbd.string(), "-o", out("scans.yaml")}, ""}},
                       {spec.rgbd}, {}});
     scans = workdir / "ingest" / "scans.yaml";
   }
-  if (!robot.empty() && !spec.simulate && fs::exists(robot / "groundtruth.tum")) groundtruth = robot / "groundtruth.tum";
   const fs::path scans_dir = scans.parent_path();
 
   if (spec.register_scans) {
@@ -142,21 +180,32 @@ std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& w
 
   if (robot.empty() || (spec.localize.empty() && !spec.sweep)) return stages;
   const fs::path map = workdir / ("floor-" + spec.backends.front());
-  std::vector<std::pair<std::string, fs::path>> runs;  // non-global runs: name -> localize folder
-  std::vector<std::pair<std::string, fs::path>> trajectories;
+  const std::size_t storeys = spec.simulate ? spec.simulate->storeys : recorded_storeys(robot);
+  const std::vector<RobotLog> logs = robot_logs(robot, storeys, spec.simulate.has_value());
   for (const auto& run : spec.localize) {
-    auto args = localize_args({map, robot, out(), run.sensor, run.seed, true, &run.config, &run.models});
-    append(args, run.args);
-    stages.push_back({"localize-" + run.name, "localize", {{args, ""}}, {map, robot}, {}});
-    const fs::path folder = workdir / ("localize-" + run.name);
-    trajectories.emplace_back(run.name, folder / "trajectory_best.tum");
-    if (!run.config.global) runs.emplace_back(run.name, folder);
+    StagePlan stage{"localize-" + run.name, "localize", {}, {map, robot}, {}};
+    for (const auto& log : logs) {
+      auto args = localize_args({map, log.folder, out(log.subfolder()), run.sensor, run.seed, true, &run.config,
+                                 &run.models, log.storey});
+      append(args, run.args);
+      stage.commands.push_back({args, ""});
+    }
+    stages.push_back(std::move(stage));
   }
-  if (spec.sweep) stages.push_back(plan_sweep(*spec.sweep, map, robot));
-  if (spec.eval) {
-    StagePlan eval = plan_eval(trajectories, runs, map, groundtruth);
-    if (!eval.commands.empty()) stages.push_back(std::move(eval));
+  if (spec.sweep) stages.push_back(plan_sweep(*spec.sweep, map, robot, logs));
+  if (!spec.eval) return stages;
+  StagePlan eval{"eval", "eval", {}, {}, {}};
+  for (const auto& log : logs) {
+    std::vector<std::pair<std::string, fs::path>> runs;  // non-global runs: name -> localize folder
+    std::vector<std::pair<std::string, fs::path>> trajectories;
+    for (const auto& run : spec.localize) {
+      const fs::path folder = workdir / ("localize-" + run.name) / log.subfolder();
+      trajectories.emplace_back(run.name, folder / "trajectory_best.tum");
+      if (!run.config.global) runs.emplace_back(run.name, folder);
+    }
+    plan_eval(eval, trajectories, runs, log.storey ? map / log.subfolder() : map, log.groundtruth, log.tag());
   }
+  if (!eval.commands.empty()) stages.push_back(std::move(eval));
   return stages;
 }
 

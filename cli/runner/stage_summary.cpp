@@ -108,7 +108,17 @@ nlohmann::json summarize_map(const fs::path& folder) { return yaml_file_scalars(
 
 nlohmann::json summarize_floor(const fs::path& folder) { return yaml_file_scalars(folder / "floor.yaml", 0); }
 
-nlohmann::json summarize_localization(const fs::path& folder) { return scalars(read_json(folder / "summary.json")); }
+nlohmann::json summarize_localization(const fs::path& folder) {
+  std::error_code ec;
+  if (fs::exists(folder / "summary.json", ec)) return scalars(read_json(folder / "summary.json"));
+  nlohmann::json out = nlohmann::json::object();  // a building: one run per storey, storey_K/summary.json
+  for (int k = 0;; ++k) {
+    const std::string storey = fmt::format("storey_{}", k);
+    if (!fs::exists(folder / storey / "summary.json", ec)) break;
+    out[storey] = scalars(read_json(folder / storey / "summary.json"));
+  }
+  return out;
+}
 
 nlohmann::json summarize_sweep(const fs::path& folder) { return read_json(folder / "disagreement.json"); }
 
@@ -151,6 +161,12 @@ std::string floor_summary_line(const nlohmann::json& s) {
 }
 
 std::string localization_summary_line(const nlohmann::json& s) {
+  if (!s.contains("updates") && s.contains("storey_0")) {  // one run per storey
+    std::string line;
+    for (int k = 0; s.contains(fmt::format("storey_{}", k)); ++k)
+      line += fmt::format("{}storey {}: {}", k == 0 ? "" : "; ", k, localization_summary_line(s[fmt::format("storey_{}", k)]));
+    return line;
+  }
   if (!s.contains("updates")) return generic_summary_line(s);
   std::string line = fmt::format("{} {} updates, {} per update", s.value("sensor", ""), s.value("updates", 0),
                                  duration_text(number(s, "mean_update_ms")));
