@@ -39,7 +39,7 @@ struct LocalizeRunArgs {
   bool plots = true;
   const localize::LocalizerConfig* config = nullptr;  ///< --particles when its initial count is set, --global, ...
   const localize::SensorConfig* models = nullptr;
-  std::optional<std::size_t> storey;  ///< --storey K: a building's storey K map for the storey's log
+  std::optional<std::size_t> storey{};  ///< --storey K: a building's storey K map for the storey's log
 };
 
 /// `localize MAP ROBOT --sensor S [--particles N] --seed K [--no-plots] -o OUT [--storey K] [--global] [options]`.

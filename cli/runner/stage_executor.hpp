@@ -55,7 +55,7 @@ struct StageOutcome {
   double seconds = 0.0;             ///< wall time of this run (of the recorded run when skipped)
   nlohmann::json summary;           ///< key figures read back from the stage's artefacts
   std::filesystem::path folder;
-  std::vector<TaskRecord> tasks;    ///< every task of the run that made the stage (also when skipped)
+  std::vector<TaskRecord> tasks{};  ///< every task of the run that made the stage (also when skipped)
 };
 
 /// Runs up to `jobs` tasks at a time, in plan order where they are free to start (jobs = 1: one
