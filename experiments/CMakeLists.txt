@@ -28,3 +28,6 @@ texgrid_experiment(carmen_global_bench carmen_global_bench.cpp LIBS texgrid::loc
 # mean) per filter variant: motion spreads, temperature, resampling threshold (tuning seeds).
 texgrid_experiment(camera_error_trace camera_error_trace.cpp
   LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid fmt::fmt)
+# The floor-boundary pseudo-scan at the true poses of a run: beams per image, distances to the
+# wall against eq. 7's sigma, neighbouring beams' correlation, log-likelihood fall-off vs the laser.
+texgrid_experiment(floorline_residuals floorline_residuals.cpp LIBS texgrid::floorline texgrid::laser_model texgrid::formats_image fmt::fmt)

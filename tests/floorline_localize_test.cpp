@@ -79,5 +79,41 @@ TEST(FloorlineLocalize, TracksTheLabWith100Particles) {
   EXPECT_LT(best->mean_xy, 0.5 * dead->mean_xy);  // the camera, not the odometry, keeps it on track
 }
 
+// The whole lab loop (96 images) at the model's default likelihood scale: every filter seed beats
+// dead reckoning and none is lost. Robot seed 4 and filter seeds 4-6: the scale was chosen on
+// simulator and filter seeds 1-3 (on the demo's built maps, where the old 0.1 lost runs; on this
+// true floor plan it did not).
+TEST(FloorlineLocalize, KeepsTheWholeLabLoopAtTheDefaultScale) {
+  auto world = sim::load_world(std::string(TEXGRID_SAMPLE_DATA) + "/worlds/lab.yaml");
+  ASSERT_TRUE(world.ok()) << world.error().message;
+  auto scene = render::TriangleScene::build(sim::build_world_mesh(*world), world->materials);
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  sim::RobotRun run = sim::simulate_robot(*scene, world->lighting, world->waypoints, sim::RobotConfig{}, 4);
+  formats::RobotLog& log = run.log;
+  ASSERT_GE(log.images.size(), 80u);
+  const auto map = world_map(*world);
+  auto fake_images = [&](const formats::CameraFrame& frame, const formats::RobotLog*) {
+    for (std::size_t i = 0; i < log.images.size(); ++i)
+      if (log.images[i].t == frame.t) return run.images[i];
+    return cv::Mat();
+  };
+  const FloorlineSensorModel sensor(map, {}, fake_images);
+  LocalizerConfig config;
+  config.filter.particles = {.initial = 100, .min = 100, .max = 100};
+  const auto initial = pose_at(log.groundtruth, log.scans.front().t, 0.5);
+  ASSERT_TRUE(initial.has_value());
+  for (const std::uint64_t seed : {4u, 5u, 6u}) {
+    const auto result = run_localization(log, map, EliazarParrMotionModel{}, sensor, config, *initial, seed);
+    const auto best = compare_trajectories(result.best, log.groundtruth);
+    const auto dead = compare_trajectories(result.dead_reckoning, log.groundtruth);
+    ASSERT_TRUE(best.ok() && dead.ok());
+    std::cout << "seed " << seed << ": floorline mean " << best->mean_xy << " m, max " << best->max_xy
+              << " m; dead reckoning mean " << dead->mean_xy << " m, max " << dead->max_xy << " m\n";
+    EXPECT_GT(result.scans_used, 60u);
+    EXPECT_LT(best->mean_xy, dead->mean_xy) << "seed " << seed;
+    EXPECT_LT(best->max_xy, 1.0) << "seed " << seed;  // a lost run ends metres away
+  }
+}
+
 }  // namespace
 }  // namespace texgrid::localize

@@ -25,10 +25,12 @@ struct FloorlineModelConfig {
   double z_hit = 0.9;               ///< weight of the Gaussian around the nearest wall
   double z_rand = 0.1;              ///< weight of a uniform reading over [0, extraction.max_range_m]
   double max_distance_m = 2.0;      ///< [m] distances to the nearest wall are clamped here
-  /// Multiplies the summed log-likelihood: beams are not independent, and a few wrong boundary
-  /// readings in a row must not collapse the cloud (0.5 lost the lab's whole loop after ~80 s in
-  /// 4 of 4 seeds, 0.2 in 3 of 3; 0.1 tracked it, 0.16-0.24 m mean, at 0.09 -> 0.15 m on the short run).
-  double likelihood_scale = 0.1;
+  /// Multiplies the summed log-likelihood: the beams are not independent. Readings along one
+  /// boundary share its error (about 5 of ~57 beams an image are independent: 0.09 a beam), and
+  /// on a map built from scans a stretch of boundary the map does not hold can pull the cloud off:
+  /// 0.1 lost the demo lab's whole loop in 4 of 9 runs, 0.04 in none, at 12-100 particles too
+  /// (docs/experiments.md, "The floor boundary's default scale").
+  double likelihood_scale = 0.04;
 };
 
 /// Reads the image of a camera frame (path relative to the log's folder). Returns an empty Mat

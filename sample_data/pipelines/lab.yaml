@@ -20,9 +20,7 @@ mesh:
 localize:
   - {sensor: laser, particles: 100, seed: 1}
   - {sensor: camera, particles: 100, seed: 1}
-  # a flatter boundary likelihood keeps the whole loop (at the default 0.1 one seed in three is lost;
-  # docs/experiments.md, "The first run")
-  - {sensor: floorline, particles: 100, seed: 1, floorline_scale: 0.05}
+  - {sensor: floorline, particles: 100, seed: 1}
 eval: true
 # The seed paper's Fig. 3: camera (and floorline) against laser, every seed against every seed.
 # The paper ran six seeds; two (4 run pairs per count) keep the whole loop's sweep to about a minute.
