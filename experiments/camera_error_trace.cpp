@@ -8,7 +8,8 @@
 //   [--particles N] [--filter-seeds K] [--trace] VARIANT...
 // VARIANT: comma-separated key=value (empty: the defaults): ms=k (every Eliazar-Parr spread times
 // k), fit=1 (the spreads fitted on the lab's and hallway's robot runs, simulator seeds 1-3), ess=f
-// (target N_eff fraction), const=s2 (constant sigma^2), neff=f (resample when N_eff < f N).
+// (target N_eff fraction), const=s2 (constant sigma^2), neff=f (resample when N_eff < f N), start=k
+// (start draws per particle the first image weighs, CameraModelConfig::tracking_candidates).
 #include <fmt/format.h>
 
 #include <chrono>
@@ -34,6 +35,7 @@ struct Variant {
   localize::CameraScoreConfig score;
   double resample_neff = 1.0;
   bool fitted = false;  ///< the spreads fitted on the lab's and hallway's simulator seeds 1-3 (times motion_scale)
+  std::size_t start_candidates = localize::CameraModelConfig{}.tracking_candidates;
 };
 
 Variant parse_variant(const std::string& spec) {
@@ -51,6 +53,7 @@ Variant parse_variant(const std::string& spec) {
     if (key == "const") v.score.temperature = localize::Temperature::kConstant, v.score.sigma2 = value;
     if (key == "neff") v.resample_neff = value;
     if (key == "fit") v.fitted = value != 0.0;
+    if (key == "start") v.start_candidates = std::size_t(std::max(1.0, value));
   }
   return v;
 }
@@ -124,6 +127,7 @@ int main(int argc, char** argv) {
     const Variant v = parse_variant(spec);
     localize::CameraModelConfig config;
     config.score = v.score;
+    config.tracking_candidates = v.start_candidates;
     const localize::CameraSensorModel camera(render::VoxelScene::build(scene_in).value(),
                                              test::in_memory_images(w->run, config));
     if (v.fitted && !fitted) {

@@ -36,6 +36,7 @@ class RecordingSensor final : public localize::SensorModel {
   bool accepts(const localize::Observation& z) const override { return model_.accepts(z); }
   double terms(const localize::Observation& z) const override { return model_.terms(z); }
   std::size_t global_candidates() const override { return model_.global_candidates(); }
+  std::size_t tracking_candidates() const override { return model_.tracking_candidates(); }
   std::optional<localize::BatchWeighing> weigh_all(const localize::Observation& z, std::span<const formats::Pose2> poses,
                                                    std::span<double> out) const override;
   const std::vector<RecordedWeighing>& weighings() const { return weighings_; }

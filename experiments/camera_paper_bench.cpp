@@ -22,13 +22,17 @@
 // weigh with p^b, i.e. sigma^2 / b; TEXGRID_KIDNAPPED_TRACK=1: those runs start from the known pose;
 // TEXGRID_CAMERA_GAPS=mask: the camera scores its textured pixels only, GapScoring::kMask;
 // TEXGRID_FITTED_MOTION=1: every filter (camera and laser) with the Eliazar-Parr spreads fitted on
-// the lab's and hallway's robot runs of simulator seeds 1-3, test::fitted_motion, instead of the defaults)
+// the lab's and hallway's robot runs of simulator seeds 1-3, test::fitted_motion, instead of the defaults;
+// TEXGRID_START_CANDIDATES=K: tracking runs weigh K start draws per particle at the first image,
+// CameraModelConfig::tracking_candidates)
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <map>
 #include <optional>
 #include <random>
@@ -75,6 +79,7 @@ std::unique_ptr<Filters> prepare(const std::string& map_world, double step, cons
   if (const char* gaps = std::getenv("TEXGRID_CAMERA_GAPS"); gaps != nullptr && std::strcmp(gaps, "mask") == 0)
     config.score.gaps = localize::GapScoring::kMask;
   if (std::getenv("TEXGRID_CONSTANT_SIGMA2") != nullptr) config.score.temperature = localize::Temperature::kConstant;
+  if (const char* k = std::getenv("TEXGRID_START_CANDIDATES")) config.tracking_candidates = std::size_t(std::max(1, std::atoi(k)));
   f->camera.emplace(render::VoxelScene::build(in).value(), test::in_memory_images(f->world.run, config));
   f->laser.emplace(f->world.floor);
   fmt::print("{}{}: {} occupied voxels, {} robot frames, {} riser faces; prepared in {:.0f} s\n", map_world,
@@ -255,6 +260,12 @@ void kidnapped_seeds(double step, int seeds) {
   fmt::print("hallway kidnapped convergence update per seed: {}\n", fmt::join(steps, " "));
 }
 
+/// Wall seconds since t0 and the process's CPU seconds (all threads).
+void print_total(Clock::time_point t0) {
+  fmt::print("\ntotal {:.0f} s wall, {:.0f} s CPU\n", std::chrono::duration<double>(Clock::now() - t0).count(),
+             double(std::clock()) / CLOCKS_PER_SEC);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -280,7 +291,7 @@ int main(int argc, char** argv) {
   }
   if (const char* k = std::getenv("TEXGRID_KIDNAPPED_ONLY")) {
     kidnapped_seeds(step, std::max(1, std::atoi(k)));
-    fmt::print("\ntotal {:.0f} s\n", std::chrono::duration<double>(Clock::now() - t0).count());
+    print_total(t0);
     return 0;
   }
   fmt::print("camera paper benchmark: scanner step {} deg, simulator seed {}, sigma^2 {}, t1 {}, t2 {}\n", step, g_sim_seed,
@@ -295,7 +306,7 @@ int main(int argc, char** argv) {
     if (std::getenv("TEXGRID_SIGMA2_ONLY") != nullptr) return 0;
     lab_table(*lab, seeds);
     if (std::getenv("TEXGRID_LAB_ONLY") != nullptr) {
-      fmt::print("\ntotal {:.0f} s\n", std::chrono::duration<double>(Clock::now() - t0).count());
+      print_total(t0);
       return 0;
     }
   }
@@ -308,6 +319,6 @@ int main(int argc, char** argv) {
     const auto changed = prepare("hallway.yaml", step, "hallway_changed.yaml");
     hallway_rows(*changed, "new hallway", "27", "0.59 mean, 1.47 max (Fig. 5)");
   }
-  fmt::print("\ntotal {:.0f} s\n", std::chrono::duration<double>(Clock::now() - t0).count());
+  print_total(t0);
   return 0;
 }

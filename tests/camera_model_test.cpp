@@ -1,9 +1,10 @@
 // The camera sensor model of section V-B on a synthetic textured room: normalization invariance,
 // the masked score (GapScoring::kMask), the true pose scoring best, zero weight past 50% missing
 // occupancy, delayed resampling through the particle filter, global localization's first-update
-// candidates, images read from a robot log, bad inputs.
+// candidates and tracking's start candidates, images read from a robot log, bad inputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/photo.hpp>
@@ -280,6 +281,35 @@ TEST(CameraModel, GlobalLocalizationWeighsItsCandidatesAtTheFirstUpdate) {
   EXPECT_EQ(stats.particles_weighted, 30u);
   EXPECT_TRUE(stats.resampled);
   EXPECT_EQ(stats.particles_after, 10u);
+}
+
+TEST(CameraModel, TrackingWeighsItsStartCandidatesAtTheFirstImage) {
+  CameraModelConfig config;
+  EXPECT_EQ(CameraSensorModel(room_scene(), config).tracking_candidates(), 1u);  // off by default
+  config.tracking_candidates = 3;
+  const CameraSensorModel model(room_scene(), config);
+  ParticleFilterConfig filter_config;
+  filter_config.kld.enabled = false, filter_config.recovery.enabled = false;
+  filter_config.particles.initial = 10;
+  ParticleFilter filter(filter_config, nullptr, 5);
+  filter.init_gaussian({1.0, 1.0, 0.0}, {0.1, 0.1, 0.1}, model.tracking_candidates());
+  CameraLog level(0.0);
+  const Observation z{1.0, nullptr, nullptr, &level.log};
+  const auto stats = filter.weigh_start(model, z);
+  EXPECT_EQ(stats.particles_weighted, 30u);
+  EXPECT_TRUE(stats.resampled);
+  EXPECT_EQ(stats.particles_after, 10u);
+  EXPECT_EQ(filter.steps(), 1u);  // still step 0, now weighted
+  ASSERT_EQ(filter.poses().size(), 30u);
+  const auto w = filter.weights();
+  EXPECT_GT(*std::max_element(w.begin(), w.end()), 1.5 / 30.0);  // the image told the draws apart
+  EXPECT_THROW(
+      {
+        filter.update({}, OdometryMotionModel{}, model, z);
+        filter.weigh_start(model, z);
+      },
+      std::logic_error);
+  EXPECT_EQ(filter.poses().size(), 10u);  // the update weighed the resampled set
 }
 
 /// weigh_all_scored hands back what its log-weights were made of: each scored pose's weight is

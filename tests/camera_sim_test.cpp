@@ -6,7 +6,8 @@
 // The motion model's spreads either the model's defaults or fitted to the robot's odometry on the
 // tuning runs (as `texgrid calibrate-motion` does once per robot): the defaults are 3-6x wider
 // than this robot's odometry errors, which is most of the best lineage's error (docs/experiments.md,
-// "Where the camera's tracking error comes from").
+// "Where the camera's tracking error comes from"); with the fitted spreads the first image also
+// weighs ten start draws per particle (docs/experiments.md, "The best lineage's start").
 // The paper's table (12-100 particles x six seeds) and the kidnapped robot: experiments/camera_paper_bench.
 #include <gtest/gtest.h>
 
@@ -32,6 +33,14 @@ const localize::EliazarParrConfig& calibrated_motion() {
     return f ? *f : localize::EliazarParrConfig{};
   }();
   return fitted;
+}
+
+/// The camera model with the start weighing on (ten draws per particle at the first image,
+/// CameraModelConfig::tracking_candidates): what the calibrated-motion runs use.
+localize::CameraModelConfig weighed_start() {
+  localize::CameraModelConfig config;
+  config.tracking_candidates = 10;
+  return config;
 }
 
 RunErrors track(const CameraSimWorld& w, std::size_t particles, localize::CameraModelConfig config = {},
@@ -86,40 +95,41 @@ TEST(CameraSim, BeatsDeadReckoningOnTheLabLoop) {
 constexpr double kTargetMean = 0.12, kTargetMax = 0.35;
 
 /// The robot's motion spreads calibrated on the tuning runs (calibrated_motion), the camera model
-/// as in the paper: the lab's test seeds. The mean target holds over the three seeds (and in each,
-/// seed 11 at 0.1198 m, too close to assert per seed); the max target in seeds 12 and 13 only
-/// (seed 11: 0.544 m at the best lineage's first pose, an initial draw that far from the start,
-/// whose descendants the views pull in over ~20 updates; docs/experiments.md), so each run's max
-/// is held to the 12-particle headline's 0.6 m and below dead reckoning's.
-TEST(CameraSim, MeetsTheMeanTargetOnTheLabLoopWithCalibratedMotion) {
+/// as in the paper, the first image weighing ten start draws per particle (weighed_start): the
+/// lab's test seeds, both targets in each seed and the mean target over the three.
+TEST(CameraSim, MeetsTheTargetsOnTheLabLoopWithCalibratedMotion) {
   double mean = 0.0;
-  int within_max_target = 0;
   for (const std::uint64_t seed : {11, 12, 13}) {
     auto w = lab(seed);
     ASSERT_TRUE(w) << w.error().message;
-    const RunErrors r = track(*w, 50, {}, calibrated_motion());
+    const RunErrors r = track(*w, 50, weighed_start(), calibrated_motion());
     print("lab, calibrated motion", seed, 50, r);
     EXPECT_LE(r.camera.mean_xy, 0.5 * r.dead_reckoning.mean_xy) << "seed " << seed;
-    EXPECT_LE(r.camera.max_xy, 0.6) << "seed " << seed;
-    EXPECT_LE(r.camera.max_xy, r.dead_reckoning.max_xy) << "seed " << seed;
-    mean += r.camera.mean_xy / 3.0, within_max_target += r.camera.max_xy <= kTargetMax ? 1 : 0;
+    EXPECT_LE(r.camera.mean_xy, kTargetMean) << "seed " << seed;
+    EXPECT_LE(r.camera.max_xy, kTargetMax) << "seed " << seed;
+    mean += r.camera.mean_xy / 3.0;
+    if (seed != 11) continue;
+    // Without the start weighing (the start set an unweighted draw) this run's best lineage
+    // begins 0.54 m from the start: the weighing is what brings its max under the target.
+    const RunErrors u = track(*w, 50, {}, calibrated_motion());
+    print("lab, calibrated motion, unweighted start", seed, 50, u);
+    EXPECT_GT(u.camera.max_xy, kTargetMax);
+    EXPECT_LT(r.camera.mean_xy, u.camera.mean_xy);
   }
-  // Measured: 0.120 / 0.544, 0.067 / 0.132, 0.053 / 0.138 m (the default spreads: 0.160 / 0.456 m over the three).
-  std::cout << "lab, 3 seeds, calibrated motion: camera mean " << mean << " m; " << within_max_target
-            << " of 3 within the max target\n";
+  // Measured: 0.063 / 0.230, 0.060 / 0.200, 0.099 / 0.287 m; seed 11 unweighted 0.120 / 0.544 m.
+  std::cout << "lab, 3 seeds, calibrated motion: camera mean " << mean << " m\n";
   EXPECT_LE(mean, kTargetMean);
-  EXPECT_GE(within_max_target, 2);
 }
 
-/// The same on the hallway's whole loop (~65 m): the mean target over the three test seeds (and in
-/// each, seed 13 at 0.119 m), the max target in each (measured: 0.092 / 0.211, 0.083 / 0.154,
-/// 0.119 / 0.280 m; the default spreads on seed 12: 0.223 / 0.614 m).
+/// The same on the hallway's whole loop (~65 m): the mean target over the three test seeds, the
+/// max target in each (measured: 0.109 / 0.259, 0.085 / 0.176, 0.077 / 0.204 m; without the start
+/// weighing 0.092 / 0.211, 0.083 / 0.154, 0.119 / 0.280; the default spreads on seed 12: 0.223 / 0.614 m).
 TEST(CameraSim, MeetsTheTargetsOnTheHallwayLoopWithCalibratedMotion) {
   double mean = 0.0;
   for (const std::uint64_t seed : {11, 12, 13}) {
     auto w = simulate_camera_world(kWorlds + "hallway.yaml", {.angular_step_deg = 0.6, .seed = seed});
     ASSERT_TRUE(w) << w.error().message;
-    const RunErrors r = track(*w, 50, {}, calibrated_motion());
+    const RunErrors r = track(*w, 50, weighed_start(), calibrated_motion());
     print("hallway, calibrated motion", seed, 50, r);
     EXPECT_LE(r.camera.mean_xy, 0.5 * r.dead_reckoning.mean_xy) << "seed " << seed;
     EXPECT_LE(r.camera.max_xy, kTargetMax) << "seed " << seed;
@@ -148,7 +158,7 @@ TEST(CameraSim, TracksTheChangedHallway) {
   print("changed hallway", 11, 50, r);
   EXPECT_LE(r.camera.mean_xy, 0.5 * r.dead_reckoning.mean_xy);
   EXPECT_LE(r.camera.max_xy, 0.8);
-  const RunErrors c = track(*w, 50, {}, calibrated_motion());
+  const RunErrors c = track(*w, 50, weighed_start(), calibrated_motion());
   print("changed hallway, calibrated motion", 11, 50, c);
   EXPECT_LE(c.camera.mean_xy, 0.5 * c.dead_reckoning.mean_xy);
   EXPECT_LE(c.camera.max_xy, 0.8);

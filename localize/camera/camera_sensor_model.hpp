@@ -30,6 +30,13 @@ struct CameraModelConfig {
   /// to put any near the truth (docs/experiments.md, "Camera score: temperature and gaps").
   /// Costs one 40x update.
   std::size_t global_candidates = 40;
+  /// Tracking: draws per particle around the start pose that the first image weighs before the
+  /// first update (SensorModel::tracking_candidates), so that the best lineage starts from a pose
+  /// the image supports, not from wherever the start spread put it (10 costs one 10x weighing).
+  /// 1 (off) by default: it pays with motion spreads calibrated to the robot (calibrate-motion),
+  /// not with the default spreads, under which the start's precision is gone within a few updates
+  /// (docs/experiments.md, "The best lineage's start").
+  std::size_t tracking_candidates = 1;
   /// Where a frame's image comes from (simulated runs held in memory); default: frame.file read
   /// from the log's folder.
   std::function<cv::Mat(const formats::CameraFrame&, const formats::RobotLog*)> images;
@@ -58,6 +65,7 @@ class CameraSensorModel final : public SensorModel {
   bool accepts(const Observation& z) const override;
   double terms(const Observation& z) const override;
   std::size_t global_candidates() const override { return config_.global_candidates; }
+  std::size_t tracking_candidates() const override { return config_.tracking_candidates; }
   std::optional<BatchWeighing> weigh_all(const Observation& z, std::span<const formats::Pose2> poses,
                                          std::span<double> out) const override;
   /// weigh_all with its per-pose scores and the temperature the weights used (the run's, with

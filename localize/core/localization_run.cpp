@@ -113,17 +113,19 @@ LocalizationResult run_localization(const formats::RobotLog& log, const formats:
   if (count_free_cells(map) > 0) free_space = std::make_unique<FreeSpace>(map);
   if (config.global && !free_space) throw std::invalid_argument("run_localization: global mode on a map without free cells");
   ParticleFilter filter(config.filter, free_space.get(), seed);
-  if (config.global) {
-    filter.init_uniform(config.global_candidates.value_or(sensor.global_candidates()));
-  } else {
-    filter.init_gaussian(initial, config.initial_sigma);
-  }
+  if (config.global) filter.init_uniform(config.global_candidates.value_or(sensor.global_candidates()));
   LocalizationResult result;
   const auto snapshots = snapshot_steps(std::max<std::size_t>(1, n_scans / 4), config.snapshot_count);
   const auto& first = log.scans.front();
   const formats::Pose2 odom_to_map = formats::compose(initial, formats::between({}, first.robot_pose));
   StepRecord step0;
   step0.t = first.t, step0.odometry = first.robot_pose;
+  if (!config.global) {
+    const std::size_t candidates = config.initial_candidates.value_or(sensor.tracking_candidates());
+    filter.init_gaussian(initial, config.initial_sigma, candidates);
+    const Observation z0{first.t, &first, nullptr, &log};
+    if (candidates > 1 && sensor.accepts(z0)) step0.stats = filter.weigh_start(sensor, z0);
+  }
   record(result, filter, config, log, step0, snapshots);
   formats::Pose2 last_odom = first.robot_pose;
   for (std::size_t i = 0; i < n_scans; ++i) {

@@ -38,6 +38,10 @@ struct LocalizerConfig {
   /// SensorModel::global_candidates() (40 for the laser models and the camera's).
   std::optional<std::size_t> global_candidates;
   formats::Pose2 initial_sigma{0.2, 0.2, 0.1};  ///< [m, m, rad] tracking: spread of the initial set
+  /// Tracking: draws per particle from initial_sigma that the first scan's observation weighs
+  /// before the first update, resampled to the particle count; empty: the sensor model's
+  /// SensorModel::tracking_candidates() (1, no start weighing, for the laser models).
+  std::optional<std::size_t> initial_candidates;
   double update_min_translation = 0.2;     ///< [m] filter updates after this travel (ROS amcl update_min_d)
   double update_min_rotation = 0.5;        ///< [rad] ... or this turn (ROS amcl update_min_a)
   /// Converged (StepRecord::converged), as a user sees it: the particles concentrated around the

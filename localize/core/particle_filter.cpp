@@ -36,11 +36,12 @@ void ParticleFilter::reset(std::vector<formats::Pose2> poses) {
   record_step();
 }
 
-void ParticleFilter::init_gaussian(const formats::Pose2& mean, const formats::Pose2& sigma) {
+void ParticleFilter::init_gaussian(const formats::Pose2& mean, const formats::Pose2& sigma,
+                                   std::size_t candidates_per_particle) {
   const std::size_t n = config_.particles.initial_count();
   if (n == 0) throw std::invalid_argument("ParticleFilter: zero particles");
   std::normal_distribution<double> g(0.0, 1.0);
-  std::vector<formats::Pose2> poses(n);
+  std::vector<formats::Pose2> poses(n * std::max<std::size_t>(candidates_per_particle, 1));
   for (auto& p : poses) {
     const double dx = sigma.x * g(rng_), dy = sigma.y * g(rng_), dyaw = sigma.yaw * g(rng_);
     p = {mean.x + dx, mean.y + dy, formats::wrap_angle(mean.yaw + dyaw)};
@@ -73,12 +74,24 @@ UpdateStats ParticleFilter::update(const formats::Pose2& delta, const MotionMode
   } else {
     for (auto& p : poses_) p = motion.sample(p, delta, rng_);
   }
+  auto stats = weigh_and_resample(sensor, z, true);
+  stats.motion_scale = scale;
+  return stats;
+}
+
+UpdateStats ParticleFilter::weigh_start(const SensorModel& sensor, const Observation& z) {
+  if (step_count_ != 1) throw std::logic_error("ParticleFilter::weigh_start: only before the first update");
+  return weigh_and_resample(sensor, z, false);
+}
+
+UpdateStats ParticleFilter::weigh_and_resample(const SensorModel& sensor, const Observation& z, bool new_step) {
   // 1b) Weight by P(y_t | p_x, M), in log space, in parallel.
   std::vector<double> log_lik(poses_.size());
   const auto batch = sensor.weigh_all(z, poses_, log_lik);
   if (!batch) weigh(sensor, z, log_lik);
   const bool delayed = batch && batch->skip_resampling;
-  if (!delayed) update_recovery(log_lik, sensor.terms(z));
+  // The recovery averages start at the first update: a start set is wider than a tracking one.
+  if (!delayed && new_step) update_recovery(log_lik, sensor.terms(z));
   for (std::size_t i = 0; i < poses_.size(); ++i) log_w_[i] += log_lik[i];
   const double total = log_sum_exp(log_w_);
   if (!std::isfinite(total)) {
@@ -92,9 +105,13 @@ UpdateStats ParticleFilter::update(const formats::Pose2& delta, const MotionMode
   for (double w : log_w_) sum_sq += std::exp(2.0 * w);
   stats.n_eff = 1.0 / sum_sq;
   stats.resampling_delayed = delayed;
-  stats.motion_scale = scale;
   stats.zero_weight = batch ? batch->zero_weight : 0;
-  record_step();
+  if (new_step) {
+    record_step();
+  } else {  // the start set keeps its place as step 0, now weighted (no parents: it was drawn)
+    history_.back().log_w = log_w_;
+    std::iota(parents_.begin(), parents_.end(), 0u);
+  }
   // 2) Resample n new particles (low variance, KLD-adaptive n, recovery injection).
   if (!delayed && stats.n_eff < config_.resample_neff_fraction * double(poses_.size())) {
     const auto r = resample();

@@ -68,8 +68,14 @@ class ParticleFilter {
   /// `free_space` (optional) is where global initialization and recovery draw random poses.
   ParticleFilter(ParticleFilterConfig config, const FreeSpace* free_space, std::uint64_t seed);
 
-  /// Tracking: n = config.particles.initial_count() particles ~ N(mean, diag(sigma^2)) per axis.
-  void init_gaussian(const formats::Pose2& mean, const formats::Pose2& sigma);
+  /// Tracking: n = config.particles.initial_count() particles ~ N(mean, diag(sigma^2)) per axis;
+  /// with `candidates_per_particle` k > 1, k * n draws for weigh_start (or the first update) to
+  /// weigh and resample to n.
+  void init_gaussian(const formats::Pose2& mean, const formats::Pose2& sigma, std::size_t candidates_per_particle = 1);
+  /// Weighs the initial set by the observation at the start pose (no motion) and resamples it to
+  /// the particle count; step 0 then holds the weighted set, so the estimate and the best lineage
+  /// start from a pose the first observation supports rather than from an unweighted draw.
+  UpdateStats weigh_start(const SensorModel& sensor, const Observation& z);
   /// Global localization: n particles uniform over the reachable free space (needs free_space);
   /// n = config.particles.max_count() with KLD-sampling, initial_count() without.
   /// With `candidates_per_particle` k > 1 the first set holds k * n draws: the first observation
@@ -108,6 +114,8 @@ class ParticleFilter {
     double inject_probability = 0.0;
   };
   void weigh(const SensorModel& sensor, const Observation& z, std::vector<double>& log_lik) const;
+  /// Steps 1b-2 of update(): weigh poses_, record them (as a new step, or over the last one), resample.
+  UpdateStats weigh_and_resample(const SensorModel& sensor, const Observation& z, bool new_step);
   void update_recovery(const std::vector<double>& log_lik, double terms);
   ResampleResult resample();
   void record_step();

@@ -55,6 +55,10 @@ class SensorModel {
   /// ParticleFilter::init_uniform). Models whose views match only near the true pose ask for many
   /// (the laser's and the camera's: 40); the default is 1.
   virtual std::size_t global_candidates() const { return 1; }
+  /// Tracking: draws per particle around the start pose that the observation at the start weighs
+  /// before the first update (ParticleFilter::weigh_start); 1 (the default): the start set is
+  /// the unweighted draw.
+  virtual std::size_t tracking_candidates() const { return 1; }
   /// Weighs all particles at once (out as in log_likelihood). Models whose decision depends on the
   /// whole set (the camera model's delayed resampling) override this; the default returns nullopt
   /// and the filter calls log_likelihood in parallel chunks instead.
