@@ -5,7 +5,9 @@
 // log-likelihood at the corrected pose and at the estimate). Usage: carmen_global_bench [SEEDS,
 // e.g. 2,3,4; default 17] [BUILDING; default all] [TRACE updates; default 0] [THREADS; default 0: all]
 // [CANDIDATES per particle at the global start; default: the sensor's] [SIGMA_HIT of the laser
-// model, m; default: LaserModelConfig's].
+// model, m; default: LaserModelConfig's] [START updates of the coarse-to-fine start; default:
+// GlobalStartConfig's; -1: off] [FIRST_EXPONENT of the start's likelihood; default: GlobalStartConfig's].
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -28,6 +30,8 @@ int main(int argc, char** argv) {
   const int threads = argc > 4 ? std::atoi(argv[4]) : 0;
   const long candidates = argc > 5 ? std::atol(argv[5]) : 0;
   const double sigma_hit = argc > 6 ? std::atof(argv[6]) : 0.0;
+  const long start_updates = argc > 7 ? std::atol(argv[7]) : 0;
+  const double first_exponent = argc > 8 ? std::atof(argv[8]) : 0.0;
   std::printf("| building | seed | converged at | stays | mean [m] | final [m] |\n|---|---|---|---|---|---|\n");
   for (const char* file : cf::kBuildings) {
     if (!only.empty() && cf::building_name(file) != only) continue;
@@ -45,6 +49,8 @@ int main(int argc, char** argv) {
       config.global = true;
       config.filter.threads = threads;
       if (candidates > 0) config.global_candidates = std::size_t(candidates);
+      if (start_updates != 0) config.filter.global_start.updates = std::size_t(std::max(start_updates, 0L));
+      if (first_exponent > 0.0) config.filter.global_start.first_exponent = first_exponent;
       const auto r = run_localization(c->track, c->map, EliazarParrMotionModel(config.motion.eliazar_parr), model,
                                       config, {}, 3);
       const auto e = compare_trajectories(r.mean, c->reference);
@@ -60,10 +66,11 @@ int main(int argc, char** argv) {
         std::vector<double> ll(2);
         model.log_likelihood(z, at, ll);
         std::printf("    update %zu: error %.2f m, clusters %zu, heaviest %.2f, near truth %.2f, N_eff %.0f of %zu, "
-                    "kept %zu, injected %zu (p %.2f), scan ll truth %.1f estimate %.1f%s\n",
+                    "kept %zu, injected %zu (p %.2f), %.0f ms, exponent %.2f%s, scan ll truth %.1f estimate %.1f%s\n",
                     k, s.truth_error.value_or(-1.0), s.clusters, s.cluster_weight, s.weight_near_truth.value_or(-1.0),
                     s.stats.n_eff, s.stats.particles_weighted, s.stats.particles_after, s.stats.injected,
-                    s.stats.inject_probability, ll[0], ll[1], s.converged ? ", converged" : "");
+                    s.stats.inject_probability, s.update_ms, s.stats.likelihood_exponent,
+                    s.stats.refined ? " refined" : "", ll[0], ll[1], s.converged ? ", converged" : "");
       }
     }
   }

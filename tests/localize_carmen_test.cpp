@@ -130,7 +130,7 @@ INSTANTIATE_TEST_SUITE_P(Real, CarmenGlobal,
                                            GlobalCase{"csail-corrected.log.gz", true, true},
                                            GlobalCase{"freiburg-079-corrected.log.gz", true, true},
                                            GlobalCase{"freiburg-101-corrected.log.gz", true, true},
-                                           GlobalCase{"orebro-corrected.log.gz", false, true}),
+                                           GlobalCase{"orebro-corrected.log.gz", true, true}),
                          [](const auto& p) {
                            std::string name = cf::building_name(p.param.file);
                            std::replace(name.begin(), name.end(), '-', '_');

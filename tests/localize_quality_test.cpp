@@ -136,12 +136,16 @@ TEST(RunQuality, GlobalRunConvergesAndIsRightFromThere) {
   const auto q = assess_run(run, w.withheld, &fitter);
   ASSERT_TRUE(q.converged_update.has_value());
   std::cout << "global: converged at update " << *q.converged_update << " of " << q.updates.size() << ", "
-            << q.jumps.size() << " jumps\n";
+            << q.jumps.size() << " jumps";
+  for (const auto j : q.jumps) std::cout << " " << j;
+  std::cout << "\n";
   EXPECT_GT(run.steps.front().spread.xy, 1.0);  // the initial set: uniform over the map
   EXPECT_LT(run.steps.front().spread.weight_near, 0.95);
   EXPECT_LE(*q.converged_update, 25u);
-  // The mean moves from the middle of the map onto the robot once, then follows the odometry.
-  EXPECT_LE(q.jumps.size(), 1u);
+  // The mean moves onto the robot during the global start (GlobalStartConfig: its hypotheses are
+  // kept apart for a few updates, so it may move from one to the next), then follows the odometry.
+  EXPECT_LE(q.jumps.size(), config.filter.global_start.updates);
+  for (const auto j : q.jumps) EXPECT_LE(j, *q.converged_update) << "a jump after convergence";
   ASSERT_TRUE(q.mean_fit_converged.has_value());
   EXPECT_GT(*q.mean_fit_converged, 0.9);
   // The reference-free verdict holds against the withheld truth.

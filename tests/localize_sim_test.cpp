@@ -92,6 +92,13 @@ TEST(LocalizeSim, GlobalLocalizationOnTheHallway) {
   ASSERT_TRUE(result.convergence_step.has_value());
   std::cout << "hallway global: converged at update " << *result.convergence_step << ", stays converged "
             << result.stays_converged << ", " << result.steps.back().stats.particles_after << " particles at the end\n";
+  for (std::size_t k = *result.convergence_step; k < result.steps.size(); ++k) {
+    const auto& s = result.steps[k];
+    if (!s.converged) {
+      std::cout << "  update " << k << " not converged: error " << s.truth_error.value_or(-1.0) << " m, spread "
+                << s.spread.xy << " m, " << s.spread.yaw << " rad\n";
+    }
+  }
   // Converged: 95% of the weight within 0.5 m of the truth, within 15 updates and from then on.
   EXPECT_LE(*result.convergence_step, 15u);
   EXPECT_TRUE(result.stays_converged);

@@ -9,6 +9,7 @@ add_library(texgrid_localize
   kld.cpp
   free_space.cpp
   particle_filter.cpp
+  pose_refine.cpp
   resample.cpp
   localization_run.cpp
   particle_spread.cpp

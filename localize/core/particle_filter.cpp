@@ -33,6 +33,7 @@ void ParticleFilter::reset(std::vector<formats::Pose2> poses) {
   step_count_ = 0;
   log_w_slow_.reset(), log_w_fast_.reset(), log_w_mean_.reset();
   averaged_updates_ = 0;
+  start_updates_left_ = 0;
   record_step();
 }
 
@@ -56,6 +57,7 @@ void ParticleFilter::init_uniform(std::size_t candidates_per_particle) {
   std::vector<formats::Pose2> poses(n * std::max<std::size_t>(candidates_per_particle, 1));
   for (auto& p : poses) p = free_space_->sample(rng_);
   reset(std::move(poses));
+  start_updates_left_ = config_.global_start.updates;
 }
 
 UpdateStats ParticleFilter::update(const formats::Pose2& delta, const MotionModel& motion,
@@ -78,15 +80,24 @@ UpdateStats ParticleFilter::update(const formats::Pose2& delta, const MotionMode
   const auto batch = sensor.weigh_all(z, poses_, log_lik);
   if (!batch) weigh(sensor, z, log_lik);
   const bool delayed = batch && batch->skip_resampling;
+  // Recovery's averages see the fit of the sampled poses, before any refinement below.
   if (!delayed) update_recovery(log_lik, sensor.terms(z));
-  for (std::size_t i = 0; i < poses_.size(); ++i) log_w_[i] += log_lik[i];
+  UpdateStats stats;
+  if (start_updates_left_ > 0 && sensor.refines_global_start()) {
+    const auto& g = config_.global_start;
+    refine_poses(sensor, z, poses_, log_lik, g.refine, config_.threads);
+    stats.refined = true;
+    stats.likelihood_exponent =
+        std::pow(std::clamp(g.first_exponent, 1e-6, 1.0), double(start_updates_left_) / double(g.updates));
+    --start_updates_left_;
+  }
+  for (std::size_t i = 0; i < poses_.size(); ++i) log_w_[i] += stats.likelihood_exponent * log_lik[i];
   const double total = log_sum_exp(log_w_);
   if (!std::isfinite(total)) {
     log_w_.assign(poses_.size(), -std::log(double(poses_.size())));  // no information: stay uniform
   } else {
     for (auto& w : log_w_) w -= total;
   }
-  UpdateStats stats;
   stats.particles_weighted = poses_.size();
   double sum_sq = 0.0;
   for (double w : log_w_) sum_sq += std::exp(2.0 * w);

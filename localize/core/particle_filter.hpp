@@ -13,6 +13,7 @@
 #include "localize/core/kld.hpp"
 #include "localize/core/motion_model.hpp"
 #include "localize/core/particle_count.hpp"
+#include "localize/core/pose_refine.hpp"
 #include "localize/core/sensor_model.hpp"
 
 namespace texgrid::localize {
@@ -40,11 +41,25 @@ struct MotionWideningConfig {
   bool running_mean = false;
 };
 
+/// Global localization's first updates, coarse to fine (sensors with
+/// SensorModel::refines_global_start): each particle is moved uphill on the observation's
+/// likelihood by scan matching before it is weighed (the true pose's basin is narrower than the
+/// spacing of uniform draws), and the weights are the likelihood raised to an exponent that rises
+/// from first_exponent to 1 over the start (annealing), so that one observation that fits the
+/// robot's pose poorly does not remove every hypothesis near it. Recovery's averages see the fit
+/// before refinement (refined fits would set a long-term average that tracking never reaches).
+struct GlobalStartConfig {
+  std::size_t updates = 5;       ///< updates of the start phase; 0: plain uniform start
+  double first_exponent = 0.1;   ///< at update k of K: first_exponent^((K + 1 - k) / K)
+  PoseRefineConfig refine;
+};
+
 struct ParticleFilterConfig {
   ParticleCount particles;  ///< the initial count and KLD-sampling's bounds
   KldConfig kld;
   RecoveryConfig recovery;
   MotionWideningConfig widening;
+  GlobalStartConfig global_start;
   double resample_neff_fraction = 1.0;  ///< resample when N_eff < fraction * N (1: every update, as section V)
   bool keep_lineage = true;             ///< store every step's poses and parents (for best_lineage)
   int threads = 0;                      ///< weighting threads; 0: all (TBB default)
@@ -61,6 +76,8 @@ struct UpdateStats {
   double motion_scale = 1.0;           ///< widening of the motion noise at this update (1: none)
   bool resampling_delayed = false;     ///< the sensor model asked to skip resampling (BatchWeighing)
   std::size_t zero_weight = 0;         ///< particles the sensor model gave probability zero
+  double likelihood_exponent = 1.0;    ///< the weights' exponent on the likelihood (GlobalStartConfig)
+  bool refined = false;                ///< the particles were refined by scan matching (GlobalStartConfig)
 };
 
 class ParticleFilter {
@@ -124,6 +141,7 @@ class ParticleFilter {
   std::optional<double> log_w_slow_, log_w_fast_;  ///< per-term average likelihoods, log
   std::optional<double> log_w_mean_;               ///< their running mean (MotionWideningConfig::running_mean)
   std::size_t averaged_updates_ = 0;
+  std::size_t start_updates_left_ = 0;  ///< of the global start's coarse-to-fine phase
 };
 
 /// The weighting step on its own: out[i] = sensor log-likelihood of poses[i], in parallel chunks

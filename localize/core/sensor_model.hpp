@@ -55,6 +55,9 @@ class SensorModel {
   /// ParticleFilter::init_uniform). Models whose views match only near the true pose ask for many
   /// (the laser's and the camera's: 40); the default is 1.
   virtual std::size_t global_candidates() const { return 1; }
+  /// Global localization: whether the first updates may refine every particle by scan matching
+  /// on this model (GlobalStartConfig; dozens of weighings per particle). Default: no.
+  virtual bool refines_global_start() const { return false; }
   /// Weighs all particles at once (out as in log_likelihood). Models whose decision depends on the
   /// whole set (the camera model's delayed resampling) override this; the default returns nullopt
   /// and the filter calls log_likelihood in parallel chunks instead.

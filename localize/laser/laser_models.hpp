@@ -24,6 +24,7 @@ class LaserModel : public SensorModel {
   double terms(const Observation& z) const final;
   /// A beam costs a few nanoseconds: the first update weighs 40 uniform draws per particle.
   std::size_t global_candidates() const override { return 40; }
+  bool refines_global_start() const override { return true; }
   const LaserModelConfig& config() const { return config_; }
 
  protected:
