@@ -24,7 +24,6 @@ class LaserModel : public SensorModel {
   double terms(const Observation& z) const final;
   /// A beam costs a few nanoseconds: the first update weighs 40 uniform draws per particle.
   std::size_t global_candidates() const override { return 40; }
-  bool refines_global_start() const override { return true; }
   const LaserModelConfig& config() const { return config_; }
 
  protected:
@@ -38,6 +37,8 @@ class LaserModel : public SensorModel {
 class LikelihoodFieldModel final : public LaserModel {
  public:
   LikelihoodFieldModel(const formats::Grid2D& grid, LaserModelConfig config = {});
+  /// One lookup per beam: the global start can afford to scan-match every draw (GlobalStartConfig).
+  bool refines_global_start() const override { return true; }
 
  protected:
   double score(const BeamSet& beams, const formats::Pose2& pose) const override;
