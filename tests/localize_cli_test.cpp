@@ -260,34 +260,24 @@ TEST_F(LocalizeRealLog, GlobalStartConvergesWithoutAReference) {
   EXPECT_LE(converged, 5u);
   EXPECT_GT(summary["quality"]["mean_scan_fit"].get<double>(), 0.9);
   EXPECT_LE(error_from(out, converged, withheld), 0.15);  // the verdict holds against the withheld poses
-  // One candidate per particle: the set collapses onto wrong places again and again (ACES's
-  // corridors look alike). The spread alone would call those converged; the scans do not fit there,
-  // recovery moves the estimate (jumps the odometry does not show), and converged_update comes only
-  // after the last jump. With ROS amcl's KLD floor of 100 particles (texgrid's is 500). Whether
-  // recovery finds the robot within these 150 scans is a draw: of seeds 2-4, one stays lost to the
-  // end (seed 3 with the floor at 100, seed 2 with 500).
+  // One candidate per particle, with ROS amcl's KLD floor of 100 particles: uniform draws weighed
+  // once used to collapse onto ACES's look-alike corridors again and again (converged after update
+  // 10, or never, on seeds 2-4). The coarse-to-fine start (GlobalStartConfig: every draw refined by
+  // scan matching, annealed weights) finds the robot from one draw per particle as well, and the
+  // estimate makes no jump the odometry does not show once converged.
   const auto hard = dir_ / "aces_global_1";
   ASSERT_EQ(texgrid(localize("--global --global-candidates 1 --particles 3000 --min-particles 100 --seed 2 --no-plots", hard)), 0);
   summary = read_json(hard / "summary.json");
   ASSERT_TRUE(summary["converged_update"].is_number());
   converged = summary["converged_update"].get<std::size_t>();
   const auto& q = summary["quality"];
-  const std::size_t updates = q["scan_fit"].size();
-  std::cout << "ACES global, 1 candidate: converged at update " << converged << " of " << updates << ", "
-            << q["odometry_jumps"] << " jumps, scan fit from there " << q["mean_scan_fit_converged"] << "\n";
-  ASSERT_FALSE(q["jump_updates"].empty());
-  EXPECT_GE(converged, q["jump_updates"].back().get<std::size_t>());
-  EXPECT_GT(converged, 10u);
-  double fit_before = 0.0, tight_before = 0.0, fit_last = 0.0;
-  for (std::size_t k = 0; k + 1 < converged; ++k) {
-    fit_before += q["scan_fit"][k].get<double>() / double(converged - 1);
-    if (q["spread_xy_m"][k].get<double>() < 0.1) tight_before += 1.0;
-  }
-  for (std::size_t k = updates - 20; k < updates; ++k) fit_last += q["scan_fit"][k].get<double>() / 20.0;
-  EXPECT_GT(tight_before, 10.0) << "the set was tight, and wrong, for a while before converged_update";
-  EXPECT_LT(fit_before, 0.8);
-  EXPECT_GT(fit_last, 0.9);
-  EXPECT_LE(error_from(hard, updates - 20, withheld), 0.15);  // right at the end, as the scan fit says
+  std::cout << "ACES global, 1 candidate: converged at update " << converged << ", " << q["odometry_jumps"]
+            << " jumps, scan fit from there " << q["mean_scan_fit_converged"] << "\n";
+  EXPECT_LE(converged, 10u);
+  ASSERT_TRUE(q.contains("mean_scan_fit_converged"));
+  for (const auto& j : q["jump_updates"]) EXPECT_LE(j.get<std::size_t>(), converged) << "a jump after convergence";
+  EXPECT_GT(q["mean_scan_fit_converged"].get<double>(), 0.9);
+  EXPECT_LE(error_from(hard, converged, withheld), 0.15);
 }
 
 TEST_F(LocalizeRealLog, ReferenceFromLogGivesErrors) {
