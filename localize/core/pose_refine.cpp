@@ -8,7 +8,7 @@ namespace texgrid::localize {
 
 void refine_poses(const SensorModel& sensor, const Observation& z, std::span<formats::Pose2> poses,
                   std::span<double> log_lik, const PoseRefineConfig& config, int threads) {
-  constexpr int kNeighbours = 6;
+  constexpr std::size_t kNeighbours = 6;
   const std::size_t n = poses.size();
   std::vector<double> scale(n, 1.0);  // per pose: its current step, as a fraction of the first
   std::vector<formats::Pose2> trial(n * kNeighbours);
