@@ -59,6 +59,9 @@ class SensorModel {
   /// before the first update (ParticleFilter::weigh_start); 1 (the default): the start set is
   /// the unweighted draw.
   virtual std::size_t tracking_candidates() const { return 1; }
+  /// Global localization: whether the first updates may refine every particle by scan matching
+  /// on this model (GlobalStartConfig; dozens of weighings per particle). Default: no.
+  virtual bool refines_global_start() const { return false; }
   /// Weighs all particles at once (out as in log_likelihood). Models whose decision depends on the
   /// whole set (the camera model's delayed resampling) override this; the default returns nullopt
   /// and the filter calls log_likelihood in parallel chunks instead.

@@ -37,6 +37,8 @@ class LaserModel : public SensorModel {
 class LikelihoodFieldModel final : public LaserModel {
  public:
   LikelihoodFieldModel(const formats::Grid2D& grid, LaserModelConfig config = {});
+  /// One lookup per beam: the global start can afford to scan-match every draw (GlobalStartConfig).
+  bool refines_global_start() const override { return true; }
 
  protected:
   double score(const BeamSet& beams, const formats::Pose2& pose) const override;
