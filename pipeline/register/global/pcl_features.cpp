@@ -1,10 +1,13 @@
 // PCL's normal estimation, FPFHEstimation and a FLANN kd-tree over the histograms (features.hpp).
-#include <pcl/features/fpfh.h>
-#include <pcl/features/normal_3d.h>
+// The OpenMP variants compute each point on its own: the same values on any number of threads.
+#include <pcl/features/fpfh_omp.h>
+#include <pcl/features/normal_3d_omp.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,10 +31,14 @@ std::vector<std::size_t> nearest(const pcl::PointCloud<pcl::FPFHSignature33>::Pt
   pcl::KdTreeFLANN<pcl::FPFHSignature33> tree;
   tree.setInputCloud(tree_points);
   std::vector<std::size_t> out(queries.size());
-  pcl::Indices index(1);
-  std::vector<float> distance(1);
-  for (std::size_t i = 0; i < queries.size(); ++i)
-    out[i] = tree.nearestKSearch(queries[i], 1, index, distance) > 0 ? static_cast<std::size_t>(index[0]) : std::numeric_limits<std::size_t>::max();
+  // Queries are independent and the tree is read-only (PCL's OpenMP features share one tree too).
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, queries.size(), 256), [&](const auto& r) {
+    pcl::Indices index(1);
+    std::vector<float> distance(1);
+    for (std::size_t i = r.begin(); i < r.end(); ++i)
+      out[i] = tree.nearestKSearch(queries[i], 1, index, distance) > 0 ? static_cast<std::size_t>(index[0])
+                                                                       : std::numeric_limits<std::size_t>::max();
+  });
   return out;
 }
 
@@ -44,14 +51,14 @@ ScanFeatures compute_fpfh(const std::vector<Eigen::Vector3f>& points, double nor
   for (std::size_t i = 0; i < points.size(); ++i) (*cloud)[i] = pcl::PointXYZ(points[i].x(), points[i].y(), points[i].z());
   auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
   auto normals = pcl::make_shared<pcl::PointCloud<pcl::Normal>>();
-  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne(0);  // 0: every core
   ne.setInputCloud(cloud);
   ne.setSearchMethod(tree);
   ne.setRadiusSearch(normal_radius_m);
   ne.setViewPoint(0.0F, 0.0F, 0.0F);  // scanner frame: the sensor sits at the origin
   ne.compute(*normals);
   pcl::PointCloud<pcl::FPFHSignature33> fpfh;
-  pcl::FPFHEstimation<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> fe;
+  pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> fe(0);
   fe.setInputCloud(cloud);
   fe.setInputNormals(normals);
   fe.setSearchMethod(tree);
