@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <optional>
 
 #include "localize/core/localization_run.hpp"
 #include "localize/core/motion_model.hpp"
@@ -45,24 +46,41 @@ formats::Grid2D world_map(const sim::World& world) {
   return g;
 }
 
-TEST(FloorlineLocalize, TracksTheLabWith100Particles) {
+// A simulated robot run through the lab world, and the floor map of that world.
+struct LabRun {
+  sim::RobotRun run;
+  formats::Grid2D map;
+};
+
+std::optional<LabRun> simulate_lab(const sim::RobotConfig& robot, std::uint64_t seed) {
   auto world = sim::load_world(std::string(TEXGRID_SAMPLE_DATA) + "/worlds/lab.yaml");
-  ASSERT_TRUE(world.ok()) << world.error().message;
+  EXPECT_TRUE(world.ok()) << world.error().message;
+  if (!world.ok()) return std::nullopt;
   auto scene = render::TriangleScene::build(sim::build_world_mesh(*world), world->materials);
-  ASSERT_TRUE(scene.ok()) << scene.error().message;
-  sim::RobotConfig robot;
-  robot.max_frames = 30;
-  sim::RobotRun run = sim::simulate_robot(*scene, world->lighting, world->waypoints, robot, 11);
-  formats::RobotLog& log = run.log;
-  ASSERT_FALSE(log.groundtruth.empty());
-  degrade_scan_odometry(log, {}, 5);
-  const auto map = world_map(*world);
-  auto fake_images = [&](const formats::CameraFrame& frame, const formats::RobotLog*) {
-    for (std::size_t i = 0; i < log.images.size(); ++i)
-      if (log.images[i].t == frame.t) return run.images[i];
+  EXPECT_TRUE(scene.ok()) << scene.error().message;
+  if (!scene.ok()) return std::nullopt;
+  return LabRun{sim::simulate_robot(*scene, world->lighting, world->waypoints, robot, seed), world_map(*world)};
+}
+
+// The run's camera images by time stamp, as the floorline model asks for them.
+auto images_of(const sim::RobotRun& run) {
+  return [&run](const formats::CameraFrame& frame, const formats::RobotLog*) {
+    for (std::size_t i = 0; i < run.log.images.size(); ++i)
+      if (run.log.images[i].t == frame.t) return run.images[i];
     return cv::Mat();
   };
-  const FloorlineSensorModel sensor(map, {}, fake_images);
+}
+
+TEST(FloorlineLocalize, TracksTheLabWith100Particles) {
+  sim::RobotConfig robot;
+  robot.max_frames = 30;
+  auto lab = simulate_lab(robot, 11);
+  ASSERT_TRUE(lab.has_value());
+  formats::RobotLog& log = lab->run.log;
+  const auto& map = lab->map;
+  ASSERT_FALSE(log.groundtruth.empty());
+  degrade_scan_odometry(log, {}, 5);
+  const FloorlineSensorModel sensor(map, {}, images_of(lab->run));
   LocalizerConfig config;
   config.filter.particles = {.initial = 100, .min = 100, .max = 100};
   const auto initial = pose_at(log.groundtruth, log.scans.front().t, 0.5);
@@ -84,20 +102,12 @@ TEST(FloorlineLocalize, TracksTheLabWith100Particles) {
 // simulator and filter seeds 1-3 (on the demo's built maps, where the old 0.1 lost runs; on this
 // true floor plan it did not).
 TEST(FloorlineLocalize, KeepsTheWholeLabLoopAtTheDefaultScale) {
-  auto world = sim::load_world(std::string(TEXGRID_SAMPLE_DATA) + "/worlds/lab.yaml");
-  ASSERT_TRUE(world.ok()) << world.error().message;
-  auto scene = render::TriangleScene::build(sim::build_world_mesh(*world), world->materials);
-  ASSERT_TRUE(scene.ok()) << scene.error().message;
-  sim::RobotRun run = sim::simulate_robot(*scene, world->lighting, world->waypoints, sim::RobotConfig{}, 4);
-  formats::RobotLog& log = run.log;
+  const auto lab = simulate_lab(sim::RobotConfig{}, 4);
+  ASSERT_TRUE(lab.has_value());
+  const formats::RobotLog& log = lab->run.log;
+  const auto& map = lab->map;
   ASSERT_GE(log.images.size(), 80u);
-  const auto map = world_map(*world);
-  auto fake_images = [&](const formats::CameraFrame& frame, const formats::RobotLog*) {
-    for (std::size_t i = 0; i < log.images.size(); ++i)
-      if (log.images[i].t == frame.t) return run.images[i];
-    return cv::Mat();
-  };
-  const FloorlineSensorModel sensor(map, {}, fake_images);
+  const FloorlineSensorModel sensor(map, {}, images_of(lab->run));
   LocalizerConfig config;
   config.filter.particles = {.initial = 100, .min = 100, .max = 100};
   const auto initial = pose_at(log.groundtruth, log.scans.front().t, 0.5);

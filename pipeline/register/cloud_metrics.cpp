@@ -104,23 +104,35 @@ void NeighborGrid::resize(std::size_t n, bool with_normals) {
   index_.resize(n);
 }
 
+namespace {
+/// The query's cell and the squared distances to its lower and upper face along each axis.
+struct QueryCell {
+  std::int64_t c[3];
+  float below[3], above[3];
+  QueryCell(const Eigen::Vector3f& q, double cell_m) {
+    for (int a = 0; a < 3; ++a) {
+      const double s = q[a] / cell_m;  // as the NeighborGrid constructor computes it
+      c[a] = static_cast<std::int64_t>(std::floor(s));
+      const double f = (s - static_cast<double>(c[a])) * cell_m;
+      below[a] = static_cast<float>(f * f);
+      above[a] = static_cast<float>((cell_m - f) * (cell_m - f));
+    }
+  }
+  /// Squared distance from the query to the neighbouring cell d (-1, 0, 1) along axis a.
+  float gap(int a, int d) const { return d < 0 ? below[a] : d > 0 ? above[a] : 0.0F; }
+};
+}  // namespace
+
 template <class Visit>
 void NeighborGrid::visit_near(const Eigen::Vector3f& q, const float& bound2, Visit&& visit) const {
   const auto visit_cell = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
     const auto [begin, end] = cell(x, y, z);
     for (std::uint32_t i = begin; i < end; ++i) visit(i, (points_[i] - q).squaredNorm());
   };
-  std::int64_t c[3];
-  float below[3], above[3];  // squared distances to the lower and upper face of the query's cell
-  for (int a = 0; a < 3; ++a) {
-    const double s = q[a] / cell_m_;  // as the constructor computes it
-    c[a] = static_cast<std::int64_t>(std::floor(s));
-    const double f = (s - static_cast<double>(c[a])) * cell_m_;
-    below[a] = static_cast<float>(f * f);
-    above[a] = static_cast<float>((cell_m_ - f) * (cell_m_ - f));
-  }
+  const QueryCell qc(q, cell_m_);
+  const auto& c = qc.c;
   visit_cell(c[0], c[1], c[2]);
-  const auto gap = [&](int a, int d) { return d < 0 ? below[a] : d > 0 ? above[a] : 0.0F; };
+  const auto gap = [&](int a, int d) { return qc.gap(a, d); };
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
@@ -132,21 +144,14 @@ void NeighborGrid::visit_near(const Eigen::Vector3f& q, const float& bound2, Vis
 
 template <class Visit>
 void NeighborGrid::visit_near_ordered(const Eigen::Vector3f& q, const float& bound2, Visit&& visit) const {
-  std::int64_t c[3];
-  float below[3], above[3];  // squared distances to the lower and upper face of the query's cell
-  for (int a = 0; a < 3; ++a) {
-    const double s = q[a] / cell_m_;  // as the constructor computes it
-    c[a] = static_cast<std::int64_t>(std::floor(s));
-    const double f = (s - static_cast<double>(c[a])) * cell_m_;
-    below[a] = static_cast<float>(f * f);
-    above[a] = static_cast<float>((cell_m_ - f) * (cell_m_ - f));
-  }
+  const QueryCell qc(q, cell_m_);
+  const auto& c = qc.c;
   const auto visit_cell = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
     const auto [begin, end] = cell(x, y, z);
     for (std::uint32_t i = begin; i < end; ++i) visit(i, (points_[i] - q).squaredNorm());
   };
   visit_cell(c[0], c[1], c[2]);
-  const auto gap = [&](int a, int d) { return d < 0 ? below[a] : d > 0 ? above[a] : 0.0F; };
+  const auto gap = [&](int a, int d) { return qc.gap(a, d); };
   std::array<std::pair<float, int>, 26> order;  // (gap, neighbour code (dx + 1) * 9 + (dy + 1) * 3 + dz + 1)
   std::size_t n = 0;
   for (int dx = -1; dx <= 1; ++dx)
