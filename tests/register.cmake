@@ -10,6 +10,7 @@ add_dependencies(register_io_test texgrid)
 texgrid_test(register_lab_test register_lab_test.cpp LIBS texgrid::register texgrid::sim)
 # Registration without initial poses: max clique, GNC-TLS, FPFH pairs (synthetic and real).
 texgrid_test(register_global_test register_global_test.cpp LIBS texgrid::register)
+texgrid_test(register_colour_test register_colour_test.cpp LIBS texgrid::register)
 texgrid_test(register_global_real_test register_global_real_test.cpp LIBS texgrid::register texgrid::formats_image)
 texgrid_test(register_global_lab_test register_global_lab_test.cpp LIBS texgrid::register texgrid::sim)
 # The small real sets (SUN3D, MRPT) from perturbed published poses against Open3D's figures.
