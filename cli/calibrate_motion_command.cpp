@@ -86,7 +86,8 @@ int run_em(const CalibrateOptions& o, const GlobalOptions& global, formats::Robo
   if (!map) return report(map.error());
   if (localize::count_free_cells(*map) == 0) return report(BadInput(fmt::format("{}: the map has no free cell", yaml.string())));
   if (noise) localize::degrade_scan_odometry(log, *noise, o.seed ^ 0x9E3779B97F4A7C15ull);
-  const localize::LikelihoodFieldModel sensor(*map);
+  // The E-step weighs with the scan's likelihood, not the tracker's flattened one (em_laser_config).
+  const localize::LikelihoodFieldModel sensor(*map, localize::em_laser_config({}, map->resolution));
   if (!global.quiet) spdlog::info("calibrate-motion: no reference poses; EM on {} (localize, fit, repeat)", o.map);
   const auto em = localize::calibrate_motion_em(o.motion, log, *map, sensor, o.filter, log.scans.front().robot_pose, o.seed);
   if (!em) return report(BadInput(fmt::format("{}: {}", o.log, em.error().message)));

@@ -76,8 +76,10 @@ TEST(CarmenMotionEm, LearnsFromAcesWithoutReferenceAndTracksAnotherDraw) {
   LaserModelConfig laser;
   laser.max_range = cf::kMaxRange;
   const LikelihoodFieldModel model(learn->map, laser);
+  // EM's E-step weighs with the scan's likelihood (as calibrate-motion does); tracking with the default.
+  const LikelihoodFieldModel em_model(learn->map, em_laser_config(laser, learn->map.resolution));
   const LocalizerConfig defaults;
-  const auto em = calibrate_motion_em("eliazar-parr", learn->track, learn->map, model, defaults, learn->start(), 3);
+  const auto em = calibrate_motion_em("eliazar-parr", learn->track, learn->map, em_model, defaults, learn->start(), 3);
   ASSERT_TRUE(em.ok()) << em.error().message;
   for (const auto& [name, value] : em->fit.parameters) std::cout << "  " << name << " " << value << "\n";
   std::cout << em->iterations.size() << " EM iterations, converged " << em->converged << "\n";

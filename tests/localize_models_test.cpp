@@ -6,6 +6,7 @@
 
 #include "localize/core/kld.hpp"
 #include "localize/core/motion_model.hpp"
+#include "localize/core/path_smoother.hpp"
 #include "localize/core/resample.hpp"
 #include "localize/eval/eval.hpp"
 #include "localize/laser/laser_models.hpp"
@@ -79,6 +80,64 @@ TEST(MotionModel, NoiseFreeModelsReproduceTheIncrement) {
     EXPECT_NEAR(p.yaw, expected.yaw, 1e-9);
     delete m;
   }
+}
+
+TEST(MotionModel, DensityIsTheOneTheSamplesComeFrom) {
+  // The smoother's backward weights (path_smoother.hpp) need log p(to | from, delta) of exactly
+  // the distribution sample() draws from: the mean log-density of its own samples is minus the
+  // entropy of the three Gaussians, sum of -0.5 log(2 pi e var), and a pose off the increment
+  // scores lower than one on it.
+  const formats::Pose2 start{1.0, 2.0, 0.5}, delta{0.4, 0.05, 0.3};
+  EliazarParrConfig ep;
+  const double T = delta.yaw, D = std::cos(T / 2) * delta.x + std::sin(T / 2) * delta.y;
+  const auto var = [&](double per_m, double per_rad) { return D * D * per_m * per_m + T * T * per_rad * per_rad; };
+  const double ep_entropy = 0.5 * (std::log(2 * M_PI * M_E * var(ep.sigma_dd, ep.sigma_dt)) +
+                                   std::log(2 * M_PI * M_E * var(ep.sigma_cd, ep.sigma_ct)) +
+                                   std::log(2 * M_PI * M_E * var(ep.sigma_td, ep.sigma_tt)));
+  const OdometryModelConfig od{0.05, 0.01, 0.04, 0.01};
+  const double trans = std::hypot(delta.x, delta.y), rot1 = std::atan2(delta.y, delta.x), rot2 = T - rot1;
+  const double od_entropy =
+      0.5 * (std::log(2 * M_PI * M_E * (od.alpha1 * rot1 * rot1 + od.alpha2 * trans * trans)) +
+             std::log(2 * M_PI * M_E * (od.alpha3 * trans * trans + od.alpha4 * (rot1 * rot1 + rot2 * rot2))) +
+             std::log(2 * M_PI * M_E * (od.alpha1 * rot2 * rot2 + od.alpha2 * trans * trans)));
+  const EliazarParrMotionModel ep_model(ep);
+  const OdometryMotionModel od_model(od);
+  const std::pair<const MotionModel*, double> cases[] = {{&ep_model, ep_entropy}, {&od_model, od_entropy}};
+  for (const auto& [model, entropy] : cases) {
+    std::mt19937_64 rng(3);
+    double mean = 0.0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) mean += model->log_density(start, model->sample(start, delta, rng), delta) / n;
+    EXPECT_NEAR(mean, -entropy, 0.03);
+    const auto on = formats::compose(start, delta);
+    EXPECT_GT(model->log_density(start, on, delta), model->log_density(start, {on.x + 0.1, on.y, on.yaw}, delta));
+  }
+}
+
+TEST(PathSmoother, EarlierPosesAreWeighedByTheLaterOnes) {
+  // Two equally weighted hypotheses at step 0, 1 m apart; the robot then reports 1 m forward and
+  // the only particle of step 1 is 1 m ahead of the first: the filter's step 0 says 50/50, the
+  // smoothed paths pick the hypothesis the later step supports.
+  EliazarParrConfig c;
+  const EliazarParrMotionModel model(c);
+  std::vector<ParticleFilter::Step> steps(2);
+  steps[0].poses = {{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}};
+  steps[0].log_w = {std::log(0.5), std::log(0.5)};
+  steps[1].poses = {{1.02, 0.0, 0.0}};
+  steps[1].log_w = {0.0};
+  const std::vector<formats::Pose2> deltas = {{}, {1.0, 0.0, 0.0}};
+  const auto paths = sample_smoothed_paths(steps, deltas, model, 200, 9);
+  ASSERT_EQ(paths.size(), 200u);
+  int first = 0;
+  for (const auto& p : paths) {
+    ASSERT_EQ(p.size(), 2u);
+    EXPECT_DOUBLE_EQ(p[1].x, 1.02);
+    first += p[0].x == 0.0;
+  }
+  EXPECT_EQ(first, 200);
+  // Same seed, same paths; mismatched deltas: none.
+  EXPECT_EQ(sample_smoothed_paths(steps, deltas, model, 200, 9)[17][0].x, paths[17][0].x);
+  EXPECT_TRUE(sample_smoothed_paths(steps, std::vector<formats::Pose2>(1), model, 5, 9).empty());
 }
 
 TEST(Kld, QuantileAndBound) {

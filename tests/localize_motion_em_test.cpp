@@ -1,8 +1,10 @@
 // calibrate-motion without a reference (Eliazar & Parr's EM, localize/core/motion_em.hpp): on a
 // simulated robot whose odometry noise per scan increment is known, EM started from spreads far too
-// wide (0.25) ends near the known ones. Seeds 21 and 22 (the lab loop), asserted alike.
+// wide (0.25) ends near the known ones (held-out lab loops, seeds 23-32).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "localize/core/motion_em.hpp"
@@ -89,45 +91,54 @@ TEST(MotionFit, RecoversTheLabLoopsNoisePerScanIncrement) {
 }
 
 TEST(MotionEm, RecoversASimulatedRobotsNoiseWithoutReference) {
+  // EM without reference poses over ten lab loops (seeds 23-32; 21 and 22 were the seeds looked
+  // at while making the E-step match the truth), each with odometry re-drawn per scan increment
+  // from known spreads, started 3-25x too wide (0.25 each): every spread ends within 20% of the
+  // truth, and nearer to it than EM's own first iterate (one fit to the paths of a filter with
+  // the wide start, the trivial baseline). One loop is too few to pin the per-radian terms even
+  // against the true path (docs/experiments.md), so the loops pool their increments.
   const sim::MotionNoise known = lab_noise();
-  for (std::uint64_t seed : {21u, 22u}) {
-    auto run = sim_fixtures::simulate_run("lab", 0, seed);
+  std::vector<sim_fixtures::SimRun> runs;
+  std::vector<LikelihoodFieldModel> sensors;
+  std::vector<MotionSample> true_samples;
+  runs.reserve(10), sensors.reserve(10);
+  for (std::uint64_t seed = 23; seed <= 32; ++seed) {
+    auto& run = runs.emplace_back(sim_fixtures::simulate_run("lab", 0, seed));
     const auto truth = redraw_odometry(run.log, known, seed * 31);
-    const LikelihoodFieldModel sensor(run.map);
-    LocalizerConfig config;
-    config.update_min_translation = config.update_min_rotation = 0.0;  // every scan is an increment
-    // ROS amcl's KLD floor: with texgrid's 500 the E-step's paths are noisier and sigma_cd / sigma_td
-    // end 36-48% off on these two seeds (docs/experiments.md).
-    config.filter.particles.min = 100;
-    for (const char* name : {"sigma_dd", "sigma_dt", "sigma_cd", "sigma_ct", "sigma_td", "sigma_tt"})
-      ASSERT_TRUE(set_motion_parameter(config.motion, name, 0.25).ok());  // 3-25x too wide
-    const auto em = calibrate_motion_em("eliazar-parr", run.log, run.map, sensor, config, run.start(), 5);
-    ASSERT_TRUE(em.ok()) << em.error().message;
-    // What a fit against the true path finds on the same increments (the sample's own noise).
     std::vector<formats::Pose2> odometry;
     for (const auto& s : run.log.scans) odometry.push_back(s.robot_pose);
-    const auto reference = fit_motion_model("eliazar-parr", motion_samples(odometry, truth));
-    ASSERT_TRUE(reference.ok());
-    for (const auto& [name, value] : em->fit.parameters)
-      std::cout << "seed " << seed << " " << name << " em " << value << " reference fit "
-                << parameter(reference->parameters, name) << "\n";
-    for (const auto& it : em->iterations) {
-      std::cout << "  iteration: near " << it.mean_weight_near_mean << " ll " << it.log_likelihood << " change "
-                << it.max_change << " sigma_dd " << parameter(it.parameters, "sigma_dd") << "\n";
-    }
-    std::cout << "seed " << seed << ": " << em->iterations.size() << " iterations, converged " << em->converged << "\n";
-    // The odometry is more likely under each M-step than under the one before it, overall.
-    EXPECT_GT(em->iterations.back().log_likelihood, em->iterations.front().log_likelihood);
-    // Recovered within 30%: the distance and cross-track spreads and the turn's spread per metre.
-    // Not asserted: sigma_tt (EM ends at 0.03-0.04 of the true 0.08, the turn noise moving into
-    // sigma_td and sigma_dt) and the per-radian sigma_dt and sigma_ct (docs/experiments.md).
-    const std::pair<const char*, double> expected[] = {
-        {"sigma_dd", known.sigma_dd}, {"sigma_cd", known.sigma_cd}, {"sigma_td", known.sigma_td}};
-    for (const auto& [name, value] : expected) {
-      EXPECT_NEAR(parameter(em->fit.parameters, name), value, 0.3 * value) << name << " seed " << seed;
-      EXPECT_LT(parameter(em->fit.parameters, name), 0.5 * 0.25) << name << ": EM must move from the start";
-    }
+    const auto loop = motion_samples(odometry, truth);
+    true_samples.insert(true_samples.end(), loop.begin(), loop.end());
   }
+  std::vector<MotionEmLog> logs;
+  for (const auto& run : runs) {
+    const auto& sensor = sensors.emplace_back(run.map, em_laser_config({}, run.map.resolution));
+    logs.push_back({&run.log, &run.map, &sensor, run.start()});
+  }
+  LocalizerConfig config;
+  config.update_min_translation = config.update_min_rotation = 0.0;  // every scan is an increment
+  // ROS amcl's KLD floor: with texgrid's 500 sigma_dt ends at 0.0063 (37% under; docs/experiments.md).
+  config.filter.particles.min = 100;
+  for (const char* name : kSpreads) ASSERT_TRUE(set_motion_parameter(config.motion, name, 0.25).ok());
+  MotionEmConfig em;
+  em.draws = 1;  // ten loops: ten filter runs and 80 smoothed paths per E-step
+  const auto result = calibrate_motion_em("eliazar-parr", logs, config, 5, em);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  const auto reference = fit_motion_model("eliazar-parr", true_samples);
+  ASSERT_TRUE(reference.ok());
+  std::cout << result->iterations.size() << " iterations, converged " << result->converged << "\n";
+  double first_worst = 0.0, last_worst = 0.0;
+  for (const char* name : kSpreads) {
+    const double value = spread(known, name), fitted = parameter(result->fit.parameters, name);
+    const double first = parameter(result->iterations.front().parameters, name);
+    std::cout << name << " em " << fitted << " first iterate " << first << " fit to the true path "
+              << parameter(reference->parameters, name) << " truth " << value << "\n";
+    EXPECT_NEAR(fitted, value, 0.2 * value) << name;
+    first_worst = std::max(first_worst, std::abs(first - value) / value);
+    last_worst = std::max(last_worst, std::abs(fitted - value) / value);
+  }
+  EXPECT_LT(last_worst, first_worst) << "EM must improve on its first iterate";
+  EXPECT_GT(result->iterations.back().log_likelihood, result->iterations.front().log_likelihood);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@ add_library(texgrid_localize
   pose_refine.cpp
   resample.cpp
   localization_run.cpp
+  path_smoother.cpp
   particle_spread.cpp
   particle_clusters.cpp
   sensor_kind.cpp

@@ -7,6 +7,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "localize/core/path_smoother.hpp"
+
 namespace texgrid::localize {
 
 std::optional<formats::Pose2> pose_at(const formats::Trajectory& trajectory, double t, double max_dt) {
@@ -85,7 +87,15 @@ void record(LocalizationResult& result, const ParticleFilter& filter, const Loca
   result.steps.push_back(step);
 }
 
-void finish(LocalizationResult& result, const ParticleFilter& filter) {
+void finish(LocalizationResult& result, const ParticleFilter& filter, const MotionModel& motion,
+            const LocalizerConfig& config, std::uint64_t seed) {
+  if (config.smoothed_paths > 0 && filter.history().size() == result.steps.size()) {
+    std::vector<formats::Pose2> deltas(result.steps.size());
+    for (std::size_t k = 1; k < deltas.size(); ++k)
+      deltas[k] = formats::between(result.steps[k].odometry, result.steps[k - 1].odometry);
+    result.smoothed = sample_smoothed_paths(filter.history(), deltas, motion, config.smoothed_paths,
+                                            seed ^ 0x5DEECE66Dull);
+  }
   const auto lineage = filter.best_lineage();
   for (std::size_t k = 0; k < result.steps.size(); ++k) {
     // Steps before the best particle's ancestor was injected by recovery have no ancestry.
@@ -147,7 +157,7 @@ LocalizationResult run_localization(const formats::RobotLog& log, const formats:
     record(result, filter, config, log, step, snapshots);
     if (progress) progress(double(i + 1) / double(n_scans));
   }
-  finish(result, filter);
+  finish(result, filter, motion, config, seed);
   return result;
 }
 

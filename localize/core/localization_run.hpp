@@ -52,6 +52,9 @@ struct LocalizerConfig {
   double converged_weight = 0.95;          ///< run quality: this much weight near the estimate (run_quality.hpp)
   std::size_t snapshot_count = 4;          ///< particle clouds kept for plots (evenly spaced steps)
   std::size_t max_scans = 0;               ///< use only the first N scans; 0: all
+  /// Paths drawn from the smoothing distribution after the run (path_smoother.hpp; needs
+  /// filter.keep_lineage): LocalizationResult::smoothed. 0: none.
+  std::size_t smoothed_paths = 0;
 };
 
 /// One filter update (one step of the reported trajectories).
@@ -81,6 +84,8 @@ struct ParticleSnapshot {
 struct LocalizationResult {
   std::vector<StepRecord> steps;         ///< step 0 is the initial set (no update)
   formats::Trajectory best;              ///< ancestry of the highest-weight particle at the end
+  /// LocalizerConfig::smoothed_paths paths, one pose per step (as steps), from the smoother.
+  std::vector<std::vector<formats::Pose2>> smoothed;
   formats::Trajectory mean;              ///< the estimate per step (StepRecord::mean)
   formats::Trajectory dead_reckoning;    ///< odometry, moved into the map frame at the start pose
   std::optional<std::size_t> convergence_step;  ///< first step converged (StepRecord::converged)

@@ -5,6 +5,7 @@
 // model's noise terms to the odometry against that trajectory (M-step: motion_fit), repeat until
 // the parameters settle.
 #include <cstdint>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -17,9 +18,17 @@
 namespace texgrid::localize {
 
 struct MotionEmConfig {
-  int max_iterations = 25;
+  int max_iterations = 30;
   int draws = 4;            ///< filter runs (seeds) per E-step
-  double tolerance = 0.05;  ///< converged when no fitted parameter moves by more than this fraction
+  /// Paths per filter run drawn by the smoother (forward filtering, backward simulation); 0: the
+  /// ancestry of the final best particle (one path per run, each pose weighed by the scans up to it).
+  std::size_t smoothed_paths = 8;
+  /// Monte Carlo EM: each M-step's values scatter around the fixed point by the E-step's sampling
+  /// noise (3-9% per iteration on the lab loop), so the result is the mean of the last `averaged`
+  /// iterations' values, and EM has converged when that mean moves by no more than `tolerance`
+  /// (relative, every parameter) from the mean of the `averaged` iterations before them.
+  int averaged = 5;
+  double tolerance = 0.05;
   /// The M-step maximizes the expected complete-data likelihood of the model the E-step's filter
   /// samples from: the true motion given the odometry (MotionFitConfig::spreads_from_reference off).
   MotionFitConfig fit;
@@ -33,10 +42,26 @@ struct MotionEmIteration {
 };
 
 struct MotionEmResult {
-  MotionFit fit;                              ///< the last M-step
+  /// The last M-step's fit with the parameters (config, parameters), log-likelihood and residuals
+  /// of the mean over the last MotionEmConfig::averaged iterations, on the last E-step's paths.
+  MotionFit fit;
   std::vector<MotionEmIteration> iterations;
   bool converged = false;
 };
+
+/// One log of a calibration: its map's sensor model (which keeps a pointer to the map), the
+/// tracking start. Several logs of one robot pool their increments in each M-step.
+struct MotionEmLog {
+  const formats::RobotLog* log = nullptr;
+  const formats::Grid2D* map = nullptr;
+  const SensorModel* sensor = nullptr;
+  formats::Pose2 start;
+};
+
+/// Runs EM from config.motion over every log, pooling their increments in each M-step.
+Result<MotionEmResult> calibrate_motion_em(std::string_view model, std::span<const MotionEmLog> logs,
+                                           const LocalizerConfig& config, std::uint64_t seed,
+                                           const MotionEmConfig& em = {});
 
 /// Runs EM from config.motion on the log (tracking from `start`, or config.global). kUsage for an
 /// unknown model; kBadInput when the filter's trajectory gives the fit too few increments.

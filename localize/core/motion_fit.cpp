@@ -164,6 +164,15 @@ TermParameters parameters_of(const Term& term, const MotionNoiseConfig& noise) {
   return k;
 }
 
+TermResiduals standardized_residuals(const Term& term, const MotionNoiseConfig& noise) {
+  TermResiduals residuals{term.name, {}};
+  const TermParameters used = parameters_of(term, noise);
+  for (std::size_t i = 0; i < term.y.size(); ++i)
+    residuals.standardized.push_back((term.y[i] - used.a * term.m1[i] - used.b * term.m2[i]) /
+                                     std::sqrt(used.p * term.v1[i] + used.q * term.v2[i]));
+  return residuals;
+}
+
 }  // namespace
 
 std::vector<MotionSample> motion_samples(std::span<const Pose2> odometry, std::span<const Pose2> reference) {
@@ -226,14 +235,19 @@ Result<MotionFit> fit_motion_model(std::string_view model, std::span<const Motio
       if (auto st = set_motion_parameter(fit.config, *names[j], values[j]); !st) return st.error();
       fit.parameters.emplace_back(*names[j], values[j]);
     }
-    TermResiduals residuals{term.name, {}};
-    const TermParameters used = parameters_of(term, fit.config);
-    for (std::size_t i = 0; i < term.y.size(); ++i)
-      residuals.standardized.push_back((term.y[i] - used.a * term.m1[i] - used.b * term.m2[i]) /
-                                       std::sqrt(used.p * term.v1[i] + used.q * term.v2[i]));
-    fit.residuals.push_back(std::move(residuals));
+    fit.residuals.push_back(standardized_residuals(term, fit.config));
   }
   return fit;
+}
+
+Result<std::vector<TermResiduals>> motion_residuals(std::string_view model, std::span<const MotionSample> samples,
+                                                    const MotionNoiseConfig& noise, const MotionFitConfig& config) {
+  std::size_t skipped = 0;
+  auto terms = make_terms(model, samples, config, skipped);
+  if (!terms) return terms.error();
+  std::vector<TermResiduals> out;
+  for (const auto& t : *terms) out.push_back(standardized_residuals(t, noise));
+  return out;
 }
 
 }  // namespace texgrid::localize

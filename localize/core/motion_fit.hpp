@@ -70,4 +70,8 @@ Result<MotionFit> fit_motion_model(std::string_view model, std::span<const Motio
 Result<double> motion_log_likelihood(std::string_view model, std::span<const MotionSample> samples,
                                      const MotionNoiseConfig& noise, const MotionFitConfig& config = {});
 
+/// The samples' standardized residuals per term under `noise` (same coordinates and skipping as the fit).
+Result<std::vector<TermResiduals>> motion_residuals(std::string_view model, std::span<const MotionSample> samples,
+                                                    const MotionNoiseConfig& noise, const MotionFitConfig& config = {});
+
 }  // namespace texgrid::localize

@@ -1,5 +1,6 @@
 #include "localize/core/motion_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace texgrid::localize {
@@ -10,7 +11,55 @@ double gaussian(std::mt19937_64& rng, double mean, double variance) {
   return std::normal_distribution<double>(mean, std::sqrt(variance))(rng);
 }
 
+constexpr double kMinVariance = 1e-8;  // (0.1 mm)^2, (0.1 mrad)^2
+
+double log_normal(double residual, double variance) {
+  variance = std::max(variance, kMinVariance);
+  return -0.5 * (std::log(2.0 * M_PI * variance) + residual * residual / variance);
+}
+
 }  // namespace
+
+double EliazarParrMotionModel::log_density(const formats::Pose2& from, const formats::Pose2& to,
+                                           const formats::Pose2& delta) const {
+  const auto& c = config_;
+  const double T = delta.yaw;
+  const double ch = std::cos(T / 2.0), sh = std::sin(T / 2.0);
+  const double D = ch * delta.x + sh * delta.y;
+  const double C0 = -sh * delta.x + ch * delta.y;
+  const double D2 = D * D, T2 = T * T;
+  // The step taken, in the same decomposition: turn/2, (d, lateral), turn/2 (unit Jacobian).
+  const auto step = formats::between(to, from);
+  const double turn = step.yaw, hc = std::cos(turn / 2.0), hs = std::sin(turn / 2.0);
+  const double d = hc * step.x + hs * step.y, lateral = -hs * step.x + hc * step.y;
+  return log_normal(d - (D + c.mu_dd * D + c.mu_dt * T), D2 * c.sigma_dd * c.sigma_dd + T2 * c.sigma_dt * c.sigma_dt) +
+         log_normal(lateral - (C0 + c.mu_cd * D + c.mu_ct * T),
+                    D2 * c.sigma_cd * c.sigma_cd + T2 * c.sigma_ct * c.sigma_ct) +
+         log_normal(formats::wrap_angle(turn - (T + c.mu_td * D + c.mu_tt * T)),
+                    D2 * c.sigma_td * c.sigma_td + T2 * c.sigma_tt * c.sigma_tt);
+}
+
+double OdometryMotionModel::log_density(const formats::Pose2& from, const formats::Pose2& to,
+                                        const formats::Pose2& delta) const {
+  const auto& c = config_;
+  const double trans = std::hypot(delta.x, delta.y);
+  const double rot1 = trans < 1e-3 ? 0.0 : std::atan2(delta.y, delta.x);
+  const double rot2 = formats::wrap_angle(delta.yaw - rot1);
+  const auto turn_size = [](double a) { return std::min(std::abs(a), std::abs(formats::wrap_angle(a + M_PI))); };
+  const double r1 = turn_size(rot1), r2 = turn_size(rot2);
+  // The step taken as rot1, trans, rot2; a step against the reported direction is a negative trans.
+  const auto step = formats::between(to, from);
+  double trans_hat = std::hypot(step.x, step.y);
+  double rot1_hat = trans_hat < 1e-9 ? rot1 : std::atan2(step.y, step.x);
+  if (std::abs(formats::wrap_angle(rot1_hat - rot1)) > M_PI / 2.0) {
+    trans_hat = -trans_hat;
+    rot1_hat = formats::wrap_angle(rot1_hat + M_PI);
+  }
+  const double rot2_hat = formats::wrap_angle(step.yaw - rot1_hat);
+  return log_normal(formats::wrap_angle(rot1_hat - rot1), c.alpha1 * r1 * r1 + c.alpha2 * trans * trans) +
+         log_normal(trans_hat - trans, c.alpha3 * trans * trans + c.alpha4 * (r1 * r1 + r2 * r2)) +
+         log_normal(formats::wrap_angle(rot2_hat - rot2), c.alpha1 * r2 * r2 + c.alpha2 * trans * trans);
+}
 
 formats::Pose2 EliazarParrMotionModel::sample(const formats::Pose2& pose, const formats::Pose2& delta,
                                               std::mt19937_64& rng) const {

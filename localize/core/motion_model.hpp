@@ -14,6 +14,11 @@ class MotionModel {
   /// A sample of the pose reached from `pose` after the reported increment `delta`.
   virtual formats::Pose2 sample(const formats::Pose2& pose, const formats::Pose2& delta,
                                 std::mt19937_64& rng) const = 0;
+  /// log p(to | from, delta): the density sample() draws from, in the model's noise coordinates
+  /// (up to a constant the smoother's backward weights do not need). Variances are floored at
+  /// (0.1 mm)^2, so a step without motion is a sharp peak, not a delta.
+  virtual double log_density(const formats::Pose2& from, const formats::Pose2& to,
+                             const formats::Pose2& delta) const = 0;
 };
 
 /// Eliazar & Parr (ICML 2004), design.md: three independent Gaussians -- along the motion (D'),
@@ -34,6 +39,8 @@ class EliazarParrMotionModel final : public MotionModel {
   explicit EliazarParrMotionModel(EliazarParrConfig config = {}) : config_(config) {}
   formats::Pose2 sample(const formats::Pose2& pose, const formats::Pose2& delta,
                         std::mt19937_64& rng) const override;
+  double log_density(const formats::Pose2& from, const formats::Pose2& to,
+                     const formats::Pose2& delta) const override;
 
  private:
   EliazarParrConfig config_;
@@ -55,6 +62,9 @@ class OdometryMotionModel final : public MotionModel {
   explicit OdometryMotionModel(OdometryModelConfig config = {}) : config_(config) {}
   formats::Pose2 sample(const formats::Pose2& pose, const formats::Pose2& delta,
                         std::mt19937_64& rng) const override;
+  /// In (rot1, trans, rot2), without the Jacobian 1/trans of the change to (x, y, yaw).
+  double log_density(const formats::Pose2& from, const formats::Pose2& to,
+                     const formats::Pose2& delta) const override;
 
  private:
   OdometryModelConfig config_;

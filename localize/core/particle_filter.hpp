@@ -82,6 +82,13 @@ struct UpdateStats {
 
 class ParticleFilter {
  public:
+  /// One recorded step: the set as weighted, before its resampling.
+  struct Step {
+    std::vector<formats::Pose2> poses;
+    std::vector<std::uint32_t> parents;  ///< index into the previous step, or none (0xFFFFFFFF: drawn, injected)
+    std::vector<double> log_w;           ///< normalized log weights at the weighting
+  };
+
   /// `free_space` (optional) is where global initialization and recovery draw random poses.
   ParticleFilter(ParticleFilterConfig config, const FreeSpace* free_space, std::uint64_t seed);
 
@@ -118,14 +125,11 @@ class ParticleFilter {
   /// The pose, at every step (keep_lineage), of the ancestors of the currently highest-weight particle. Steps
   /// before an ancestor was injected by recovery (it has no parent) are std::nullopt.
   std::vector<std::optional<formats::Pose2>> best_lineage() const;
+  /// Every recorded step (keep_lineage), or only the last: the weighted sets a smoother runs back over.
+  const std::vector<Step>& history() const { return history_; }
 
  private:
   static constexpr std::uint32_t kNoParent = 0xFFFFFFFFu;
-  struct Step {
-    std::vector<formats::Pose2> poses;
-    std::vector<std::uint32_t> parents;  ///< index into the previous step, or kNoParent
-    std::vector<double> log_w;           ///< normalized log weights at the weighting
-  };
   struct ResampleResult {
     std::size_t injected = 0;
     double inject_probability = 0.0;

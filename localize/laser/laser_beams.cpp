@@ -63,4 +63,11 @@ double log_gaussian(double d, double sigma) {
   return -0.5 * (d * d) / (sigma * sigma) - std::log(sigma * std::sqrt(2.0 * M_PI));
 }
 
+LaserModelConfig em_laser_config(LaserModelConfig base, double map_resolution) {
+  base.beams = 180;
+  base.sigma_hit = std::max(0.05, map_resolution);
+  base.likelihood_scale = 1.0;
+  return base;
+}
+
 }  // namespace texgrid::localize

@@ -41,6 +41,13 @@ struct BeamSet {
 
 BeamSet select_beams(const formats::LaserScan& scan, const LaserModelConfig& config);
 
+/// The laser model of calibrate-motion's EM (motion_em.hpp): the E-step needs the path posterior,
+/// so the scan's likelihood rather than a tracker's robust, flattened one: 180 beams, sigma_hit
+/// one map cell but at least 5 cm, no tempering (likelihood_scale 1). With the tracking defaults
+/// (60 beams, 0.2 m, 0.5) the laser pins a 0.5 m increment no better than the odometry does, and
+/// EM fits the paths' own error (docs/experiments.md). Other fields as `base`.
+LaserModelConfig em_laser_config(LaserModelConfig base, double map_resolution);
+
 /// Euclidean distance [m] from each cell centre to the nearest occupied cell centre (exact,
 /// OpenCV's Felzenszwalb transform); max_distance where there is none.
 std::vector<float> distance_to_occupied(const formats::Grid2D& grid, double max_distance);
