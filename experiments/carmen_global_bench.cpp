@@ -8,8 +8,8 @@
 // model, m; default: LaserModelConfig's] [START updates of the coarse-to-fine start; default:
 // GlobalStartConfig's; -1: off] [FIRST_EXPONENT of the start's likelihood; default: GlobalStartConfig's]
 // [TRACE_FROM: the first traced update; default 1] [MIN_PARTICLES: KLD's floor; default ParticleCount's].
-// The trace also gives the scan-to-map residual (median distance of the scan's end points to the
-// nearest occupied cell) at the corrected pose and at the estimate, and where scan matching
+// The trace also gives the scan-to-map residual (mean distance of the scan's end points to the
+// nearest occupied cell, each capped at 0.5 m) at the corrected pose and at the estimate, and where scan matching
 // (refine_poses) from the corrected pose ends.
 #include <algorithm>
 #include <cmath>
@@ -26,13 +26,13 @@
 
 namespace {
 
-/// Median distance [m] of the scan's end points (range < 20 m) at `robot` to the nearest occupied
-/// cell within 2 m (2 m when none is nearer).
-double median_residual(const texgrid::formats::Grid2D& map, const texgrid::formats::LaserScan& scan,
+/// Mean distance [m] of the scan's end points (range < 20 m) at `robot` to the nearest occupied
+/// cell, each capped at 0.5 m (a beam through a door the map closes counts 0.5, not metres).
+double mean_residual(const texgrid::formats::Grid2D& map, const texgrid::formats::LaserScan& scan,
                        const texgrid::formats::Pose2& robot) {
   const auto mount = texgrid::formats::between(scan.laser_pose, scan.robot_pose);
   const auto laser = texgrid::formats::compose(robot, mount);
-  const int reach = int(std::ceil(2.0 / map.resolution));
+  const int reach = int(std::ceil(0.5 / map.resolution));
   std::vector<double> d;
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const double r = scan.ranges[i];
@@ -40,7 +40,7 @@ double median_residual(const texgrid::formats::Grid2D& map, const texgrid::forma
     const double a = laser.yaw + scan.bearing(i);
     const Eigen::Vector2d end(laser.x + r * std::cos(a), laser.y + r * std::sin(a));
     const Eigen::Vector2i c = map.world_to_cell(end);
-    double best = 2.0;
+    double best = 0.5;
     for (int dy = -reach; dy <= reach; ++dy)
       for (int dx = -reach; dx <= reach; ++dx) {
         const int x = c.x() + dx, y = c.y() + dy;
@@ -50,8 +50,9 @@ double median_residual(const texgrid::formats::Grid2D& map, const texgrid::forma
     d.push_back(best);
   }
   if (d.empty()) return -1.0;
-  std::nth_element(d.begin(), d.begin() + std::ptrdiff_t(d.size() / 2), d.end());
-  return d[d.size() / 2];
+  double sum = 0.0;
+  for (double v : d) sum += v;
+  return sum / double(d.size());
 }
 
 }  // namespace
@@ -115,12 +116,12 @@ int main(int argc, char** argv) {
         std::vector<double> matched_ll = {ll[0]};
         refine_poses(model, z, matched, matched_ll, {});
         const auto m = matched[0];
-        std::printf("      residual median truth %.3f m, estimate %.3f m; scan matched from the truth: %.2f m, %.1f deg "
+        std::printf("      residual mean truth %.3f m, estimate %.3f m; scan matched from the truth: %.2f m, %.1f deg "
                     "away, ll %.1f, residual %.3f m; estimate - truth (%.2f, %.2f) m\n",
-                    median_residual(c->map, scan, at[0]), median_residual(c->map, scan, at[1]),
+                    mean_residual(c->map, scan, at[0]), mean_residual(c->map, scan, at[1]),
                     std::hypot(m.x - at[0].x, m.y - at[0].y),
                     texgrid::formats::wrap_angle(m.yaw - at[0].yaw) * 180.0 / M_PI, matched_ll[0],
-                    median_residual(c->map, scan, m), at[1].x - at[0].x, at[1].y - at[0].y);
+                    mean_residual(c->map, scan, m), at[1].x - at[0].x, at[1].y - at[0].y);
       }
     }
   }
