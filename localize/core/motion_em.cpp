@@ -46,6 +46,7 @@ Result<MotionEmResult> calibrate_motion_em(std::string_view model, std::span<con
   LocalizerConfig current = config;
   current.smoothed_paths = em.smoothed_paths;
   current.filter.keep_lineage = true;
+  current.filter.widening.enabled = false;  // the E-step samples the model it fits (the smoother's density)
   for (int iteration = 0; iteration < std::max(em.max_iterations, 1); ++iteration) {
     // E-step: paths drawn from the posterior over paths given every scan (a Monte Carlo E-step).
     // The weighted mean would not do: it leans on the model's own prior, so its residuals shrink
