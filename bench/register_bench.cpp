@@ -271,12 +271,13 @@ std::vector<Case> other_real_cases() {
   return out;
 }
 
-/// 17 real 7-Scenes kitchen frames (Kinect, handheld) from the published poses moved 5 cm / 3 deg
-/// and 15 cm / 8 deg (tests/register_seven_scenes.hpp); the reference is the published poses.
+/// 17 real 7-Scenes kitchen frames (Kinect, handheld) from the published poses themselves (where
+/// each tool's own optimum lies) and moved 5 cm / 3 deg and 15 cm / 8 deg
+/// (tests/register_seven_scenes.hpp); the reference is the published poses.
 std::vector<Case> seven_scenes_cases() {
   std::vector<Case> out;
-  const std::vector<std::tuple<std::string, double, double>> starts = {{"7scenes_5cm_3deg", 0.05, 3.0},
-                                                                       {"7scenes_15cm_8deg", 0.15, 8.0}};
+  const std::vector<std::tuple<std::string, double, double>> starts = {
+      {"7scenes_published", 0.0, 0.0}, {"7scenes_5cm_3deg", 0.05, 3.0}, {"7scenes_15cm_8deg", 0.15, 8.0}};
   for (const auto& [name, shift_m, turn_deg] : starts) {
     auto set = test::seven_scenes(3, shift_m, turn_deg * M_PI / 180.0);
     if (set.scans.empty()) return {};
@@ -369,6 +370,23 @@ int main(int argc, char** argv) {
                o.seconds / align, o.cpu_seconds / align_cpu);
   }
   fmt::print("load average at end: {}\n", load());
+  if (const char* keep = std::getenv("TEXGRID_REGISTER_KEEP")) {  // the clouds, Open3D's job and both tools' poses
+    nlohmann::json poses;
+    for (const auto& c : cases) {
+      poses[c.name] = {{"ids", nlohmann::json::array()}, {"texgrid", nlohmann::json::array()},
+                       {"open3d", nlohmann::json::array()}, {"reference", nlohmann::json::array()}};
+      for (std::size_t k = 0; k < c.scans.size(); ++k) {
+        poses[c.name]["ids"].push_back(c.scans[k].id);
+        poses[c.name]["texgrid"].push_back(matrix(ours[c.name].poses[k]));
+        poses[c.name]["open3d"].push_back(matrix(theirs[c.name].poses[k]));
+        poses[c.name]["reference"].push_back(c.reference.empty() ? nlohmann::json() : matrix(c.reference[k]));
+      }
+    }
+    std::ofstream(dir / "poses.json") << poses.dump();
+    fs::create_directories(keep);
+    fs::copy(dir, keep, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    fmt::print("clouds, job and poses kept in {}\n", keep);
+  }
   fs::remove_all(dir);
   return 0;
 }
