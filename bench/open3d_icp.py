@@ -9,7 +9,8 @@ the prepared clouds of the scans aligned before it (concatenated, moved by their
 re-downsampling, no normals re-estimated), starting from its initial pose corrected by the previous
 scan's correction. Writes {name: {poses: [4x4...], prepare_seconds, icp_seconds, prepare_cpu, icp_cpu}} (wall and
 process CPU seconds, all threads); files
-are read before the clock starts. Open3D's thread count: its OpenMP default (all cores).
+are read before the clock starts. Open3D's thread count: its OpenMP default (all cores); its wait
+policy the caller's OMP_WAIT_POLICY (register_bench sets PASSIVE: spinning waits count as CPU).
 """
 import json
 import sys

@@ -14,7 +14,8 @@
 // of the scans before it ("icp"). texgrid is timed from the raw scans ("all") and without its
 // preprocessing ("align": from the same preprocessed clouds, its per-level voxels and covariances
 // included; register_scans reports the preprocessing's wall time). Wall and CPU seconds (all
-// threads; texgrid TBB, Open3D OpenMP, both at their default = all cores) for both; ratios of each
+// threads; texgrid TBB, Open3D OpenMP, both at their default = all cores; Open3D with passive
+// OpenMP waits unless OMP_WAIT_POLICY is set) for both; ratios of each
 // tool's median round over alternating rounds: with Open3D's preparation (prep + icp against
 // align) and without it (icp alone against align, which still holds texgrid's per-level work).
 #include <fmt/format.h>
@@ -130,8 +131,13 @@ std::map<std::string, Run> run_open3d(const std::vector<Case>& cases, const fs::
     spec["jobs"].push_back(job);
   }
   std::ofstream(dir / "job.json") << spec.dump();
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}/open3d_icp.py' '{}' '{}'", TEXGRID_BENCH_DIR,
-                                      (dir / "job.json").string(), (dir / "result.json").string());
+  // OpenMP threads that spin while waiting count as CPU seconds: on a shared machine libgomp's
+  // default spin makes Open3D's CPU several times what its work needs (kitchen ICP 1.7-5.9 s
+  // against 0.26-0.28 s passive), so Open3D runs with passive waits unless the caller sets a policy.
+  const char* policy = std::getenv("OMP_WAIT_POLICY");
+  const std::string cmd = fmt::format("OMP_WAIT_POLICY={} /usr/bin/python3 '{}/open3d_icp.py' '{}' '{}'",
+                                      policy ? policy : "PASSIVE", TEXGRID_BENCH_DIR, (dir / "job.json").string(),
+                                      (dir / "result.json").string());
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error("open3d_icp.py failed: " + cmd);
   const auto result = nlohmann::json::parse(std::ifstream(dir / "result.json"));
   std::map<std::string, Run> out;
@@ -353,8 +359,9 @@ int main(int argc, char** argv) {
     fmt::print("{:<24} {:<8} {:>6.2f}/{:<7.3f} {:>6.2f}/{:<7.3f}\n", c.name, "worst", worst[0], worst[1], worst[2],
                worst[3]);
   }
-  fmt::print("\nthreads: texgrid TBB default, Open3D OpenMP default (both all {} cores); s = wall, cpu = user + "
-             "system of all threads\n", sysconf(_SC_NPROCESSORS_ONLN));
+  const char* policy = std::getenv("OMP_WAIT_POLICY");
+  fmt::print("\nthreads: texgrid TBB default, Open3D OpenMP default (both all {} cores), OMP_WAIT_POLICY={}; s = wall, "
+             "cpu = user + system of all threads\n", sysconf(_SC_NPROCESSORS_ONLN), policy ? policy : "PASSIVE");
   fmt::print("{:<24} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>15} {:>15}\n", "case", "tg all", "tg align",
              "cpu", "o3d prep", "cpu", "o3d icp", "cpu", "", "with prep x", "icp alone x");
   for (const auto& c : cases) {
