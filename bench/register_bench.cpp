@@ -35,6 +35,7 @@
 #include <pcl/filters/approximate_voxel_grid.h>
 #include <pcl/registration/ndt.h>
 #include <sys/resource.h>
+#include <tbb/global_control.h>
 
 #include "formats/cloud_io.hpp"
 #include "pipeline/register/registration.hpp"
@@ -296,6 +297,12 @@ std::vector<Case> seven_scenes_cases() {
 
 int main(int argc, char** argv) {
   if (std::getenv("TEXGRID_VERBOSE")) spdlog::set_level(spdlog::level::debug);  // per-scan and per-pair timings
+  // TEXGRID_THREADS=n: texgrid's TBB threads (Open3D's: OMP_NUM_THREADS), for a per-core comparison.
+  const char* threads = std::getenv("TEXGRID_THREADS");
+  const tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism,
+                                         threads ? std::max(1, std::atoi(threads))
+                                                 : static_cast<int>(tbb::global_control::active_value(
+                                                       tbb::global_control::max_allowed_parallelism)));
   const std::string preset = argc > 1 ? argv[1] : "full";
   if (preset != "full" && preset != "small") {
     fmt::print(stderr, "usage: register_bench [full|small]\n");
@@ -360,8 +367,10 @@ int main(int argc, char** argv) {
                worst[3]);
   }
   const char* policy = std::getenv("OMP_WAIT_POLICY");
-  fmt::print("\nthreads: texgrid TBB default, Open3D OpenMP default (both all {} cores), OMP_WAIT_POLICY={}; s = wall, "
-             "cpu = user + system of all threads\n", sysconf(_SC_NPROCESSORS_ONLN), policy ? policy : "PASSIVE");
+  const char* omp_threads = std::getenv("OMP_NUM_THREADS");
+  fmt::print("\nthreads: texgrid TBB {}, Open3D OpenMP {} ({} cores), OMP_WAIT_POLICY={}; s = wall, cpu = user + "
+             "system of all threads\n", threads ? threads : "default", omp_threads ? omp_threads : "default",
+             sysconf(_SC_NPROCESSORS_ONLN), policy ? policy : "PASSIVE");
   fmt::print("{:<24} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>15} {:>15}\n", "case", "tg all", "tg align",
              "cpu", "o3d prep", "cpu", "o3d icp", "cpu", "", "with prep x", "icp alone x");
   for (const auto& c : cases) {
