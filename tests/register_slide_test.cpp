@@ -69,9 +69,10 @@ std::map<std::string, double> open3d_per_frame_m(const std::string& start) {
 }
 /// [m] How much farther than Open3D a frame may end. texgrid does not stop short (from either moved
 /// start every frame ends within kOwnOptimumM of where it ends from the published poses), and it
-/// uses Open3D's last level and correspondence distance; it ends farther on frames 560 and 590
-/// (by up to 0.3 cm) because its optimum is another one: the pose graph over every overlapping pair
-/// against Open3D's sequential alignment to the frames before, next to the anchor. Both lie within
+/// uses Open3D's last level and correspondence distance; with the command's defaults it ends
+/// farther on frame 590 (by up to 0.32 cm) and on 710, 740, 980 (up to 0.08 cm) because its optimum
+/// is another one: the pose graph over every overlapping pair against Open3D's sequential
+/// alignment to the frames before, next to the anchor. Both lie within
 /// the published poses' own 0.7-6.4 cm offset from each frame's leave-one-out optimum
 /// (docs/experiments.md); the per-frame target is 0.
 constexpr double kPerFrameSlackM = 0.004;
