@@ -14,7 +14,8 @@
 // of the scans before it ("icp"). texgrid is timed from the raw scans ("all") and without its
 // preprocessing ("align": from the same preprocessed clouds, its per-level voxels and covariances
 // included; register_scans reports the preprocessing's wall time). Wall and CPU seconds (all
-// threads; texgrid TBB, Open3D OpenMP, both at their default = all cores) for both; ratios of each
+// threads; texgrid TBB, Open3D OpenMP, both at their default = all cores; Open3D with passive
+// OpenMP waits unless OMP_WAIT_POLICY is set) for both; ratios of each
 // tool's median round over alternating rounds: with Open3D's preparation (prep + icp against
 // align) and without it (icp alone against align, which still holds texgrid's per-level work).
 #include <fmt/format.h>
@@ -34,6 +35,7 @@
 #include <pcl/filters/approximate_voxel_grid.h>
 #include <pcl/registration/ndt.h>
 #include <sys/resource.h>
+#include <tbb/global_control.h>
 
 #include "formats/cloud_io.hpp"
 #include "pipeline/register/registration.hpp"
@@ -130,8 +132,13 @@ std::map<std::string, Run> run_open3d(const std::vector<Case>& cases, const fs::
     spec["jobs"].push_back(job);
   }
   std::ofstream(dir / "job.json") << spec.dump();
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}/open3d_icp.py' '{}' '{}'", TEXGRID_BENCH_DIR,
-                                      (dir / "job.json").string(), (dir / "result.json").string());
+  // OpenMP threads that spin while waiting count as CPU seconds: on a shared machine libgomp's
+  // default spin makes Open3D's CPU several times what its work needs (kitchen ICP 1.7-5.9 s
+  // against 0.26-0.28 s passive), so Open3D runs with passive waits unless the caller sets a policy.
+  const char* policy = std::getenv("OMP_WAIT_POLICY");
+  const std::string cmd = fmt::format("OMP_WAIT_POLICY={} /usr/bin/python3 '{}/open3d_icp.py' '{}' '{}'",
+                                      policy ? policy : "PASSIVE", TEXGRID_BENCH_DIR, (dir / "job.json").string(),
+                                      (dir / "result.json").string());
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error("open3d_icp.py failed: " + cmd);
   const auto result = nlohmann::json::parse(std::ifstream(dir / "result.json"));
   std::map<std::string, Run> out;
@@ -271,12 +278,13 @@ std::vector<Case> other_real_cases() {
   return out;
 }
 
-/// 17 real 7-Scenes kitchen frames (Kinect, handheld) from the published poses moved 5 cm / 3 deg
-/// and 15 cm / 8 deg (tests/register_seven_scenes.hpp); the reference is the published poses.
+/// 17 real 7-Scenes kitchen frames (Kinect, handheld) from the published poses themselves (where
+/// each tool's own optimum lies) and moved 5 cm / 3 deg and 15 cm / 8 deg
+/// (tests/register_seven_scenes.hpp); the reference is the published poses.
 std::vector<Case> seven_scenes_cases() {
   std::vector<Case> out;
-  const std::vector<std::tuple<std::string, double, double>> starts = {{"7scenes_5cm_3deg", 0.05, 3.0},
-                                                                       {"7scenes_15cm_8deg", 0.15, 8.0}};
+  const std::vector<std::tuple<std::string, double, double>> starts = {
+      {"7scenes_published", 0.0, 0.0}, {"7scenes_5cm_3deg", 0.05, 3.0}, {"7scenes_15cm_8deg", 0.15, 8.0}};
   for (const auto& [name, shift_m, turn_deg] : starts) {
     auto set = test::seven_scenes(3, shift_m, turn_deg * M_PI / 180.0);
     if (set.scans.empty()) return {};
@@ -289,6 +297,12 @@ std::vector<Case> seven_scenes_cases() {
 
 int main(int argc, char** argv) {
   if (std::getenv("TEXGRID_VERBOSE")) spdlog::set_level(spdlog::level::debug);  // per-scan and per-pair timings
+  // TEXGRID_THREADS=n: texgrid's TBB threads (Open3D's: OMP_NUM_THREADS), for a per-core comparison.
+  const char* threads = std::getenv("TEXGRID_THREADS");
+  const tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism,
+                                         threads ? std::max(1, std::atoi(threads))
+                                                 : static_cast<int>(tbb::global_control::active_value(
+                                                       tbb::global_control::max_allowed_parallelism)));
   const std::string preset = argc > 1 ? argv[1] : "full";
   if (preset != "full" && preset != "small") {
     fmt::print(stderr, "usage: register_bench [full|small]\n");
@@ -352,8 +366,11 @@ int main(int argc, char** argv) {
     fmt::print("{:<24} {:<8} {:>6.2f}/{:<7.3f} {:>6.2f}/{:<7.3f}\n", c.name, "worst", worst[0], worst[1], worst[2],
                worst[3]);
   }
-  fmt::print("\nthreads: texgrid TBB default, Open3D OpenMP default (both all {} cores); s = wall, cpu = user + "
-             "system of all threads\n", sysconf(_SC_NPROCESSORS_ONLN));
+  const char* policy = std::getenv("OMP_WAIT_POLICY");
+  const char* omp_threads = std::getenv("OMP_NUM_THREADS");
+  fmt::print("\nthreads: texgrid TBB {}, Open3D OpenMP {} ({} cores), OMP_WAIT_POLICY={}; s = wall, cpu = user + "
+             "system of all threads\n", threads ? threads : "default", omp_threads ? omp_threads : "default",
+             sysconf(_SC_NPROCESSORS_ONLN), policy ? policy : "PASSIVE");
   fmt::print("{:<24} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>15} {:>15}\n", "case", "tg all", "tg align",
              "cpu", "o3d prep", "cpu", "o3d icp", "cpu", "", "with prep x", "icp alone x");
   for (const auto& c : cases) {
@@ -369,6 +386,23 @@ int main(int argc, char** argv) {
                o.seconds / align, o.cpu_seconds / align_cpu);
   }
   fmt::print("load average at end: {}\n", load());
+  if (const char* keep = std::getenv("TEXGRID_REGISTER_KEEP")) {  // the clouds, Open3D's job and both tools' poses
+    nlohmann::json poses;
+    for (const auto& c : cases) {
+      poses[c.name] = {{"ids", nlohmann::json::array()}, {"texgrid", nlohmann::json::array()},
+                       {"open3d", nlohmann::json::array()}, {"reference", nlohmann::json::array()}};
+      for (std::size_t k = 0; k < c.scans.size(); ++k) {
+        poses[c.name]["ids"].push_back(c.scans[k].id);
+        poses[c.name]["texgrid"].push_back(matrix(ours[c.name].poses[k]));
+        poses[c.name]["open3d"].push_back(matrix(theirs[c.name].poses[k]));
+        poses[c.name]["reference"].push_back(c.reference.empty() ? nlohmann::json() : matrix(c.reference[k]));
+      }
+    }
+    std::ofstream(dir / "poses.json") << poses.dump();
+    fs::create_directories(keep);
+    fs::copy(dir, keep, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    fmt::print("clouds, job and poses kept in {}\n", keep);
+  }
   fs::remove_all(dir);
   return 0;
 }
