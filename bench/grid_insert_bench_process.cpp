@@ -5,6 +5,7 @@
 // colours) and grid.bt. Each process is timed by wait4: wall, user + system CPU, peak RSS.
 //   grid_insert_bench_process [demo|small|SCANS.yaml]   (default demo; rounds: TEXGRID_GRID_ROUNDS, 3)
 //   grid_insert_bench_process octomap SCANS.yaml OUTDIR RESOLUTION MAX_RANGE
+//   grid_insert_bench_process write demo|small DIR   (only writes the preset's scans, for perf stat)
 // A preset's scans (simulated lab, true poses) are written as binary PLY first, not timed.
 #include <fmt/format.h>
 #include <sys/resource.h>
@@ -111,6 +112,11 @@ fs::path write_preset(const std::string& preset, const fs::path& dir) {
 int main(int argc, char** argv) {
   if (argc == 6 && std::string(argv[1]) == "octomap")
     return octomap_main(argv[2], argv[3], std::atof(argv[4]), std::atof(argv[5]));
+  if (argc == 4 && std::string(argv[1]) == "write") {
+    fs::create_directories(argv[3]);
+    write_preset(argv[2], argv[3]);
+    return 0;
+  }
   const std::string input = argc > 1 ? argv[1] : "demo";
   const fs::path dir = fs::temp_directory_path() / fmt::format("texgrid_grid_process_{}", ::getpid());
   fs::create_directories(dir);

@@ -15,9 +15,13 @@ namespace texgrid::pipeline {
 
 class DenseVoxelSet {
  public:
-  DenseVoxelSet(const VoxelKey& lo, const VoxelKey& hi)
+  /// An empty set over the box [lo, hi] kept in `storage` (its earlier contents are dropped, its
+  /// capacity is reused).
+  DenseVoxelSet(const VoxelKey& lo, const VoxelKey& hi, std::vector<std::uint64_t>& storage)
       : lo_(VoxelBlock::origin_of(lo)), n_{(hi.x | 7) - lo_.x + 1, (hi.y | 7) - lo_.y + 1, (hi.z | 7) - lo_.z + 1},
-        stride_{n_[1] * n_[2], n_[2], 1}, words_((static_cast<std::size_t>(n_[0] * n_[1] * n_[2]) + 63) / 64, 0) {}
+        stride_{n_[1] * n_[2], n_[2], 1}, words_(storage) {
+    words_.assign((static_cast<std::size_t>(n_[0] * n_[1] * n_[2]) + 63) / 64, 0);
+  }
   const std::int64_t (&stride() const)[3] { return stride_; }
   std::int64_t index(const VoxelKey& k) const {
     return (std::int64_t{k.x} - lo_.x) * stride_[0] + (std::int64_t{k.y} - lo_.y) * stride_[1] + (k.z - lo_.z);
@@ -47,10 +51,12 @@ class DenseVoxelSet {
     const std::int64_t bit = index(k);
     words_[static_cast<std::size_t>(bit >> 6)] &= ~(std::uint64_t{1} << (bit & 63));
   }
-  /// The non-empty blocks, sorted by origin (each x slab of blocks in parallel, then joined).
-  void blocks(std::vector<VoxelBlock>& out) const {
+  /// The non-empty blocks, sorted by origin (each x slab of blocks in parallel into `slabs`,
+  /// whose capacity is reused, then joined).
+  void blocks(std::vector<VoxelBlock>& out, std::vector<std::vector<VoxelBlock>>& slabs) const {
     const std::int64_t nb[3] = {n_[0] / 8, n_[1] / 8, n_[2] / 8};
-    std::vector<std::vector<VoxelBlock>> slabs(static_cast<std::size_t>(nb[0]));
+    if (slabs.size() < static_cast<std::size_t>(nb[0])) slabs.resize(static_cast<std::size_t>(nb[0]));
+    for (auto& slab : slabs) slab.clear();
     tbb::parallel_for(std::int64_t{0}, nb[0], [&](std::int64_t bx) {
       for (std::int64_t by = 0; by < nb[1]; ++by) {
         for (std::int64_t bz = 0; bz < nb[2]; ++bz) {
@@ -84,7 +90,7 @@ class DenseVoxelSet {
   VoxelKey lo_;
   std::int64_t n_[3];
   std::int64_t stride_[3];
-  std::vector<std::uint64_t> words_;
+  std::vector<std::uint64_t>& words_;
 };
 
 }  // namespace texgrid::pipeline

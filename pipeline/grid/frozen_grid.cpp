@@ -17,8 +17,8 @@ std::optional<formats::Rgb> OccupiedVoxel::mean_color() const {
 FrozenGrid::FrozenGrid(double resolution, std::vector<OccupiedVoxel> occupied, std::vector<FreeVoxel> free)
     : resolution_(resolution), occupied_(std::move(occupied)), free_(std::move(free)) {
   const auto by_key = [](const auto& a, const auto& b) { return a.key < b.key; };
-  std::sort(occupied_.begin(), occupied_.end(), by_key);
-  std::sort(free_.begin(), free_.end(), by_key);
+  if (!std::is_sorted(occupied_.begin(), occupied_.end(), by_key)) std::sort(occupied_.begin(), occupied_.end(), by_key);
+  if (!std::is_sorted(free_.begin(), free_.end(), by_key)) std::sort(free_.begin(), free_.end(), by_key);
   index_.reserve(occupied_.size());
   for (std::size_t i = 0; i < occupied_.size(); ++i) {
     if (!index_.emplace(occupied_[i].key, static_cast<std::uint32_t>(i)).second) {

@@ -15,14 +15,6 @@ namespace {
 
 enum class PointKind : std::uint8_t { kNonFinite, kOutOfBounds, kHit, kClear };
 
-struct Endpoint {
-  VoxelKey key;
-  std::uint32_t index = 0;  ///< point index in the cloud
-  friend bool operator<(const Endpoint& a, const Endpoint& b) {
-    return a.key != b.key ? a.key < b.key : a.index < b.index;
-  }
-};
-
 /// Point i of a cloud in the world frame, cut at max range when it lies beyond.
 struct WorldPoints {
   const formats::ColorCloud& cloud;
@@ -41,69 +33,85 @@ struct WorldPoints {
   }
 };
 
-struct Classified {
-  std::vector<Endpoint> hits, clears;  ///< sorted
-};
-
-// Step 1: kind and end voxel of every point (world points are recomputed where needed: cheaper
-// than keeping them).
-Classified classify_points(const WorldPoints& world, InsertStats& stats) {
+// Step 1: kind and end voxel of every point, into scratch.kinds / scratch.keys (world points are
+// recomputed where needed: cheaper than keeping them).
+void classify_points(const WorldPoints& world, ScanScratch& scratch, InsertStats& stats) {
   const std::size_t n = world.cloud.size();
   const double res = world.config.resolution;
-  std::vector<VoxelKey> keys(n);
-  std::vector<PointKind> kind(n);
+  scratch.keys.resize(n);
+  scratch.kinds.resize(n);
+  VoxelKey* keys = scratch.keys.data();
+  std::uint8_t* kinds = scratch.kinds.data();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      if (!world.cloud.points[i].allFinite()) {
-        kind[i] = PointKind::kNonFinite;
-        continue;
+      PointKind kind = PointKind::kNonFinite;
+      if (world.cloud.points[i].allFinite()) {
+        bool clear = false;
+        const Eigen::Vector3d w = world(i, &clear);
+        kind = !key_in_range(w, res) ? PointKind::kOutOfBounds : (clear ? PointKind::kClear : PointKind::kHit);
+        if (kind != PointKind::kOutOfBounds) keys[i] = key_of(w, res);
       }
-      bool clear = false;
-      const Eigen::Vector3d w = world(i, &clear);
-      kind[i] = !key_in_range(w, res) ? PointKind::kOutOfBounds : (clear ? PointKind::kClear : PointKind::kHit);
-      if (kind[i] != PointKind::kOutOfBounds) keys[i] = key_of(w, res);
+      kinds[i] = static_cast<std::uint8_t>(kind);
     }
   });
   std::size_t counts[4] = {};
-  for (const PointKind k : kind) ++counts[static_cast<int>(k)];
+  for (const std::uint8_t k : scratch.kinds) ++counts[k];
   stats.nonfinite_skipped += counts[static_cast<int>(PointKind::kNonFinite)];
   stats.out_of_bounds += counts[static_cast<int>(PointKind::kOutOfBounds)];
   stats.beyond_max_range += counts[static_cast<int>(PointKind::kClear)];
-  Classified out;
-  out.hits.reserve(counts[static_cast<int>(PointKind::kHit)]);
-  out.clears.reserve(counts[static_cast<int>(PointKind::kClear)]);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Endpoint e{keys[i], static_cast<std::uint32_t>(i)};
-    if (kind[i] == PointKind::kHit) out.hits.push_back(e);
-    if (kind[i] == PointKind::kClear) out.clears.push_back(e);
-  }
-  tbb::parallel_sort(out.hits.begin(), out.hits.end());
-  tbb::parallel_sort(out.clears.begin(), out.clears.end());
-  return out;
+  scratch.hit_rows.clear(counts[static_cast<int>(PointKind::kHit)]);
+  scratch.clear_rows.clear(counts[static_cast<int>(PointKind::kClear)]);
 }
 
-// Step 2: one HitVoxel per distinct end voxel: color sum and count, faces seen by its rays.
-std::vector<HitVoxel> aggregate_hits(const Classified& c, const WorldPoints& world) {
+// Step 2: one HitVoxel per distinct end voxel (color sum and count, faces seen by its rays, the
+// points' moments), sorted by key; each voxel sums its points in point order. Then the rays'
+// ends: hit voxels' centres, and per distinct clear voxel its first point (cut at max range).
+void aggregate_points(const WorldPoints& world, ScanScratch& scratch, std::vector<HitVoxel>& hits) {
   const formats::ColorCloud& cloud = world.cloud;
-  std::vector<HitVoxel> hits;
-  hits.reserve(c.hits.size());  // an upper bound; pages past the end are never touched
-  for (const Endpoint& e : c.hits) {
-    if (hits.empty() || hits.back().key != e.key) hits.push_back({e.key, {}, {}});
-    VoxelTexture& t = hits.back().texture;
-    const Eigen::Vector3d point = world(e.index);
-    hits.back().surface.add_point(VoxelSurface::offset_of(point, e.key, world.config.resolution));
+  const double res = world.config.resolution;
+  std::vector<HitVoxel>& unsorted = scratch.unsorted_hits;
+  unsorted.clear();
+  scratch.targets.clear();
+  std::uint64_t last = ~std::uint64_t{0};
+  std::uint32_t last_row = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto kind = static_cast<PointKind>(scratch.kinds[i]);
+    if (kind != PointKind::kHit) continue;
+    const VoxelKey& key = scratch.keys[i];
+    const std::uint64_t packed = formats::pack_voxel_key(key);
+    if (packed != last) {  // neighbouring points mostly share a voxel: skip the table then
+      bool inserted = false;
+      last_row = scratch.hit_rows.insert(packed, &inserted);
+      if (inserted) unsorted.push_back({key, {}, {}});
+      last = packed;
+    }
+    HitVoxel& h = unsorted[last_row];
+    const Eigen::Vector3d point = world(i);
+    h.surface.add_point(VoxelSurface::offset_of(point, key, res));
     const Eigen::Vector3d ray = point - world.origin;
     const double length = ray.norm();
-    if (length > 0.0) t.face_mask |= faces_seen(ray / length, world.config.face_min_cosine);
+    if (length > 0.0) h.texture.face_mask |= faces_seen(ray / length, world.config.face_min_cosine);
     if (cloud.has_colors()) {
-      const formats::Rgb& rgb = cloud.colors[e.index];
-      t.color_sum[0] += rgb.r;
-      t.color_sum[1] += rgb.g;
-      t.color_sum[2] += rgb.b;
-      ++t.color_count;
+      const formats::Rgb& rgb = cloud.colors[i];
+      h.texture.color_sum[0] += rgb.r;
+      h.texture.color_sum[1] += rgb.g;
+      h.texture.color_sum[2] += rgb.b;
+      ++h.texture.color_count;
     }
   }
-  return hits;
+  auto& order = scratch.hit_order;
+  order.resize(unsorted.size());
+  for (std::size_t r = 0; r < unsorted.size(); ++r) order[r] = {formats::pack_voxel_key(unsorted[r].key), static_cast<std::uint32_t>(r)};
+  std::sort(order.begin(), order.end());  // packed keys order as (x, y, z)
+  hits.resize(unsorted.size());
+  for (std::size_t j = 0; j < order.size(); ++j) hits[j] = unsorted[order[j].second];
+  for (const HitVoxel& h : hits) scratch.targets.push_back(center_of(h.key, res));
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (static_cast<PointKind>(scratch.kinds[i]) != PointKind::kClear) continue;
+    bool inserted = false;
+    scratch.clear_rows.insert(formats::pack_voxel_key(scratch.keys[i]), &inserted);
+    if (inserted) scratch.targets.push_back(world(i));
+  }
 }
 
 /// Rays are cast in rounds of this many, with a progress report after each.
@@ -139,24 +147,28 @@ constexpr std::size_t kThreadBitmapMaxWords = std::size_t{1} << 20;
 // Step 3a: the crossed voxels deduplicated in a bitmap over the rays' bounding box [lo, hi].
 void misses_dense(const std::vector<Eigen::Vector3d>& targets, const Eigen::Vector3d& origin,
                   const std::vector<HitVoxel>& hits, const VoxelKey& lo, const VoxelKey& hi, double res,
-                  const formats::ProgressFn& progress, std::vector<VoxelBlock>& misses) {
-  DenseVoxelSet set(lo, hi);
+                  const formats::ProgressFn& progress, ScanScratch& scratch, std::vector<VoxelBlock>& misses) {
+  DenseVoxelSet set(lo, hi, scratch.bitmap);
   const std::int64_t start = set.index(key_of(origin, res));
   if (set.word_count() <= kThreadBitmapMaxWords) {  // a bitmap per thread, ORed together at the end
-    tbb::enumerable_thread_specific<std::vector<std::uint64_t>> local(set.word_count(), std::uint64_t{0});
+    auto& local = scratch.thread_bitmaps;
+    for (auto& words : local) words.assign(set.word_count(), 0);  // the earlier scans' threads
     cast_rays(targets.size(), progress, [&](std::size_t i) {
       auto& words = local.local();
+      if (words.size() != set.word_count()) words.assign(set.word_count(), 0);  // a thread new to this update
       traverse_ray_indexed(origin, targets[i], res, set.stride(), start,
                            [&](std::int64_t bit) { DenseVoxelSet::insert(words, bit); });
     });
-    for (const auto& words : local) set.merge(words);
+    for (const auto& words : local) {
+      if (words.size() == set.word_count()) set.merge(words);
+    }
   } else {
     cast_rays(targets.size(), progress, [&](std::size_t i) {
       traverse_ray_indexed(origin, targets[i], res, set.stride(), start, [&](std::int64_t bit) { set.insert(bit); });
     });
   }
   for (const HitVoxel& h : hits) set.erase(h.key);  // hits win over misses
-  set.blocks(misses);
+  set.blocks(misses, scratch.slabs);
 }
 
 /// A crossed voxel as (block, bit): sorting these groups each block's bits together.
@@ -191,7 +203,7 @@ void misses_sorted(const std::vector<Eigen::Vector3d>& targets, const Eigen::Vec
 // Step 3: trace one ray per distinct end voxel, collect the crossed voxels, drop the hits.
 void trace_misses(const std::vector<Eigen::Vector3d>& targets, const Eigen::Vector3d& origin,
                   const std::vector<HitVoxel>& hits, const GridConfig& config, const formats::ProgressFn& progress,
-                  std::vector<VoxelBlock>& misses) {
+                  ScanScratch& scratch, std::vector<VoxelBlock>& misses) {
   const double res = config.resolution;
   VoxelKey lo = key_of(origin, res), hi = lo;
   for (const auto& t : targets) {
@@ -203,7 +215,7 @@ void trace_misses(const std::vector<Eigen::Vector3d>& targets, const Eigen::Vect
   }
   const double volume = double(hi.x - lo.x + 1) * double(hi.y - lo.y + 1) * double(hi.z - lo.z + 1);
   if (volume <= static_cast<double>(config.dense_dedupe_max_voxels)) {
-    misses_dense(targets, origin, hits, lo, hi, res, progress, misses);
+    misses_dense(targets, origin, hits, lo, hi, res, progress, scratch, misses);
   } else {
     misses_sorted(targets, origin, hits, res, progress, misses);
   }
@@ -231,17 +243,11 @@ void compute_scan_update(const formats::ColorCloud& cloud, const formats::Pose3&
     return;
   }
   const WorldPoints world{cloud, T_world_sensor, config};
-  const Classified classified = classify_points(world, update.stats);
-  update.hits = aggregate_hits(classified, world);
-
-  std::vector<Eigen::Vector3d> targets;  // one per distinct end voxel
-  targets.reserve(update.hits.size() + classified.clears.size());
-  for (const HitVoxel& h : update.hits) targets.push_back(center_of(h.key, config.resolution));
-  for (std::size_t i = 0; i < classified.clears.size(); ++i) {
-    if (i > 0 && classified.clears[i].key == classified.clears[i - 1].key) continue;
-    targets.push_back(world(classified.clears[i].index));
-  }
-  trace_misses(targets, origin, update.hits, config, progress, update.misses);
+  ScanScratch& scratch = update.scratch;
+  classify_points(world, scratch, update.stats);
+  aggregate_points(world, scratch, update.hits);
+  const std::vector<Eigen::Vector3d>& targets = scratch.targets;  // one per distinct end voxel
+  trace_misses(targets, origin, update.hits, config, progress, scratch, update.misses);
   update.stats.rays = targets.size();
   update.stats.voxels_hit = update.hits.size();
   for (const VoxelBlock& b : update.misses) update.stats.voxels_missed += b.count();

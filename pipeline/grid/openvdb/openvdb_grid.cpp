@@ -8,6 +8,7 @@
 #include <string>
 
 #include "formats/atomic_file.hpp"
+#include "pipeline/grid/openvdb/key_order.hpp"
 #include "pipeline/grid/openvdb/vdb_file_check.hpp"
 #include "pipeline/grid/grid_from_voxels.hpp"
 #include "pipeline/grid/scan_update.hpp"
@@ -44,20 +45,29 @@ std::array<std::uint32_t, 3> to_array(const openvdb::Vec3i& v) {
 }
 
 /// The read-only map from a log-odds grid, texture_at(coord) (nullptr: never hit) and
-/// surface_at(coord) (a VoxelSurface).
+/// surface_at(coord) (a VoxelSurface). The voxels are listed in key order (no sort) unless the
+/// grid holds active tiles.
 template <class TextureAt, class SurfaceAt>
 FrozenGrid freeze_grids(const openvdb::FloatGrid& log_odds, const OccupancyModel& model, double resolution,
                         TextureAt&& texture_at, SurfaceAt&& surface_at) {
   std::vector<OccupiedVoxel> occupied;
   std::vector<FreeVoxel> free;
-  for (auto it = log_odds.cbeginValueOn(); it; ++it) {
-    const openvdb::Coord c = it.getCoord();
-    if (!model.is_occupied(*it)) {
-      free.push_back({key(c), *it});
-      continue;
+  free.reserve(log_odds.tree().activeVoxelCount());  // an upper bound; untouched pages cost nothing
+  const auto add = [&](const openvdb::Coord& c, float value) {
+    if (!model.is_occupied(value)) {
+      free.push_back({key(c), value});
+      return;
     }
     const VoxelTexture* t = texture_at(c);
-    occupied.push_back({key(c), *it, t != nullptr ? *t : VoxelTexture{}, surface_at(c)});
+    occupied.push_back({key(c), value, t != nullptr ? *t : VoxelTexture{}, surface_at(c)});
+  };
+  const auto leaves = leaves_by_origin(log_odds.tree());
+  if (!leaves.empty()) {
+    for_each_active_in_key_order(leaves, [&](std::size_t i, unsigned offset) {
+      add(leaves[i]->offsetToGlobalCoord(offset), leaves[i]->getValue(offset));
+    });
+  } else {
+    for (auto it = log_odds.cbeginValueOn(); it; ++it) add(it.getCoord(), *it);
   }
   return FrozenGrid(resolution, std::move(occupied), std::move(free));
 }
