@@ -23,6 +23,7 @@
 #include "formats/rosbag/log_bag.hpp"
 #include "formats/rosbag/rosbag2_writer.hpp"
 #include "localize/camera/camera_compare.hpp"
+#include "localize/camera/camera_start.hpp"
 #include "localize/core/localization_run.hpp"
 #include "localize/core/motion_noise.hpp"
 #include "localize/eval/eval.hpp"
@@ -48,14 +49,18 @@ fs::path folder_of(const std::string& path) {
 }
 
 /// The motion model's parameters: the defaults, then MAPDIR's motion.yaml, then the log's (in
-/// LOGDIR, or beside a log file), then --motion-noise, each over the one before. A motion.yaml's
-/// `model` chooses the model unless --motion does. Returns the files read.
+/// LOGDIR, or beside a log file), then --motion-file, then --motion-noise, each over the one
+/// before. A motion.yaml's `model` chooses the model unless --motion does. Returns the files read.
 Result<std::vector<fs::path>> configure_motion(LocalizeOptions& o) {
   const fs::path map_folder = folder_of(o.map_dir), log_folder = folder_of(o.log);
   std::vector<fs::path> candidates = {map_folder / formats::kMotionYaml};
   std::error_code ec;
   if (!fs::equivalent(map_folder.empty() ? "." : map_folder, log_folder.empty() ? "." : log_folder, ec))
     candidates.push_back(log_folder / formats::kMotionYaml);
+  if (!o.motion_file.empty()) {
+    if (!fs::is_regular_file(o.motion_file, ec)) return BadInput(fmt::format("{}: --motion-file: no such file", o.motion_file));
+    candidates.push_back(o.motion_file);
+  }
   std::vector<fs::path> read;
   for (const auto& path : candidates) {
     if (!fs::is_regular_file(path, ec)) continue;
@@ -148,6 +153,9 @@ int run_localize(LocalizeOptions o, const GlobalOptions& global) {
   if (log->groundtruth.empty() && o.reference.empty() && localize::ensure_increasing_timestamps(*log)) {
     spdlog::warn("{}: scan timestamps repeat; restamped at 10 Hz to associate poses by time", o.log);
   }
+  // spreads fitted to the robot keep a start the first image chose; the defaults' do not
+  const bool calibrated_motion = !motion_files->empty() || !o.motion_noise.empty();
+  o.sensor.camera.tracking_candidates = localize::camera_start_candidates(calibrated_motion);
   auto sensor = localize::make_sensor_model(o.sensor, *map, o.map_dir);
   if (!sensor) return report(sensor.error());
   const auto reference = choose_reference(*log, o);  // before any degradation: the log's poses as recorded

@@ -38,6 +38,12 @@ void add_localize_options(CLI::App& sub, LocalizeOptions& o) {
       ->capture_default_str();
   sub.add_option("--motion-noise", o.motion_noise,
                  "Motion-model parameters NAME=VALUE,... (sigma_dd, ..., alpha1, ...), over motion.yaml beside the log or map");
+  sub.add_option("--motion-file", o.motion_file,
+                 "A motion.yaml (calibrate-motion's output) read after the one beside the map and the log");
+  sub.add_option("--start-candidates", o.config.initial_candidates,
+                 "Tracking: draws per particle that the first scan weighs around the start (default: the camera 10 "
+                 "when the motion spreads come from a motion.yaml or --motion-noise, else 1)")
+      ->check(CLI::PositiveNumber);
   auto& count = o.config.filter.particles;
   sub.add_option("--particles", count.initial, "Initial particles (KLD adapts within min..max)")
       ->default_str(std::to_string(count.initial_count()));

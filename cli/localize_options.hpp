@@ -22,6 +22,7 @@ struct LocalizeOptions {
   std::string motion = "eliazar-parr";
   bool motion_given = false;        ///< --motion on the command line (else a motion.yaml's model may choose)
   std::string motion_noise;         ///< --motion-noise NAME=VALUE,...: over motion.yaml and the defaults
+  std::string motion_file;          ///< --motion-file: a motion.yaml read after the map's and the log's
   std::string odom_noise = "none";  ///< none | default | T,R,D (translation, rotation, drift sigmas)
   std::string reference;            ///< --reference REF.tum; empty: the log folder's groundtruth.tum, if any
   bool reference_from_log = false;  ///< the log's own poses are the reference (SLAM-corrected logs)

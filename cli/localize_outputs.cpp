@@ -108,7 +108,8 @@ nlohmann::json summary_json(const LocalizeOptions& o, const LocalizeRun& run) {
                    {"target_ess_fraction", constant ? nlohmann::json(nullptr) : nlohmann::json(score.target_ess_fraction)},
                    {"t1", score.missing_texture_t1}, {"t2", score.delayed_t2},
                    {"max_missing_occupancy", score.max_missing_occupancy},
-                   {"gaps", localize::gap_scoring_name(score.gaps)}};
+                   {"gaps", localize::gap_scoring_name(score.gaps)},
+                   {"start_candidates", o.config.initial_candidates.value_or(o.sensor.camera.tracking_candidates)}};
   }
   j["reference"] = run.reference.present()
                        ? nlohmann::json{{"source", run.reference.kind}, {"file", run.reference.file.string()}}

@@ -9,3 +9,4 @@ texgrid_test(camera_floor_test camera_floor_test.cpp LIBS texgrid::camera_model 
 texgrid_test(camera_sim_test camera_sim_test.cpp LIBS texgrid::camera_model texgrid::sim texgrid::floor texgrid::grid)
 # Surfaces inside voxels: the fitted planes against the simulated lab's true surfaces.
 texgrid_test(camera_surfaces_lab_test camera_surfaces_lab_test.cpp LIBS texgrid::camera_model texgrid::sim texgrid::grid)
+add_dependencies(camera_sim_test texgrid)  # runs texgrid calibrate-motion as a pipeline does

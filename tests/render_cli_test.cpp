@@ -211,6 +211,7 @@ TEST(CameraLocalizeCli, TracksARenderedDriveWithEitherGapScoring) {
     for (const auto& z : summary["zero_weight_particles"]) EXPECT_EQ(z, 0) << gaps;
     for (const auto& n : summary["n_eff"]) EXPECT_LT(n.get<double>(), 49.95) << gaps;
     EXPECT_LE(summary["errors"]["mean"]["max_xy_m"].get<double>(), 0.25) << gaps;
+    EXPECT_EQ(summary["camera"]["start_candidates"], 1) << gaps;  // the default spreads: no start weighing
   }
   // The camera and floor-boundary filters take the motion model from motion.yaml as the laser's
   // does (the file calibrate-motion writes): model and values recorded in summary.json.
@@ -227,7 +228,29 @@ TEST(CameraLocalizeCli, TracksARenderedDriveWithEitherGapScoring) {
     EXPECT_EQ(summary["motion_noise"]["parameters"]["alpha1"].get<double>(), 0.03) << sensor;
     EXPECT_EQ(summary["motion_noise"]["parameters"]["alpha3"].get<double>(), 0.04) << sensor;
     EXPECT_EQ(summary["motion_noise"]["files"].size(), 1u) << sensor;
+    if (sensor == "camera") {
+      EXPECT_EQ(summary["camera"]["start_candidates"], 10);  // spreads from a calibration
+    }
   }
+  // --motion-file (the pipeline's: the laser run's calibration) is read after the log's; --start-candidates
+  // overrides the rule
+  const fs::path calibrated = dir / "calibrated.yaml";
+  std::ofstream(calibrated) << "model: eliazar-parr\nsigma_dd: 0.02\n";
+  const fs::path out = dir / "out_motion_file";
+  const std::string run = "localize " + map.string() + " " + log_dir.string() +
+                          " --sensor camera --particles 20 --odom-noise none --update-min-d 0.05 --no-plots --seed 3";
+  ASSERT_EQ(texgrid(run + " --motion-file " + calibrated.string() + " --start-candidates 3 -o " + out.string()), 0);
+  std::ifstream in(out / "summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["motion"], "eliazar-parr");
+  EXPECT_EQ(summary["motion_noise"]["parameters"]["sigma_dd"].get<double>(), 0.02);
+  EXPECT_EQ(summary["motion_noise"]["files"].size(), 2u);
+  EXPECT_EQ(summary["motion_noise"]["files"].back(), calibrated.string());
+  EXPECT_EQ(summary["camera"]["start_candidates"], 3);
+  const fs::path missing = dir / "out_missing";
+  EXPECT_EQ(texgrid(run + " --motion-file " + (dir / "none.yaml").string() + " -o " + missing.string()), 2);
+  EXPECT_NE(texgrid(run + " --start-candidates 0 -o " + missing.string()), 0);
+  EXPECT_FALSE(fs::exists(missing / "summary.json"));
 }
 
 }  // namespace

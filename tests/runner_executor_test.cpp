@@ -128,7 +128,8 @@ TEST(ExecutorDag, PlannedPipelineRunsBackendsRunsAndSweepSideBySide) {
   EXPECT_TRUE(needs("mesh-octomap", "build-octomap"));
   EXPECT_FALSE(needs("mesh-octomap", "floor-octomap")) << "floor and mesh of one map are independent";
   EXPECT_TRUE(needs("localize-laser", "floor-openvdb"));
-  EXPECT_FALSE(needs("localize-camera", "localize-laser")) << "localization runs are independent";
+  EXPECT_TRUE(needs("localize-camera", "localize-laser")) << "the camera reads the motion calibrated from the laser run";
+  EXPECT_FALSE(needs("localize-laser", "localize-camera"));
   EXPECT_TRUE(needs("eval", "localize-laser") && needs("eval", "localize-camera"));
 
   const auto& sweep = stages[index("sweep")];

@@ -329,7 +329,7 @@ TEST(PipelineSpec, BuildingLocalizesEveryStoreyAsItsOwnTask) {
   };
   const auto laser = stage("localize-laser");
   ASSERT_NE(laser, stages.end());
-  ASSERT_EQ(laser->commands.size(), 3u);
+  ASSERT_EQ(laser->commands.size(), 6u);  // a run per storey, then calibrate-motion on each (the camera's motion)
   for (std::size_t k = 0; k < 3; ++k) {
     const auto& args = laser->commands[k].args;
     const auto has = [&](const std::string& a, const std::string& b) {
@@ -340,7 +340,11 @@ TEST(PipelineSpec, BuildingLocalizesEveryStoreyAsItsOwnTask) {
     EXPECT_TRUE(has("--storey", std::to_string(k))) << k;
     EXPECT_TRUE(has("-o", "{OUT}/storey_" + std::to_string(k))) << k;
   }
-  for (const auto& deps : task_dependencies(*laser)) EXPECT_TRUE(deps.empty()) << "the storeys' runs are independent";
+  const auto laser_deps = task_dependencies(*laser);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_TRUE(laser_deps[k].empty()) << "the storeys' runs are independent";
+    EXPECT_EQ(laser_deps[3 + k], std::vector<std::size_t>{k}) << "storey " << k << "'s calibration waits for its run";
+  }
 
   // the sweep: every storey's runs and its own disagreement
   const auto sweep = stage("sweep");

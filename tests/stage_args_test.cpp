@@ -3,6 +3,7 @@
 // pipelines plan the commands they always did; unknown fields name the file, line and field.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -181,6 +182,33 @@ TEST(StageArgs, SamplePipelinesPlanTheCommandsTheyAlwaysDid) {
       expected.replace(at, 11, samples.string());
     EXPECT_EQ(plan_text(plan_pipeline(*spec, "/w")), expected);
   }
+}
+
+TEST(StageArgs, CameraAndFloorlineRunsReadTheMotionCalibratedFromTheLaserRun) {
+  const TempDir dir("stage_args_calibration");
+  auto spec = spec_of(dir, "localize:\n  - {sensor: camera}\n  - {sensor: laser}\n  - {sensor: floorline}\n"
+                           "  - {sensor: camera, global: true}\n");
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  const auto stages = plan_pipeline(*spec, "/w");
+  const auto& laser = stage_named(stages, "localize-laser").commands;
+  ASSERT_EQ(laser.size(), 2u);  // the laser run, then calibrate-motion against its trajectory
+  EXPECT_EQ(laser[1].args, (std::vector<std::string>{"calibrate-motion", fs::weakly_canonical(dir / "robot").string(),
+                                                     "--reference", "{OUT}/trajectory_mean.tum", "-o", "{OUT}/motion.yaml"}));
+  for (const std::string name : {"localize-camera", "localize-floorline"}) {
+    const auto& stage = stage_named(stages, name);
+    const auto& args = stage.commands.at(0).args;
+    const auto at = std::find(args.begin(), args.end(), "--motion-file");
+    ASSERT_NE(at, args.end()) << name;
+    EXPECT_EQ(*(at + 1), "/w/localize-laser/motion.yaml") << name;
+    EXPECT_NE(std::find(stage.inputs.begin(), stage.inputs.end(), fs::path("/w/localize-laser/motion.yaml")), stage.inputs.end());
+  }
+  const auto& global = stage_named(stages, "localize-camera-global").commands.at(0).args;
+  EXPECT_EQ(std::find(global.begin(), global.end(), "--motion-file"), global.end());  // a global start keeps the defaults
+  // without a laser run nothing is calibrated
+  auto alone = spec_of(dir, "localize:\n  - {sensor: camera}\n");
+  ASSERT_TRUE(alone.ok()) << alone.error().message;
+  const auto& args = stage_named(plan_pipeline(*alone, "/w"), "localize-camera").commands.at(0).args;
+  EXPECT_EQ(std::find(args.begin(), args.end(), "--motion-file"), args.end());
 }
 
 TEST(StageArgs, RawArgsOfOlderFilesStillPassAndMatchTheTypedKeys) {

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "cli/runner/stage_args.hpp"
+#include "formats/motion_yaml.hpp"
 
 namespace texgrid::pipeline {
 namespace fs = std::filesystem;
@@ -38,6 +39,25 @@ struct RobotLog {
   std::string tag() const { return storey ? "_" + subfolder() : ""; }
 };
 
+/// Camera and floor-boundary tracking runs read the laser run's calibration (`--motion-file`).
+bool uses_calibrated_motion(localize::SensorKind sensor, bool global) {
+  return !global && sensor != localize::SensorKind::laser;
+}
+
+/// The run whose trajectory calibrates the motion model of the other sensors' tracking runs: the
+/// first laser run that tracks (its poses are the reference `calibrate-motion` fits the
+/// odometry's spreads to). Null when the pipeline has none or no run would read the calibration.
+const LocalizeSpec* motion_reference_run(const PipelineSpec& spec) {
+  bool wanted = false;
+  for (const auto& run : spec.localize) wanted = wanted || uses_calibrated_motion(run.sensor, run.config.global);
+  if (spec.sweep)
+    for (const auto kind : spec.sweep->sensors) wanted = wanted || uses_calibrated_motion(kind, spec.sweep->config.global);
+  if (!wanted) return nullptr;
+  for (const auto& run : spec.localize)
+    if (run.sensor == localize::SensorKind::laser && !run.config.global) return &run;
+  return nullptr;
+}
+
 /// The logs under `robot`: one per storey (robot/storey_K, K < storeys) or the folder itself.
 std::vector<RobotLog> robot_logs(const fs::path& robot, std::size_t storeys, bool simulated) {
   std::vector<fs::path> folders;
@@ -62,8 +82,10 @@ std::size_t recorded_storeys(const fs::path& robot) {
 }
 
 /// The seed paper's Fig. 3: every (sensor, particle count, seed) localized into a subfolder, then
-/// `texgrid disagreement` over all of them; a building's storeys each get the whole sweep.
-StagePlan plan_sweep(const SweepSpec& sweep, const fs::path& map, const fs::path& robot, const std::vector<RobotLog>& logs) {
+/// `texgrid disagreement` over all of them; a building's storeys each get the whole sweep. With a
+/// `calibration` folder (the laser run's) the camera and floor-boundary runs read its motion.yaml.
+StagePlan plan_sweep(const SweepSpec& sweep, const fs::path& map, const fs::path& robot, const std::vector<RobotLog>& logs,
+                     const fs::path& calibration) {
   StagePlan stage{"sweep", "sweep", {}, {map, robot}, {}};
   std::vector<localize::SensorKind> sensors = sweep.sensors;
   sensors.push_back(sweep.reference);
@@ -72,6 +94,7 @@ StagePlan plan_sweep(const SweepSpec& sweep, const fs::path& map, const fs::path
   for (const auto& log : logs) {
     const std::string prefix = log.storey ? log.subfolder() + "/" : "";
     std::vector<std::string> disagreement = {"disagreement"};
+    if (!calibration.empty()) stage.inputs.push_back(calibration / log.subfolder() / formats::kMotionYaml);
     for (const auto kind : sensors)
       for (const int n : sweep.particles)
         for (int seed = 1; seed <= sweep.seeds; ++seed) {
@@ -80,6 +103,8 @@ StagePlan plan_sweep(const SweepSpec& sweep, const fs::path& map, const fs::path
           config.filter.particles.initial = static_cast<std::size_t>(n);
           auto args = localize_args({map, log.folder, run, kind, static_cast<std::uint64_t>(seed), false, &config,
                                      &sweep.models, log.storey});
+          if (!calibration.empty() && uses_calibrated_motion(kind, config.global))
+            append(args, {"--motion-file", (calibration / log.subfolder() / formats::kMotionYaml).string()});
           append(args, sweep.args);
           stage.commands.push_back({args, ""});
           disagreement.push_back(run);
@@ -182,17 +207,36 @@ std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& w
   const fs::path map = workdir / ("floor-" + spec.backends.front());
   const std::size_t storeys = spec.simulate ? spec.simulate->storeys : recorded_storeys(robot);
   const std::vector<RobotLog> logs = robot_logs(robot, storeys, spec.simulate.has_value());
+  // The laser run's trajectory calibrates the motion model (`calibrate-motion --reference`); the
+  // camera and floor-boundary tracking runs read that motion.yaml. The reference is the weighted
+  // mean, not the best lineage: the lineage jumps at resamplings by more than the odometry errs
+  // over an update (docs/experiments.md, "The camera's motion from the laser run").
+  const LocalizeSpec* laser = motion_reference_run(spec);
+  const fs::path calibration = laser ? workdir / ("localize-" + laser->name) : fs::path();
   for (const auto& run : spec.localize) {
     StagePlan stage{"localize-" + run.name, "localize", {}, {map, robot}, {}};
+    const bool calibrated = laser && uses_calibrated_motion(run.sensor, run.config.global);
     for (const auto& log : logs) {
       auto args = localize_args({map, log.folder, out(log.subfolder()), run.sensor, run.seed, true, &run.config,
                                  &run.models, log.storey});
+      const fs::path motion = calibration / log.subfolder() / formats::kMotionYaml;
+      if (calibrated) {
+        append(args, {"--motion-file", motion.string()});
+        stage.inputs.push_back(motion);
+      }
       append(args, run.args);
       stage.commands.push_back({args, ""});
     }
+    for (const auto& log : logs) {  // each after its log's run (the {OUT} paths nest)
+      if (&run != laser) break;
+      const std::string folder = out(log.subfolder());
+      stage.commands.push_back({{"calibrate-motion", log.folder.string(), "--reference", folder + "/trajectory_mean.tum",
+                                 "-o", folder + "/" + formats::kMotionYaml},
+                                ""});
+    }
     stages.push_back(std::move(stage));
   }
-  if (spec.sweep) stages.push_back(plan_sweep(*spec.sweep, map, robot, logs));
+  if (spec.sweep) stages.push_back(plan_sweep(*spec.sweep, map, robot, logs, calibration));
   if (!spec.eval) return stages;
   StagePlan eval{"eval", "eval", {}, {}, {}};
   for (const auto& log : logs) {
