@@ -82,7 +82,7 @@ texgrid_subcommand(localize add_localize_command SOURCES localize_command.cpp
 texgrid_subcommand(merge add_merge_command SOURCES merge_command.cpp LIBS texgrid::grid)
 texgrid_subcommand(mesh add_mesh_command SOURCES mesh_command.cpp LIBS texgrid::grid texgrid::mesh)
 texgrid_subcommand(plot add_plot_command SOURCES plot_command.cpp LIBS texgrid::localize_eval texgrid::formats_image)
-texgrid_subcommand(register add_register_command SOURCES register_command.cpp LIBS texgrid::register)
+texgrid_subcommand(register add_register_command SOURCES register_command.cpp register_pair_tasks.cpp LIBS texgrid::register)
 texgrid_subcommand(render add_render_command SOURCES render_command.cpp LIBS texgrid::camera_model texgrid::localize_eval opencv_imgcodecs)
 texgrid_subcommand(run add_run_command SOURCES run_command.cpp LIBS texgrid::runner)
 texgrid_subcommand(simulate add_simulate_command SOURCES simulate_command.cpp LIBS texgrid::sim texgrid::rosbag)

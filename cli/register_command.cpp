@@ -2,7 +2,8 @@
 //   [--targets-only] [--allow-partial]: scans aligned into one frame, with a registration report.
 //   Scans without a pose (or all, with --ignore-poses) are registered without a guess
 //   [--upright] [--strict] (pipeline/register/global/unposed_registration.hpp); a scan placed by
-//   targets counts as posed (its pose a prior of the targets' uncertainty).
+//   targets counts as posed (its pose a prior of the targets' uncertainty). --grow, --pairs I/N and
+//   --solve run the same registration as independent tasks (register_pair_tasks.hpp).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -15,6 +16,7 @@
 #include "cli/command_table.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/progress.hpp"
+#include "cli/register_pair_tasks.hpp"
 #include "cli/register_options.hpp"
 #include "formats/cloud_io.hpp"
 #include "formats/cloud_ops.hpp"
@@ -205,10 +207,14 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
   if (!method) return report({ErrorCode::kUsage, fmt::format("--method: '{}' is not gicp, ndt or icp", o.method)});
   auto set = formats::read_scan_set(o.scans);
   if (!set) return report(set.error());
+  const auto as_task = register_task_mode(o);
+  if (!as_task) return report(as_task.error());
   if (o.ignore_poses && !o.targets.empty())
     return report({ErrorCode::kUsage, "--targets and --ignore-poses: targets give poses, --ignore-poses discards them"});
   std::vector<fs::path> read_files = scan_set_files(o.scans, *set);
   if (!o.targets.empty()) read_files.push_back(o.targets);
+  if (!o.grown.empty()) read_files.push_back(o.grown);
+  read_files.insert(read_files.end(), o.solve.begin(), o.solve.end());
   if (auto st = refuse_overwriting_inputs(o.out, read_files); !st) return report(st);
   std::vector<Eigen::Vector3d> folded;
   auto inputs = read_scans(*set, global.quiet, folded);
@@ -227,7 +233,11 @@ int run_register(const RegisterOptions& o, const GlobalOptions& global) {
   config.refine = !o.targets_only;
   std::vector<formats::CandidatePairRegistration> candidates;
   Result<pipeline::RegistrationReport> result = pipeline::RegistrationReport{};
-  if (unposed) {
+  if (*as_task && unposed) return report({ErrorCode::kUsage, "--grow, --pairs, --solve: every scan needs a pose"});
+  if (*as_task && o.solve.empty()) return run_register_task(o, *inputs, config, global.quiet);
+  if (*as_task) {
+    result = solve_from_pair_files(o, *inputs, config);
+  } else if (unposed) {
     result = register_unposed(o, *set, *inputs, config, global.quiet, candidates);
   } else {
     ProgressBar bar(fmt::format("registering {} scans ({})", inputs->size(), o.method), global.quiet);

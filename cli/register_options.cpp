@@ -23,6 +23,12 @@ void add_register_options(CLI::App& sub, RegisterOptions& o) {
                  "GICP/ICP align with at most about N evenly spread points of each source level (0: all)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  // the same registration in independent tasks (cli/register_pair_tasks.hpp)
+  sub.add_flag("--grow", o.grow, "Task 1 of 3: grow the map scan by scan and write it with the pose graph's pairs to -o (JSON)");
+  sub.add_option("--pairs", o.pairs, "Task 2 of 3: align share I/N of the pose graph's pairs of --grown, write them to -o (JSON)");
+  sub.add_option("--solve", o.solve, "Task 3 of 3: solve the pose graph over these pair files (of --grown) and write -o")
+      ->expected(1, -1);
+  sub.add_option("--grown", o.grown, "The file --grow wrote (for --pairs and --solve)");
 }
 
 }  // namespace texgrid::cli

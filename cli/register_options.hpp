@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "pipeline/register/registration.hpp"
 
@@ -18,6 +19,10 @@ struct RegisterOptions {
   double voxel_m = pipeline::PreprocessConfig{}.voxel_m;  ///< finest level; the levels are 8x, 2x, 1x
   int graph_partners = pipeline::RegistrationConfig{}.graph_partners;
   std::size_t source_points = pipeline::PairConfig{}.max_source_points;
+  /// The registration as tasks (register_pair_tasks.hpp): --grow, --pairs I/N, --solve PAIRS..., --grown
+  bool grow = false;
+  std::string pairs, grown;
+  std::vector<std::string> solve;
 
   bool operator==(const RegisterOptions&) const = default;
 };

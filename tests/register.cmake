@@ -21,3 +21,8 @@ texgrid_test(register_prior_test register_prior_test.cpp LIBS texgrid::register)
 texgrid_test(color_agreement_test color_agreement_test.cpp LIBS texgrid::register)
 # A scans.yaml mixing known poses (priors) and unknown ones; a wrong known pose is flagged.
 texgrid_test(register_mixed_priors_test register_mixed_priors_test.cpp LIBS texgrid::register)
+# The registration as tasks (--grow, --pairs I/N, --solve) against the one-process register, by
+# hand and through `texgrid run` under the local pool and a single-node Slurm.
+texgrid_test(register_tasks_test register_tasks_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(register_tasks_test PRIVATE TEXGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(register_tasks_test texgrid)

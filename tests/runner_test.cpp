@@ -310,6 +310,49 @@ TEST(StageKinds, EveryPlannedStageHasAnEntryAndTheDesignDocNamesIt) {
   EXPECT_EQ(summary_line("retired", {{"a", 1}}), "a=1");
 }
 
+// register: {tasks: 2}: a map stage (--grow), then the register stage's two pair tasks, free to run
+// at the same time, and the solve that waits for both; without `tasks` one register command.
+TEST(PipelineSpec, RegisterTasksPlanTheMapThePairSharesAndTheSolve) {
+  const TempDir dir("runner_register_tasks");
+  write(dir / "p.yaml", "name: r\ninputs: {scans: s.yaml}\nregister: {voxel: 0.1, level: auto, tasks: 2}\n");
+  auto spec = read_pipeline_spec(dir / "p.yaml");
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  const fs::path work = fs::absolute(dir / "w");
+  const auto stages = plan_pipeline(*spec, work);
+  ASSERT_GE(stages.size(), 2u);
+  ASSERT_EQ(stages[0].name, "register-map");
+  const auto& grow = stages[0].commands.at(0).args;
+  EXPECT_NE(std::find(grow.begin(), grow.end(), "--grow"), grow.end());
+  EXPECT_EQ(std::find(grow.begin(), grow.end(), "--level"), grow.end()) << "levelling belongs to the solve";
+  ASSERT_EQ(stages[1].name, "register");
+  ASSERT_EQ(stages[1].commands.size(), 3u);
+  const std::string grown = (work / "register-map" / "grown.json").string();
+  for (int t = 0; t < 2; ++t) {
+    const auto& args = stages[1].commands[t].args;
+    const auto at = std::find(args.begin(), args.end(), "--pairs");
+    ASSERT_NE(at, args.end());
+    EXPECT_EQ(*(at + 1), std::to_string(t + 1) + "/2");
+    EXPECT_NE(std::find(args.begin(), args.end(), grown), args.end());
+  }
+  const auto& solve = stages[1].commands[2].args;
+  EXPECT_NE(std::find(solve.begin(), solve.end(), "--solve"), solve.end());
+  EXPECT_NE(std::find(solve.begin(), solve.end(), "--level"), solve.end());
+  const auto deps = task_dependencies(stages[1]);
+  EXPECT_TRUE(deps[0].empty() && deps[1].empty()) << "the pair tasks are independent";
+  EXPECT_EQ(deps[2], (std::vector<std::size_t>{0, 1})) << "the solve waits for both";
+  EXPECT_EQ(task_levels(deps), (std::vector<std::size_t>{0, 0, 1}));
+  EXPECT_EQ(stage_dependencies(stages, work)[1], (std::vector<std::size_t>{0}));
+
+  write(dir / "bad.yaml", "name: r\ninputs: {scans: s.yaml}\nregister: {tasks: -1}\n");
+  EXPECT_FALSE(read_pipeline_spec(dir / "bad.yaml").ok());
+  write(dir / "one.yaml", "name: r\ninputs: {scans: s.yaml}\nregister: {voxel: 0.1}\n");
+  auto one = read_pipeline_spec(dir / "one.yaml");
+  ASSERT_TRUE(one.ok()) << one.error().message;
+  const auto single = plan_pipeline(*one, work);
+  EXPECT_EQ(single.at(0).name, "register");
+  EXPECT_EQ(single.at(0).commands.size(), 1u);
+}
+
 // A building: the simulator writes one robot log per storey (robot/storey_K), so every localize
 // stage runs one independent task per storey, each on its storey's map (--storey K), and eval
 // scores each storey's run against that storey's ground truth.
@@ -327,6 +370,13 @@ TEST(PipelineSpec, BuildingLocalizesEveryStoreyAsItsOwnTask) {
   const auto stage = [&](const std::string& name) {
     return std::find_if(stages.begin(), stages.end(), [&](const auto& s) { return s.name == name; });
   };
+  // without registration the map is built on the simulator's true poses, not its perturbed guesses
+  const auto build = stage("build-openvdb");
+  ASSERT_NE(build, stages.end());
+  const auto& build_args = build->commands.at(0).args;
+  EXPECT_NE(std::find(build_args.begin(), build_args.end(), (work / "simulate" / "scans_groundtruth.yaml").string()),
+            build_args.end());
+  EXPECT_EQ(std::find(build_args.begin(), build_args.end(), (work / "simulate" / "scans.yaml").string()), build_args.end());
   const auto laser = stage("localize-laser");
   ASSERT_NE(laser, stages.end());
   ASSERT_EQ(laser->commands.size(), 3u);

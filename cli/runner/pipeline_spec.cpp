@@ -133,6 +133,12 @@ Status read_register(const fs::path& file, const YAML::Node& reg, PipelineSpec& 
   if (auto st = read_register_options(file, reg, spec.registration); !st) return st;
   auto args = get<std::vector<std::string>>(file, reg, "args", {});
   if (!args) return args.status();
+  auto tasks = get<int>(file, reg, "tasks", 0);
+  if (!tasks) return tasks.status();
+  if (*tasks < 0) return field_error(file, reg["tasks"], "register: 'tasks' must be 0 (one process) or more");
+  if (*tasks > 0 && spec.registration.ignore_poses)
+    return field_error(file, reg["tasks"], "register: 'tasks' needs the scans' poses (not ignore_poses)");
+  spec.register_tasks = *tasks;
   spec.register_args = *args;
   return {};
 }

@@ -65,6 +65,8 @@ struct PipelineSpec {
   /// `register: {method, level, voxel, ...}`: `texgrid register`'s options (its files set by the plan)
   cli::RegisterOptions registration;
   std::vector<std::string> register_args;   ///< `register: {args}`: raw arguments after the typed ones (older files)
+  /// `register: {tasks: N}`: the pose graph's pair alignments as N independent tasks (0: one process)
+  int register_tasks = 0;
 
   std::vector<std::string> backends = {"openvdb"};
   GridConfig grid;                          ///< the file sets `resolution` and `max_range`

@@ -32,6 +32,13 @@ std::vector<std::string> register_args(const cli::RegisterOptions& o) {
   option_unless_default(args, "--voxel", o.voxel_m, d.voxel_m);
   option_unless_default(args, "--graph-partners", o.graph_partners, d.graph_partners);
   option_unless_default(args, "--source-points", o.source_points, d.source_points);
+  if (o.grow) args.push_back("--grow");
+  if (!o.pairs.empty()) append(args, {"--pairs", o.pairs});
+  if (!o.grown.empty()) append(args, {"--grown", o.grown});
+  if (!o.solve.empty()) {
+    args.push_back("--solve");
+    args.insert(args.end(), o.solve.begin(), o.solve.end());
+  }
   if (o.level) args.push_back("--level");
   return args;
 }

@@ -17,7 +17,8 @@ constexpr std::array<StageKind, 9> kKinds = {{
     {"ingest", "texgrid ingest rgbd", "inputs: {rgbd}", "an RGB-D frame folder", "scans.yaml + scan clouds",
      summarize_scans, scans_summary_line, report_nothing},
     {"register", "texgrid register", "register: {method, level, voxel, ...} (cli::RegisterOptions)", "scans.yaml and its scan folder",
-     "scans.yaml with registered poses and a registration block", summarize_scans, registration_summary_line,
+     "scans.yaml with registered poses and a registration block (register: {tasks: N}: register-map/grown.json, "
+     "register/pairs_I.json)", summarize_scans, registration_summary_line,
      report_nothing},
     {"build", "texgrid build (one stage per backend)", "build: {backends, resolution, max_range} (GridConfig)",
      "the (registered) scans.yaml and the scan folder", "map.yaml + the backend's grid file", summarize_map,

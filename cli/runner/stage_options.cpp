@@ -50,7 +50,7 @@ Status known_fields(const fs::path& file, const YAML::Node& node, std::string_vi
 
 std::vector<std::string_view> register_fields() {
   return {"method", "level", "voxel", "graph_partners", "source_points", "allow_partial", "ignore_poses", "upright", "strict",
-          "args"};
+          "tasks", "args"};
 }
 
 std::vector<std::string_view> floor_fields() {

@@ -136,7 +136,9 @@ std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& w
   if (spec.simulate) {
     const auto& sim = *spec.simulate;
     stages.push_back({"simulate", "simulate", {{simulate_args(sim, out()), ""}}, {sim.world}, {}});
-    scans = workdir / "simulate" / "scans.yaml";
+    // scans.yaml holds the perturbed guesses registration starts from; without registration the
+    // map is built on the simulator's true poses (the guesses are off by up to 0.3 m, 5 deg, 1 deg tilt)
+    scans = workdir / "simulate" / (spec.register_scans ? "scans.yaml" : "scans_groundtruth.yaml");
     robot = workdir / "simulate" / "robot";
   } else if (!spec.rgbd.empty()) {
     stages.push_back({"ingest", "ingest", {{{"ingest", "rgbd", spec.rgbd.string(), "-o", out("scans.yaml")}, ""}},
@@ -149,12 +151,33 @@ std::vector<StagePlan> plan_pipeline(const PipelineSpec& spec, const fs::path& w
     StagePlan reg{"register", "register", {}, {scans_dir}, {}};
     cli::RegisterOptions options = spec.registration;
     options.scans = scans.string();
+    const auto typed = [&](const cli::RegisterOptions& o) {
+      auto args = register_args(o);
+      // raw `args` of older files go before --level, where the runner always typed them
+      const auto at = o.level ? args.end() - 1 : args.end();
+      args.insert(at, spec.register_args.begin(), spec.register_args.end());
+      return StageCommand{args, ""};
+    };
+    if (spec.register_tasks > 0) {
+      // the map grows in one task; the pose graph's pairs align in independent tasks; one solves it
+      cli::RegisterOptions task = options;
+      task.level = task.strict = false;
+      task.grow = true;
+      task.out = out("grown.json");
+      stages.push_back({"register-map", "register", {typed(task)}, {scans_dir}, {}});
+      task.grow = false;
+      task.grown = (workdir / "register-map" / "grown.json").string();
+      reg.inputs.push_back(workdir / "register-map");
+      for (int t = 1; t <= spec.register_tasks; ++t) {
+        task.pairs = fmt::format("{}/{}", t, spec.register_tasks);
+        task.out = out(fmt::format("pairs_{}.json", t));
+        reg.commands.push_back(typed(task));
+        options.solve.push_back(task.out);
+      }
+      options.grown = task.grown;
+    }
     options.out = out("scans.yaml");
-    auto args = register_args(options);
-    // raw `args` of older files go before --level, where the runner always typed them
-    const auto at = options.level ? args.end() - 1 : args.end();
-    args.insert(at, spec.register_args.begin(), spec.register_args.end());
-    reg.commands.push_back({args, ""});
+    reg.commands.push_back(typed(options));
     stages.push_back(std::move(reg));
     scans = workdir / "register" / "scans.yaml";
   }

@@ -9,6 +9,7 @@ add_library(texgrid_register
   global_refinement.cpp
   multi_scan.cpp
   pair_align.cpp
+  pair_tasks.cpp
   pcl_align.cpp
   pcl_preprocess.cpp
   pose_graph.cpp

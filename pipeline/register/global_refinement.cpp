@@ -36,6 +36,8 @@ constexpr std::size_t kHopelessSampleStride = 8;
 /// The robust pose graph's least kernel scale, in finest voxels (RegistrationConfig::graph_robust_scale_m).
 constexpr double kGraphScaleVoxels = 6.0;
 
+}  // namespace
+
 /// The pairs of registered scans the pose graph gets, (i, j) with i < j: each scan with its
 /// config.graph_partners most overlapping others (all with graph_partners 0), of those overlapping
 /// at least min_overlap. Where every scan sees every other (one room), all pairs would be n² / 2
@@ -59,6 +61,8 @@ std::vector<std::pair<std::size_t, std::size_t>> graph_pairs(const Stage& s) {
   }
   return {chosen.begin(), chosen.end()};
 }
+
+namespace {
 
 /// Step 4's alignment of the pair (i target, j source) from the current poses. The map stage
 /// converged every scan at the finest level against scans that include the pair's other, so the
@@ -148,18 +152,24 @@ std::vector<PoseGraphEdge> prior_edges(const Stage& s, const std::vector<PoseGra
 
 }  // namespace
 
+PairOutcome align_graph_pair(const Stage& s, std::size_t i, std::size_t j) {
+  const auto pair_start = std::chrono::steady_clock::now();
+  PairOutcome pair{j, i, realign_pair(s, i, j), false};
+  spdlog::debug("pair {} -> {}: {} iterations, fitness {:.3f}, overlap {:.3f}, {:.2f} s", s.inputs[j].id,
+                s.inputs[i].id, pair.result.iterations, pair.result.fitness, pair.result.overlap, seconds_since(pair_start));
+  return pair;
+}
+
 /// Step 4: the overlapping registered pairs (graph_pairs) aligned again, then one pose graph over them.
 void refine_globally(Stage& s) {
   const auto candidates = graph_pairs(s);
   std::vector<PairOutcome> pairs(candidates.size());
-  tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
-    const auto [i, j] = candidates[k];
-    const auto pair_start = std::chrono::steady_clock::now();
-    pairs[k] = {j, i, realign_pair(s, i, j), false};
-    spdlog::debug("pair {} -> {}: {} iterations, fitness {:.3f}, overlap {:.3f}, {:.2f} s", s.inputs[j].id,
-                  s.inputs[i].id, pairs[k].result.iterations, pairs[k].result.fitness, pairs[k].result.overlap,
-                  seconds_since(pair_start));
-  });
+  tbb::parallel_for(std::size_t{0}, candidates.size(),
+                    [&](std::size_t k) { pairs[k] = align_graph_pair(s, candidates[k].first, candidates[k].second); });
+  solve_pose_graph(s, std::move(pairs));
+}
+
+void solve_pose_graph(Stage& s, std::vector<PairOutcome> pairs) {
   std::vector<PoseGraphEdge> edges;
   std::vector<std::size_t> edge_pair;  // index into pairs of each edge
   for (std::size_t k = 0; k < pairs.size(); ++k) {

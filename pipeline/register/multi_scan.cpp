@@ -116,6 +116,10 @@ RegistrationResult align_to_map(const Stage& s, const PreparedCloud& map, std::s
   return best;
 }
 
+}  // namespace
+
+namespace multi_scan {
+
 /// Steps 2-3: maximum spanning tree on overlap (Prim), each new scan aligned to the growing map.
 Status grow_map(Stage& s, const std::vector<Pose3>& initial, const formats::ProgressFn& progress) {
   const std::size_t n = s.inputs.size();
@@ -173,43 +177,56 @@ Status grow_map(Stage& s, const std::vector<Pose3>& initial, const formats::Prog
   return {};
 }
 
-}  // namespace
-
-Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, const RegistrationConfig& config,
-                                          const formats::ProgressFn& progress) {
-  if (scans.empty()) return StageFailed("no scans to register");
+Status prepare_stage(Stage& s, std::vector<Pose3>& initial, const std::vector<bool>& needed) {
+  const auto& scans = s.inputs;
+  const auto& config = s.config;
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
-  const auto seconds = [&start] { return seconds_since(start); };
-  Stage s{scans, config, std::vector<PreparedCloud>(scans.size()), std::vector<ColorCloud>(scans.size()), {}};
+  const auto wanted = [&](std::size_t k) { return needed.empty() || needed[k]; };
+  s.clouds.assign(scans.size(), PreparedCloud{});
+  s.coarse.assign(scans.size(), ColorCloud{});
   s.report.method = config.pair.method;
   PreprocessConfig preprocess = config.preprocess;
   preprocess.normal_neighbors = 0;  // every level gets its own normals and covariances (prepare_cloud)
   std::vector<Result<ColorCloud>> pre(scans.size(), Result<ColorCloud>(ColorCloud{}));
   // Preprocessing apart from the levels, so that the report can say what the alignment took.
-  tbb::parallel_for(std::size_t{0}, scans.size(),
-                    [&](std::size_t k) { pre[k] = preprocess_scan(scans[k].cloud, preprocess, scans[k].id); });
-  s.report.preprocess_seconds = seconds();
+  tbb::parallel_for(std::size_t{0}, scans.size(), [&](std::size_t k) {
+    if (wanted(k)) pre[k] = preprocess_scan(scans[k].cloud, preprocess, scans[k].id);
+  });
+  s.report.preprocess_seconds = seconds_since(start);
   s.report.preprocess_cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   if (config.refine)
     tbb::parallel_for(std::size_t{0}, scans.size(), [&](std::size_t k) {
-      if (pre[k]) s.clouds[k] = prepare_cloud(*pre[k], config.pair);
+      if (wanted(k) && pre[k]) s.clouds[k] = prepare_cloud(*pre[k], config.pair);
     });
   spdlog::debug("registration: scans preprocessed in {:.2f} s, their levels prepared in {:.2f} s",
-                s.report.preprocess_seconds, seconds() - s.report.preprocess_seconds);
-  std::vector<Pose3> initial;
+                s.report.preprocess_seconds, seconds_since(start) - s.report.preprocess_seconds);
   s.coarse_grids.resize(scans.size());
   for (std::size_t k = 0; k < scans.size(); ++k) {
     s.report.scans.push_back({scans[k].id, scans[k].T_world_scanner, false, {}, {}, 0.0, 0.0, 0.0, 0.0, 0.0, false, false, {}});
     initial.push_back(scans[k].T_world_scanner);
+    if (!wanted(k)) continue;
     if (!pre[k]) {
-      if (auto st = fail_scan(s, k, pre[k].error().message); !st) return st.error();
+      if (auto st = fail_scan(s, k, pre[k].error().message); !st) return st;
       continue;
     }
     if (!config.refine) s.clouds[k].cloud = std::move(pre[k]).value();
     s.coarse[k] = formats::voxel_downsample(s.clouds[k].cloud, kOverlapVoxelM);
     s.coarse_grids[k] = std::make_shared<const detail::NeighborGrid>(s.coarse[k].points, config.overlap_radius_m);
   }
+  return {};
+}
+
+}  // namespace multi_scan
+
+Result<RegistrationReport> register_scans(const std::vector<ScanInput>& scans, const RegistrationConfig& config,
+                                          const formats::ProgressFn& progress) {
+  if (scans.empty()) return StageFailed("no scans to register");
+  const auto start = std::chrono::steady_clock::now();
+  const auto seconds = [&start] { return seconds_since(start); };
+  Stage s{scans, config, {}, {}, {}};
+  std::vector<Pose3> initial;
+  if (auto st = prepare_stage(s, initial); !st) return st.error();
   if (progress) progress(0.2);
   const double prepared_s = seconds();
   if (config.refine) {
