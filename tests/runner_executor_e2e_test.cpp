@@ -180,11 +180,16 @@ TEST_F(ExecutorsEndToEnd, SingleNodeSlurmGivesTheLocalRunsFiles) {
 // The building (three storeys, a robot log per storey): `texgrid run` localizes every storey's
 // log as its own task on that storey's map, and eval scores each against its storey's truth.
 // Small preset (three stations, 12 robot frames per storey), 10 cm map, two tasks at a time.
+// TEXGRID_BUILDING_PRESET=building runs the whole preset (60 stations, loops of 76-92 updates) and
+// asserts that every storey's laser run beats its dead reckoning (docs/experiments.md).
 TEST(BuildingPipeline, LocalizesEveryStoreyOnItsOwnMap) {
+  const char* env_preset = std::getenv("TEXGRID_BUILDING_PRESET");
+  const std::string preset = env_preset && *env_preset ? env_preset : "small";
   const TempDir dir("building_pipeline");
   const fs::path pipeline = dir.path() / "building.yaml";
   std::ofstream(pipeline) << "name: building\n"
-                          << "simulate: {world: " << TEXGRID_SAMPLE_DATA << "/worlds/building.yaml, preset: small, seed: 1}\n"
+                          << "simulate: {world: " << TEXGRID_SAMPLE_DATA << "/worlds/building.yaml, preset: " << preset
+                          << ", seed: 1}\n"
                           << "register: false\n"
                           << "build: {backends: [openvdb], resolution: 0.1}\n"
                           << "floor: {}\n"
@@ -206,6 +211,15 @@ TEST(BuildingPipeline, LocalizesEveryStoreyOnItsOwnMap) {
     const double mean = truth.at("mean_xy_m").get<double>();
     std::cerr << storey << ": laser mean " << mean << " m, max " << truth.at("max_xy_m").get<double>() << " m\n";
     EXPECT_LT(mean, 0.5) << "tracked on " << storey << "'s map (12 frames; docs/experiments.md)";
+    if (preset != "small") {
+      const fs::path dr = dir.path() / ("dead_reckoning_" + storey + ".json");
+      ASSERT_EQ(run_texgrid("eval " + (work / "localize-laser" / storey / "dead_reckoning.tum").string() + " " +
+                            (work / "simulate" / "robot" / storey / "groundtruth.tum").string() + " --json", dr), 0);
+      const double dr_mean = nlohmann::json::parse(slurp(dr)).at("mean_xy_m").get<double>();
+      std::cerr << storey << ": dead reckoning mean " << dr_mean << " m\n";
+      EXPECT_LT(mean, 0.5 * dr_mean) << storey << ": the laser beats odometry over the whole loop";
+      EXPECT_LT(truth.at("max_xy_m").get<double>(), 0.5) << storey;
+    }
     EXPECT_TRUE(fs::exists(work / "eval" / ("all_sensors_" + storey + ".png")));
   }
   EXPECT_NE(slurp(out).find("storey 2: laser"), std::string::npos) << "the table names each storey's run\n" << slurp(out);
