@@ -3,7 +3,8 @@
 # I/N, --solve): wall and CPU seconds and peak memory of each task (GNU time), the N pair tasks
 # run at the same time, and whether the two scans.yaml are byte for byte the same. Scans: a
 # simulated world's perturbed poses (default: the building preset, 60 stations).
-#   bench/register_tasks_bench.sh [BUILD_DIR] [OUT_DIR]    WORLD=, PRESET=, TASKS= (default 2), VOXEL= (0.1)
+#   bench/register_tasks_bench.sh [BUILD_DIR] [OUT_DIR]    WORLD=, PRESET=, TASKS= (default 2), VOXEL= (0.1),
+#   ARGS= (more register options; default --allow-partial: the building's scan_34 diverges from its guess)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build}"
@@ -13,13 +14,14 @@ world="${WORLD:-$root/sample_data/worlds/building.yaml}"
 preset="${PRESET:-building}"
 tasks="${TASKS:-2}"
 voxel="${VOXEL:-0.1}"
+read -r -a extra <<< "${ARGS---allow-partial}"
 mkdir -p "$out/one" "$out/tasks"
 [ -f "$out/sim/scans.yaml" ] || "$texgrid" simulate "$world" --preset "$preset" --seed 1 -o "$out/sim" --quiet
 scans="$out/sim/scans.yaml"
 
 timed() {  # timed NAME ARGS...: one register command, GNU time into $out/NAME.time
   local name=$1; shift
-  /usr/bin/time -f '%e %U %S %M' -o "$out/$name.time" "$texgrid" register "$scans" --voxel "$voxel" --quiet "$@"
+  /usr/bin/time -f '%e %U %S %M' -o "$out/$name.time" "$texgrid" register "$scans" --voxel "$voxel" --quiet "${extra[@]}" "$@"
 }
 row() {  # row LABEL NAME...: wall of the slowest, CPU summed, largest peak over the named tasks
   local label=$1; shift
