@@ -10,6 +10,7 @@ add_library(texgrid_runner
   executor_slurm_commands.cpp
   executor_slurm_options.cpp
   report.cpp
+  report_fig3.cpp
   pipeline_spec.cpp
   stage_args.cpp
   stage_executor.cpp
@@ -24,5 +25,5 @@ add_library(texgrid::runner ALIAS texgrid_runner)
 target_include_directories(texgrid_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(texgrid_runner
   PUBLIC texgrid::formats texgrid::grid texgrid::localize texgrid::sensors CLI11::CLI11 nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp spdlog::spdlog fmt::fmt)
+  PRIVATE texgrid::localize_eval yaml-cpp spdlog::spdlog fmt::fmt opencv_imgcodecs)
 texgrid_warnings(texgrid_runner)

@@ -282,7 +282,11 @@ void report_eval(const StageOutcome& s, ReportParts& parts) {
   for (const auto& p : pngs(s.folder)) parts.plots += figure(p, run_caption(s.name, p), parts.page_dir);
 }
 
-void report_sweep(const StageOutcome& s, ReportParts& parts) { parts.sweep = sweep_section(s, parts.page_dir); }
+std::string escape_html(const std::string& s) { return escape(s); }
+
+void report_sweep(const StageOutcome& s, ReportParts& parts) {
+  parts.sweep = sweep_section(s, parts.page_dir) + fig3_section(s, parts);
+}
 
 void report_mesh(const StageOutcome& s, ReportParts& parts) {
   if (!parts.mesh.empty()) return;  // the 3D view shows the pipeline's first mesh
@@ -313,7 +317,9 @@ ReportPage render_report(const std::vector<PipelineRun>& runs, const ReportAsset
   std::string body, views;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     ReportParts parts;
+    parts.files_prefix = fmt::format("report_files/run{}_", i);
     body += run_section(runs[i], page_dir, parts);
+    for (auto& f : parts.files) page.files.push_back(std::move(f));
     if (parts.mesh.empty()) continue;
     const std::string id = fmt::format("viewer{}", i), script = fmt::format("report_files/mesh_{}.js", i);
     const char* drawn = parts.paths.empty() ? " (no robot run: no trajectories)"

@@ -2,6 +2,8 @@
 // The parts of report.html that stages contribute; each stage kind's add_to_report fills them.
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -17,7 +19,15 @@ struct ReportParts {
   std::string sweep;       ///< the sensor-disagreement section (seed paper, Fig. 3)
   std::filesystem::path mesh;  ///< the pipeline's first .glb mesh, for its 3D view
   nlohmann::json paths = nlohmann::json::array();  ///< [{name, points: [[x, y, z], ...]}]: trajectories in the 3D view
+  std::string files_prefix = "report_files/";  ///< where this pipeline's generated files go, relative to the page
+  std::vector<std::pair<std::filesystem::path, std::string>> files;  ///< generated files (charts) beside the page
 };
+
+/// Text for the page: <, >, & and " escaped.
+std::string escape_html(const std::string& s);
+/// The seed paper's Fig. 3 in full from a sweep stage's run folders (report_fig3.cpp); its charts
+/// go to parts.files.
+std::string fig3_section(const StageOutcome& stage, ReportParts& parts);
 
 void report_nothing(const StageOutcome& stage, ReportParts& parts);
 void report_floor(const StageOutcome& stage, ReportParts& parts);
