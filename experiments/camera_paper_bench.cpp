@@ -24,7 +24,9 @@
 // TEXGRID_FITTED_MOTION=1: every filter (camera and laser) with the Eliazar-Parr spreads fitted on
 // the lab's and hallway's robot runs of simulator seeds 1-3, test::fitted_motion, instead of the defaults;
 // TEXGRID_START_CANDIDATES=K: tracking runs weigh K start draws per particle at the first image,
-// CameraModelConfig::tracking_candidates)
+// CameraModelConfig::tracking_candidates; TEXGRID_TEMPERATURE_WINDOW=W: the run's sigma^2 the median over
+// its latest W updates, CameraScoreConfig::temperature_window; TEXGRID_UPDATE_SIGMA2=1: each update's
+// own sigma^2, Temperature::kEffectiveSampleSize)
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -79,6 +81,9 @@ std::unique_ptr<Filters> prepare(const std::string& map_world, double step, cons
   if (const char* gaps = std::getenv("TEXGRID_CAMERA_GAPS"); gaps != nullptr && std::strcmp(gaps, "mask") == 0)
     config.score.gaps = localize::GapScoring::kMask;
   if (std::getenv("TEXGRID_CONSTANT_SIGMA2") != nullptr) config.score.temperature = localize::Temperature::kConstant;
+  if (const char* window = std::getenv("TEXGRID_TEMPERATURE_WINDOW"))
+    config.score.temperature_window = std::size_t(std::max(0, std::atoi(window)));
+  if (std::getenv("TEXGRID_UPDATE_SIGMA2") != nullptr) config.score.temperature = localize::Temperature::kEffectiveSampleSize;
   if (const char* k = std::getenv("TEXGRID_START_CANDIDATES")) config.tracking_candidates = std::size_t(std::max(1, std::atoi(k)));
   f->camera.emplace(render::VoxelScene::build(in).value(), test::in_memory_images(f->world.run, config));
   f->laser.emplace(f->world.floor);
@@ -249,12 +254,22 @@ void hallway_rows(const Filters& f, const char* name, const char* paper_kidnappe
 void kidnapped_seeds(double step, int seeds) {
   const auto hallway = prepare("hallway.yaml", step);
   if (std::getenv("TEXGRID_KIDNAPPED_DIAG") != nullptr) sigma2_from_data(*hallway, "hallway");
+  std::vector<std::uint64_t> list;  // TEXGRID_KIDNAPPED_SEEDS=a,b,...: these filter seeds instead
+  for (int k = 0; k < seeds; ++k) list.push_back(k == 0 ? 7 : std::uint64_t(k));
+  if (const char* given = std::getenv("TEXGRID_KIDNAPPED_SEEDS")) {
+    list.clear();
+    for (const char* p = given; *p != '\0';) {
+      char* end = nullptr;
+      list.push_back(std::strtoull(p, &end, 10));
+      p = *end == ',' ? end + 1 : end + std::strlen(end);
+    }
+  }
   std::vector<std::string> steps;
-  for (int k = 0; k < seeds; ++k) {
-    const std::uint64_t seed = k == 0 ? 7 : std::uint64_t(k);
+  for (const std::uint64_t seed : list) {
     std::size_t updates = 0;
     const auto at = kidnapped(*hallway, seed, updates);
     fmt::print("hallway kidnapped, 1000 particles, seed {}: converged at update {} of {}\n", seed, fmt_step(at), updates);
+    std::fflush(stdout);
     steps.push_back(fmt::format("{}:{}", seed, fmt_step(at)));
   }
   fmt::print("hallway kidnapped convergence update per seed: {}\n", fmt::join(steps, " "));

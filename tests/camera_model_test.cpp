@@ -345,6 +345,34 @@ TEST(CameraModel, ScoredWeighingReportsTheTemperatureItsWeightsUsed) {
   }
 }
 
+/// The run's temperature over its latest updates only (CameraScoreConfig::temperature_window): after
+/// a wide set (a global start) a gathered set is weighed with its own sigma^2, not the run's median.
+TEST(CameraModel, TemperatureWindowForgetsTheRunsFirstUpdates) {
+  CameraLog level(0.0);
+  const Observation z{1.0, nullptr, nullptr, &level.log};
+  std::vector<formats::Pose2> wide, gathered;
+  for (int i = 0; i < 12; ++i) {
+    wide.push_back({0.4 + 0.1 * i, 0.7 + 0.15 * (i % 4), 0.2 * (i % 5) - 0.4});
+    gathered.push_back({1.0 + 0.01 * i, 1.0 + 0.01 * (i % 3), 0.01 * (i % 5)});
+  }
+  // The sigma^2 of the second weighing, after the wide set (own: each update's set on its own).
+  const auto second_sigma2 = [&](const CameraModelConfig& config, double* first = nullptr) {
+    const CameraSensorModel model(room_scene(), config);
+    std::vector<double> out(wide.size());
+    const double s = model.weigh_all_scored(z, wide, out).sigma2;
+    if (first != nullptr) *first = s;
+    return model.weigh_all_scored(z, gathered, out).sigma2;
+  };
+  CameraModelConfig whole, recent, own;
+  recent.score.temperature_window = 1;
+  own.score.temperature = Temperature::kEffectiveSampleSize;
+  double wide_own = 0.0;
+  const double gathered_own = second_sigma2(own, &wide_own);
+  ASSERT_GT(std::abs(wide_own - gathered_own), 1.0) << "the two sets ask for different temperatures";
+  EXPECT_DOUBLE_EQ(second_sigma2(recent), gathered_own) << "the latest update alone";
+  EXPECT_DOUBLE_EQ(second_sigma2(whole), std::max(wide_own, gathered_own)) << "the median of both (the upper of two)";
+}
+
 TEST(CameraModel, ObservationsWithoutAReadableImageAreNotAccepted) {
   const CameraSensorModel model(room_scene());
   CameraLog log(0.0);

@@ -130,7 +130,9 @@ double CameraSensorModel::run_sigma2(const Observation& z, double set_sigma2) co
   if (z.log != run_log_ || z.t < run_last_t_) run_sigma2s_.clear();
   run_log_ = z.log, run_last_t_ = z.t;
   run_sigma2s_.push_back(set_sigma2);
-  std::vector<double> sorted = run_sigma2s_;
+  const std::size_t window = config_.score.temperature_window;
+  const auto first = window > 0 && run_sigma2s_.size() > window ? run_sigma2s_.end() - long(window) : run_sigma2s_.begin();
+  std::vector<double> sorted(first, run_sigma2s_.end());
   std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
   return sorted[sorted.size() / 2];
 }

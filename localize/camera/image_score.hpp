@@ -47,6 +47,11 @@ struct CameraScoreConfig {
   double sigma2 = 800.0;
   Temperature temperature = Temperature::kRunEffectiveSampleSize;  ///< sigma2 above: kConstant (and fallback)
   double target_ess_fraction = 0.5;     ///< kEffectiveSampleSize: N_eff / N the weights are given
+  /// kRunEffectiveSampleSize: the median over this many latest updates (0: every update of the run).
+  /// A global start's first updates weigh a set spread over the whole map, whose sigma^2 is several
+  /// times a gathered set's; over the whole run they keep the weights nearly flat long after the set
+  /// has gathered (docs/experiments.md, "Kidnapped robot: what holds the set off the truth, per seed").
+  std::size_t temperature_window = 0;
   double missing_texture_t1 = 0.025;    ///< t1: fraction of a render's pixels missing texture
   double delayed_t2 = 0.5;              ///< t2: fraction of the particles over t1 that delays resampling
   double max_missing_occupancy = 0.5;   ///< more than this fraction missing occupancy: probability zero
