@@ -34,12 +34,13 @@ void write_run(const fs::path& sweep, const std::string& sensor, int n, int seed
   write_line(dir / "reference.tum", 0.0);
 }
 
-PipelineRun sweep_run(const fs::path& dir) {
+PipelineRun sweep_run(const fs::path& dir, const std::string& storey = "") {
+  const fs::path runs = storey.empty() ? dir / "sweep" : dir / "sweep" / storey;
   for (const int n : {12, 50})
     for (const int seed : {1, 2}) {
       // 12 particles: 0.1 m off, seed 2 strays 0.85 m at one pose; 50: 0.05 m off. Laser 0.05 m the other side.
-      write_run(dir / "sweep", "camera", n, seed, n == 12 ? 0.1 : 0.05, 0.02, n == 12 && seed == 2 ? 0.75 : 0.0);
-      write_run(dir / "sweep", "laser", n, seed, -0.05, 0.0);
+      write_run(runs, "camera", n, seed, n == 12 ? 0.1 : 0.05, 0.02, n == 12 && seed == 2 ? 0.75 : 0.0);
+      write_run(runs, "laser", n, seed, -0.05, 0.0);
     }
   PipelineRun run{"lab", dir, {}};
   run.stages.push_back({"sweep", "sweep", false, 9.0, {{"reference", "laser"}}, dir / "sweep",
@@ -92,6 +93,16 @@ TEST(ReportFig3, NamesAnUnreadableRunAndKeepsTheOthers) {
   EXPECT_NE(html.find("laser_p50_s2/trajectory_mean.tum"), std::string::npos);
   EXPECT_NE(html.find("<tr><td>50</td><td>2</td><td>1</td>"), std::string::npos) << "one laser run left at 50";
   EXPECT_NE(html.find("<tr><td>12</td><td>2</td><td>2</td>"), std::string::npos);
+}
+
+TEST(ReportFig3, ABuildingsStoreysEachGetTheirOwn) {
+  const TempDir dir("fig3_storeys");
+  sweep_run(dir, "storey_0");
+  const ReportPage page = render_report({sweep_run(dir, "storey_1")}, {}, dir);
+  EXPECT_NE(page.html.find("storey_0, camera: best lineage and weighted mean"), std::string::npos);
+  EXPECT_NE(page.html.find("storey_1, camera: best lineage and weighted mean"), std::string::npos);
+  ASSERT_EQ(page.files.size(), 2u);
+  EXPECT_EQ(page.files[1].first, fs::path("report_files/run0_fig3_storey_1_camera.png"));
 }
 
 TEST(ReportFig3, NoRunsNoSection) {

@@ -135,15 +135,14 @@ cv::Mat fig3_chart(const std::string& sensor, const std::string& reference, cons
                                        "particles", "[m]"});
 }
 
-}  // namespace
-
-std::string fig3_section(const StageOutcome& stage, ReportParts& parts) {
-  const std::string reference = stage.summary.value("reference", std::string("laser"));
+/// The tables and charts of one robot log's runs (a building's storey: `storey` names its subfolder).
+std::string fig3_group(const fs::path& folder, const std::string& storey, const std::string& reference,
+                       ReportParts& parts) {
   std::vector<Fig3Run> runs;
   std::string skipped;
   std::vector<fs::path> dirs;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(stage.folder, ec))
+  for (const auto& e : fs::directory_iterator(folder, ec))
     if (e.is_directory() && fs::exists(e.path() / "summary.json")) dirs.push_back(e.path());
   std::sort(dirs.begin(), dirs.end());
   for (const auto& dir : dirs) {
@@ -165,11 +164,11 @@ std::string fig3_section(const StageOutcome& stage, ReportParts& parts) {
       rows.emplace(n, fig3_row(rs, refs));
       seeds = std::max(seeds, int(rs.size()));
     }
-    html += fmt::format("<h4>{}: best lineage and weighted mean, against {} and the truth ({} seeds per count)</h4>\n",
-                        sensor, reference, seeds);
+    html += fmt::format("<h4>{}{}: best lineage and weighted mean, against {} and the truth ({} seeds per count)</h4>\n",
+                        storey.empty() ? "" : storey + ", ", sensor, reference, seeds);
     std::vector<uchar> png;
     if (cv::imencode(".png", fig3_chart(sensor, reference, rows), png)) {
-      const std::string name = parts.files_prefix + "fig3_" + sensor + ".png";
+      const std::string name = parts.files_prefix + "fig3_" + (storey.empty() ? "" : storey + "_") + sensor + ".png";
       parts.files.emplace_back(name, std::string(png.begin(), png.end()));
       html += fmt::format("<figure><img loading=lazy alt=\"{0} Fig. 3\" src=\"{1}\"><figcaption>{0}: X-Y error per particle "
                           "count; against {2}: every seed against every {2} seed</figcaption></figure>\n",
@@ -188,6 +187,22 @@ std::string fig3_section(const StageOutcome& stage, ReportParts& parts) {
     html += "</table>\n";
   }
   if (!skipped.empty()) html += "<p>Run folders left out of Fig. 3:</p><ul>" + skipped + "</ul>\n";
+  return html;
+}
+
+}  // namespace
+
+std::string fig3_section(const StageOutcome& stage, ReportParts& parts) {
+  const std::string reference = stage.summary.value("reference", std::string("laser"));
+  std::string html = fig3_group(stage.folder, "", reference, parts);
+  std::vector<fs::path> storeys;  // a building's sweep: one subfolder of runs per storey
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(stage.folder, ec))
+    if (const std::string name = e.path().filename().string();
+        e.is_directory() && name.starts_with("storey_") && plain_name(name) && !fs::exists(e.path() / "summary.json"))
+      storeys.push_back(e.path());
+  std::sort(storeys.begin(), storeys.end());
+  for (const auto& dir : storeys) html += fig3_group(dir, dir.filename().string(), reference, parts);
   double cpu = 0.0;
   bool measured = false;
   for (const auto& t : stage.tasks)
