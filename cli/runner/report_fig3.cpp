@@ -46,6 +46,7 @@ struct Pooled {
                       : fmt::format("<td>{:.3f}</td><td>{:.3f}</td>", sum / double(poses), max);
   }
   double mean_or_nan() const { return poses == 0 ? std::nan("") : sum / double(poses); }
+  double max_or_nan() const { return poses == 0 ? std::nan("") : max; }
 };
 
 /// A sensor name as the page may show it unescaped (the sensor kinds' spellings).
@@ -102,7 +103,7 @@ Fig3Row fig3_row(const std::vector<const Fig3Run*>& runs, const std::vector<cons
     Pooled own;
     own.add(best);
     ++row.with_truth;
-    row.tracked += own.poses > 0 && own.max <= kTrackedMaxM ? 1 : 0;
+    row.tracked += own.max_or_nan() <= kTrackedMaxM ? 1 : 0;  // false for NaN: no pose to judge
     row.truth_best.add(best);
     row.truth_mean.add(localize::xy_disagreement(r->mean, *r->truth));
   }
@@ -117,10 +118,10 @@ cv::Mat fig3_chart(const std::string& sensor, const std::string& reference, cons
   };
   // The paper's pair first: red max, blue mean (best lineage against the reference).
   const Line lines[] = {
-      {"vs " + reference + ", best lineage, max", {40, 40, 210}, [](const Fig3Row& r) { return r.reference_best.poses ? r.reference_best.max : std::nan(""); }},
+      {"vs " + reference + ", best lineage, max", {40, 40, 210}, [](const Fig3Row& r) { return r.reference_best.max_or_nan(); }},
       {"vs " + reference + ", best lineage, mean", {200, 90, 0}, [](const Fig3Row& r) { return r.reference_best.mean_or_nan(); }},
       {"vs " + reference + ", weighted mean, mean", {200, 170, 90}, [](const Fig3Row& r) { return r.reference_mean.mean_or_nan(); }},
-      {"vs truth, best lineage, max", {60, 60, 60}, [](const Fig3Row& r) { return r.truth_best.poses ? r.truth_best.max : std::nan(""); }},
+      {"vs truth, best lineage, max", {60, 60, 60}, [](const Fig3Row& r) { return r.truth_best.max_or_nan(); }},
       {"vs truth, best lineage, mean", {0, 150, 0}, [](const Fig3Row& r) { return r.truth_best.mean_or_nan(); }},
       {"vs truth, weighted mean, mean", {0, 140, 255}, [](const Fig3Row& r) { return r.truth_mean.mean_or_nan(); }},
   };
