@@ -13,8 +13,13 @@ published pose). Usage: register_bench_optimum.py DIR [job-prefix, default 7scen
 import json
 import sys
 
+import os
+
 import numpy as np
 import open3d as o3d
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from open3d_icp import prepare  # noqa: E402  the bench's own per-level preparation
 
 reg = o3d.pipelines.registration
 
@@ -22,15 +27,6 @@ reg = o3d.pipelines.registration
 def dist_cm(A, B):
     D = np.linalg.inv(A) @ B
     return 100.0 * np.linalg.norm(D[:3, 3])
-
-
-def prepare(cloud, levels):
-    out = []
-    for voxel in levels:
-        c = cloud.voxel_down_sample(voxel)
-        c.estimate_normals(o3d.geometry.KDTreeSearchParamHybrid(radius=2.5 * voxel, max_nn=16))
-        out.append(c)
-    return out
 
 
 def leave_one_out(prepared, published, levels, factor):

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "testing/data_paths.hpp"
+#include "testing/slurm_cluster.hpp"
 #include "testing/temp_dir.hpp"
 #include "testing/texgrid_cli.hpp"
 
@@ -118,10 +119,6 @@ fs::path write_pipeline(const fs::path& dir, const std::string& name, int tasks)
   return p;
 }
 
-bool have(const std::string& tool) {
-  return run_shell("command -v " + tool + " >/dev/null 2>&1 || test -x /usr/sbin/" + tool) == 0;
-}
-
 }  // namespace
 
 TEST_F(RegisterTasks, PipelineTasksGiveTheOneProcessScansUnderBothExecutors) {
@@ -139,20 +136,13 @@ TEST_F(RegisterTasks, PipelineTasksGiveTheOneProcessScansUnderBothExecutors) {
   const auto record = nlohmann::json::parse(slurp(dir() / "w_pool" / "register" / "stage.json"));
   EXPECT_EQ(record.at("tasks").size(), 3u) << "two pair tasks and the solve";
 
-  for (const char* tool : {"munged", "slurmctld", "slurmd", "sbatch", "squeue"})
-    if (!have(tool)) GTEST_SKIP() << tool << " not found: install slurm-wlm and munge (scripts/install_deps.sh) for the Slurm half";
-  const fs::path cluster = dir() / "cluster";
-  const std::string script = std::string(TEXGRID_SOURCE_DIR) + "/scripts/slurm_single_node.sh";
-  ASSERT_EQ(run_shell("bash " + script + " start " + cluster.string() + " 2>" + (dir() / "cluster.log").string()), 0)
-      << slurp(dir() / "cluster.log");
-  struct StopCluster {
-    std::string command;
-    ~StopCluster() { run_shell(command); }
-  } stop{"bash " + script + " stop " + cluster.string()};
-  ::setenv("SLURM_CONF", (cluster / "slurm.conf").c_str(), 1);
+  if (const std::string tool = texgrid::testing::missing_slurm_tool(); !tool.empty())
+    GTEST_SKIP() << tool << " not found: install slurm-wlm and munge (scripts/install_deps.sh) for the Slurm half";
+  const texgrid::testing::SingleNodeSlurm slurm(std::string(TEXGRID_SOURCE_DIR) + "/scripts/slurm_single_node.sh",
+                                                dir() / "cluster", dir() / "cluster.log");
+  ASSERT_TRUE(slurm.started()) << slurp(dir() / "cluster.log");
   ASSERT_EQ(run_texgrid(tasks + (dir() / "w_slurm").string() + " --executor slurm --time 20:00 --mem 1G", "/dev/null", err), 0)
       << slurp(err);
-  ::unsetenv("SLURM_CONF");
   EXPECT_TRUE(expected == slurp(dir() / "w_slurm" / "register" / "scans.yaml"));
   EXPECT_TRUE(fs::exists(dir() / "w_slurm" / ".slurm" / "register" / "task-1.log")) << "a job array of the pair tasks";
 }

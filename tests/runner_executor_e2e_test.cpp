@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "testing/lab_pipeline.hpp"
+#include "testing/slurm_cluster.hpp"
 #include "testing/temp_dir.hpp"
 #include "testing/texgrid_cli.hpp"
 
@@ -94,10 +95,6 @@ void expect_task_usage(const fs::path& stage_folder) {
   }
 }
 
-bool have(const std::string& tool) {
-  return run_shell("command -v " + tool + " >/dev/null 2>&1 || test -x /usr/sbin/" + tool) == 0;
-}
-
 }  // namespace
 
 TEST_F(ExecutorsEndToEnd, LocalPoolGivesTheSequentialRunsFiles) {
@@ -113,18 +110,12 @@ TEST_F(ExecutorsEndToEnd, LocalPoolGivesTheSequentialRunsFiles) {
 }
 
 TEST_F(ExecutorsEndToEnd, SingleNodeSlurmGivesTheLocalRunsFiles) {
-  for (const char* tool : {"munged", "slurmctld", "slurmd", "sbatch", "squeue"})
-    if (!have(tool)) GTEST_SKIP() << tool << " not found: install slurm-wlm and munge (scripts/install_deps.sh) to run this test";
+  if (const std::string tool = texgrid::testing::missing_slurm_tool(); !tool.empty())
+    GTEST_SKIP() << tool << " not found: install slurm-wlm and munge (scripts/install_deps.sh) to run this test";
   ASSERT_TRUE(sequential_ok_);
-  const fs::path cluster = dir() / "cluster";
-  const std::string script = std::string(TEXGRID_SOURCE_DIR) + "/scripts/slurm_single_node.sh";
-  ASSERT_EQ(run_shell("bash " + script + " start " + cluster.string() + " 2>" + (dir() / "cluster.log").string()), 0)
-      << slurp(dir() / "cluster.log");
-  struct StopCluster {
-    std::string command;
-    ~StopCluster() { run_shell(command); }
-  } stop{"bash " + script + " stop " + cluster.string()};
-  ::setenv("SLURM_CONF", (cluster / "slurm.conf").c_str(), 1);
+  const texgrid::testing::SingleNodeSlurm slurm(std::string(TEXGRID_SOURCE_DIR) + "/scripts/slurm_single_node.sh",
+                                                dir() / "cluster", dir() / "cluster.log");
+  ASSERT_TRUE(slurm.started()) << slurp(dir() / "cluster.log");
 
   const fs::path work = dir() / "slurm";
   const fs::path err = dir() / "slurm_err.txt", out = dir() / "slurm_out.txt";
@@ -174,7 +165,6 @@ TEST_F(ExecutorsEndToEnd, SingleNodeSlurmGivesTheLocalRunsFiles) {
       << slurp(err);
   EXPECT_NE(slurp(err).find("none does"), std::string::npos) << slurp(err);
   for (const char* stage : {"build-openvdb", "mesh-openvdb"}) EXPECT_FALSE(fs::exists(stopped / stage)) << stage;
-  ::unsetenv("SLURM_CONF");
 }
 
 // The building (three storeys, a robot log per storey): `texgrid run` localizes every storey's

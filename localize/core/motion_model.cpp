@@ -18,25 +18,35 @@ double log_normal(double residual, double variance) {
   return -0.5 * (std::log(2.0 * M_PI * variance) + residual * residual / variance);
 }
 
-}  // namespace
+/// The Eliazar-Parr model's three Gaussian terms for a reported motion: the motion decomposed as
+/// turn T/2, move D along the heading and C across it, turn T/2; each term's mean and variance
+/// linear in D and T (design.md).
+struct EliazarParrTerms {
+  double mean_d, var_d, mean_c, var_c, mean_t, var_t;
+};
 
-double EliazarParrMotionModel::log_density(const formats::Pose2& from, const formats::Pose2& to,
-                                           const formats::Pose2& delta) const {
-  const auto& c = config_;
+EliazarParrTerms eliazar_parr_terms(const EliazarParrConfig& c, const formats::Pose2& delta) {
   const double T = delta.yaw;
   const double ch = std::cos(T / 2.0), sh = std::sin(T / 2.0);
   const double D = ch * delta.x + sh * delta.y;
   const double C0 = -sh * delta.x + ch * delta.y;
   const double D2 = D * D, T2 = T * T;
+  return {D + c.mu_dd * D + c.mu_dt * T,  D2 * c.sigma_dd * c.sigma_dd + T2 * c.sigma_dt * c.sigma_dt,
+          C0 + c.mu_cd * D + c.mu_ct * T, D2 * c.sigma_cd * c.sigma_cd + T2 * c.sigma_ct * c.sigma_ct,
+          T + c.mu_td * D + c.mu_tt * T,  D2 * c.sigma_td * c.sigma_td + T2 * c.sigma_tt * c.sigma_tt};
+}
+
+}  // namespace
+
+double EliazarParrMotionModel::log_density(const formats::Pose2& from, const formats::Pose2& to,
+                                           const formats::Pose2& delta) const {
+  const auto g = eliazar_parr_terms(config_, delta);
   // The step taken, in the same decomposition: turn/2, (d, lateral), turn/2 (unit Jacobian).
   const auto step = formats::between(to, from);
   const double turn = step.yaw, hc = std::cos(turn / 2.0), hs = std::sin(turn / 2.0);
   const double d = hc * step.x + hs * step.y, lateral = -hs * step.x + hc * step.y;
-  return log_normal(d - (D + c.mu_dd * D + c.mu_dt * T), D2 * c.sigma_dd * c.sigma_dd + T2 * c.sigma_dt * c.sigma_dt) +
-         log_normal(lateral - (C0 + c.mu_cd * D + c.mu_ct * T),
-                    D2 * c.sigma_cd * c.sigma_cd + T2 * c.sigma_ct * c.sigma_ct) +
-         log_normal(formats::wrap_angle(turn - (T + c.mu_td * D + c.mu_tt * T)),
-                    D2 * c.sigma_td * c.sigma_td + T2 * c.sigma_tt * c.sigma_tt);
+  return log_normal(d - g.mean_d, g.var_d) + log_normal(lateral - g.mean_c, g.var_c) +
+         log_normal(formats::wrap_angle(turn - g.mean_t), g.var_t);
 }
 
 double OdometryMotionModel::log_density(const formats::Pose2& from, const formats::Pose2& to,
@@ -63,17 +73,10 @@ double OdometryMotionModel::log_density(const formats::Pose2& from, const format
 
 formats::Pose2 EliazarParrMotionModel::sample(const formats::Pose2& pose, const formats::Pose2& delta,
                                               std::mt19937_64& rng) const {
-  const auto& c = config_;
-  // The reported motion, decomposed as: turn T/2, move D along the heading and C across it, turn T/2.
-  const double T = delta.yaw;
-  const double ch = std::cos(T / 2.0), sh = std::sin(T / 2.0);
-  const double D = ch * delta.x + sh * delta.y;
-  const double C0 = -sh * delta.x + ch * delta.y;
-  const double D2 = D * D, T2 = T * T;
-  // Three independent Gaussian terms, mean and variance linear in D and T (design.md).
-  const double d = gaussian(rng, D + c.mu_dd * D + c.mu_dt * T, D2 * c.sigma_dd * c.sigma_dd + T2 * c.sigma_dt * c.sigma_dt);
-  const double lateral = gaussian(rng, C0 + c.mu_cd * D + c.mu_ct * T, D2 * c.sigma_cd * c.sigma_cd + T2 * c.sigma_ct * c.sigma_ct);
-  const double turn = gaussian(rng, T + c.mu_td * D + c.mu_tt * T, D2 * c.sigma_td * c.sigma_td + T2 * c.sigma_tt * c.sigma_tt);
+  const auto g = eliazar_parr_terms(config_, delta);
+  const double d = gaussian(rng, g.mean_d, g.var_d);
+  const double lateral = gaussian(rng, g.mean_c, g.var_c);
+  const double turn = gaussian(rng, g.mean_t, g.var_t);
   const double heading = pose.yaw + turn / 2.0;
   const double hc = std::cos(heading), hs = std::sin(heading);
   return {pose.x + d * hc - lateral * hs, pose.y + d * hs + lateral * hc, formats::wrap_angle(pose.yaw + turn)};
