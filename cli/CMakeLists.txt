@@ -67,7 +67,7 @@ endfunction()
 texgrid_subcommand(build add_build_command SOURCES build_command.cpp LIBS texgrid::grid)
 texgrid_subcommand(calibrate-motion add_calibrate_motion_command SOURCES calibrate_motion_command.cpp LIBS texgrid::localize_eval texgrid::formats_image)
 texgrid_subcommand(convert add_convert_command SOURCES convert_command.cpp)
-texgrid_subcommand(demo add_demo_command SOURCES demo_command.cpp LIBS texgrid::runner)
+texgrid_subcommand(demo add_demo_command SOURCES demo_command.cpp LIBS texgrid::report)
 texgrid_subcommand(disagreement add_disagreement_command SOURCES disagreement_command.cpp LIBS texgrid::localize_eval)
 texgrid_subcommand(eval add_eval_command SOURCES eval_command.cpp LIBS texgrid::localize_eval)
 texgrid_subcommand(floor add_floor_command SOURCES floor_command.cpp LIBS texgrid::floor texgrid::grid texgrid::localize_eval)
@@ -89,7 +89,7 @@ texgrid_subcommand(simulate add_simulate_command SOURCES simulate_command.cpp LI
 
 # Installed, the subcommand programs find texgrid's own shared libraries in <prefix>/lib/texgrid.
 set(TEXGRID_LIBRARIES texgrid_formats texgrid_formats_image texgrid_rosbag texgrid_render texgrid_grid texgrid_register texgrid_floor
-    texgrid_mesh texgrid_localize texgrid_laser_model texgrid_localize_eval texgrid_camera_model texgrid_floorline texgrid_sensors texgrid_sim texgrid_runner)
+    texgrid_mesh texgrid_localize texgrid_laser_model texgrid_localize_eval texgrid_camera_model texgrid_floorline texgrid_sensors texgrid_sim texgrid_runner texgrid_report)
 install(TARGETS ${TEXGRID_LIBRARIES}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/texgrid ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}/texgrid)
 set_target_properties(${TEXGRID_LIBRARIES} PROPERTIES INSTALL_RPATH "$ORIGIN")

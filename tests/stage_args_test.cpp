@@ -207,7 +207,8 @@ TEST(StageArgs, CameraAndFloorlineRunsReadTheMotionCalibratedFromTheLaserRun) {
   // without a laser run nothing is calibrated
   auto alone = spec_of(dir, "localize:\n  - {sensor: camera}\n");
   ASSERT_TRUE(alone.ok()) << alone.error().message;
-  const auto& args = stage_named(plan_pipeline(*alone, "/w"), "localize-camera").commands.at(0).args;
+  const auto alone_stages = plan_pipeline(*alone, "/w");
+  const auto& args = stage_named(alone_stages, "localize-camera").commands.at(0).args;
   EXPECT_EQ(std::find(args.begin(), args.end(), "--motion-file"), args.end());
 }
 

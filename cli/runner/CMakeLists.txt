@@ -1,5 +1,5 @@
 # texgrid::runner: the staged pipeline (stage kinds, spec, plan, content hashes, stage records,
-# execution, report). It drives the `texgrid` subcommands, so it sits at the cli level and reads the
+# execution; the report is texgrid::report below). It drives the `texgrid` subcommands, so it sits at the cli level and reads the
 # stages' own config types (the subcommands' option structs, GridConfig, FloorConfig, LocalizerConfig,
 # SensorConfig) for their defaults.
 add_library(texgrid_runner
@@ -9,8 +9,6 @@ add_library(texgrid_runner
   executor_slurm_accounting.cpp
   executor_slurm_commands.cpp
   executor_slurm_options.cpp
-  report.cpp
-  report_fig3.cpp
   pipeline_spec.cpp
   stage_args.cpp
   stage_executor.cpp
@@ -25,5 +23,14 @@ add_library(texgrid::runner ALIAS texgrid_runner)
 target_include_directories(texgrid_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(texgrid_runner
   PUBLIC texgrid::formats texgrid::grid texgrid::localize texgrid::sensors CLI11::CLI11 nlohmann_json::nlohmann_json
-  PRIVATE texgrid::localize_eval yaml-cpp spdlog::spdlog fmt::fmt opencv_imgcodecs)
+  PRIVATE yaml-cpp spdlog::spdlog fmt::fmt)
 texgrid_warnings(texgrid_runner)
+
+# texgrid::report: report.html from the runs' folders (its Fig. 3 charts are drawn here, so the image
+# codecs stay out of `run` and the subcommands that link the runner)
+add_library(texgrid_report report.cpp report_fig3.cpp)
+add_library(texgrid::report ALIAS texgrid_report)
+target_link_libraries(texgrid_report
+  PUBLIC texgrid::runner
+  PRIVATE texgrid::localize_eval yaml-cpp spdlog::spdlog fmt::fmt opencv_core opencv_imgcodecs)
+texgrid_warnings(texgrid_report)

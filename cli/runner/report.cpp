@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "formats/atomic_file.hpp"
@@ -174,7 +175,7 @@ std::string run_section(const PipelineRun& run, const fs::path& page_dir, Report
   std::string html = fmt::format("<section><h2>{}</h2>\n<h3>Stages</h3>\n{}", escape(run.name), stage_table(run));
   html += registration_table(run.workdir / "register" / "scans.yaml");
   parts.page_dir = page_dir;
-  for (const auto& s : run.stages) stage_kind(s.kind).add_to_report(s, parts);
+  for (const auto& s : run.stages) add_to_report(s, parts);
   if (!parts.floor_maps.empty()) html += "<h3>Floor maps</h3><div class=grid>" + parts.floor_maps + "</div>\n";
   if (!parts.plots.empty()) html += "<h3>Localization</h3><div class=grid>" + parts.plots + "</div>\n";
   if (!parts.triptychs.empty())
@@ -296,6 +297,15 @@ void report_mesh(const StageOutcome& s, ReportParts& parts) {
     if (e.path().extension() == ".glb") meshes.push_back(e.path());
   std::sort(meshes.begin(), meshes.end());
   if (!meshes.empty()) parts.mesh = meshes.front();
+}
+
+void add_to_report(const StageOutcome& s, ReportParts& parts) {
+  using Add = void (*)(const StageOutcome&, ReportParts&);
+  static const std::map<std::string, Add, std::less<>> kByKind = {
+      {"floor", report_floor}, {"mesh", report_mesh},   {"localize", report_localize},
+      {"sweep", report_sweep}, {"eval", report_eval}};
+  const auto it = kByKind.find(s.kind);
+  (it == kByKind.end() ? report_nothing : it->second)(s, parts);
 }
 
 ReportAssets load_report_assets(const fs::path& vendor_dir) {

@@ -29,6 +29,9 @@ std::string escape_html(const std::string& s);
 /// go to parts.files.
 std::string fig3_section(const StageOutcome& stage, ReportParts& parts);
 
+/// Adds a stage's figures (floor maps, plots, the sweep's chart, the 3D mesh) by its kind.
+void add_to_report(const StageOutcome& stage, ReportParts& parts);
+
 void report_nothing(const StageOutcome& stage, ReportParts& parts);
 void report_floor(const StageOutcome& stage, ReportParts& parts);
 void report_mesh(const StageOutcome& stage, ReportParts& parts);

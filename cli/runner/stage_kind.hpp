@@ -11,8 +11,6 @@
 
 namespace texgrid::pipeline {
 
-struct StageOutcome;
-struct ReportParts;
 
 struct StageKind {
   std::string_view name;     ///< the kind recorded in stage.json, e.g. "build"
@@ -25,8 +23,6 @@ struct StageKind {
   nlohmann::json (*summarize)(const std::filesystem::path& folder);
   /// One line for the closing table from those figures.
   std::string (*summary_line)(const nlohmann::json& summary);
-  /// Adds the stage's figures (floor maps, plots, the sweep's chart, the 3D mesh) to the report.
-  void (*add_to_report)(const StageOutcome& stage, ReportParts& parts);
 };
 
 /// Every kind, in run order.
