@@ -36,6 +36,23 @@ EliazarParrTerms eliazar_parr_terms(const EliazarParrConfig& c, const formats::P
           T + c.mu_td * D + c.mu_tt * T,  D2 * c.sigma_td * c.sigma_td + T2 * c.sigma_tt * c.sigma_tt};
 }
 
+/// The odometry model's reported motion as rot1, trans, rot2 (Thrun et al., Probabilistic Robotics
+/// 5.4) and each term's variance; driving backwards is a small rotation, not a half turn (as ROS
+/// amcl's odometry model).
+struct OdometryTerms {
+  double trans, rot1, rot2, var_rot1, var_trans, var_rot2;
+};
+
+OdometryTerms odometry_terms(const OdometryModelConfig& c, const formats::Pose2& delta) {
+  const double trans = std::hypot(delta.x, delta.y);
+  const double rot1 = trans < 1e-3 ? 0.0 : std::atan2(delta.y, delta.x);
+  const double rot2 = formats::wrap_angle(delta.yaw - rot1);
+  const auto turn_size = [](double a) { return std::min(std::abs(a), std::abs(formats::wrap_angle(a + M_PI))); };
+  const double r1 = turn_size(rot1), r2 = turn_size(rot2);
+  return {trans, rot1, rot2, c.alpha1 * r1 * r1 + c.alpha2 * trans * trans,
+          c.alpha3 * trans * trans + c.alpha4 * (r1 * r1 + r2 * r2), c.alpha1 * r2 * r2 + c.alpha2 * trans * trans};
+}
+
 }  // namespace
 
 double EliazarParrMotionModel::log_density(const formats::Pose2& from, const formats::Pose2& to,
@@ -51,24 +68,18 @@ double EliazarParrMotionModel::log_density(const formats::Pose2& from, const for
 
 double OdometryMotionModel::log_density(const formats::Pose2& from, const formats::Pose2& to,
                                         const formats::Pose2& delta) const {
-  const auto& c = config_;
-  const double trans = std::hypot(delta.x, delta.y);
-  const double rot1 = trans < 1e-3 ? 0.0 : std::atan2(delta.y, delta.x);
-  const double rot2 = formats::wrap_angle(delta.yaw - rot1);
-  const auto turn_size = [](double a) { return std::min(std::abs(a), std::abs(formats::wrap_angle(a + M_PI))); };
-  const double r1 = turn_size(rot1), r2 = turn_size(rot2);
+  const auto g = odometry_terms(config_, delta);
   // The step taken as rot1, trans, rot2; a step against the reported direction is a negative trans.
   const auto step = formats::between(to, from);
   double trans_hat = std::hypot(step.x, step.y);
-  double rot1_hat = trans_hat < 1e-9 ? rot1 : std::atan2(step.y, step.x);
-  if (std::abs(formats::wrap_angle(rot1_hat - rot1)) > M_PI / 2.0) {
+  double rot1_hat = trans_hat < 1e-9 ? g.rot1 : std::atan2(step.y, step.x);
+  if (std::abs(formats::wrap_angle(rot1_hat - g.rot1)) > M_PI / 2.0) {
     trans_hat = -trans_hat;
     rot1_hat = formats::wrap_angle(rot1_hat + M_PI);
   }
   const double rot2_hat = formats::wrap_angle(step.yaw - rot1_hat);
-  return log_normal(formats::wrap_angle(rot1_hat - rot1), c.alpha1 * r1 * r1 + c.alpha2 * trans * trans) +
-         log_normal(trans_hat - trans, c.alpha3 * trans * trans + c.alpha4 * (r1 * r1 + r2 * r2)) +
-         log_normal(formats::wrap_angle(rot2_hat - rot2), c.alpha1 * r2 * r2 + c.alpha2 * trans * trans);
+  return log_normal(formats::wrap_angle(rot1_hat - g.rot1), g.var_rot1) + log_normal(trans_hat - g.trans, g.var_trans) +
+         log_normal(formats::wrap_angle(rot2_hat - g.rot2), g.var_rot2);
 }
 
 formats::Pose2 EliazarParrMotionModel::sample(const formats::Pose2& pose, const formats::Pose2& delta,
@@ -84,16 +95,10 @@ formats::Pose2 EliazarParrMotionModel::sample(const formats::Pose2& pose, const 
 
 formats::Pose2 OdometryMotionModel::sample(const formats::Pose2& pose, const formats::Pose2& delta,
                                            std::mt19937_64& rng) const {
-  const auto& c = config_;
-  const double trans = std::hypot(delta.x, delta.y);
-  const double rot1 = trans < 1e-3 ? 0.0 : std::atan2(delta.y, delta.x);
-  const double rot2 = formats::wrap_angle(delta.yaw - rot1);
-  // Driving backwards is a small rotation, not a half turn (as ROS amcl's odometry model).
-  const auto turn_size = [](double a) { return std::min(std::abs(a), std::abs(formats::wrap_angle(a + M_PI))); };
-  const double r1 = turn_size(rot1), r2 = turn_size(rot2);
-  const double rot1_hat = gaussian(rng, rot1, c.alpha1 * r1 * r1 + c.alpha2 * trans * trans);
-  const double trans_hat = gaussian(rng, trans, c.alpha3 * trans * trans + c.alpha4 * (r1 * r1 + r2 * r2));
-  const double rot2_hat = gaussian(rng, rot2, c.alpha1 * r2 * r2 + c.alpha2 * trans * trans);
+  const auto g = odometry_terms(config_, delta);
+  const double rot1_hat = gaussian(rng, g.rot1, g.var_rot1);
+  const double trans_hat = gaussian(rng, g.trans, g.var_trans);
+  const double rot2_hat = gaussian(rng, g.rot2, g.var_rot2);
   const double heading = pose.yaw + rot1_hat;
   return {pose.x + trans_hat * std::cos(heading), pose.y + trans_hat * std::sin(heading),
           formats::wrap_angle(pose.yaw + rot1_hat + rot2_hat)};
