@@ -1,4 +1,6 @@
 texgrid_test(runner_test runner_test.cpp LIBS texgrid::runner)
+# The pipeline file: parsing, errors, defaults, the plans.
+texgrid_test(pipeline_spec_test pipeline_spec_test.cpp LIBS texgrid::runner)
 texgrid_test(runner_e2e_test runner_e2e_test.cpp)
 add_dependencies(runner_e2e_test texgrid)
 texgrid_test(figures_test figures_test.cpp LIBS texgrid::localize_eval opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
